@@ -1,0 +1,13 @@
+# aerofit::dynamics — the forward model. Header-only templates (so ceres::Jet flows
+# through) plus the double-only SUNDIALS integrators.
+add_library(aerofit_dynamics
+  sundials_cvodes.cpp
+  sundials_idas.cpp
+  simulate.cpp
+)
+add_library(aerofit::dynamics ALIAS aerofit_dynamics)
+target_include_directories(aerofit_dynamics PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(aerofit_dynamics
+  PUBLIC Eigen3::Eigen
+  PRIVATE SUNDIALS::cvodes_shared SUNDIALS::idas_shared SUNDIALS::nvecserial_shared
+          SUNDIALS::sunlinsoldense_shared SUNDIALS::sunmatrixdense_shared)

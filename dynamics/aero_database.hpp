@@ -1,0 +1,102 @@
+// The aerodynamic database: reference geometry, rate non-dimensionalisation, and the
+// static and dynamic coefficient curves (lecture eqs 58-63, 78-87).
+#pragma once
+
+#include <string>
+
+#include "dynamics/curve.hpp"
+#include "dynamics/rotation.hpp"
+
+namespace aerofit::dynamics {
+
+/// How body rates are made non-dimensional in the dynamic terms.
+enum class RateNondim {
+  kHalfLengthOverSpeed,  // p D / (2 V), the lecture's default, eqs (61)-(63)
+  kLengthOverSpeed,      // p D / V
+};
+
+/// The static-coefficient model.
+enum class StaticModel {
+  kBodyAxes,      // C_A, C_Y, C_N, C_l, C_m, C_n given directly in body axes, eqs (58)-(63)
+  kAxisymmetric,  // C_AT, C_NT, C_l0T, C_m0T about the model origin O, eqs (78)-(87)
+};
+
+template <typename T>
+struct AeroDatabase {
+  // Reference geometry. D is the reference length of eqs (61)-(63) and (85)-(87);
+  // the per-axis lengths (roll, pitch, yaw) default to D and multiply both the
+  // static and the dynamic moment of their axis (the NESC brick uses the span for
+  // roll and yaw and the chord for pitch).
+  double reference_length_m = 1.0;
+  double reference_area_m2 = 1.0;
+  double roll_length_m = 1.0;
+  double pitch_length_m = 1.0;
+  double yaw_length_m = 1.0;
+  RateNondim rate_nondim = RateNondim::kHalfLengthOverSpeed;
+  StaticModel static_model = StaticModel::kAxisymmetric;
+
+  // Body-axis static coefficients (kBodyAxes).
+  Curve<T> c_a, c_y, c_n_force, c_l, c_m, c_n;
+  // Axisymmetric static coefficients about the model origin O (kAxisymmetric),
+  // functions of alpha_T: eqs (78)-(81).
+  Curve<T> c_a_t, c_n_t, c_l0_t, c_m0_t;
+
+  // Dynamic coefficients (about the centre of mass; they cannot be shifted).
+  Curve<T> c_lp;                   // eq (61)
+  Curve<T> c_m_q_plus_alpha_dot;   // C_m(q+alpha_dot), eq (62), of alpha
+  Curve<T> c_n_r_minus_beta_dot;   // C_n(r-beta_dot), eq (63) as corrected, of beta
+  // Pure body-rate damping (C_mq q, C_nr r, without the alpha_dot and beta_dot
+  // parts), for vehicles specified that way (NESC case 03).
+  Curve<T> c_mq;
+  Curve<T> c_nr;
+
+  /// Rate factor k: the dynamic terms use (rate) * length / (k V).
+  double RateDivisor() const {
+    return rate_nondim == RateNondim::kHalfLengthOverSpeed ? 2.0 : 1.0;
+  }
+
+  template <typename U>
+  AeroDatabase<U> cast() const {
+    AeroDatabase<U> d;
+    d.reference_length_m = reference_length_m;
+    d.reference_area_m2 = reference_area_m2;
+    d.roll_length_m = roll_length_m;
+    d.pitch_length_m = pitch_length_m;
+    d.yaw_length_m = yaw_length_m;
+    d.rate_nondim = rate_nondim;
+    d.static_model = static_model;
+    d.c_a = c_a.template cast<U>();
+    d.c_y = c_y.template cast<U>();
+    d.c_n_force = c_n_force.template cast<U>();
+    d.c_l = c_l.template cast<U>();
+    d.c_m = c_m.template cast<U>();
+    d.c_n = c_n.template cast<U>();
+    d.c_a_t = c_a_t.template cast<U>();
+    d.c_n_t = c_n_t.template cast<U>();
+    d.c_l0_t = c_l0_t.template cast<U>();
+    d.c_m0_t = c_m0_t.template cast<U>();
+    d.c_lp = c_lp.template cast<U>();
+    d.c_m_q_plus_alpha_dot = c_m_q_plus_alpha_dot.template cast<U>();
+    d.c_n_r_minus_beta_dot = c_n_r_minus_beta_dot.template cast<U>();
+    d.c_mq = c_mq.template cast<U>();
+    d.c_nr = c_nr.template cast<U>();
+    return d;
+  }
+
+  bool IsValid(std::string* error) const {
+    if (!(reference_length_m > 0.0) || !(reference_area_m2 > 0.0) || !(roll_length_m > 0.0) ||
+        !(pitch_length_m > 0.0) || !(yaw_length_m > 0.0)) {
+      if (error) *error = "reference lengths and area must be positive";
+      return false;
+    }
+    const Curve<T>* all[] = {&c_a,   &c_y,    &c_n_force, &c_l,  &c_m,
+                             &c_n,   &c_a_t,  &c_n_t,     &c_l0_t, &c_m0_t,
+                             &c_lp,  &c_m_q_plus_alpha_dot, &c_n_r_minus_beta_dot,
+                             &c_mq,  &c_nr};
+    for (const Curve<T>* c : all)
+      if (!c->IsValid(error)) return false;
+    return true;
+  }
+};
+
+}  // namespace aerofit::dynamics

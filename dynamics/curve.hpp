@@ -1,0 +1,162 @@
+// One aerodynamic coefficient as a function of a wind angle and/or Mach number:
+// a constant, a polynomial in the angle, a C1 table in the angle or in Mach, or a
+// C1 table in (Mach, angle). Templated on the scalar of its values, so the
+// polynomial coefficients and table nodes can be fitted parameters.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "dynamics/hermite.hpp"
+#include "dynamics/scalar.hpp"
+
+namespace aerofit::dynamics {
+
+/// The independent variable of a coefficient curve. Angles are in radians.
+enum class CurveArgument { kNone, kAlpha, kBeta, kAlphaTotal, kMach };
+
+/// The flow quantities a curve may be evaluated at.
+template <typename T>
+struct CurvePoint {
+  T alpha_rad;
+  T beta_rad;
+  T alpha_total_rad;
+  T mach;
+};
+
+template <typename T>
+struct Curve {
+  enum class Form { kConstant, kPolynomial, kTable, kTableMach };
+
+  Form form = Form::kConstant;
+  CurveArgument argument = CurveArgument::kNone;
+  /// kConstant: one value; kPolynomial: c0, c1, ... in powers of the argument (rad).
+  std::vector<T> coefficients{T(0)};
+  /// kTable: nodes of the argument (rad, or Mach); kTableMach: nodes of the angle.
+  std::vector<double> nodes;
+  /// kTableMach only: Mach nodes.
+  std::vector<double> mach_nodes;
+  /// Table values: nodes.size() of them, or mach_nodes.size() x nodes.size()
+  /// row-major (one row per Mach node) for kTableMach.
+  std::vector<T> values;
+
+  static Curve Constant(const T& c) {
+    Curve k;
+    k.coefficients = {c};
+    return k;
+  }
+  static Curve Polynomial(CurveArgument arg, std::vector<T> c) {
+    Curve k;
+    k.form = Form::kPolynomial;
+    k.argument = arg;
+    k.coefficients = std::move(c);
+    return k;
+  }
+  static Curve Table(CurveArgument arg, std::vector<double> x, std::vector<T> y) {
+    Curve k;
+    k.form = Form::kTable;
+    k.argument = arg;
+    k.nodes = std::move(x);
+    k.values = std::move(y);
+    return k;
+  }
+
+  /// Structurally zero (a double constant or polynomial of zeros), so the term can be
+  /// skipped. Never true for Jet values: a fitted coefficient that starts at zero
+  /// still carries a derivative.
+  bool IsZero() const {
+    if constexpr (!std::is_same_v<T, double>) return false;
+    if (form != Form::kConstant && form != Form::kPolynomial) return false;
+    for (const T& c : coefficients)
+      if (ScalarPart(c) != 0.0) return false;
+    return true;
+  }
+
+  template <typename X>
+  static X ArgumentValue(CurveArgument arg, const CurvePoint<X>& p) {
+    switch (arg) {
+      case CurveArgument::kAlpha: return p.alpha_rad;
+      case CurveArgument::kBeta: return p.beta_rad;
+      case CurveArgument::kAlphaTotal: return p.alpha_total_rad;
+      case CurveArgument::kMach: return p.mach;
+      case CurveArgument::kNone: break;
+    }
+    return X(0);
+  }
+
+  /// Value at the flow point. X is the scalar of the state (T itself, or double
+  /// state with Jet-valued coefficients promoted by the caller).
+  template <typename X>
+  T Evaluate(const CurvePoint<X>& p) const {
+    switch (form) {
+      case Form::kConstant: return coefficients[0];
+      case Form::kPolynomial: {
+        const X x = ArgumentValue(argument, p);
+        T acc = coefficients.back();
+        for (std::size_t k = coefficients.size() - 1; k-- > 0;) acc = acc * x + coefficients[k];
+        return acc;
+      }
+      case Form::kTable: return HermiteEvaluate(nodes, values.data(), ArgumentValue(argument, p));
+      case Form::kTableMach: {
+        // Tensor-product C1 Hermite: along the angle at every Mach node, then Mach.
+        const X x = ArgumentValue(argument, p);
+        std::vector<T> at_mach(mach_nodes.size());
+        for (std::size_t m = 0; m < mach_nodes.size(); ++m)
+          at_mach[m] = HermiteEvaluate(nodes, values.data() + m * nodes.size(), x);
+        return HermiteEvaluate(mach_nodes, at_mach.data(), p.mach);
+      }
+    }
+    return T(0);
+  }
+
+  /// The same curve with values in another scalar type (double -> Jet).
+  template <typename U>
+  Curve<U> cast() const {
+    Curve<U> k;
+    k.form = static_cast<typename Curve<U>::Form>(form);
+    k.argument = argument;
+    k.coefficients.clear();
+    for (const T& c : coefficients) k.coefficients.push_back(U(c));
+    k.nodes = nodes;
+    k.mach_nodes = mach_nodes;
+    for (const T& v : values) k.values.push_back(U(v));
+    return k;
+  }
+
+  /// Checks shape: non-empty coefficients, strictly increasing nodes, sizes match.
+  bool IsValid(std::string* error) const {
+    auto fail = [&](const char* m) {
+      if (error) *error = m;
+      return false;
+    };
+    auto increasing = [](const std::vector<double>& x) {
+      for (std::size_t i = 1; i < x.size(); ++i)
+        if (!(x[i] > x[i - 1])) return false;
+      return true;
+    };
+    switch (form) {
+      case Form::kConstant:
+      case Form::kPolynomial:
+        if (coefficients.empty()) return fail("no coefficients");
+        if (form == Form::kPolynomial && argument == CurveArgument::kNone)
+          return fail("polynomial without an argument");
+        return true;
+      case Form::kTable:
+        if (nodes.size() < 2) return fail("a table needs at least 2 nodes");
+        if (!increasing(nodes)) return fail("table nodes are not strictly increasing");
+        if (values.size() != nodes.size()) return fail("table values and nodes differ in number");
+        return true;
+      case Form::kTableMach:
+        if (nodes.size() < 2 || mach_nodes.size() < 2)
+          return fail("a (Mach, angle) table needs at least 2 nodes in each");
+        if (!increasing(nodes)) return fail("angle nodes are not strictly increasing");
+        if (!increasing(mach_nodes)) return fail("Mach nodes are not strictly increasing");
+        if (values.size() != nodes.size() * mach_nodes.size())
+          return fail("table values do not fill the (Mach, angle) grid");
+        return true;
+    }
+    return true;
+  }
+};
+
+}  // namespace aerofit::dynamics

@@ -1,0 +1,138 @@
+// The 6-DOF equations of motion (lecture eqs 1-28, 40-91) in the three forms of the
+// lecture's "Numerical Integration" section:
+//
+//  - exact explicit (Case 2, the default): forces depend on the state only, so
+//    u', v', w' come first (eqs 6-8 as corrected), then alpha_dot and beta_dot
+//    (eqs 74-75), then the moments (eqs 61-63) and p', q', r' (eq 89).
+//  - implicit residual F(x', x, t) = x' - f(x, alpha_dot(x', x), beta_dot(x', x)),
+//    for a DAE solver (IDAS, as MATLAB's ode15i).
+//  - pseudo-explicit: alpha_dot and beta_dot supplied from outside (by finite
+//    differences of past states), an approximation the lecture warns about.
+#pragma once
+
+#include "dynamics/aerodynamics.hpp"
+#include "dynamics/state.hpp"
+#include "dynamics/vehicle_model.hpp"
+
+namespace aerofit::dynamics {
+
+/// Per-evaluation results (Pinocchio's "Data"): everything the right-hand side
+/// computes on the way, kept for output of derived quantities.
+template <typename T>
+struct RhsWorkspace {
+  Mat3<T> t_bp;
+  FlowState<T> flow;
+  StaticCoefficients<T> coefficients;
+  Vec3<T> force_aero_body_n;
+  Vec3<T> force_gravity_body_n;
+  Vec3<T> moment_aero_body_n_m;
+  WindAngleRates<T> angle_rates;
+  bool euler_singular = false;
+};
+
+/// Where alpha_dot and beta_dot in the moment come from.
+enum class AngleRateSource {
+  kExact,     // eqs (74)-(75) from this evaluation's u', v', w' (Case 2)
+  kFromXdot,  // eqs (74)-(75) from a given x' (implicit residual)
+  kGiven,     // supplied values (pseudo-explicit)
+};
+
+/// Below this |cos theta| the Euler-angle kinematics (eqs 19, 21) are singular and
+/// the Euler form refuses to evaluate.
+inline constexpr double kEulerSingularCosTheta = 1e-8;
+
+/// The right-hand side dx/dt = f(x), or a variant (see AngleRateSource).
+///
+/// \param[in] model  the vehicle in its environment
+/// \param[in] x      state (dim 13 quaternion form, or 12 Euler form), see state.hpp
+/// \param[out] xdot  dx/dt (same dim)
+/// \param[out] ws    intermediate results (may be null)
+/// \param[in] source, xdot_given, alpha_dot_given, beta_dot_given  see AngleRateSource
+/// \return false only where the Euler form is singular (|cos theta| < 1e-8).
+template <typename T, int N>
+bool EvaluateRhs(const VehicleModel<T>& model, const Eigen::Matrix<T, N, 1>& x,
+                 Eigen::Matrix<T, N, 1>* xdot, RhsWorkspace<T>* ws_out = nullptr,
+                 AngleRateSource source = AngleRateSource::kExact,
+                 const Eigen::Matrix<T, N, 1>* xdot_given = nullptr,
+                 const T& alpha_dot_given = T(0), const T& beta_dot_given = T(0)) {
+  RhsWorkspace<T> ws_local;
+  RhsWorkspace<T>& ws = ws_out ? *ws_out : ws_local;
+  const Vec3<T> v_body = x.template segment<3>(kVelocityIndex);
+  const Vec3<T> omega = x.template segment<3>(kRateIndex);
+  const T& p = omega[0];
+  const T& q = omega[1];
+  const T& r = omega[2];
+
+  ws.t_bp = BodyToPlanet<T, N>(x);
+  const T altitude_m = -x[kPositionIndex + 2];  // h = -Z_P
+  const AtmosphereSample<T> air = model.atmosphere.Evaluate(altitude_m);
+  ws.flow = MakeFlowState(v_body, air.density_kg_m3, air.speed_of_sound_m_s);
+  ws.coefficients = ComputeStaticCoefficients(model.aero, ws.flow, model.r_cm_m);
+
+  // Forces and translational dynamics. eqs (40)-(43), (6)-(8)
+  ws.force_aero_body_n = AeroForceBody(model.aero, ws.flow, ws.coefficients);
+  const double mass = model.body.properties.mass_kg;
+  ws.force_gravity_body_n = model.gravity.template ForceBody<T>(mass, ws.t_bp);
+  const Vec3<T> force = ws.force_aero_body_n + ws.force_gravity_body_n;
+  Vec3<T> dv;
+  dv[0] = r * v_body[1] - q * v_body[2] + force[0] / T(mass);  // eq (6), corrected
+  dv[1] = -r * v_body[0] + p * v_body[2] + force[1] / T(mass);  // eq (7)
+  dv[2] = -p * v_body[1] + q * v_body[0] + force[2] / T(mass);  // eq (8)
+
+  // alpha_dot, beta_dot. eqs (74)-(77)
+  T alpha_dot = alpha_dot_given, beta_dot = beta_dot_given;
+  if (source == AngleRateSource::kExact) {
+    ws.angle_rates = ComputeWindAngleRates(v_body, dv);
+  } else if (source == AngleRateSource::kFromXdot) {
+    ws.angle_rates =
+        ComputeWindAngleRates<T>(v_body, xdot_given->template segment<3>(kVelocityIndex));
+  } else {
+    ws.angle_rates = {alpha_dot_given, beta_dot_given, T(0), T(0)};
+  }
+  alpha_dot = ws.angle_rates.alpha_dot_rad_s;
+  beta_dot = ws.angle_rates.beta_dot_rad_s;
+
+  // Moments and rotational dynamics. eqs (44)-(47), (54)-(57), (61)-(63), (89)-(91)
+  ws.moment_aero_body_n_m =
+      AeroMomentBody(model.aero, ws.flow, ws.coefficients, omega, alpha_dot, beta_dot);
+  Eigen::Matrix<T, 6, 1> quad;
+  quad << p * p, q * q, r * r, p * q, p * r, q * r;
+  const Vec3<T> domega =
+      model.body.inertia_inverse.template cast<T>() *
+      (ws.moment_aero_body_n_m - model.body.gyroscopic.template cast<T>() * quad);  // eq (89)
+
+  // Kinematics. eq (22) and eqs (24)-(27) or (19)-(21)
+  xdot->template segment<3>(kPositionIndex) = ws.t_bp * v_body;
+  xdot->template segment<3>(kVelocityIndex) = dv;
+  xdot->template segment<3>(kRateIndex) = domega;
+  if constexpr (N == kQuaternionStateSize) {
+    xdot->template segment<4>(kAttitudeIndex) =
+        QuaternionRate<T>(x.template segment<4>(kAttitudeIndex), p, q, r);
+    ws.euler_singular = false;
+  } else {
+    const T& theta = x[kAttitudeIndex + 1];
+    const T& phi = x[kAttitudeIndex + 2];
+    const T cth = cos(theta);
+    ws.euler_singular = abs(ScalarPart(cth)) < kEulerSingularCosTheta;
+    if (ws.euler_singular) return false;
+    const T sph = sin(phi), cph = cos(phi);
+    const T qr = q * sph + r * cph;
+    (*xdot)[kAttitudeIndex] = qr / cth;                           // eq (19)
+    (*xdot)[kAttitudeIndex + 1] = q * cph - r * sph;              // eq (20)
+    (*xdot)[kAttitudeIndex + 2] = p + qr * sin(theta) / cth;      // eq (21)
+  }
+  return true;
+}
+
+/// Implicit residual F(x', x) = x' - f(x; alpha_dot(x', x), beta_dot(x', x)).
+/// Zero exactly where x' solves the explicit Case 2 equations.
+template <typename T, int N>
+bool ImplicitResidual(const VehicleModel<T>& model, const Eigen::Matrix<T, N, 1>& x,
+                      const Eigen::Matrix<T, N, 1>& xdot, Eigen::Matrix<T, N, 1>* residual) {
+  Eigen::Matrix<T, N, 1> f;
+  if (!EvaluateRhs<T, N>(model, x, &f, nullptr, AngleRateSource::kFromXdot, &xdot)) return false;
+  *residual = xdot - f;
+  return true;
+}
+
+}  // namespace aerofit::dynamics

@@ -1,0 +1,35 @@
+// Scalar helpers shared by every templated routine of the forward model.
+//
+// Every function in dynamics/ is templated on the scalar T so that double and
+// ceres::Jet flow through the same code. Unqualified calls (sqrt, atan2, ...) find
+// std:: for double through these using-declarations and the Jet overloads through
+// argument-dependent lookup, so dynamics/ never has to include Ceres.
+#pragma once
+
+#include <cmath>
+#include <type_traits>
+
+namespace aerofit::dynamics {
+
+using std::abs;
+using std::acos;
+using std::asin;
+using std::atan2;
+using std::cos;
+using std::exp;
+using std::log;
+using std::pow;
+using std::sin;
+using std::sqrt;
+
+/// The value part of a scalar: itself for double, the `.a` member of a ceres::Jet.
+/// Used for discrete decisions (branches, step-size control) that must not carry
+/// derivatives.
+inline double ScalarPart(double x) { return x; }
+template <typename T>
+  requires requires(const T& t) { t.a; }
+inline double ScalarPart(const T& x) {
+  return ScalarPart(x.a);
+}
+
+}  // namespace aerofit::dynamics

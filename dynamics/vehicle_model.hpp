@@ -1,0 +1,48 @@
+// The constant model of one vehicle in its environment (Pinocchio's "Model"): mass
+// properties, centre-of-mass offset, gravity, atmosphere and aero database. Only the
+// aero database is templated, because only its coefficients are ever fitted; the
+// rest is double and mixes with any scalar.
+#pragma once
+
+#include <string>
+
+#include "dynamics/aero_database.hpp"
+#include "dynamics/atmosphere.hpp"
+#include "dynamics/gravity.hpp"
+#include "dynamics/mass_properties.hpp"
+
+namespace aerofit::dynamics {
+
+template <typename T>
+struct VehicleModel {
+  RigidBody body;
+  /// r_CM: from the aero model origin O to the centre of mass, model axes parallel
+  /// to body axes (lecture, example model, eqs 82-87), m.
+  Eigen::Vector3d r_cm_m = Eigen::Vector3d::Zero();
+  Gravity gravity;
+  Atmosphere atmosphere;
+  AeroDatabase<T> aero;
+
+  template <typename U>
+  VehicleModel<U> cast() const {
+    VehicleModel<U> m;
+    m.body = body;
+    m.r_cm_m = r_cm_m;
+    m.gravity = gravity;
+    m.atmosphere = atmosphere;
+    m.aero = aero.template cast<U>();
+    return m;
+  }
+
+  bool IsValid(std::string* error) const {
+    if (!body.properties.IsValid(error)) return false;
+    if (!(gravity.g_m_s2 >= 0.0)) {
+      if (error) *error = "gravity must be non-negative";
+      return false;
+    }
+    if (!atmosphere.IsValid(error)) return false;
+    return aero.IsValid(error);
+  }
+};
+
+}  // namespace aerofit::dynamics

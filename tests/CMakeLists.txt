@@ -1,0 +1,23 @@
+include(GoogleTest)
+
+# One line per test program: aerofit_test(name source [LABEL label]).
+function(aerofit_test name)
+  cmake_parse_arguments(T "" "LABEL" "" ${ARGN})
+  add_executable(${name} ${T_UNPARSED_ARGUMENTS})
+  target_link_libraries(${name} PRIVATE aerofit::dynamics aerofit::data Ceres::ceres
+                        GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE
+    AEROFIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    AEROFIT_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  if(T_LABEL)
+    gtest_discover_tests(${name} PROPERTIES LABELS ${T_LABEL} DISCOVERY_TIMEOUT 60)
+  else()
+    gtest_discover_tests(${name} PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+  endif()
+endfunction()
+
+file(GLOB AEROFIT_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
+foreach(src ${AEROFIT_TEST_SOURCES})
+  get_filename_component(name ${src} NAME_WE)
+  aerofit_test(${name} ${src})
+endforeach()
