@@ -1,0 +1,55 @@
+// Derived flight quantities for output: wind angles, Mach, dynamic pressure, flight
+// path angle, Euler angles, altitude (lecture eqs 28-31, 64-73, 88).
+#pragma once
+
+#include "dynamics/equations_of_motion.hpp"
+
+namespace aerofit::dynamics {
+
+template <typename T>
+struct FlightQuantities {
+  T altitude_m;
+  T airspeed_m_s;
+  T mach;
+  T dynamic_pressure_pa;
+  T density_kg_m3;
+  T speed_of_sound_m_s;
+  T alpha_rad, beta_rad, alpha_total_rad, phi_alpha_total_rad;
+  T alpha_dot_rad_s, beta_dot_rad_s;
+  T flight_path_angle_rad;  // eq (88), positive above the horizon
+  EulerAngles<T> euler;
+  Vec3<T> velocity_planet_m_s;
+  Vec3<T> force_aero_body_n;
+  Vec3<T> moment_aero_body_n_m;
+  StaticCoefficients<T> coefficients;
+};
+
+template <typename T>
+FlightQuantities<T> ComputeFlightQuantities(const VehicleModel<T>& model,
+                                            const QuaternionState<T>& x) {
+  RhsWorkspace<T> ws;
+  QuaternionState<T> xdot;
+  EvaluateRhs<T, kQuaternionStateSize>(model, x, &xdot, &ws);
+  FlightQuantities<T> f;
+  f.altitude_m = -x[kPositionIndex + 2];
+  f.airspeed_m_s = ws.flow.angles.airspeed_m_s;
+  f.mach = ws.flow.mach;
+  f.dynamic_pressure_pa = ws.flow.dynamic_pressure_pa;
+  f.density_kg_m3 = ws.flow.density_kg_m3;
+  f.speed_of_sound_m_s = ws.flow.speed_of_sound_m_s;
+  f.alpha_rad = ws.flow.angles.alpha_rad;
+  f.beta_rad = ws.flow.angles.beta_rad;
+  f.alpha_total_rad = ws.flow.angles.alpha_total_rad;
+  f.phi_alpha_total_rad = ws.flow.angles.phi_alpha_total_rad;
+  f.alpha_dot_rad_s = ws.angle_rates.alpha_dot_rad_s;
+  f.beta_dot_rad_s = ws.angle_rates.beta_dot_rad_s;
+  f.velocity_planet_m_s = xdot.template segment<3>(kPositionIndex);
+  f.flight_path_angle_rad = FlightPathAngle<T>(f.velocity_planet_m_s);
+  f.euler = EulerFromBodyToPlanet<T>(ws.t_bp);
+  f.force_aero_body_n = ws.force_aero_body_n;
+  f.moment_aero_body_n_m = ws.moment_aero_body_n_m;
+  f.coefficients = ws.coefficients;
+  return f;
+}
+
+}  // namespace aerofit::dynamics
