@@ -118,7 +118,10 @@ class DormandPrince {
         h = t_limit - t_;
         last = true;
       }
-      if (h < s_.min_step_s) return IntegrationStatus::kStepTooSmall;
+      // A clipped final step may legitimately be tiny; only a controller-chosen step
+      // below the minimum means trouble.
+      if (h < s_.min_step_s && !last) return IntegrationStatus::kStepTooSmall;
+      if (h <= 0.0) return IntegrationStatus::kStepTooSmall;
       const T th(h);
       Vec y;
       y = y_ + th * (a21 * k1_);
