@@ -22,9 +22,10 @@ struct FlowState {
 };
 
 template <typename T>
-FlowState<T> MakeFlowState(const Vec3<T>& v_body_m_s, const T& rho, const T& a) {
+FlowState<T> MakeFlowState(const Vec3<T>& v_body_m_s, const T& rho, const T& a,
+                           bool with_clock_angle = true) {
   FlowState<T> f;
-  f.angles = ComputeWindAngles(v_body_m_s);
+  f.angles = ComputeWindAngles(v_body_m_s, with_clock_angle);
   f.density_kg_m3 = rho;
   f.speed_of_sound_m_s = a;
   f.mach = f.angles.airspeed_m_s / a;

@@ -10,7 +10,7 @@
 //     all aerodynamic forces and moments carry a factor q_inf = rho V^2 / 2 (or
 //     rho V / 2 for the rate terms) and so vanish continuously.
 //   - u^2 + w^2 < (kMinAirspeed)^2 (flow purely along y): alpha = 0, alpha_dot = 0,
-//     beta = +-pi/2 from asin.
+//     beta = +-pi/2 exactly (constant).
 //   - v^2 + w^2 < (kMinAirspeed)^2 (flow along the axis): phi_alphaT = 0 with
 //     cos = 1, sin = 0, and its rate 0; alpha_T = 0 or pi.
 #pragma once
@@ -33,8 +33,11 @@ struct WindAngles {
   T sin_phi_alpha_total; // v / sqrt(v^2 + w^2)
 };
 
+/// \param[in] v_body_m_s       (u, v, w), m/s
+/// \param[in] with_clock_angle compute phi_alphaT itself (an atan2); the right-hand
+///            side needs only its cosine and sine and skips it for speed.
 template <typename T>
-WindAngles<T> ComputeWindAngles(const Vec3<T>& v_body_m_s) {
+WindAngles<T> ComputeWindAngles(const Vec3<T>& v_body_m_s, bool with_clock_angle = true) {
   const T& u = v_body_m_s[0];
   const T& v = v_body_m_s[1];
   const T& w = v_body_m_s[2];
@@ -49,10 +52,15 @@ WindAngles<T> ComputeWindAngles(const Vec3<T>& v_body_m_s) {
   a.airspeed_m_s = sqrt(v2);  // eq (64)
   const T uw2 = u * u + w * w;
   a.alpha_rad = (ScalarPart(uw2) < tiny2) ? T(0) : atan2(w, u);  // eq (66)
-  T s = v / a.airspeed_m_s;
-  if (ScalarPart(s) > 1.0) s = T(1);
-  if (ScalarPart(s) < -1.0) s = T(-1);
-  a.beta_rad = asin(s);  // eq (67)
+  // beta = asin(v/V), eq (67), written as atan2(v, sqrt(u^2 + w^2)) (same value):
+  // asin has an infinite slope at v/V = +-1, which loses digits near +-90 deg and
+  // gives 0 * inf = NaN in Jet derivative parts where u = w = 0. On u = w = 0
+  // itself beta is +-pi/2 exactly, held constant like alpha there.
+  if (ScalarPart(uw2) < tiny2) {
+    a.beta_rad = T(ScalarPart(v) >= 0.0 ? M_PI / 2 : -M_PI / 2);
+  } else {
+    a.beta_rad = atan2(v, sqrt(uw2));  // eq (67)
+  }
   const T vw2 = v * v + w * w;
   if (ScalarPart(vw2) < tiny2) {
     a.alpha_total_rad = (ScalarPart(u) >= 0.0) ? T(0) : T(M_PI);
@@ -64,7 +72,7 @@ WindAngles<T> ComputeWindAngles(const Vec3<T>& v_body_m_s) {
     // alpha_T = acos(u/V), eq (68), written as atan2 (same value, well conditioned
     // near 0 and pi where acos loses digits and its derivative is infinite).
     a.alpha_total_rad = atan2(vw, u);
-    a.phi_alpha_total_rad = atan2(v, w);  // eq (69)
+    a.phi_alpha_total_rad = with_clock_angle ? atan2(v, w) : T(0);  // eq (69)
     a.cos_phi_alpha_total = w / vw;
     a.sin_phi_alpha_total = v / vw;
   }
