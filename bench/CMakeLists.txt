@@ -1,1 +1,12 @@
+# Google Benchmark programs, run by hand (e.g. build/bench/rhs_bench); they are not
+# registered with CTest: timings are not pass/fail.
+# One line per program: aerofit_bench(name source).
+function(aerofit_bench name)
+  add_executable(${name} ${ARGN})
+  # tests/test_models.hpp (the capsule in code) is found through the project root,
+  # which aerofit::dynamics puts on the include path.
+  target_link_libraries(${name} PRIVATE aerofit::dynamics Ceres::ceres benchmark::benchmark)
+endfunction()
 
+aerofit_bench(rhs_bench rhs_bench.cpp)
+aerofit_bench(shot_bench shot_bench.cpp)

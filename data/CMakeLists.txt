@@ -1,2 +1,27 @@
-add_library(aerofit_data INTERFACE)
+# aerofit::data — the formats at the boundary: case files, aero databases, CSV tables,
+# trajectory output. Every reader reports bad input as one InputError line
+# (FILE:LINE: KEY: message); docs/case-format.md and docs/aero-database.md describe
+# the formats.
+add_library(aerofit_data
+  aero_database_io.cpp
+  atomic_file.cpp
+  case_file.cpp
+  case_initial_state.cpp
+  case_run.cpp
+  case_vehicle.cpp
+  csv_table.cpp
+  curve_io.cpp
+  input_error.cpp
+  key_suggestion.cpp
+  numbers.cpp
+  settings_names.cpp
+  text_file.cpp
+  trajectory_writer.cpp
+  yaml_map.cpp
+  yaml_text.cpp
+)
 add_library(aerofit::data ALIAS aerofit_data)
+target_include_directories(aerofit_data PUBLIC ${PROJECT_SOURCE_DIR})
+# yaml-cpp is PUBLIC because yaml_map.hpp (used by later readers in estimation/)
+# exposes YAML::Node.
+target_link_libraries(aerofit_data PUBLIC aerofit::dynamics yaml-cpp)

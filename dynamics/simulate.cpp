@@ -1,1 +1,268 @@
-// placeholder, replaced below
+// Simulate(): the runtime choice of attitude form, formulation and integrator, each
+// combination driven by the same Propagate (propagate.hpp).
+#include "dynamics/simulate.hpp"
+
+#include "dynamics/dop853.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <functional>
+
+#include "dynamics/pseudo_explicit.hpp"
+#include "dynamics/sundials_cvodes.hpp"
+#include "dynamics/sundials_idas.hpp"
+
+namespace aerofit::dynamics {
+namespace {
+
+/// Watches the Euler-form chart. ToEulerState gives theta in [-90, 90] deg, so
+/// cos theta >= 0 on it. A trial state with cos theta below kEulerSingularCosTheta,
+/// negative included, has reached or jumped across theta = +-90 deg, where eqs (19)
+/// and (21) divide by zero: it is refused. A step across the singularity would
+/// otherwise go unnoticed (the band |cos theta| < 1e-8 that EvaluateRhs refuses is
+/// far narrower than a step) and come out with garbage psi and phi.
+struct SingularityWatch {
+  bool hit = false;
+  double t_s = 0.0;        // last refused evaluation
+  double cos_theta = 0.0;  // its cos theta
+
+  template <int N>
+  bool Refuses(double t, const Eigen::Matrix<double, N, 1>& x) {
+    if constexpr (N == kEulerStateSize) {
+      const double c = std::cos(x[kAttitudeIndex + 1]);
+      if (c < kEulerSingularCosTheta) {
+        hit = true;
+        t_s = t;
+        cos_theta = c;
+        return true;
+      }
+    }
+    return false;
+  }
+
+  /// Crossing time: linear in cos theta between the last accepted state and the
+  /// last refused one (the refused one lies beyond, or at, the singularity).
+  double CrossingTime(double t_a, double cos_a) const {
+    if (!(t_s > t_a) || !(cos_a > cos_theta)) return t_a;
+    return t_a + (t_s - t_a) * cos_a / (cos_a - cos_theta);
+  }
+};
+
+template <int N, typename Stepper>
+SimulationResult Finish(const Trajectory<double, N>& traj, const Stepper& st,
+                        const SingularityWatch& watch) {
+  SimulationResult r;
+  r.samples.reserve(traj.samples.size());
+  for (const auto& s : traj.samples) {
+    if constexpr (N == kQuaternionStateSize) {
+      r.samples.push_back(s);
+    } else {
+      r.samples.push_back(
+          {s.t_s, ToQuaternionState<double>(s.x), s.kind, s.index});  // eqs (23), (32)-(36)
+    }
+  }
+  r.status = traj.status;
+  r.termination = traj.termination;
+  r.t_final_s = traj.t_final_s;
+  r.rhs_evaluations = st.evaluations();
+  r.steps = st.accepted();
+  if (r.ok()) return r;
+  if (N == kEulerStateSize && watch.hit) {  // only the Euler form has a chart to leave
+    // However the integrator gave up (a refused stage, a step that shrank to
+    // nothing), the cause is the chart: report that.
+    r.status = IntegrationStatus::kRhsFailed;
+    const double t_x = watch.CrossingTime(st.t(), std::cos(st.y()[kAttitudeIndex + 1]));
+    char text[200];
+    std::snprintf(text, sizeof text,
+                  "Euler-angle singularity (theta = +-90 deg) at t = %.9g s; the quaternion "
+                  "form has none",
+                  t_x);
+    r.termination = text;
+  } else if constexpr (requires { st.last_error(); }) {
+    if (!st.last_error().empty()) r.termination += " [" + st.last_error() + "]";
+  }
+  return r;
+}
+
+template <int N>
+SimulationResult Run(const VehicleModel<double>& model, double t0_s,
+                     const Eigen::Matrix<double, N, 1>& x0, const OutputPlan& plan,
+                     const SimulationSettings& s) {
+  using Vec = Eigen::Matrix<double, N, 1>;
+  SingularityWatch watch;
+  const auto run = [&](auto& stepper) {
+    return Finish<N>(Propagate<double, N>(stepper, t0_s, x0, plan), stepper, watch);
+  };
+  // Case 2, exact: u', v', w' first, then eqs (74)-(75), then the moments.
+  std::function<bool(double, const Vec&, Vec*)> rhs = [&](double t, const Vec& x, Vec* xdot) {
+    return !watch.Refuses<N>(t, x) && EvaluateRhs<double, N>(model, x, xdot);
+  };
+
+  RungeKuttaSettings rk;
+  rk.relative_tolerance = s.relative_tolerance;
+  rk.absolute_tolerance = s.absolute_tolerance;
+  rk.max_step_s = s.max_step_s;
+  rk.max_steps = s.max_steps;
+  rk.fixed_step_s = s.fixed_step_s;
+
+  if (s.formulation == Formulation::kPseudoExplicit) {
+    const auto rate_rhs = [&](double t, const Vec& x, const double& alpha_dot,
+                              const double& beta_dot, Vec* xdot) {
+      return !watch.Refuses<N>(t, x) &&
+             EvaluateRhs<double, N>(model, x, xdot, nullptr, AngleRateSource::kGiven, nullptr,
+                                    alpha_dot, beta_dot);
+    };
+    PseudoExplicitRk4<double, N, decltype(rate_rhs)> st(rate_rhs, rk);
+    return run(st);
+  }
+  if (s.formulation == Formulation::kImplicit || s.integrator == IntegratorKind::kIdas) {
+    typename IdasStepper<N>::Residual residual;
+    if (s.formulation == Formulation::kImplicit) {
+      residual = [&](double t, const Vec& x, const Vec& xdot, Vec* res) {
+        return !watch.Refuses<N>(t, x) && ImplicitResidual<double, N>(model, x, xdot, res);
+      };
+    } else {  // the exact explicit form written as F = x' - f(x)
+      residual = [&](double t, const Vec& x, const Vec& xdot, Vec* res) {
+        Vec f;
+        if (!rhs(t, x, &f)) return false;
+        *res = xdot - f;
+        return true;
+      };
+    }
+    IdasSettings is;
+    is.relative_tolerance = s.relative_tolerance;
+    is.absolute_tolerance = s.absolute_tolerance;
+    is.max_steps = s.max_steps;
+    is.max_step_s = s.max_step_s;
+    IdasStepper<N> st(residual, rhs, is);  // x'(t0) from the explicit rhs
+    return run(st);
+  }
+  switch (s.integrator) {
+    case IntegratorKind::kRk4: {
+      ClassicalRk4<double, N, decltype(rhs)> st(rhs, rk);
+      return run(st);
+    }
+    case IntegratorKind::kCvodesBdf:
+    case IntegratorKind::kCvodesAdams: {
+      CvodesSettings cs;
+      cs.method =
+          s.integrator == IntegratorKind::kCvodesBdf ? CvodesMethod::kBdf : CvodesMethod::kAdams;
+      cs.relative_tolerance = s.relative_tolerance;
+      cs.absolute_tolerance = s.absolute_tolerance;
+      cs.max_steps = s.max_steps;
+      cs.max_step_s = s.max_step_s;
+      CvodesStepper<N> st(rhs, cs);
+      return run(st);
+    }
+    case IntegratorKind::kDop853: {
+      Dop853<double, N, decltype(rhs)> st(rhs, rk);
+      return run(st);
+    }
+    default: {
+      DormandPrince<double, N, decltype(rhs)> st(rhs, rk);
+      return run(st);
+    }
+  }
+}
+
+}  // namespace
+
+bool SimulationSettings::IsValid(std::string* error) const {
+  const auto fail = [&](const std::string& message) {
+    if (error) *error = message;
+    return false;
+  };
+  if (attitude != AttitudeForm::kQuaternion && attitude != AttitudeForm::kEuler)
+    return fail("unknown attitude form");
+  switch (integrator) {
+    case IntegratorKind::kDormandPrince:
+    case IntegratorKind::kDop853:
+    case IntegratorKind::kRk4:
+    case IntegratorKind::kCvodesBdf:
+    case IntegratorKind::kCvodesAdams:
+    case IntegratorKind::kIdas:
+      break;
+    default:
+      return fail("unknown integrator");
+  }
+  switch (formulation) {
+    case Formulation::kExact:
+      break;  // every integrator
+    case Formulation::kImplicit:
+      if (integrator != IntegratorKind::kIdas)
+        return fail(std::string("the implicit formulation F(x', x) = 0 needs an implicit-ODE "
+                                "solver: integrator idas, not ") +
+                    ToString(integrator));
+      break;
+    case Formulation::kPseudoExplicit:
+      if (integrator != IntegratorKind::kRk4)
+        return fail(std::string("the pseudo-explicit formulation holds its finite-difference "
+                                "alpha_dot, beta_dot over fixed steps: integrator rk4, not ") +
+                    ToString(integrator));
+      break;
+    default:
+      return fail("unknown formulation");
+  }
+  if (integrator == IntegratorKind::kRk4) {
+    if (!(fixed_step_s > 0.0) || !std::isfinite(fixed_step_s))
+      return fail("fixed_step_s must be positive and finite for rk4");
+  } else {
+    if (!(relative_tolerance > 0.0) || !std::isfinite(relative_tolerance))
+      return fail("relative_tolerance must be positive and finite");
+    if (!(absolute_tolerance >= 0.0) || !std::isfinite(absolute_tolerance))
+      return fail("absolute_tolerance must be non-negative and finite");
+  }
+  if (!(max_step_s > 0.0)) return fail("max_step_s must be positive (infinity: no limit)");
+  if (max_steps <= 0) return fail("max_steps must be positive");
+  return true;
+}
+
+SimulationResult Simulate(const VehicleModel<double>& model, double t0_s,
+                          const QuaternionState<double>& x0, const OutputPlan& plan,
+                          const SimulationSettings& settings) {
+  std::string error;
+  if (!settings.IsValid(&error)) {
+    // No status means "bad input"; kRhsFailed with the reason is the nearest.
+    SimulationResult r;
+    r.status = IntegrationStatus::kRhsFailed;
+    r.termination = "invalid simulation settings: " + error;
+    r.t_final_s = t0_s;
+    return r;
+  }
+  if (settings.attitude == AttitudeForm::kEuler)
+    return Run<kEulerStateSize>(model, t0_s, ToEulerState<double>(x0), plan,
+                                settings);  // eqs (29)-(31)
+  return Run<kQuaternionStateSize>(model, t0_s, x0, plan, settings);
+}
+
+const char* ToString(Formulation f) {
+  switch (f) {
+    case Formulation::kExact:
+      return "exact";
+    case Formulation::kImplicit:
+      return "implicit";
+    case Formulation::kPseudoExplicit:
+      return "pseudo-explicit";
+  }
+  return "?";
+}
+
+const char* ToString(IntegratorKind k) {
+  switch (k) {
+    case IntegratorKind::kDormandPrince:
+      return "dormand-prince";
+    case IntegratorKind::kDop853:
+      return "dop853";
+    case IntegratorKind::kRk4:
+      return "rk4";
+    case IntegratorKind::kCvodesBdf:
+      return "cvodes-bdf";
+    case IntegratorKind::kCvodesAdams:
+      return "cvodes-adams";
+    case IntegratorKind::kIdas:
+      return "idas";
+  }
+  return "?";
+}
+
+}  // namespace aerofit::dynamics

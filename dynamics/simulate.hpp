@@ -19,12 +19,14 @@ enum class Formulation {
   kPseudoExplicit,  // alpha_dot, beta_dot by backward differences over the last step
 };
 
-enum class IntegratorKind { kDormandPrince, kRk4, kCvodesBdf, kCvodesAdams, kIdas };
+/// kDormandPrince: adaptive 5(4) pair; kDop853: adaptive 8(5,3), the fastest at tight
+/// tolerance over many cycles; kRk4: fixed step; CVODES BDF/Adams; IDAS.
+enum class IntegratorKind { kDormandPrince, kRk4, kCvodesBdf, kCvodesAdams, kIdas, kDop853 };
 
 struct SimulationSettings {
   AttitudeForm attitude = AttitudeForm::kQuaternion;
   Formulation formulation = Formulation::kExact;
-  IntegratorKind integrator = IntegratorKind::kDormandPrince;
+  IntegratorKind integrator = IntegratorKind::kDop853;
   double relative_tolerance = 1e-10;
   double absolute_tolerance = 1e-12;
   double fixed_step_s = 1e-5;  // RK4 and pseudo-explicit

@@ -1,0 +1,22 @@
+// The aerofit command: one verb per job (docs/case-format.md for `simulate`).
+#include <CLI/CLI.hpp>
+#include <iostream>
+
+#include "app/simulate_command.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"aerofit: 6-DOF flight dynamics and aerodynamic parameter estimation", "aerofit"};
+  app.require_subcommand(1);
+  aerofit::app::SimulateOptions simulate;
+  CLI::App* simulate_cmd = aerofit::app::AddSimulateCommand(app, &simulate);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    if (e.get_exit_code() == static_cast<int>(CLI::ExitCodes::Success)) return app.exit(e);
+    // A usage error is bad input: one line, like every other.
+    std::cerr << "aerofit: error: " << e.what() << " (see aerofit --help)\n";
+    return aerofit::app::kExitBadInput;
+  }
+  if (simulate_cmd->parsed()) return aerofit::app::RunSimulate(simulate, std::cout, std::cerr);
+  return aerofit::app::kExitBadInput;
+}

@@ -1,0 +1,151 @@
+#include "app/simulate_command.hpp"
+
+#include <chrono>
+#include <filesystem>
+#include <stdexcept>
+
+#include "app/simulate_summary.hpp"
+#include "data/atomic_file.hpp"
+#include "data/case_file.hpp"
+#include "data/input_error.hpp"
+#include "data/numbers.hpp"
+#include "data/settings_names.hpp"
+#include "data/trajectory_writer.hpp"
+#include "dynamics/derived.hpp"
+
+namespace aerofit::app {
+namespace {
+
+namespace fs = std::filesystem;
+
+// Creates `dir` and its missing parents, and removes those it created (if still
+// empty) unless Keep() is called: a failed run leaves no empty folders either.
+class CreatedDirectories {
+ public:
+  explicit CreatedDirectories(const fs::path& dir) {
+    for (fs::path p = dir; !p.empty() && !fs::exists(p); p = p.parent_path()) {
+      created_.push_back(p);
+      if (p == p.parent_path()) break;
+    }
+    try {
+      fs::create_directories(dir);  // throws fs::filesystem_error with the reason
+    } catch (...) {
+      RemoveCreated();  // the destructor does not run when the constructor throws
+      throw;
+    }
+  }
+  ~CreatedDirectories() {
+    if (!keep_) RemoveCreated();
+  }
+  void Keep() { keep_ = true; }
+
+ private:
+  void RemoveCreated() {
+    std::error_code ec;
+    for (const fs::path& p : created_) fs::remove(p, ec);  // deepest first; only if empty
+  }
+
+  std::vector<fs::path> created_;
+  bool keep_ = false;
+};
+
+long CountRows(const std::string& csv) {
+  long lines = 0;
+  for (const char c : csv) lines += (c == '\n');
+  return lines - 1;  // the header
+}
+
+void PrintSummary(const data::CaseFile& c, const dynamics::SimulationResult& r, long rows,
+                  double wall_s, const fs::path& trajectory, const fs::path& summary,
+                  std::ostream& out) {
+  const dynamics::SimulationSettings& s = c.settings;
+  out << "aerofit simulate: " << c.name << "\n"
+      << "  integrator " << data::NameOf(data::IntegratorNames(), s.integrator) << " ("
+      << data::NameOf(data::FormulationNames(), s.formulation) << ", "
+      << data::NameOf(data::AttitudeNames(), s.attitude) << "), rtol "
+      << data::FormatG(s.relative_tolerance, 3) << ", atol "
+      << data::FormatG(s.absolute_tolerance, 3) << "\n"
+      << "  ended: " << r.termination << " at t = " << data::FormatG(r.t_final_s, 6) << " s; "
+      << rows << " samples, " << r.rhs_evaluations << " right-hand-side evaluations, "
+      << data::FormatG(wall_s, 3) << " s\n";
+  if (!r.samples.empty()) {
+    const auto f = dynamics::ComputeFlightQuantities(c.model, r.samples.back().x);
+    out << "  final: h = " << data::FormatG(f.altitude_m, 6)
+        << " m, V = " << data::FormatG(f.airspeed_m_s, 6) << " m/s, Mach "
+        << data::FormatG(f.mach, 4) << "\n";
+  }
+  out << "  wrote " << trajectory.string() << "\n"
+      << "        " << summary.string() << "\n";
+}
+
+}  // namespace
+
+CLI::App* AddSimulateCommand(CLI::App& app, SimulateOptions* options) {
+  CLI::App* cmd = app.add_subcommand(
+      "simulate", "Fly one case: read CASE.yaml, integrate, write the trajectory and a summary");
+  cmd->add_option("case", options->case_path, "Case file (YAML, docs/case-format.md)")
+      ->required()
+      ->type_name("CASE.yaml");
+  cmd->add_option("-o,--output", options->out_dir,
+                  "Output folder (default: ./out/<case name>/); created only on success")
+      ->type_name("OUT_DIR");
+  cmd->footer(
+      "Writes OUT_DIR/trajectory.csv and OUT_DIR/simulate_summary.json.\n"
+      "Exit status: 0 ok, 1 integration failed or output not written, 2 bad input.");
+  return cmd;
+}
+
+int RunSimulate(const SimulateOptions& options, std::ostream& out, std::ostream& err) {
+  data::CaseFile c;
+  try {
+    c = data::ReadCase(options.case_path);
+  } catch (const data::InputError& e) {
+    err << "aerofit: error: " << e.what() << "\n";
+    return kExitBadInput;
+  } catch (const std::exception& e) {
+    // Not expected (every reader reports InputError); a bug, but still one line.
+    err << "aerofit: error: " << options.case_path << ": " << e.what() << "\n";
+    return kExitFailure;
+  }
+
+  const auto start = std::chrono::steady_clock::now();
+  dynamics::SimulationResult result;
+  try {
+    result = dynamics::Simulate(c.model, c.t0_s, c.initial_state, c.plan, c.settings);
+  } catch (const std::exception& e) {
+    err << "aerofit: error: " << c.name << ": integration failed: " << e.what() << "\n";
+    return kExitFailure;
+  }
+  const double wall_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (!result.ok()) {
+    err << "aerofit: error: " << c.name
+        << ": integration failed at t = " << data::FormatG(result.t_final_s, 9)
+        << " s: " << result.termination << "\n";
+    return kExitFailure;
+  }
+
+  const fs::path dir =
+      options.out_dir.empty() ? fs::path("out") / c.name : fs::path(options.out_dir);
+  const fs::path trajectory = dir / "trajectory.csv";
+  const fs::path summary = dir / "simulate_summary.json";
+  long rows = 0;
+  try {
+    const std::string csv = data::TrajectoryCsv(c.model, result);
+    rows = CountRows(csv);
+    const std::string json = SimulateSummaryJson(c, result, rows, wall_s);
+    CreatedDirectories created(dir);
+    data::AtomicFileSet files;
+    files.Write(trajectory.string(), csv);
+    files.Write(summary.string(), json);
+    files.Commit();
+    created.Keep();
+  } catch (const std::exception& e) {
+    err << "aerofit: error: cannot write the output: " << e.what() << "\n";
+    return kExitFailure;
+  }
+  PrintSummary(c, result, rows, wall_s, trajectory, summary, out);
+  return kExitOk;
+}
+
+}  // namespace aerofit::app

@@ -1,0 +1,30 @@
+// `aerofit simulate CASE.yaml [-o OUT_DIR]`: read a case, fly it, write
+// OUT_DIR/trajectory.csv and OUT_DIR/simulate_summary.json.
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <ostream>
+#include <string>
+
+namespace aerofit::app {
+
+struct SimulateOptions {
+  std::string case_path;
+  std::string out_dir;  // empty: ./out/<case name>/
+};
+
+/// Exit status of the command.
+enum ExitStatus : int {
+  kExitOk = 0,
+  kExitFailure = 1,   // the integration failed, or the output could not be written
+  kExitBadInput = 2,  // bad input: one line "aerofit: error: FILE:LINE: KEY: message"
+};
+
+/// Registers the subcommand; `options` receives its arguments.
+CLI::App* AddSimulateCommand(CLI::App& app, SimulateOptions* options);
+
+/// Runs the command. Nothing is written unless the run succeeds, and then all files
+/// appear together; `out` gets a short summary, `err` the error line.
+int RunSimulate(const SimulateOptions& options, std::ostream& out, std::ostream& err);
+
+}  // namespace aerofit::app

@@ -1,0 +1,188 @@
+#include "data/aero_database_io.hpp"
+
+#include <filesystem>
+#include <stdexcept>
+#include <utility>
+#include <vector>
+
+#include "data/atomic_file.hpp"
+#include "data/curve_io.hpp"
+#include "data/input_error.hpp"
+#include "data/numbers.hpp"
+#include "data/settings_names.hpp"
+#include "data/yaml_map.hpp"
+#include "data/yaml_text.hpp"
+
+namespace aerofit::data {
+namespace {
+
+using dynamics::AeroDatabase;
+using dynamics::Curve;
+using dynamics::RateNondim;
+using dynamics::StaticModel;
+
+using CurveMember = Curve<double> AeroDatabase<double>::*;
+using NamedCurves = std::vector<std::pair<std::string, CurveMember>>;
+
+const NamedCurves kAxisymmetricCurves = {{"C_A_T", &AeroDatabase<double>::c_a_t},
+                                         {"C_N_T", &AeroDatabase<double>::c_n_t},
+                                         {"C_l0_T", &AeroDatabase<double>::c_l0_t},
+                                         {"C_m0_T", &AeroDatabase<double>::c_m0_t}};
+const NamedCurves kBodyAxesCurves = {
+    {"C_A", &AeroDatabase<double>::c_a},       {"C_Y", &AeroDatabase<double>::c_y},
+    {"C_N", &AeroDatabase<double>::c_n_force}, {"C_l", &AeroDatabase<double>::c_l},
+    {"C_m", &AeroDatabase<double>::c_m},       {"C_n", &AeroDatabase<double>::c_n}};
+// With the rate each one multiplies, for the comments the writer puts beside them.
+const NamedCurves kDynamicCurves = {
+    {"C_lp", &AeroDatabase<double>::c_lp},
+    {"C_m_q_plus_alpha_dot", &AeroDatabase<double>::c_m_q_plus_alpha_dot},
+    {"C_n_r_minus_beta_dot", &AeroDatabase<double>::c_n_r_minus_beta_dot},
+    {"C_mq", &AeroDatabase<double>::c_mq},
+    {"C_nr", &AeroDatabase<double>::c_nr}};
+const char* const kDynamicRates[] = {"p", "(q + alpha_dot)/2", "(r - beta_dot)/2", "q", "r"};
+const char* const kDynamicLengths[] = {"roll", "pitch", "yaw", "pitch", "yaw"};
+
+std::vector<std::string> Names(const NamedCurves& curves) {
+  std::vector<std::string> n;
+  for (const auto& c : curves) n.push_back(c.first);
+  return n;
+}
+
+double PositiveLength(const YamlMap& m, const std::string& key, double fallback) {
+  const double v = m.NumberOr(key, fallback);
+  if (!(v > 0.0)) m.Fail(key, "must be positive");
+  return v;
+}
+
+void ReadReference(const YamlMap& root, AeroDatabaseFile* out) {
+  const YamlMap ref = root.Map("reference");
+  ref.CheckKeys({"length_m", "area_m2", "roll_length_m", "pitch_length_m", "yaw_length_m",
+                 "rate_nondim", "centre_of_mass_m"});
+  AeroDatabase<double>& db = out->database;
+  db.reference_length_m = ref.Number("length_m");
+  if (!(db.reference_length_m > 0.0)) ref.Fail("length_m", "must be positive");
+  db.reference_area_m2 = ref.Number("area_m2");
+  if (!(db.reference_area_m2 > 0.0)) ref.Fail("area_m2", "must be positive");
+  db.roll_length_m = PositiveLength(ref, "roll_length_m", db.reference_length_m);
+  db.pitch_length_m = PositiveLength(ref, "pitch_length_m", db.reference_length_m);
+  db.yaw_length_m = PositiveLength(ref, "yaw_length_m", db.reference_length_m);
+  db.rate_nondim = ref.Choice("rate_nondim", RateNondimNames());
+  const YamlMap cm = ref.Map("centre_of_mass_m");
+  cm.CheckKeys({"xi_m", "eta_m", "zeta_m"});
+  out->metadata.centre_of_mass_m = {cm.Number("xi_m"), cm.Number("eta_m"), cm.Number("zeta_m")};
+}
+
+void ReadCurves(const YamlMap& block, const NamedCurves& curves, AeroDatabase<double>* db) {
+  for (const auto& [key, member] : curves)
+    if (block.Has(key)) db->*member = ReadCurve(block, key);
+}
+
+void ReadStatic(const YamlMap& root, AeroDatabase<double>* db) {
+  const std::optional<YamlMap> block = root.OptionalMap("static");
+  if (!block) return;
+  const bool axi = db->static_model == StaticModel::kAxisymmetric;
+  const NamedCurves& used = axi ? kAxisymmetricCurves : kBodyAxesCurves;
+  const NamedCurves& other = axi ? kBodyAxesCurves : kAxisymmetricCurves;
+  for (const auto& [key, member] : other)
+    if (block->Has(key))
+      block->Fail(key, std::string("belongs to static_model ") +
+                           (axi ? "body_axes" : "axisymmetric") + "; this database is " +
+                           (axi ? "axisymmetric" : "body_axes"));
+  block->CheckKeys(Names(used));
+  ReadCurves(*block, used, db);
+}
+
+std::string Indent(int n) { return std::string(n, ' '); }
+
+void CheckOnlyModelCurves(const AeroDatabase<double>& db) {
+  const bool axi = db.static_model == StaticModel::kAxisymmetric;
+  const Curve<double> zero;
+  for (const auto& [key, member] : axi ? kBodyAxesCurves : kAxisymmetricCurves) {
+    const Curve<double>& c = db.*member;
+    if (c.form != zero.form || c.coefficients != zero.coefficients)
+      throw std::invalid_argument("the database holds " + key + ", which its static model (" +
+                                  (axi ? "axisymmetric" : "body_axes") + ") does not use");
+  }
+}
+
+}  // namespace
+
+AeroDatabaseFile ReadAeroDatabaseFile(const std::string& path) {
+  const YamlMap root(path, LoadYamlFile(path), "", 1);
+  root.CheckKeys({"format", "version", "name", "description", "source", "reference", "static_model",
+                  "static", "dynamic"});
+  if (root.Has("format") && root.String("format") != "aerofit-aero-database")
+    root.Fail("format", "expected aerofit-aero-database");
+  if (root.Integer("version", 1) != 1) root.Fail("version", "only version 1 is known");
+  AeroDatabaseFile out;
+  out.metadata.name = root.OptionalString("name").value_or("");
+  out.metadata.description = root.OptionalString("description").value_or("");
+  out.metadata.source = root.OptionalString("source").value_or("");
+  ReadReference(root, &out);
+  out.database.static_model = root.Choice("static_model", StaticModelNames());
+  ReadStatic(root, &out.database);
+  if (const std::optional<YamlMap> dyn = root.OptionalMap("dynamic")) {
+    dyn->CheckKeys(Names(kDynamicCurves));
+    ReadCurves(*dyn, kDynamicCurves, &out.database);
+  }
+  std::string error;
+  if (!out.database.IsValid(&error)) throw InputError(path, 0, "", error);
+  return out;
+}
+
+dynamics::AeroDatabase<double> ReadAeroDatabase(const std::string& path) {
+  return ReadAeroDatabaseFile(path).database;
+}
+
+void WriteAeroDatabase(const std::string& path, const AeroDatabase<double>& db,
+                       const AeroDatabaseMetadata& metadata) {
+  std::string error;
+  if (!db.IsValid(&error)) throw std::invalid_argument("invalid aero database: " + error);
+  CheckOnlyModelCurves(db);
+  const std::filesystem::path yaml_path(path);
+  std::string stem = yaml_path.filename().string();
+  for (const char* ext : {".yaml", ".yml"})
+    if (stem.size() > std::string(ext).size() && stem.ends_with(ext))
+      stem.resize(stem.size() - std::string(ext).size());
+
+  AtomicFileSet files;
+  auto curve_line = [&](const std::string& key, const Curve<double>& c) {
+    const std::string table_name = stem + "." + key + ".csv";
+    const std::string table_path = (yaml_path.parent_path() / table_name).string();
+    return Indent(2) + key + ": " + CurveToYaml(c, table_name, table_path, &files);
+  };
+  const bool axi = db.static_model == StaticModel::kAxisymmetric;
+  const std::string rate = NameOf(RateNondimNames(), db.rate_nondim);
+  const Eigen::Vector3d& cm = metadata.centre_of_mass_m;
+
+  std::string y = "# aerofit aero database, format described in docs/aero-database.md\n";
+  y += "format: aerofit-aero-database\nversion: 1\n";
+  if (!metadata.name.empty()) y += "name: " + YamlQuoted(metadata.name) + "\n";
+  if (!metadata.description.empty()) y += "description: " + YamlQuoted(metadata.description) + "\n";
+  if (!metadata.source.empty()) y += "source: " + YamlQuoted(metadata.source) + "\n";
+  y += "reference:\n";
+  y += Indent(2) + "length_m: " + FormatExact(db.reference_length_m) + "\n";
+  y += Indent(2) + "area_m2: " + FormatExact(db.reference_area_m2) + "\n";
+  y += Indent(2) + "roll_length_m: " + FormatExact(db.roll_length_m) + "\n";
+  y += Indent(2) + "pitch_length_m: " + FormatExact(db.pitch_length_m) + "\n";
+  y += Indent(2) + "yaw_length_m: " + FormatExact(db.yaw_length_m) + "\n";
+  y += Indent(2) + "rate_nondim: " + rate + "\n";
+  y += Indent(2) + "centre_of_mass_m: {xi_m: " + FormatExact(cm[0]) +
+       ", eta_m: " + FormatExact(cm[1]) + ", zeta_m: " + FormatExact(cm[2]) + "}\n";
+  y += "static_model: " + NameOf(StaticModelNames(), db.static_model) + "\n";
+  y += "static:\n";
+  for (const auto& [key, member] : axi ? kAxisymmetricCurves : kBodyAxesCurves)
+    y += curve_line(key, db.*member) + "\n";
+  y += std::string("dynamic:  # about the centre of mass above; rates made non-dimensional by ") +
+       rate + "\n";
+  for (std::size_t i = 0; i < kDynamicCurves.size(); ++i) {
+    const auto& [key, member] = kDynamicCurves[i];
+    y += curve_line(key, db.*member) + "  # per unit " + kDynamicRates[i] + " l_" +
+         kDynamicLengths[i] +
+         (db.rate_nondim == RateNondim::kHalfLengthOverSpeed ? "/(2V)" : "/V") + "\n";
+  }
+  files.Write(path, y);
+  files.Commit();
+}
+
+}  // namespace aerofit::data

@@ -1,0 +1,77 @@
+// The initial_state block of a case file: position, airspeed and wind angles,
+// Euler angles and body rates, converted to the 13-state quaternion form.
+#include <vector>
+
+#include "data/case_sections.hpp"
+#include "data/input_error.hpp"
+#include "dynamics/rotation.hpp"
+#include "dynamics/wind_angles.hpp"
+
+namespace aerofit::data::case_sections {
+namespace {
+
+std::vector<std::string> Concat(std::initializer_list<std::vector<std::string>> lists) {
+  std::vector<std::string> all;
+  for (const auto& l : lists) all.insert(all.end(), l.begin(), l.end());
+  return all;
+}
+
+Eigen::Vector3d ReadPosition(const YamlMap& m) {
+  m.CheckKeys({"x_m", "y_m", "z_m", "altitude_m"});
+  if (m.Has("z_m") == m.Has("altitude_m"))
+    throw InputError(m.file(), m.line(), m.path(),
+                     "give either z_m (planet frame, positive down) or altitude_m");
+  const double z_m = m.Has("z_m") ? m.Number("z_m") : -m.Number("altitude_m");  // h = -Z_P
+  return {m.Number("x_m"), m.Number("y_m"), z_m};
+}
+
+/// Body-axis velocity from speed and either (alpha, beta) or (alpha_T, phi_alphaT).
+Eigen::Vector3d ReadVelocity(const YamlMap& m) {
+  const double speed_m_s = m.Number("speed_m_s");
+  if (speed_m_s < 0.0) m.Fail("speed_m_s", "must not be negative");
+  const std::optional<double> alpha = m.OptionalAngleRad("alpha");
+  const std::optional<double> beta = m.OptionalAngleRad("beta");
+  const std::optional<double> alpha_t = m.OptionalAngleRad("alpha_t");
+  const std::optional<double> phi_alpha_t = m.OptionalAngleRad("phi_alpha_t");
+  double alpha_rad = alpha.value_or(0.0), beta_rad = beta.value_or(0.0);
+  if (alpha_t || phi_alpha_t) {
+    if (alpha || beta) {
+      const std::string key =
+          m.Has("alpha_t_deg") || m.Has("alpha_t_rad")
+              ? (m.Has("alpha_t_deg") ? "alpha_t_deg" : "alpha_t_rad")
+              : (m.Has("phi_alpha_t_deg") ? "phi_alpha_t_deg" : "phi_alpha_t_rad");
+      m.Fail(key, "give alpha and beta, or alpha_t and phi_alpha_t, not both");
+    }
+    dynamics::AlphaBetaFromTotal(alpha_t.value_or(0.0), phi_alpha_t.value_or(0.0), &alpha_rad,
+                                 &beta_rad);  // eqs (70)-(71)
+  }
+  return dynamics::VelocityFromAlphaBeta(speed_m_s, alpha_rad, beta_rad);
+}
+
+}  // namespace
+
+void ReadInitialState(const YamlMap& m, CaseFile* c) {
+  m.CheckKeys(Concat({{"t0_s", "position_m", "speed_m_s"},
+                      AngleKeys("alpha"),
+                      AngleKeys("beta"),
+                      AngleKeys("alpha_t"),
+                      AngleKeys("phi_alpha_t"),
+                      AngleKeys("psi"),
+                      AngleKeys("theta"),
+                      AngleKeys("phi"),
+                      RateKeys("p"),
+                      RateKeys("q"),
+                      RateKeys("r")}));
+  c->t0_s = m.NumberOr("t0_s", 0.0);
+  dynamics::QuaternionState<double>& x = c->initial_state;
+  x.segment<3>(dynamics::kPositionIndex) = ReadPosition(m.Map("position_m"));
+  x.segment<3>(dynamics::kVelocityIndex) = ReadVelocity(m);
+  x[dynamics::kRateIndex] = m.RateRadS("p");
+  x[dynamics::kRateIndex + 1] = m.RateRadS("q");
+  x[dynamics::kRateIndex + 2] = m.RateRadS("r");
+  const double psi = m.AngleRad("psi"), theta = m.AngleRad("theta"), phi = m.AngleRad("phi");
+  x.segment<4>(dynamics::kAttitudeIndex) = dynamics::QuaternionFromBodyToPlanet<double>(
+      dynamics::BodyToPlanetFromEuler<double>(psi, theta, phi));  // eqs (23), (32)-(36)
+}
+
+}  // namespace aerofit::data::case_sections

@@ -1,0 +1,127 @@
+// The vehicle and environment blocks of a case file.
+#include <cmath>
+
+#include "data/case_sections.hpp"
+#include "data/csv_table.hpp"
+#include "data/input_error.hpp"
+#include "data/text_file.hpp"
+
+namespace aerofit::data::case_sections {
+namespace {
+
+using dynamics::Atmosphere;
+
+Atmosphere ReadAtmosphereTable(const std::string& csv_path) {
+  const CsvTable t = ReadCsvTable(csv_path);
+  const char* const kColumns[] = {"h_m", "rho_kg_m3", "a_m_s"};
+  int index[3];
+  for (int k = 0; k < 3; ++k) {
+    index[k] = t.Find(kColumns[k]);
+    if (index[k] < 0)
+      throw InputError(t.path, t.header_line, kColumns[k],
+                       "missing column (an atmosphere table has columns h_m,rho_kg_m3,a_m_s)");
+  }
+  if (t.columns.size() != 3)
+    throw InputError(t.path, t.header_line, "",
+                     "an atmosphere table has exactly the columns h_m,rho_kg_m3,a_m_s");
+  if (t.rows.size() < 2)
+    throw InputError(t.path, t.rows.front().line, "", "an atmosphere table needs at least 2 rows");
+  std::vector<double> h, rho, a;
+  for (std::size_t i = 0; i < t.rows.size(); ++i) {
+    const CsvRow& r = t.rows[i];
+    if (i > 0 && !(r.cells[index[0]] > h.back()))
+      throw InputError(t.path, r.line, t.ColumnKey(index[0]),
+                       "altitudes must be strictly increasing");
+    if (!(r.cells[index[1]] > 0.0))
+      throw InputError(t.path, r.line, t.ColumnKey(index[1]), "density must be positive");
+    if (!(r.cells[index[2]] > 0.0))
+      throw InputError(t.path, r.line, t.ColumnKey(index[2]), "speed of sound must be positive");
+    h.push_back(r.cells[index[0]]);
+    rho.push_back(r.cells[index[1]]);
+    a.push_back(r.cells[index[2]]);
+  }
+  return Atmosphere::Table(h, rho, a);
+}
+
+double Positive(const YamlMap& m, const std::string& key) {
+  const double v = m.Number(key);
+  if (!(v > 0.0)) m.Fail(key, "must be positive");
+  return v;
+}
+
+enum class AtmosphereModel { kConstant, kExponential, kUs1976, kTable };
+
+Atmosphere ReadAtmosphere(const YamlMap& m) {
+  const AtmosphereModel model =
+      m.Choice<AtmosphereModel>("model", {{"constant", AtmosphereModel::kConstant},
+                                          {"exponential", AtmosphereModel::kExponential},
+                                          {"us1976", AtmosphereModel::kUs1976},
+                                          {"table", AtmosphereModel::kTable}});
+  switch (model) {
+    case AtmosphereModel::kConstant:
+      m.CheckKeys({"model", "rho_kg_m3", "speed_of_sound_m_s"});
+      return Atmosphere::Constant(Positive(m, "rho_kg_m3"), Positive(m, "speed_of_sound_m_s"));
+    case AtmosphereModel::kExponential: {
+      m.CheckKeys({"model", "rho0_kg_m3", "scale_height_m", "speed_of_sound_m_s"});
+      const double rho0 = Positive(m, "rho0_kg_m3");
+      const double scale_height = Positive(m, "scale_height_m");
+      return Atmosphere::Exponential(rho0, scale_height, Positive(m, "speed_of_sound_m_s"));
+    }
+    case AtmosphereModel::kUs1976:
+      m.CheckKeys({"model"});
+      return Atmosphere::Us1976();
+    case AtmosphereModel::kTable:
+      m.CheckKeys({"model", "file"});
+      return ReadAtmosphereTable(ResolveRelativeTo(m.file(), m.String("file")));
+  }
+  return Atmosphere();
+}
+
+dynamics::Gravity ReadGravity(const YamlMap& m) {
+  m.CheckKeys({"preset", "g_m_s2"});
+  if (m.Has("preset") == m.Has("g_m_s2"))
+    throw InputError(m.file(), m.line(), m.path(), "give either preset or g_m_s2");
+  if (m.Has("preset")) {
+    return m.Choice<dynamics::Gravity>(
+        "preset", {{"earth", dynamics::Gravity::Earth()}, {"mars", dynamics::Gravity::Mars()}});
+  }
+  const double g = m.Number("g_m_s2");
+  if (g < 0.0) m.Fail("g_m_s2", "must not be negative");
+  return dynamics::Gravity{g};
+}
+
+}  // namespace
+
+void ReadVehicle(const YamlMap& v, dynamics::VehicleModel<double>* model) {
+  v.CheckKeys({"mass_kg", "ixx_kg_m2", "iyy_kg_m2", "izz_kg_m2", "ixy_kg_m2", "ixz_kg_m2",
+               "iyz_kg_m2", "centre_of_mass_m"});
+  dynamics::MassProperties p;
+  p.mass_kg = v.Number("mass_kg");
+  if (!(p.mass_kg > 0.0)) v.Fail("mass_kg", "must be positive");
+  p.ixx_kg_m2 = v.Number("ixx_kg_m2");
+  p.iyy_kg_m2 = v.Number("iyy_kg_m2");
+  p.izz_kg_m2 = v.Number("izz_kg_m2");
+  p.ixy_kg_m2 = v.NumberOr("ixy_kg_m2", 0.0);
+  p.ixz_kg_m2 = v.NumberOr("ixz_kg_m2", 0.0);
+  p.iyz_kg_m2 = v.NumberOr("iyz_kg_m2", 0.0);
+  std::string error;
+  if (!p.IsValid(&error))
+    throw InputError(v.file(), v.LineOf("ixx_kg_m2"), v.path(),
+                     error +
+                         " (ixx_kg_m2 ... iyz_kg_m2; products of inertia are the positive "
+                         "integrals of eq (12) and enter [A] with minus signs, eq (90))");
+  model->body = dynamics::RigidBody(p);
+  const YamlMap cm = v.Map("centre_of_mass_m");
+  cm.CheckKeys({"xi_m", "eta_m", "zeta_m"});
+  model->r_cm_m = {cm.Number("xi_m"), cm.Number("eta_m"), cm.Number("zeta_m")};
+}
+
+void ReadEnvironment(const YamlMap& e, dynamics::VehicleModel<double>* model) {
+  e.CheckKeys({"gravity", "atmosphere"});
+  model->gravity = ReadGravity(e.Map("gravity"));
+  model->atmosphere = ReadAtmosphere(e.Map("atmosphere"));
+  std::string error;
+  if (!model->atmosphere.IsValid(&error)) e.Fail("atmosphere", error);
+}
+
+}  // namespace aerofit::data::case_sections

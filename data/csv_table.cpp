@@ -1,0 +1,124 @@
+#include "data/csv_table.hpp"
+
+#include <cmath>
+#include <cstdlib>
+#include <limits>
+#include <sstream>
+
+#include "data/input_error.hpp"
+#include "data/numbers.hpp"
+#include "data/text_file.hpp"
+
+namespace aerofit::data {
+namespace {
+
+std::string_view Trim(std::string_view s) {
+  while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
+  while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r'))
+    s.remove_suffix(1);
+  return s;
+}
+
+std::vector<std::string_view> SplitCells(std::string_view line) {
+  std::vector<std::string_view> cells;
+  std::size_t start = 0;
+  for (;;) {
+    const std::size_t comma = line.find(',', start);
+    cells.push_back(Trim(line.substr(start, comma - start)));
+    if (comma == std::string_view::npos) break;
+    start = comma + 1;
+  }
+  return cells;
+}
+
+bool Skippable(std::string_view line) {
+  const std::string_view t = Trim(line);
+  return t.empty() || t.front() == '#';
+}
+
+/// "nan", "inf", "-Infinity": text that is a number, but not a finite one.
+bool IsNonFiniteNumber(const std::string& cell) {
+  char* end = nullptr;
+  const double v = std::strtod(cell.c_str(), &end);
+  return end == cell.c_str() + cell.size() && !std::isfinite(v);
+}
+
+}  // namespace
+
+int CsvTable::Find(std::string_view name) const {
+  for (std::size_t j = 0; j < columns.size(); ++j)
+    if (columns[j] == name) return static_cast<int>(j);
+  return -1;
+}
+
+std::string CsvTable::ColumnKey(int index) const {
+  const std::string name =
+      (index >= 0 && index < static_cast<int>(columns.size())) ? columns[index] : "";
+  return (name.empty() ? std::string("column ") : name + " (column ") + std::to_string(index + 1) +
+         (name.empty() ? "" : ")");
+}
+
+CsvTable ReadCsvTable(const std::string& path, const CsvOptions& options) {
+  std::string text = ReadTextFile(path);
+  if (text.rfind("\xEF\xBB\xBF", 0) == 0) text.erase(0, 3);  // UTF-8 byte-order mark
+
+  CsvTable table;
+  table.path = path;
+  std::istringstream lines(text);
+  std::string line;
+  int line_number = 0;
+  while (std::getline(lines, line)) {
+    ++line_number;
+    if (Skippable(line)) continue;
+    const std::vector<std::string_view> cells = SplitCells(line);
+    if (table.header_line == 0) {
+      table.header_line = line_number;
+      for (std::string_view c : cells) {
+        if (c.size() >= 2 && c.front() == '"' && c.back() == '"') c = c.substr(1, c.size() - 2);
+        const int j = static_cast<int>(table.columns.size());
+        if (c.empty())
+          throw InputError(path, line_number, "column " + std::to_string(j + 1),
+                           "empty column name in the header");
+        if (table.Find(c) >= 0)
+          throw InputError(path, line_number,
+                           std::string(c) + " (column " + std::to_string(j + 1) + ")",
+                           "column name repeated in the header");
+        table.columns.emplace_back(c);
+      }
+      continue;
+    }
+    if (cells.size() != table.columns.size())
+      throw InputError(path, line_number, "",
+                       std::to_string(cells.size()) + " cells, but the header (line " +
+                           std::to_string(table.header_line) + ") names " +
+                           std::to_string(table.columns.size()) + " columns");
+    CsvRow row{line_number, {}};
+    row.cells.reserve(cells.size());
+    for (std::size_t j = 0; j < cells.size(); ++j) {
+      const int col = static_cast<int>(j);
+      if (cells[j].empty()) {
+        if (!options.allow_empty_cells)
+          throw InputError(path, line_number, table.ColumnKey(col), "empty cell");
+        row.cells.push_back(std::numeric_limits<double>::quiet_NaN());
+        continue;
+      }
+      double v = 0.0;
+      if (!ParseFiniteNumber(cells[j], &v)) {
+        const std::string cell(cells[j]);
+        throw InputError(
+            path, line_number, table.ColumnKey(col),
+            "'" + cell +
+                (IsNonFiniteNumber(cell) ? "' is not a finite number" : "' is not a number"));
+      }
+      row.cells.push_back(v);
+    }
+    table.rows.push_back(std::move(row));
+  }
+  if (table.header_line == 0)
+    throw InputError(path, 0, "", "empty file: expected a header line naming the columns");
+  if (table.rows.empty())
+    throw InputError(path, table.header_line, "", "no data rows after the header");
+  return table;
+}
+
+}  // namespace aerofit::data

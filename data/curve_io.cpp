@@ -1,0 +1,239 @@
+#include "data/curve_io.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <stdexcept>
+
+#include "data/csv_table.hpp"
+#include "data/input_error.hpp"
+#include "data/key_suggestion.hpp"
+#include "data/numbers.hpp"
+#include "data/text_file.hpp"
+#include "data/yaml_text.hpp"
+
+namespace aerofit::data {
+namespace {
+
+using dynamics::Curve;
+using dynamics::CurveArgument;
+
+const std::vector<std::pair<std::string, CurveArgument>> kArguments = {
+    {"alpha", CurveArgument::kAlpha},
+    {"beta", CurveArgument::kBeta},
+    {"alpha_t", CurveArgument::kAlphaTotal},
+    {"mach", CurveArgument::kMach}};
+
+// The argument column of a table: its argument and the factor to radians (1 for Mach).
+struct ArgumentColumn {
+  CurveArgument argument;
+  double to_internal;
+};
+
+ArgumentColumn ParseArgumentColumn(const CsvTable& t, int column, bool angle_only) {
+  std::vector<std::string> allowed;
+  for (const auto& [name, arg] : kArguments) {
+    if (arg == CurveArgument::kMach) {
+      if (!angle_only) allowed.push_back("mach");
+    } else {
+      allowed.push_back(name + "_deg");
+      allowed.push_back(name + "_rad");
+    }
+  }
+  const std::string& name = t.columns[column];
+  if (std::find(allowed.begin(), allowed.end(), name) == allowed.end())
+    throw InputError(t.path, t.header_line, t.ColumnKey(column),
+                     "not a table argument: " + UnknownKeyMessage(name, allowed));
+  if (name == "mach") return {CurveArgument::kMach, 1.0};
+  const std::string_view base = StripUnitSuffix(name);
+  for (const auto& [arg_name, arg] : kArguments)
+    if (arg_name == base) return {arg, name.ends_with("_deg") ? kRadPerDeg : 1.0};
+  return {CurveArgument::kNone, 1.0};  // not reached: every allowed name has an argument
+}
+
+void CheckValueColumn(const CsvTable& t) {
+  const int last = static_cast<int>(t.columns.size()) - 1;
+  if (t.columns[last] != "value")
+    throw InputError(t.path, t.header_line, t.ColumnKey(last),
+                     "the last column of a table must be named value");
+}
+
+void CheckMachNonNegative(const CsvTable& t, int column) {
+  for (const CsvRow& r : t.rows)
+    if (r.cells[column] < 0.0)
+      throw InputError(t.path, r.line, t.ColumnKey(column), "Mach number must not be negative");
+}
+
+Curve<double> ReadOneDimensional(const CsvTable& t) {
+  const ArgumentColumn arg = ParseArgumentColumn(t, 0, false);
+  if (arg.argument == CurveArgument::kMach) CheckMachNonNegative(t, 0);
+  if (t.rows.size() < 2)
+    throw InputError(t.path, t.rows.front().line, "", "a table needs at least 2 rows");
+  std::vector<double> x, y;
+  for (std::size_t i = 0; i < t.rows.size(); ++i) {
+    const CsvRow& r = t.rows[i];
+    if (i > 0 && !(r.cells[0] > t.rows[i - 1].cells[0]))
+      throw InputError(t.path, r.line, t.ColumnKey(0),
+                       "not strictly increasing: " + FormatExact(r.cells[0]) + " follows " +
+                           FormatExact(t.rows[i - 1].cells[0]) + " (line " +
+                           std::to_string(t.rows[i - 1].line) + ")");
+    x.push_back(r.cells[0] * arg.to_internal);
+    y.push_back(r.cells[1]);
+  }
+  return Curve<double>::Table(arg.argument, std::move(x), std::move(y));
+}
+
+// Long form "mach,ANGLE,value" on a full grid, rows in any order.
+Curve<double> ReadMachAngleGrid(const CsvTable& t) {
+  if (t.columns[0] != "mach")
+    throw InputError(t.path, t.header_line, t.ColumnKey(0),
+                     "a two-argument table has columns mach,ANGLE_deg|ANGLE_rad,value");
+  const ArgumentColumn angle = ParseArgumentColumn(t, 1, true);
+  CheckMachNonNegative(t, 0);
+  std::map<std::pair<double, double>, const CsvRow*> cells;
+  std::vector<double> machs, angles;
+  for (const CsvRow& r : t.rows) {
+    const auto [it, inserted] = cells.emplace(std::make_pair(r.cells[0], r.cells[1]), &r);
+    if (!inserted)
+      throw InputError(t.path, r.line, t.ColumnKey(1),
+                       "repeats the grid point of line " + std::to_string(it->second->line));
+    machs.push_back(r.cells[0]);
+    angles.push_back(r.cells[1]);
+  }
+  for (std::vector<double>* v : {&machs, &angles}) {
+    std::sort(v->begin(), v->end());
+    v->erase(std::unique(v->begin(), v->end()), v->end());
+  }
+  if (machs.size() < 2 || angles.size() < 2)
+    throw InputError(t.path, t.header_line, "",
+                     "a (Mach, angle) table needs at least 2 Mach values and 2 angles");
+  Curve<double> c;
+  c.form = Curve<double>::Form::kTableMach;
+  c.argument = angle.argument;
+  c.mach_nodes = machs;
+  for (double a : angles) c.nodes.push_back(a * angle.to_internal);
+  for (double m : machs) {
+    for (double a : angles) {
+      const auto it = cells.find({m, a});
+      if (it == cells.end())
+        throw InputError(t.path, t.header_line, "",
+                         "the (Mach, angle) grid is not full: no row for mach = " + FormatExact(m) +
+                             ", " + t.columns[1] + " = " + FormatExact(a));
+      c.values.push_back(it->second->cells[2]);
+    }
+  }
+  return c;
+}
+
+std::string NumberListText(const std::vector<double>& v) {
+  std::string s = "[";
+  for (std::size_t i = 0; i < v.size(); ++i) s += (i ? ", " : "") + FormatExact(v[i]);
+  return s + "]";
+}
+
+std::string TableCsv(const Curve<double>& c) {
+  const std::string angle = std::string(ArgumentName(c.argument)) + "_rad";
+  std::string s = "# aerofit coefficient table, written by aerofit\n";
+  if (c.form == Curve<double>::Form::kTable) {
+    s += (c.argument == CurveArgument::kMach ? std::string("mach") : angle) + ",value\n";
+    for (std::size_t i = 0; i < c.nodes.size(); ++i)
+      s += FormatExact(c.nodes[i]) + "," + FormatExact(c.values[i]) + "\n";
+    return s;
+  }
+  s += "mach," + angle + ",value\n";
+  for (std::size_t m = 0; m < c.mach_nodes.size(); ++m)
+    for (std::size_t a = 0; a < c.nodes.size(); ++a)
+      s += FormatExact(c.mach_nodes[m]) + "," + FormatExact(c.nodes[a]) + "," +
+           FormatExact(c.values[m * c.nodes.size() + a]) + "\n";
+  return s;
+}
+
+}  // namespace
+
+const char* ArgumentName(CurveArgument argument) {
+  for (const auto& [name, arg] : kArguments)
+    if (arg == argument) return name.c_str();
+  return "none";
+}
+
+Curve<double> ReadCurveTable(const std::string& csv_path) {
+  const CsvTable t = ReadCsvTable(csv_path);
+  if (t.columns.size() != 2 && t.columns.size() != 3)
+    throw InputError(t.path, t.header_line, "",
+                     "a table has columns ARG,value (ARG one of alpha_deg, alpha_rad, beta_deg, "
+                     "beta_rad, alpha_t_deg, alpha_t_rad, mach) or mach,ANGLE,value");
+  CheckValueColumn(t);
+  return t.columns.size() == 2 ? ReadOneDimensional(t) : ReadMachAngleGrid(t);
+}
+
+Curve<double> ReadCurve(const YamlMap& block, std::string_view key) {
+  const YamlMap c = block.Map(key);
+  static const std::vector<std::string> kForms = {"constant", "polynomial_rad", "polynomial_deg",
+                                                  "polynomial_mach", "table"};
+  std::vector<std::string> allowed = kForms;
+  allowed.push_back("argument");
+  c.CheckKeys(allowed);
+  std::vector<std::string> given;
+  for (const std::string& f : kForms)
+    if (c.Has(f)) given.push_back(f);
+  if (given.size() != 1)
+    throw InputError(
+        c.file(), c.line(), c.path(),
+        std::string(given.empty() ? "give" : "give only") +
+            " one of constant, polynomial_rad, polynomial_deg, polynomial_mach, table");
+  const std::string& form = given.front();
+
+  Curve<double> curve;
+  if (form == "constant") {
+    if (c.Has("argument")) c.Fail("argument", "a constant has no argument");
+    curve = Curve<double>::Constant(c.Number("constant"));
+  } else if (form == "table") {
+    if (c.Has("argument"))
+      c.Fail("argument", "a table's argument is named by its CSV header (e.g. alpha_t_deg,value)");
+    curve = ReadCurveTable(ResolveRelativeTo(c.file(), c.String("table")));
+  } else {
+    if (!c.Has("argument")) c.Fail("argument", "missing (required for a polynomial)");
+    const CurveArgument arg = c.Choice("argument", kArguments);
+    const bool mach = arg == CurveArgument::kMach;
+    if (mach != (form == "polynomial_mach"))
+      c.Fail("argument", mach ? "Mach is dimensionless: use polynomial_mach"
+                              : "polynomial_mach is for argument mach; for an angle use "
+                                "polynomial_rad or polynomial_deg");
+    NumberList k = c.Numbers(form);
+    if (k.values.empty()) c.Fail(form, "a polynomial needs at least one coefficient");
+    if (form == "polynomial_deg") {
+      // c_k per deg^k -> per rad^k: c_k (180/pi)^k.
+      for (std::size_t i = 0; i < k.values.size(); ++i)
+        k.values[i] /= std::pow(kRadPerDeg, static_cast<double>(i));
+    }
+    curve = Curve<double>::Polynomial(arg, k.values);
+  }
+  std::string error;
+  if (!curve.IsValid(&error)) throw InputError(c.file(), c.line(), c.path(), error);
+  return curve;
+}
+
+std::string CurveToYaml(const Curve<double>& c, const std::string& table_name,
+                        const std::string& table_path, AtomicFileSet* files) {
+  std::string error;
+  if (!c.IsValid(&error)) throw std::invalid_argument("invalid curve: " + error);
+  switch (c.form) {
+    case Curve<double>::Form::kConstant:
+      return "{constant: " + FormatExact(c.coefficients[0]) + "}";
+    case Curve<double>::Form::kPolynomial: {
+      const bool mach = c.argument == CurveArgument::kMach;
+      return std::string("{") + (mach ? "polynomial_mach: " : "polynomial_rad: ") +
+             NumberListText(c.coefficients) + ", argument: " + ArgumentName(c.argument) + "}";
+    }
+    case Curve<double>::Form::kTable:
+    case Curve<double>::Form::kTableMach:
+      if (c.argument == CurveArgument::kNone ||
+          (c.form == Curve<double>::Form::kTableMach && c.argument == CurveArgument::kMach))
+        throw std::invalid_argument("a table curve needs an angle or Mach argument");
+      files->Write(table_path, TableCsv(c));
+      return "{table: " + YamlQuoted(table_name) + "}";
+  }
+  return "{constant: 0}";
+}
+
+}  // namespace aerofit::data

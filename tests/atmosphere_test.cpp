@@ -1,0 +1,240 @@
+// Atmosphere models against independent truth: the printed tables of the U.S.
+// Standard Atmosphere 1976 (NOAA-S/T 76-1562), the closed form of the exponential
+// model, the analytic lapse-rate derivative of a layer, and finite differences.
+#include "dynamics/atmosphere.hpp"
+
+#include <ceres/jet.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace aerofit {
+namespace {
+
+using dynamics::Atmosphere;
+
+// One row of Table I of NOAA-S/T 76-1562 (geometric altitude Z), as printed:
+// density to 5 significant figures (m.mmmm E x) and the speed of sound to 2
+// decimals (m/s). `rho_unit` is one unit in the last printed digit of the density.
+struct Us1976Row {
+  double z_m;
+  double rho_kg_m3;
+  double rho_unit;
+  double a_m_s;
+};
+
+// From 0 to 86 km geometric, every one of the seven layers, with points close to
+// the layer bases (11, 20, 32, 47, 51, 71 km geometric lie just below the
+// geopotential bases) and at 80-86 km, where the kinetic temperature T differs from
+// the molecular-scale temperature T_M by M/M0 but density (rho = P M0 / (R* T_M),
+// eq 42 of the standard) and speed of sound (C_s = sqrt(gamma R* T_M / M0), eq 50)
+// still use T_M, so the model (which works in T_M throughout) must still match.
+const Us1976Row kTable[] = {
+    {0.0, 1.2250e+0, 1e-4, 340.29},      {1000.0, 1.1117e+0, 1e-4, 336.43},
+    {5000.0, 7.3643e-1, 1e-5, 320.55},   {10000.0, 4.1351e-1, 1e-5, 299.53},
+    {11000.0, 3.6480e-1, 1e-5, 295.15},  {15000.0, 1.9476e-1, 1e-5, 295.07},
+    {20000.0, 8.8910e-2, 1e-6, 295.07},  {25000.0, 4.0084e-2, 1e-6, 298.39},
+    {30000.0, 1.8410e-2, 1e-6, 301.71},  {32000.0, 1.3555e-2, 1e-6, 303.02},
+    {40000.0, 3.9957e-3, 1e-7, 317.19},  {47000.0, 1.4965e-3, 1e-7, 329.21},
+    {50000.0, 1.0269e-3, 1e-7, 329.80},  {51000.0, 9.0690e-4, 1e-8, 329.80},
+    {60000.0, 3.0968e-4, 1e-8, 315.07},  {70000.0, 8.2829e-5, 1e-9, 297.06},
+    {71000.0, 7.1965e-5, 1e-9, 295.20},  {80000.0, 1.8458e-5, 1e-9, 282.54},
+    {86000.0, 6.9578e-6, 1e-10, 274.10},
+};
+
+// The printed values are rounded, so they are within half a unit of the last
+// digit of the exact standard; we allow one full unit (a factor 2 of margin for the
+// rounding of the published 5-figure table, which is at most 1e-4 relative).
+TEST(Atmosphere, Us1976MatchesPublishedTable) {
+  const Atmosphere atm = Atmosphere::Us1976();
+  std::string error;
+  ASSERT_TRUE(atm.IsValid(&error)) << error;
+  for (const Us1976Row& row : kTable) {
+    const auto s = atm.Evaluate(row.z_m);
+    EXPECT_NEAR(s.density_kg_m3, row.rho_kg_m3, row.rho_unit) << "Z = " << row.z_m << " m";
+    EXPECT_NEAR(s.speed_of_sound_m_s, row.a_m_s, 0.01) << "Z = " << row.z_m << " m";
+  }
+}
+
+// The layer bases in geopotential height H (the standard's Table 4): base pressure
+// (Pa, printed to 5 significant figures, 1.01325E+03 mb ... 3.7338E-03 mb) and
+// molecular-scale temperature (K, exact by definition: T_M,b = T_M,b-1 + L_b dH).
+// Geometric altitude Z = r0 H / (r0 - H), r0 = 6356766 m.
+TEST(Atmosphere, Us1976LayerBasesMatchPublishedPressureAndTemperature) {
+  struct Base {
+    double h_geopotential_m, pressure_pa, temperature_K;
+  };
+  const Base kBases[] = {{0.0, 101325.0, 288.15},   {11000.0, 22632.0, 216.65},
+                         {20000.0, 5474.9, 216.65}, {32000.0, 868.02, 228.65},
+                         {47000.0, 110.91, 270.65}, {51000.0, 66.939, 270.65},
+                         {71000.0, 3.9564, 214.65}, {84852.0, 0.37338, 186.946}};
+  const Atmosphere atm = Atmosphere::Us1976();
+  const double r0 = dynamics::us1976::kEarthRadius_m;
+  for (const Base& b : kBases) {
+    const double z = r0 * b.h_geopotential_m / (r0 - b.h_geopotential_m);
+    double p = 0, t = 0;
+    atm.Us1976State(z, &p, &t);
+    // 5 printed figures: one unit in the 5th figure is <= 1e-4 relative.
+    EXPECT_NEAR(p, b.pressure_pa, 1e-4 * b.pressure_pa) << "H = " << b.h_geopotential_m;
+    // Base temperatures are exact sums of the defining lapse rates; the only error
+    // is the round-off of Z -> H and back (~1e-9 m of H, times |L| <= 6.5e-3 K/m).
+    EXPECT_NEAR(t, b.temperature_K, 1e-9) << "H = " << b.h_geopotential_m;
+  }
+}
+
+// Value continuity across every layer base: the pressure and temperature of one
+// layer must carry into the next (a wrong base pressure gives a jump).
+TEST(Atmosphere, Us1976ContinuousAcrossLayerBases) {
+  const Atmosphere atm = Atmosphere::Us1976();
+  const double r0 = dynamics::us1976::kEarthRadius_m;
+  for (int b = 1; b < dynamics::us1976::kLayers; ++b) {
+    const double hb = dynamics::us1976::kBaseGeopotential_m[b];
+    const double z = r0 * hb / (r0 - hb);
+    const double dz = 1e-6;  // m; the density varies by ~dz / 6 km ~ 2e-10 relative
+    const auto below = atm.Evaluate(z - dz);
+    const auto above = atm.Evaluate(z + dz);
+    EXPECT_NEAR(below.density_kg_m3, above.density_kg_m3, 1e-9 * above.density_kg_m3) << b;
+    EXPECT_NEAR(below.speed_of_sound_m_s, above.speed_of_sound_m_s, 1e-9 * 300) << b;
+  }
+}
+
+// d rho/dZ under ceres::Jet against two independent truths: (1) the analytic
+// layer derivative, d ln rho / dH = -(g0 M0 / R* + L) / T_M (from dP/dH = -rho g0
+// and T_M = T_b + L (H - H_b)), times dH/dZ = (r0 / (r0 + Z))^2, and (2) a central
+// finite difference of the double evaluation.
+TEST(Atmosphere, Us1976JetDerivativeMatchesAnalyticAndFiniteDifference) {
+  using J = ceres::Jet<double, 1>;
+  using namespace dynamics::us1976;
+  const Atmosphere atm = Atmosphere::Us1976();
+  const double gmr = kG0_m_s2 * kMolarMass_kg_kmol / kGasConstant_J_kmol_K;
+  // Points inside layers (not within the FD step of a base, where the slope jumps).
+  const double kZ[] = {500.0, 5000.0, 15000.0, 25000.0, 40000.0, 49000.0, 60000.0, 78000.0};
+  for (double z : kZ) {
+    const auto sj = atm.Evaluate(J(z, 0));
+    const double rho = sj.density_kg_m3.a, drho_jet = sj.density_kg_m3.v[0];
+    const double da_jet = sj.speed_of_sound_m_s.v[0];
+
+    const double h = kEarthRadius_m * z / (kEarthRadius_m + z);
+    int b = 0;
+    while (b + 1 < kLayers && h >= kBaseGeopotential_m[b + 1]) ++b;
+    double p = 0, t = 0;
+    atm.Us1976State(z, &p, &t);
+    const double dh_dz = std::pow(kEarthRadius_m / (kEarthRadius_m + z), 2);
+    const double drho_analytic = -rho * (gmr + kLapse_K_m[b]) / t * dh_dz;
+    const double a = sj.speed_of_sound_m_s.a;
+    const double da_analytic = a * kLapse_K_m[b] / (2.0 * t) * dh_dz;
+    // Same number by two different routes; only round-off separates them.
+    EXPECT_NEAR(drho_jet, drho_analytic, 1e-12 * std::abs(drho_analytic)) << z;
+    EXPECT_NEAR(da_jet, da_analytic, 1e-12 * (std::abs(da_analytic) + 1e-3)) << z;
+
+    // Central difference, step 1 m: truncation ~ step^2 / 6 |rho'''| ~
+    // rho / (6 H_s^3) with scale height H_s >= 5.8 km, i.e. ~ 1e-12 relative to
+    // rho' = rho / H_s; round-off ~ 1e-16 rho / 1 m ~ 1e-12 relative. 1e-8 leaves
+    // a wide margin while a wrong derivative (missing dH/dZ, ~1 % at 60 km) fails.
+    const double step = 1.0;
+    const double fd =
+        (atm.Evaluate(z + step).density_kg_m3 - atm.Evaluate(z - step).density_kg_m3) / (2 * step);
+    EXPECT_NEAR(drho_jet, fd, 1e-8 * std::abs(fd)) << z;
+    const double fd_a =
+        (atm.Evaluate(z + step).speed_of_sound_m_s - atm.Evaluate(z - step).speed_of_sound_m_s) /
+        (2 * step);
+    // a' ~ 1e-3 s^-1 where T_M varies, 0 in isothermal layers; absolute floor 1e-11.
+    EXPECT_NEAR(da_jet, fd_a, 1e-8 * std::abs(fd_a) + 1e-11) << z;
+  }
+}
+
+// Exponential model: rho0 exp(-h / H_s) exactly, constant speed of sound; and its
+// Jet derivative -rho / H_s.
+TEST(Atmosphere, ExponentialIsExactFormula) {
+  const double rho0 = 1.225, hs = 7200.0, a = 330.0;
+  const Atmosphere atm = Atmosphere::Exponential(rho0, hs, a);
+  std::string error;
+  ASSERT_TRUE(atm.IsValid(&error)) << error;
+  for (double h : {-500.0, 0.0, 1234.5, 7200.0, 40000.0}) {
+    const auto s = atm.Evaluate(h);
+    // Same formula, different evaluation order at most: a few ulps.
+    EXPECT_NEAR(s.density_kg_m3, rho0 * std::exp(-h / hs), 4e-16 * rho0 * std::exp(-h / hs));
+    EXPECT_EQ(s.speed_of_sound_m_s, a);
+    const auto sj = atm.Evaluate(ceres::Jet<double, 1>(h, 0));
+    EXPECT_NEAR(sj.density_kg_m3.v[0], -s.density_kg_m3 / hs, 1e-15 * s.density_kg_m3 / hs);
+  }
+  EXPECT_FALSE(Atmosphere::Exponential(rho0, -1.0, a).IsValid(&error));
+  EXPECT_FALSE(Atmosphere::Exponential(0.0, hs, a).IsValid(&error));
+}
+
+// A table built from samples of an exponential-like atmosphere, on non-uniform
+// altitudes.
+Atmosphere SampleTable() {
+  const std::vector<double> h = {0.0, 2000.0, 5000.0, 10000.0, 16000.0, 25000.0};
+  std::vector<double> rho, a;
+  for (double z : h) {
+    rho.push_back(1.225 * std::exp(-z / 7000.0 - 1e-9 * z * z));
+    a.push_back(340.0 - 0.004 * z + 1e-7 * z * z);
+  }
+  return Atmosphere::Table(h, rho, a);
+}
+
+TEST(Atmosphere, TableReproducesNodes) {
+  const Atmosphere atm = SampleTable();
+  std::string error;
+  ASSERT_TRUE(atm.IsValid(&error)) << error;
+  for (std::size_t i = 0; i < atm.table_altitude_m.size(); ++i) {
+    const double z = atm.table_altitude_m[i];
+    const double rho = 1.225 * std::exp(-z / 7000.0 - 1e-9 * z * z);
+    const double a = 340.0 - 0.004 * z + 1e-7 * z * z;
+    const auto s = atm.Evaluate(z);
+    // exp(log(rho)) loses at most a few ulps of log(rho) ~ 10: ~1e-14 relative.
+    EXPECT_NEAR(s.density_kg_m3, rho, 1e-14 * rho) << z;
+    EXPECT_NEAR(s.speed_of_sound_m_s, a, 1e-12 * a) << z;
+  }
+}
+
+// C1 at the interior nodes: value and slope agree from both sides. Slopes from
+// second-order one-sided differences, (3 f(x) - 4 f(x -+ d) + f(x -+ 2d)) / (2d),
+// each exact to O(d^2 f''') on its own cubic piece. With d = 0.5 m and pieces
+// varying on a 1-10 km scale the truncation is ~1e-8 of the slope, round-off
+// ~1e-16 f / d is ~1e-12 of it; a kink (C0 only) gives O(1) relative differences.
+TEST(Atmosphere, TableIsC1AtInteriorNodes) {
+  const Atmosphere atm = SampleTable();
+  const double d = 0.5;
+  for (std::size_t i = 1; i + 1 < atm.table_altitude_m.size(); ++i) {
+    const double z = atm.table_altitude_m[i];
+    auto rho = [&](double h) { return atm.Evaluate(h).density_kg_m3; };
+    auto a = [&](double h) { return atm.Evaluate(h).speed_of_sound_m_s; };
+    for (auto f : {std::function<double(double)>(rho), std::function<double(double)>(a)}) {
+      const double left = (3 * f(z) - 4 * f(z - d) + f(z - 2 * d)) / (2 * d);
+      const double right = (-3 * f(z) + 4 * f(z + d) - f(z + 2 * d)) / (2 * d);
+      ASSERT_GT(std::abs(left), 0.0);
+      EXPECT_NEAR(left, right, 1e-6 * std::abs(left)) << "node " << z;
+      // Value continuity: one step either side differs from the node value by about
+      // the slope times the step only.
+      EXPECT_NEAR(f(z - 1e-7), f(z + 1e-7), 1e-6 * std::abs(left) + 1e-15 * std::abs(f(z)));
+    }
+  }
+}
+
+TEST(Atmosphere, TableIsValidRejectsBadTables) {
+  std::string error;
+  EXPECT_FALSE(Atmosphere::Table({0, 1000, 1000}, {1.2, 1.1, 1.0}, {340, 339, 338}).IsValid(&error))
+      << "repeated altitude accepted";
+  EXPECT_FALSE(Atmosphere::Table({0, 2000, 1000}, {1.2, 1.1, 1.0}, {340, 339, 338}).IsValid(&error))
+      << "decreasing altitude accepted";
+  EXPECT_FALSE(Atmosphere::Table({0, 1000, 2000}, {1.2, 0.0, 1.0}, {340, 339, 338}).IsValid(&error))
+      << "zero density accepted";
+  EXPECT_FALSE(
+      Atmosphere::Table({0, 1000, 2000}, {1.2, -0.1, 1.0}, {340, 339, 338}).IsValid(&error))
+      << "negative density accepted";
+  EXPECT_FALSE(Atmosphere::Table({0, 1000, 2000}, {1.2, 1.1, 1.0}, {340, 0, 338}).IsValid(&error))
+      << "zero speed of sound accepted";
+  EXPECT_FALSE(Atmosphere::Table({0, 1000, 2000}, {1.2, 1.1}, {340, 339, 338}).IsValid(&error))
+      << "short density column accepted";
+  EXPECT_FALSE(Atmosphere::Table({0}, {1.2}, {340}).IsValid(&error)) << "one row accepted";
+  EXPECT_TRUE(Atmosphere::Table({0, 1000, 2000}, {1.2, 1.1, 1.0}, {340, 339, 338}).IsValid(&error))
+      << error;
+}
+
+}  // namespace
+}  // namespace aerofit
