@@ -1,6 +1,6 @@
 // Cost of one default-case capsule shot: 1000 m/s, alpha_T = 10 deg, from X_P = 0
 // to the last range station at 200 m (stations every 5 m, stop at the last one,
-// t_end 0.35 s as a backstop), integrated with dynamics::DormandPrince +
+// t_end 0.35 s as a backstop), integrated with dynamics::Dop853 and DormandPrince +
 // dynamics::Propagate, in double and under ceres::Jet<double, 19> (13 states + 6
 // aero coefficients, the derivatives a fit needs), and with CVODES (BDF and Adams)
 // through dynamics::Simulate.
@@ -16,10 +16,12 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <functional>
 #include <string>
 #include <vector>
 
+#include "dynamics/dop853.hpp"
 #include "dynamics/simulate.hpp"
 #include "tests/test_models.hpp"
 
@@ -32,6 +34,7 @@ using dynamics::VehicleModel;
 
 constexpr double kDeg = M_PI / 180.0;
 constexpr double kTargetAccuracy = 1e-8;
+static double kAtolOverRtol = 1e-3;
 
 // Launch at 1000 m/s with alpha_T = 10 deg (phi_aT = 30 deg), rolling and coning,
 // from X_P = 0 at 1.5 m above the range floor, flying level down-range: with
@@ -68,17 +71,13 @@ double Value(const T& x) {
   return dynamics::ScalarPart(x);
 }
 
-// Dormand-Prince + Propagate in scalar T; atol = rtol * 1e-3 (absolute scale of
-// 1e-3 in every component, below the size of the Euler parameters and rates).
-template <typename T>
-Shot RunDormandPrince(const VehicleModel<T>& model, const Eigen::Matrix<T, 13, 1>& x0,
-                      double rtol) {
-  dynamics::RungeKuttaSettings s;
-  s.relative_tolerance = rtol;
-  s.absolute_tolerance = 1e-3 * rtol;
-  testing::RhsOf<T, 13> rhs{&model};
-  dynamics::DormandPrince<T, 13, testing::RhsOf<T, 13>> dp(rhs, s);
-  const auto traj = dynamics::Propagate<T, 13>(dp, 0.0, x0, Plan());
+enum class Rk { kDormandPrince, kDop853 };
+
+// Runge-Kutta + Propagate in scalar T; atol = rtol * 1e-3 (absolute scale of 1e-3 in
+// every component, below the size of the Euler parameters and rates).
+template <typename T, typename Stepper>
+Shot RunStepper(Stepper& st, const Eigen::Matrix<T, 13, 1>& x0) {
+  const auto traj = dynamics::Propagate<T, 13>(st, 0.0, x0, Plan());
   Shot shot;
   shot.ok = traj.status == dynamics::IntegrationStatus::kOk && traj.termination == "last station";
   for (const auto& smp : traj.samples) {
@@ -88,9 +87,30 @@ Shot RunDormandPrince(const VehicleModel<T>& model, const Eigen::Matrix<T, 13, 1
     for (int i = 0; i < 13; ++i) x[i] = Value(smp.x[i]);
     shot.x.push_back(x);
   }
-  shot.rhs_evaluations = dp.evaluations();
-  shot.steps = dp.accepted() + dp.rejected();
+  shot.rhs_evaluations = st.evaluations();
+  shot.steps = st.accepted() + st.rejected();
   return shot;
+}
+
+template <typename T>
+Shot RunRk(const VehicleModel<T>& model, const Eigen::Matrix<T, 13, 1>& x0, double rtol,
+           Rk which = Rk::kDormandPrince) {
+  dynamics::RungeKuttaSettings s;
+  s.relative_tolerance = rtol;
+  s.absolute_tolerance = kAtolOverRtol * rtol;
+  testing::RhsOf<T, 13> rhs{&model};
+  if (which == Rk::kDop853) {
+    dynamics::Dop853<T, 13, testing::RhsOf<T, 13>> st(rhs, s);
+    return RunStepper<T>(st, x0);
+  }
+  dynamics::DormandPrince<T, 13, testing::RhsOf<T, 13>> st(rhs, s);
+  return RunStepper<T>(st, x0);
+}
+
+template <typename T>
+Shot RunDormandPrince(const VehicleModel<T>& model, const Eigen::Matrix<T, 13, 1>& x0,
+                      double rtol) {
+  return RunRk<T>(model, x0, rtol, Rk::kDormandPrince);
 }
 
 Shot RunSimulate(dynamics::IntegratorKind kind, double rtol) {
@@ -159,7 +179,7 @@ void CountCycles(double t_last, int* q_crossings, int* alpha_crossings) {
 }
 
 struct Calibration {
-  double dp_rtol = 0, bdf_rtol = 0, adams_rtol = 0;
+  double dp_rtol = 0, dop853_rtol = 0, bdf_rtol = 0, adams_rtol = 0;
 };
 
 // The loosest rtol, on a half-decade ladder from 1e-5 to 1e-12, at which
@@ -182,12 +202,13 @@ double Calibrate(const char* name, const std::function<Shot(double)>& run, const
 
 Calibration g_calibration;
 
-void BM_ShotDormandPrince(benchmark::State& state) {
+void BM_ShotRk(benchmark::State& state, Rk which) {
   const VehicleModel<double> model = testing::CapsuleModel();
   const QuaternionState<double> x0 = Launch();
+  const double rtol = which == Rk::kDop853 ? g_calibration.dop853_rtol : g_calibration.dp_rtol;
   Shot shot;
   for (auto _ : state) {
-    shot = RunDormandPrince<double>(model, x0, g_calibration.dp_rtol);
+    shot = RunRk<double>(model, x0, rtol, which);
     benchmark::DoNotOptimize(shot.x.back());
   }
   state.counters["rhs_evals"] = static_cast<double>(shot.rhs_evaluations);
@@ -195,7 +216,7 @@ void BM_ShotDormandPrince(benchmark::State& state) {
 }
 
 // 13 states + 6 aero coefficients: C_AT0, C_NT1, C_m0T1, C_m0T3, C_m(q+ad)0, C_m(q+ad)2.
-void BM_ShotDormandPrinceJet19(benchmark::State& state) {
+void BM_ShotRkJet19(benchmark::State& state, Rk which) {
   using J = ceres::Jet<double, 19>;
   VehicleModel<J> model = testing::CapsuleModel().cast<J>();
   auto& a = model.aero;
@@ -211,7 +232,8 @@ void BM_ShotDormandPrinceJet19(benchmark::State& state) {
   for (int i = 0; i < 13; ++i) x0[i] = J(x0d[i], i);
   Shot shot;
   for (auto _ : state) {
-    shot = RunDormandPrince<J>(model, x0, g_calibration.dp_rtol);
+    shot = RunRk<J>(
+        model, x0, which == Rk::kDop853 ? g_calibration.dop853_rtol : g_calibration.dp_rtol, which);
     benchmark::DoNotOptimize(shot.x.back());
   }
   state.counters["rhs_evals"] = static_cast<double>(shot.rhs_evaluations);
@@ -240,6 +262,7 @@ void BM_ShotCvodes(benchmark::State& state, dynamics::IntegratorKind kind) {
 int main(int argc, char** argv) {
   using namespace aerofit;
   benchmark::Initialize(&argc, argv);
+  if (const char* e = std::getenv("AEROFIT_ATOL_OVER_RTOL")) kAtolOverRtol = std::atof(e);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
 
   const VehicleModel<double> model = testing::CapsuleModel();
@@ -260,22 +283,30 @@ int main(int argc, char** argv) {
   g_calibration.dp_rtol = Calibrate(
       "dormand-prince", [&](double r) { return RunDormandPrince<double>(model, Launch(), r); },
       ref);
+  g_calibration.dop853_rtol = Calibrate(
+      "dop853", [&](double r) { return RunRk<double>(model, Launch(), r, Rk::kDop853); }, ref);
   g_calibration.bdf_rtol = Calibrate(
       "cvodes-bdf", [](double r) { return RunSimulate(dynamics::IntegratorKind::kCvodesBdf, r); },
       ref);
   g_calibration.adams_rtol = Calibrate(
       "cvodes-adams",
       [](double r) { return RunSimulate(dynamics::IntegratorKind::kCvodesAdams, r); }, ref);
-  std::printf("Chosen rtol: dormand-prince %.1e, cvodes-bdf %.1e, cvodes-adams %.1e\n\n",
-              g_calibration.dp_rtol, g_calibration.bdf_rtol, g_calibration.adams_rtol);
+  std::printf(
+      "Chosen rtol: dormand-prince %.1e, dop853 %.1e, cvodes-bdf %.1e, cvodes-adams %.1e\n\n",
+      g_calibration.dp_rtol, g_calibration.dop853_rtol, g_calibration.bdf_rtol,
+      g_calibration.adams_rtol);
   if (g_calibration.dp_rtol == 0) {
     std::fprintf(stderr, "Dormand-Prince never reached the target accuracy\n");
     return 1;
   }
 
-  benchmark::RegisterBenchmark("Shot/DormandPrince/double", BM_ShotDormandPrince)
+  benchmark::RegisterBenchmark("Shot/Dop853/double", BM_ShotRk, Rk::kDop853)
       ->Unit(benchmark::kMillisecond);
-  benchmark::RegisterBenchmark("Shot/DormandPrince/Jet19", BM_ShotDormandPrinceJet19)
+  benchmark::RegisterBenchmark("Shot/Dop853/Jet19", BM_ShotRkJet19, Rk::kDop853)
+      ->Unit(benchmark::kMillisecond);
+  benchmark::RegisterBenchmark("Shot/DormandPrince/double", BM_ShotRk, Rk::kDormandPrince)
+      ->Unit(benchmark::kMillisecond);
+  benchmark::RegisterBenchmark("Shot/DormandPrince/Jet19", BM_ShotRkJet19, Rk::kDormandPrince)
       ->Unit(benchmark::kMillisecond);
   benchmark::RegisterBenchmark("Shot/CvodesBdf/double", BM_ShotCvodes,
                                dynamics::IntegratorKind::kCvodesBdf)

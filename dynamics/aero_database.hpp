@@ -42,18 +42,16 @@ struct AeroDatabase {
   Curve<T> c_a_t, c_n_t, c_l0_t, c_m0_t;
 
   // Dynamic coefficients (about the centre of mass; they cannot be shifted).
-  Curve<T> c_lp;                   // eq (61)
-  Curve<T> c_m_q_plus_alpha_dot;   // C_m(q+alpha_dot), eq (62), of alpha
-  Curve<T> c_n_r_minus_beta_dot;   // C_n(r-beta_dot), eq (63) as corrected, of beta
+  Curve<T> c_lp;                  // eq (61)
+  Curve<T> c_m_q_plus_alpha_dot;  // C_m(q+alpha_dot), eq (62), of alpha
+  Curve<T> c_n_r_minus_beta_dot;  // C_n(r-beta_dot), eq (63) as corrected, of beta
   // Pure body-rate damping (C_mq q, C_nr r, without the alpha_dot and beta_dot
   // parts), for vehicles specified that way (NESC case 03).
   Curve<T> c_mq;
   Curve<T> c_nr;
 
   /// Rate factor k: the dynamic terms use (rate) * length / (k V).
-  double RateDivisor() const {
-    return rate_nondim == RateNondim::kHalfLengthOverSpeed ? 2.0 : 1.0;
-  }
+  double RateDivisor() const { return rate_nondim == RateNondim::kHalfLengthOverSpeed ? 2.0 : 1.0; }
 
   template <typename U>
   AeroDatabase<U> cast() const {
@@ -89,10 +87,21 @@ struct AeroDatabase {
       if (error) *error = "reference lengths and area must be positive";
       return false;
     }
-    const Curve<T>* all[] = {&c_a,   &c_y,    &c_n_force, &c_l,  &c_m,
-                             &c_n,   &c_a_t,  &c_n_t,     &c_l0_t, &c_m0_t,
-                             &c_lp,  &c_m_q_plus_alpha_dot, &c_n_r_minus_beta_dot,
-                             &c_mq,  &c_nr};
+    const Curve<T>* all[] = {&c_a,
+                             &c_y,
+                             &c_n_force,
+                             &c_l,
+                             &c_m,
+                             &c_n,
+                             &c_a_t,
+                             &c_n_t,
+                             &c_l0_t,
+                             &c_m0_t,
+                             &c_lp,
+                             &c_m_q_plus_alpha_dot,
+                             &c_n_r_minus_beta_dot,
+                             &c_mq,
+                             &c_nr};
     for (const Curve<T>* c : all)
       if (!c->IsValid(error)) return false;
     return true;

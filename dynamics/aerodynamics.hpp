@@ -59,16 +59,16 @@ StaticCoefficients<T> ComputeStaticCoefficients(const AeroDatabase<T>& db, const
   }
   const T c_at = db.c_a_t.Evaluate(f.point);
   const T c_nt = db.c_n_t.Evaluate(f.point);
-  const T c_l0t = db.c_l0_t.Evaluate(f.point);
+  const T c_l0t = db.c_l0_t.IsZero() ? T(0) : db.c_l0_t.Evaluate(f.point);
   const T c_m0t = db.c_m0_t.Evaluate(f.point);
   const T& cph = f.angles.cos_phi_alpha_total;
   const T& sph = f.angles.sin_phi_alpha_total;
   const double d = db.reference_length_m;
   const double xi = r_cm_m[0] / d, eta = r_cm_m[1] / d, zeta = r_cm_m[2] / d;
-  s.c_a = c_at;                                     // eq (82)
-  s.c_y = -c_nt * sph;                              // eq (83)
-  s.c_n_force = c_nt * cph;                         // eq (84)
-  s.c_l = c_l0t + s.c_n_force * eta + s.c_y * zeta;  // eq (85), corrected: eta / D
+  s.c_a = c_at;                                           // eq (82)
+  s.c_y = -c_nt * sph;                                    // eq (83)
+  s.c_n_force = c_nt * cph;                               // eq (84)
+  s.c_l = c_l0t + s.c_n_force * eta + s.c_y * zeta;       // eq (85), corrected: eta / D
   s.c_m = c_m0t * cph - s.c_n_force * xi + s.c_a * zeta;  // eq (86)
   s.c_n = -c_m0t * sph - s.c_y * xi - s.c_a * eta;        // eq (87)
   return s;
@@ -109,7 +109,7 @@ Vec3<T> AeroMomentBody(const AeroDatabase<T>& db, const FlowState<T>& f,
   const T g_pitch = half_rho_v * T(area * l_pitch * l_pitch / k);
   const T g_yaw = half_rho_v * T(area * l_yaw * l_yaw / k);
   if (!db.c_lp.IsZero()) m[0] += g_roll * db.c_lp.Evaluate(f.point) * p;  // eq (61)
-  if (!db.c_m_q_plus_alpha_dot.IsZero())                                   // eq (62)
+  if (!db.c_m_q_plus_alpha_dot.IsZero())                                  // eq (62)
     m[1] += g_pitch * db.c_m_q_plus_alpha_dot.Evaluate(f.point) * (q + alpha_dot_rad_s) / T(2);
   if (!db.c_n_r_minus_beta_dot.IsZero())  // eq (63), corrected
     m[2] += g_yaw * db.c_n_r_minus_beta_dot.Evaluate(f.point) * (r - beta_dot_rad_s) / T(2);

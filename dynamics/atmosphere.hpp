@@ -23,7 +23,7 @@ struct AtmosphereSample {
 
 /// US Standard Atmosphere 1976 constants (NOAA-S/T 76-1562).
 namespace us1976 {
-inline constexpr double kEarthRadius_m = 6356766.0;     // r0, for geopotential height
+inline constexpr double kEarthRadius_m = 6356766.0;  // r0, for geopotential height
 inline constexpr double kG0_m_s2 = 9.80665;
 inline constexpr double kGasConstant_J_kmol_K = 8314.32;  // R*
 inline constexpr double kMolarMass_kg_kmol = 28.9644;     // M0
@@ -31,8 +31,7 @@ inline constexpr double kGamma = 1.4;
 inline constexpr int kLayers = 7;
 inline constexpr double kBaseGeopotential_m[kLayers + 1] = {0,     11000, 20000, 32000,
                                                             47000, 51000, 71000, 84852};
-inline constexpr double kLapse_K_m[kLayers] = {-0.0065, 0.0, 0.001, 0.0028,
-                                               0.0, -0.0028, -0.002};
+inline constexpr double kLapse_K_m[kLayers] = {-0.0065, 0.0, 0.001, 0.0028, 0.0, -0.0028, -0.002};
 }  // namespace us1976
 
 struct Atmosphere {
@@ -76,13 +75,15 @@ struct Atmosphere {
   template <typename T>
   AtmosphereSample<T> Evaluate(const T& h_m) const {
     switch (model) {
-      case Model::kConstant: return {T(density_kg_m3), T(speed_of_sound_m_s)};
+      case Model::kConstant:
+        return {T(density_kg_m3), T(speed_of_sound_m_s)};
       case Model::kExponential:
         return {T(density_kg_m3) * exp(-h_m / T(scale_height_m)), T(speed_of_sound_m_s)};
       case Model::kTable:
         return {exp(HermiteEvaluate(table_altitude_m, table_log_density.data(), h_m)),
                 HermiteEvaluate(table_altitude_m, table_speed_of_sound_m_s.data(), h_m)};
-      case Model::kUs1976: return EvaluateUs1976(h_m);
+      case Model::kUs1976:
+        return EvaluateUs1976(h_m);
     }
     return {T(density_kg_m3), T(speed_of_sound_m_s)};
   }
@@ -177,7 +178,8 @@ inline bool Atmosphere::IsValid(std::string* error) const {
       }
       return true;
     }
-    case Model::kUs1976: return true;
+    case Model::kUs1976:
+      return true;
   }
   return true;
 }

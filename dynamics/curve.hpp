@@ -75,11 +75,16 @@ struct Curve {
   template <typename X>
   static X ArgumentValue(CurveArgument arg, const CurvePoint<X>& p) {
     switch (arg) {
-      case CurveArgument::kAlpha: return p.alpha_rad;
-      case CurveArgument::kBeta: return p.beta_rad;
-      case CurveArgument::kAlphaTotal: return p.alpha_total_rad;
-      case CurveArgument::kMach: return p.mach;
-      case CurveArgument::kNone: break;
+      case CurveArgument::kAlpha:
+        return p.alpha_rad;
+      case CurveArgument::kBeta:
+        return p.beta_rad;
+      case CurveArgument::kAlphaTotal:
+        return p.alpha_total_rad;
+      case CurveArgument::kMach:
+        return p.mach;
+      case CurveArgument::kNone:
+        break;
     }
     return X(0);
   }
@@ -88,25 +93,30 @@ struct Curve {
   /// state with Jet-valued coefficients promoted by the caller).
   template <typename X>
   T Evaluate(const CurvePoint<X>& p) const {
-    switch (form) {
-      case Form::kConstant: return coefficients[0];
-      case Form::kPolynomial: {
-        const X x = ArgumentValue(argument, p);
-        T acc = coefficients.back();
-        for (std::size_t k = coefficients.size() - 1; k-- > 0;) acc = acc * x + coefficients[k];
-        return acc;
-      }
-      case Form::kTable: return HermiteEvaluate(nodes, values.data(), ArgumentValue(argument, p));
-      case Form::kTableMach: {
-        // Tensor-product C1 Hermite: along the angle at every Mach node, then Mach.
-        const X x = ArgumentValue(argument, p);
-        std::vector<T> at_mach(mach_nodes.size());
-        for (std::size_t m = 0; m < mach_nodes.size(); ++m)
-          at_mach[m] = HermiteEvaluate(nodes, values.data() + m * nodes.size(), x);
-        return HermiteEvaluate(mach_nodes, at_mach.data(), p.mach);
-      }
+    // The constant and polynomial paths are kept small so they inline into the
+    // right-hand side; tables go through an out-of-line call.
+    if (form == Form::kConstant) return coefficients[0];
+    if (form == Form::kPolynomial) {
+      const X x = ArgumentValue(argument, p);
+      const T* c = coefficients.data();
+      std::size_t k = coefficients.size() - 1;
+      T acc = c[k];
+      while (k-- > 0) acc = acc * x + c[k];
+      return acc;
     }
-    return T(0);
+    return EvaluateTable(p);
+  }
+
+  template <typename X>
+  [[gnu::noinline]] T EvaluateTable(const CurvePoint<X>& p) const {
+    const X x = ArgumentValue(argument, p);
+    if (form == Form::kTable) return HermiteEvaluate(nodes, values.data(), x);
+    // kTableMach: tensor-product C1 Hermite, along the angle at every Mach node,
+    // then along Mach.
+    std::vector<T> at_mach(mach_nodes.size());
+    for (std::size_t m = 0; m < mach_nodes.size(); ++m)
+      at_mach[m] = HermiteEvaluate(nodes, values.data() + m * nodes.size(), x);
+    return HermiteEvaluate(mach_nodes, at_mach.data(), p.mach);
   }
 
   /// The same curve with values in another scalar type (double -> Jet).

@@ -76,7 +76,7 @@ bool EvaluateRhs(const VehicleModel<T>& model, const Eigen::Matrix<T, N, 1>& x,
   ws.force_gravity_body_n = model.gravity.template ForceBody<T>(mass, ws.t_bp);
   const Vec3<T> force = ws.force_aero_body_n + ws.force_gravity_body_n;
   Vec3<T> dv;
-  dv[0] = r * v_body[1] - q * v_body[2] + force[0] / T(mass);  // eq (6), corrected
+  dv[0] = r * v_body[1] - q * v_body[2] + force[0] / T(mass);   // eq (6), corrected
   dv[1] = -r * v_body[0] + p * v_body[2] + force[1] / T(mass);  // eq (7)
   dv[2] = -p * v_body[1] + q * v_body[0] + force[2] / T(mass);  // eq (8)
 
@@ -118,9 +118,9 @@ bool EvaluateRhs(const VehicleModel<T>& model, const Eigen::Matrix<T, N, 1>& x,
     if (ws.euler_singular) return false;
     const T sph = sin(phi), cph = cos(phi);
     const T qr = q * sph + r * cph;
-    (*xdot)[kAttitudeIndex] = qr / cth;                           // eq (19)
-    (*xdot)[kAttitudeIndex + 1] = q * cph - r * sph;              // eq (20)
-    (*xdot)[kAttitudeIndex + 2] = p + qr * sin(theta) / cth;      // eq (21)
+    (*xdot)[kAttitudeIndex] = qr / cth;                       // eq (19)
+    (*xdot)[kAttitudeIndex + 1] = q * cph - r * sph;          // eq (20)
+    (*xdot)[kAttitudeIndex + 2] = p + qr * sin(theta) / cth;  // eq (21)
   }
   return true;
 }

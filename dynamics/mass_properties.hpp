@@ -2,8 +2,8 @@
 // eqs 11-13, 89-91). Held in double: they are model constants, never fitted here.
 #pragma once
 
-#include <Eigen/Core>
 #include <Eigen/Cholesky>
+#include <Eigen/Core>
 #include <Eigen/LU>
 #include <string>
 
@@ -56,8 +56,8 @@ struct MassProperties {
 /// Mass properties with [A]^-1 and [B] precomputed, for the right-hand side.
 struct RigidBody {
   MassProperties properties;
-  Eigen::Matrix3d inertia;          // [A], eq (90)
-  Eigen::Matrix3d inertia_inverse;  // [A]^-1, eq (89)
+  Eigen::Matrix3d inertia;                 // [A], eq (90)
+  Eigen::Matrix3d inertia_inverse;         // [A]^-1, eq (89)
   Eigen::Matrix<double, 3, 6> gyroscopic;  // [B], eq (91)
 
   RigidBody() : RigidBody(MassProperties{}) {}

@@ -19,12 +19,12 @@
 namespace aerofit::dynamics {
 
 struct OutputPlan {
-  double t_end_s = 1.0;                 // terminal
-  std::vector<double> times_s;          // samples, increasing
-  std::vector<double> stations_x_m;     // a sample each time X_P reaches one, increasing
-  bool stop_at_ground = true;           // terminal when h = -Z_P reaches 0 descending
-  bool stop_after_last_station = false; // terminal at the last station
-  bool renormalise_quaternion = true;   // eqs (37)-(39) after every step
+  double t_end_s = 1.0;                  // terminal
+  std::vector<double> times_s;           // samples, increasing
+  std::vector<double> stations_x_m;      // a sample each time X_P reaches one, increasing
+  bool stop_at_ground = true;            // terminal when h = -Z_P reaches 0 descending
+  bool stop_after_last_station = false;  // terminal at the last station
+  bool renormalise_quaternion = true;    // eqs (37)-(39) after every step
 };
 
 enum class SampleKind { kTime, kStation, kGround, kEnd, kStart };
@@ -161,8 +161,8 @@ Trajectory<T, N> Propagate(Stepper& st, double t0, const Eigen::Matrix<T, N, 1>&
     std::vector<TrajectorySample<T, N>> step_samples;
     while (next_time < plan.times_s.size() && plan.times_s[next_time] <= t_terminal) {
       const double t = plan.times_s[next_time];
-      step_samples.push_back({T(t), st.Interpolate(t), SampleKind::kTime,
-                              static_cast<int>(next_time)});
+      step_samples.push_back(
+          {T(t), st.Interpolate(t), SampleKind::kTime, static_cast<int>(next_time)});
       ++next_time;
     }
     for (auto& e : events)

@@ -107,7 +107,7 @@ Vec4<T> QuaternionFromBodyToPlanet(const Mat3<T>& t) {
 template <typename T>
 Vec4<T> RenormalisedQuaternion(const Vec4<T>& eps) {
   const T k_eps = T(1) / sqrt(eps.squaredNorm());  // eq (38)
-  return eps * k_eps;                               // eq (39)
+  return eps * k_eps;                              // eq (39)
 }
 
 /// Euler-parameter rates from body rates. eqs (24)-(27)

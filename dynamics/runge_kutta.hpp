@@ -11,10 +11,9 @@
 // in the step.
 #pragma once
 
+#include <Eigen/Core>
 #include <cmath>
 #include <limits>
-
-#include <Eigen/Core>
 
 #include "dynamics/scalar.hpp"
 
@@ -78,11 +77,16 @@ enum class IntegrationStatus { kOk, kRhsFailed, kStepTooSmall, kTooManySteps, kN
 
 inline const char* ToString(IntegrationStatus s) {
   switch (s) {
-    case IntegrationStatus::kOk: return "ok";
-    case IntegrationStatus::kRhsFailed: return "right-hand side refused to evaluate";
-    case IntegrationStatus::kStepTooSmall: return "step size fell below the minimum";
-    case IntegrationStatus::kTooManySteps: return "too many steps";
-    case IntegrationStatus::kNonFinite: return "state became non-finite";
+    case IntegrationStatus::kOk:
+      return "ok";
+    case IntegrationStatus::kRhsFailed:
+      return "right-hand side refused to evaluate";
+    case IntegrationStatus::kStepTooSmall:
+      return "step size fell below the minimum";
+    case IntegrationStatus::kTooManySteps:
+      return "too many steps";
+    case IntegrationStatus::kNonFinite:
+      return "state became non-finite";
   }
   return "?";
 }
@@ -140,11 +144,11 @@ class DormandPrince {
       // Error norm on value parts only (see the file comment).
       double err2 = 0.0;
       for (int i = 0; i < N; ++i) {
-        const double e = h * ScalarPart(T(e1 * k1_[i] + e3 * k3_[i] + e4 * k4_[i] +
-                                          e5 * k5_[i] + e6 * k6_[i] + e7 * k7_[i]));
+        const double e = h * ScalarPart(T(e1 * k1_[i] + e3 * k3_[i] + e4 * k4_[i] + e5 * k5_[i] +
+                                          e6 * k6_[i] + e7 * k7_[i]));
         const double sc = s_.absolute_tolerance +
-                          s_.relative_tolerance * std::max(std::abs(ScalarPart(y_[i])),
-                                                           std::abs(ScalarPart(y_new[i])));
+                          s_.relative_tolerance *
+                              std::max(std::abs(ScalarPart(y_[i])), std::abs(ScalarPart(y_new[i])));
         err2 += (e / sc) * (e / sc);
       }
       const double err = std::sqrt(err2 / N);

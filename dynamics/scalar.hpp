@@ -14,6 +14,7 @@ namespace aerofit::dynamics {
 using std::abs;
 using std::acos;
 using std::asin;
+using std::atan;
 using std::atan2;
 using std::cos;
 using std::exp;
@@ -27,9 +28,17 @@ using std::sqrt;
 /// derivatives.
 inline double ScalarPart(double x) { return x; }
 template <typename T>
-  requires requires(const T& t) { t.a; }
-inline double ScalarPart(const T& x) {
-  return ScalarPart(x.a);
+requires requires(const T& t) { t.a; }
+inline double ScalarPart(const T& x) { return ScalarPart(x.a); }
+
+/// atan2(y, x), the same value and derivative, computed as atan(y / x) where x > 0
+/// and |y| <= |x| (half the cost of glibc's atan2, which the right-hand side calls
+/// three times); atan2 itself elsewhere.
+template <typename T>
+T Atan2(const T& y, const T& x) {
+  const double xs = ScalarPart(x), ys = ScalarPart(y);
+  if (xs > 0.0 && std::abs(ys) <= xs) return atan(y / x);
+  return atan2(y, x);
 }
 
 }  // namespace aerofit::dynamics

@@ -2,12 +2,11 @@
 // combination driven by the same Propagate (propagate.hpp).
 #include "dynamics/simulate.hpp"
 
-#include "dynamics/dop853.hpp"
-
 #include <cmath>
 #include <cstdio>
 #include <functional>
 
+#include "dynamics/dop853.hpp"
 #include "dynamics/pseudo_explicit.hpp"
 #include "dynamics/sundials_cvodes.hpp"
 #include "dynamics/sundials_idas.hpp"
@@ -242,7 +241,7 @@ const char* ToString(Formulation f) {
     case Formulation::kImplicit:
       return "implicit";
     case Formulation::kPseudoExplicit:
-      return "pseudo-explicit";
+      return "pseudo_explicit";
   }
   return "?";
 }
@@ -250,15 +249,15 @@ const char* ToString(Formulation f) {
 const char* ToString(IntegratorKind k) {
   switch (k) {
     case IntegratorKind::kDormandPrince:
-      return "dormand-prince";
+      return "dopri5";
     case IntegratorKind::kDop853:
       return "dop853";
     case IntegratorKind::kRk4:
       return "rk4";
     case IntegratorKind::kCvodesBdf:
-      return "cvodes-bdf";
+      return "cvodes_bdf";
     case IntegratorKind::kCvodesAdams:
-      return "cvodes-adams";
+      return "cvodes_adams";
     case IntegratorKind::kIdas:
       return "idas";
   }

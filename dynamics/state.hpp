@@ -31,7 +31,7 @@ using EulerState = Eigen::Matrix<T, kEulerStateSize, 1>;
 
 template <int N>
 inline constexpr AttitudeForm FormOfSize = (N == kQuaternionStateSize) ? AttitudeForm::kQuaternion
-                                                                        : AttitudeForm::kEuler;
+                                                                       : AttitudeForm::kEuler;
 
 /// [T_BP] from whichever attitude the state carries.
 template <typename T, int N>

@@ -24,13 +24,13 @@ inline constexpr double kMinAirspeed_m_s = 1e-9;
 
 template <typename T>
 struct WindAngles {
-  T airspeed_m_s;        // V_inf, eq (64)
-  T alpha_rad;           // eq (66)
-  T beta_rad;            // eq (67)
-  T alpha_total_rad;     // alpha_T, eq (68)
-  T phi_alpha_total_rad; // phi_alphaT, eq (69)
-  T cos_phi_alpha_total; // w / sqrt(v^2 + w^2), without a trig call
-  T sin_phi_alpha_total; // v / sqrt(v^2 + w^2)
+  T airspeed_m_s;         // V_inf, eq (64)
+  T alpha_rad;            // eq (66)
+  T beta_rad;             // eq (67)
+  T alpha_total_rad;      // alpha_T, eq (68)
+  T phi_alpha_total_rad;  // phi_alphaT, eq (69)
+  T cos_phi_alpha_total;  // w / sqrt(v^2 + w^2), without a trig call
+  T sin_phi_alpha_total;  // v / sqrt(v^2 + w^2)
 };
 
 /// \param[in] v_body_m_s       (u, v, w), m/s
@@ -51,7 +51,7 @@ WindAngles<T> ComputeWindAngles(const Vec3<T>& v_body_m_s, bool with_clock_angle
   }
   a.airspeed_m_s = sqrt(v2);  // eq (64)
   const T uw2 = u * u + w * w;
-  a.alpha_rad = (ScalarPart(uw2) < tiny2) ? T(0) : atan2(w, u);  // eq (66)
+  a.alpha_rad = (ScalarPart(uw2) < tiny2) ? T(0) : Atan2(w, u);  // eq (66)
   // beta = asin(v/V), eq (67), written as atan2(v, sqrt(u^2 + w^2)) (same value):
   // asin has an infinite slope at v/V = +-1, which loses digits near +-90 deg and
   // gives 0 * inf = NaN in Jet derivative parts where u = w = 0. On u = w = 0
@@ -59,7 +59,7 @@ WindAngles<T> ComputeWindAngles(const Vec3<T>& v_body_m_s, bool with_clock_angle
   if (ScalarPart(uw2) < tiny2) {
     a.beta_rad = T(ScalarPart(v) >= 0.0 ? M_PI / 2 : -M_PI / 2);
   } else {
-    a.beta_rad = atan2(v, sqrt(uw2));  // eq (67)
+    a.beta_rad = Atan2(v, sqrt(uw2));  // eq (67)
   }
   const T vw2 = v * v + w * w;
   if (ScalarPart(vw2) < tiny2) {
@@ -71,7 +71,7 @@ WindAngles<T> ComputeWindAngles(const Vec3<T>& v_body_m_s, bool with_clock_angle
     const T vw = sqrt(vw2);
     // alpha_T = acos(u/V), eq (68), written as atan2 (same value, well conditioned
     // near 0 and pi where acos loses digits and its derivative is infinite).
-    a.alpha_total_rad = atan2(vw, u);
+    a.alpha_total_rad = Atan2(vw, u);
     a.phi_alpha_total_rad = with_clock_angle ? atan2(v, w) : T(0);  // eq (69)
     a.cos_phi_alpha_total = w / vw;
     a.sin_phi_alpha_total = v / vw;
@@ -109,7 +109,7 @@ WindAngleRates<T> ComputeWindAngleRates(const Vec3<T>& v_body_m_s, const Vec3<T>
   }
   if (ScalarPart(vw2) >= tiny2) {
     r.alpha_total_dot_rad_s = (u * v_dot_dv - du * v2) / (v2 * sqrt(vw2));  // eq (76)
-    r.phi_alpha_total_dot_rad_s = (dv * w - v * dw) / vw2;                // eq (77)
+    r.phi_alpha_total_dot_rad_s = (dv * w - v * dw) / vw2;                  // eq (77)
   }
   return r;
 }
@@ -125,8 +125,8 @@ void AlphaBetaFromTotal(const T& alpha_t, const T& phi_at, T* alpha, T* beta) {
 /// (alpha_T, phi_alphaT) from (alpha, beta). eqs (72)-(73)
 template <typename T>
 void TotalFromAlphaBeta(const T& alpha, const T& beta, T* alpha_t, T* phi_at) {
-  *alpha_t = acos(cos(alpha) * cos(beta));               // eq (72)
-  *phi_at = atan2(sin(beta), sin(alpha) * cos(beta));    // eq (73)
+  *alpha_t = acos(cos(alpha) * cos(beta));             // eq (72)
+  *phi_at = atan2(sin(beta), sin(alpha) * cos(beta));  // eq (73)
 }
 
 /// Body-axis velocity from airspeed and (alpha, beta): u = V cos a cos b,

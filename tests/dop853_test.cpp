@@ -1,11 +1,12 @@
 // DOP853 against analytic solutions: a harmonic oscillator (step solution and the
 // 7th-order dense output between steps) and the order of convergence.
+#include "dynamics/dop853.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <cstdio>
 
-#include "dynamics/dop853.hpp"
 #include "dynamics/propagate.hpp"
 
 namespace aerofit {

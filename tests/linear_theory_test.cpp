@@ -55,14 +55,14 @@ void CheckAgainstTheory(const LinearCase& lc) {
   const double m_d = rho * s_ref * d * d * lc.c_mqa / (8 * iyy);
   const double b = k_n - 2 * m_d - k_a;
   const double c = m_a + m_d * k_n + k_n * k_a;
-  const double lambda_theory = -b / 2;              // 1/m
+  const double lambda_theory = -b / 2;                    // 1/m
   const double omega_theory = std::sqrt(-c - b * b / 4);  // rad/m
 
   // Non-rolling planar motion; alpha stays below 2 deg throughout, so the neglected
   // terms are O(alpha^2) ~ 1e-3 relative.
   const double alpha0 = lc.alpha0_deg * M_PI / 180;
-  auto x0 = testing::InitialState(1000 * std::cos(alpha0), 0, 1000 * std::sin(alpha0), 0, 0, 0,
-                                  0, 0, 0);
+  auto x0 =
+      testing::InitialState(1000 * std::cos(alpha0), 0, 1000 * std::sin(alpha0), 0, 0, 0, 0, 0, 0);
   x0[0] = 0.0;
   dynamics::OutputPlan plan;
   plan.t_end_s = 1.0;
@@ -83,8 +83,7 @@ void CheckAgainstTheory(const LinearCase& lc) {
   // X_P is the distance flown only to O(alpha^2) (the path turns slightly); the
   // same order as the linearisation.
   std::vector<double> alpha;
-  for (const auto& smp : traj.samples)
-    alpha.push_back(std::atan2(smp.x[5], smp.x[3]));
+  for (const auto& smp : traj.samples) alpha.push_back(std::atan2(smp.x[5], smp.x[3]));
   const int n = static_cast<int>(alpha.size());
   Eigen::MatrixXd lhs(n - 2, 2);
   Eigen::VectorXd rhs_vec(n - 2);
@@ -100,9 +99,9 @@ void CheckAgainstTheory(const LinearCase& lc) {
 
   std::printf("lambda theory %.6g measured %.6g 1/m; omega theory %.6g measured %.6g rad/m\n",
               lambda_theory, lambda_meas, omega_theory, omega_meas);
-  SCOPED_TRACE(::testing::Message() << "lambda theory " << lambda_theory << " measured "
-                                    << lambda_meas << "; omega theory " << omega_theory
-                                    << " measured " << omega_meas);
+  SCOPED_TRACE(::testing::Message()
+               << "lambda theory " << lambda_theory << " measured " << lambda_meas
+               << "; omega theory " << omega_theory << " measured " << omega_meas);
   // 1 % as the issue asks; the linearisation error is ~1e-3.
   EXPECT_NEAR(omega_meas, omega_theory, 0.01 * omega_theory);
   EXPECT_NEAR(lambda_meas, lambda_theory, 0.01 * std::abs(lambda_theory));

@@ -86,9 +86,9 @@ double Median(std::vector<double> v) {
 }
 
 struct Tolerance {
-  double angle_base_deg;     // reference spread
-  double rate_base_deg_s;    // reference spread
-  double rate_relative;      // damping differences (case 03)
+  double angle_base_deg;   // reference spread
+  double rate_base_deg_s;  // reference spread
+  double rate_relative;    // damping differences (case 03)
 };
 
 void CompareWithReference(const std::string& case_dir, const std::string& nesc_folder,
@@ -127,8 +127,8 @@ void CompareWithReference(const std::string& case_dir, const std::string& nesc_f
 
     const auto e = dynamics::EulerFromBodyToPlanet<double>(
         dynamics::BodyToPlanet<double, dynamics::kQuaternionStateSize>(smp.x));
-    const double ours[6] = {e.psi_rad / kDeg,     e.theta_rad / kDeg,   e.phi_rad / kDeg,
-                            smp.x[6] / kDeg, smp.x[7] / kDeg, smp.x[8] / kDeg};
+    const double ours[6] = {e.psi_rad / kDeg, e.theta_rad / kDeg, e.phi_rad / kDeg,
+                            smp.x[6] / kDeg,  smp.x[7] / kDeg,    smp.x[8] / kDeg};
     const double delta_deg = kEarthRate_rad_s * smp.t_s / kDeg;
     const double cth = std::cos(ref[1] * kDeg), tth = std::abs(std::tan(ref[1] * kDeg));
     const double angle_tol[3] = {delta_deg * tth + tol.angle_base_deg,
@@ -144,8 +144,8 @@ void CompareWithReference(const std::string& case_dir, const std::string& nesc_f
       const double rate_tol = tol.rate_base_deg_s + tol.rate_relative * std::abs(ref[k]);
       const double diff = std::abs(ours[k] - ref[k]);
       worst_rate_margin = std::max(worst_rate_margin, diff / rate_tol);
-      EXPECT_LE(diff, rate_tol) << "rate " << k - 3 << " at t = " << smp.t_s << ": ours "
-                                << ours[k] << " reference median " << ref[k];
+      EXPECT_LE(diff, rate_tol) << "rate " << k - 3 << " at t = " << smp.t_s << ": ours " << ours[k]
+                                << " reference median " << ref[k];
     }
     ++compared;
   }

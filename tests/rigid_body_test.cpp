@@ -33,8 +33,7 @@ TEST(RigidBody, TorqueFreeConservesMomentumAndEnergy) {
   QuaternionState<double> x0 = testing::InitialState(10, 0, 0, 2.0, 7.0, 1.0, 0.3, -0.2, 0.5);
   const Eigen::Vector3d w0 = x0.segment<3>(6);
   const double energy0 = 0.5 * w0.dot(model.body.inertia * w0);
-  const Eigen::Vector3d h0 =
-      dynamics::BodyToPlanet<double, 13>(x0) * (model.body.inertia * w0);
+  const Eigen::Vector3d h0 = dynamics::BodyToPlanet<double, 13>(x0) * (model.body.inertia * w0);
   // About 100 periods of the fastest rotation (|Omega| ~ 7.4 rad/s -> T ~ 0.85 s).
   const double t_end = 100 * 2 * M_PI / w0.norm();
   dynamics::RungeKuttaSettings s;

@@ -24,7 +24,7 @@ inline VehicleModel<double> TorqueFreeBody() {
   m.body = dynamics::RigidBody(p);
   m.gravity.g_m_s2 = 0.0;
   m.atmosphere = dynamics::Atmosphere::Constant(1e-30, 340.0);  // effectively vacuum
-  m.aero.static_model = dynamics::StaticModel::kBodyAxes;        // all coefficients zero
+  m.aero.static_model = dynamics::StaticModel::kBodyAxes;       // all coefficients zero
   return m;
 }
 
@@ -60,8 +60,8 @@ inline VehicleModel<double> CapsuleModel() {
 
 /// A 13-state initial condition.
 inline dynamics::QuaternionState<double> InitialState(double u, double v, double w, double p,
-                                                      double q, double r, double psi,
-                                                      double theta, double phi) {
+                                                      double q, double r, double psi, double theta,
+                                                      double phi) {
   dynamics::QuaternionState<double> x;
   x.setZero();
   x[2] = -1000.0;

@@ -45,6 +45,6 @@ output:
 settings:
   attitude: quaternion
   formulation: exact
-  integrator: dopri5
+  integrator: dop853           # 8th order: the cheapest at this accuracy over ~26 cycles
   relative_tolerance: 1.0e-10
-  absolute_tolerance: 1.0e-12
+  absolute_tolerance: 1.0e-13
