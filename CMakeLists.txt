@@ -26,6 +26,7 @@ find_package(CLI11 REQUIRED)
 
 add_subdirectory(dynamics)
 add_subdirectory(data)
+add_subdirectory(estimation)
 add_subdirectory(app)
 
 if(AEROFIT_BUILD_TESTS)

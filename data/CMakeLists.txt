@@ -1,7 +1,7 @@
 # aerofit::data — the formats at the boundary: case files, aero databases, CSV tables,
-# trajectory output. Every reader reports bad input as one InputError line
-# (FILE:LINE: KEY: message); docs/case-format.md and docs/aero-database.md describe
-# the formats.
+# range data, fit cases, trajectory output. Every reader reports bad input as one
+# InputError line (FILE:LINE: KEY: message); docs/case-format.md,
+# docs/aero-database.md, docs/range-data.md and docs/fit-case.md describe the formats.
 add_library(aerofit_data
   aero_database_io.cpp
   atomic_file.cpp
@@ -11,9 +11,13 @@ add_library(aerofit_data
   case_vehicle.cpp
   csv_table.cpp
   curve_io.cpp
+  fit_case.cpp
+  fit_case_free.cpp
+  fit_case_shots.cpp
   input_error.cpp
   key_suggestion.cpp
   numbers.cpp
+  range_data.cpp
   settings_names.cpp
   text_file.cpp
   trajectory_writer.cpp

@@ -4,7 +4,7 @@ include(GoogleTest)
 function(aerofit_test name)
   cmake_parse_arguments(T "" "LABEL" "" ${ARGN})
   add_executable(${name} ${T_UNPARSED_ARGUMENTS})
-  target_link_libraries(${name} PRIVATE aerofit::dynamics aerofit::data Ceres::ceres
+  target_link_libraries(${name} PRIVATE aerofit::dynamics aerofit::data aerofit::estimation Ceres::ceres
                         GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE
     AEROFIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

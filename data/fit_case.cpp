@@ -1,0 +1,186 @@
+#include "data/fit_case.hpp"
+
+#include <cctype>
+
+#include "data/case_sections.hpp"
+#include "data/fit_case_sections.hpp"
+#include "data/input_error.hpp"
+#include "data/numbers.hpp"
+#include "data/settings_names.hpp"
+#include "data/text_file.hpp"
+
+namespace aerofit::data {
+namespace {
+
+// The centre of mass of the case and of the database must agree to this, m (as in
+// ReadCase).
+constexpr double kCentreOfMassTolerance_m = 1e-9;
+// Loss scale when the case gives none, in sigmas.
+constexpr double kDefaultLossScale = 3.0;
+// More than this is a typing mistake.
+constexpr long kMaxIterations = 1'000'000;
+constexpr long kMaxGuessStations = 1000;
+// Per shot, the initial state's free parameters on the manifold.
+constexpr int kStateParametersPerShot = 12;
+
+bool IsSafeName(const std::string& s) {
+  if (s.empty() || s.front() == '.') return false;
+  for (const char c : s)
+    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.'))
+      return false;
+  return true;
+}
+
+std::string VectorText(const Eigen::Vector3d& v) {
+  std::string s = "(";  // appended piece by piece: GCC 12 warns falsely on a + chain
+  for (int i = 0; i < 3; ++i) {
+    s.append(FormatExact(v[i]));
+    s.append(i < 2 ? ", " : ")");
+  }
+  return s;
+}
+
+std::vector<std::string> Concat(std::initializer_list<std::vector<std::string>> lists) {
+  std::vector<std::string> all;
+  for (const auto& l : lists) all.insert(all.end(), l.begin(), l.end());
+  return all;
+}
+
+void ReadSigmas(const YamlMap& root, FitCase* c) {
+  c->sigmas_nominal = root.Bool("sigmas_nominal", true);
+  const std::optional<YamlMap> m = root.OptionalMap("sigmas");
+  if (!m) return;
+  m->CheckKeys(Concat({{"position_m"}, AngleKeys("phi"), AngleKeys("theta"), AngleKeys("psi")}));
+  if (m->Has("position_m")) {
+    c->default_sigma[0] = m->Number("position_m");
+    if (!(c->default_sigma[0] > 0.0)) m->Fail("position_m", "must be positive");
+  }
+  const char* const angles[] = {"phi", "theta", "psi"};
+  for (int k = 0; k < 3; ++k) {
+    const std::optional<double> v = m->OptionalAngleRad(angles[k]);
+    if (!v) continue;
+    if (!(*v > 0.0))
+      m->Fail(std::string(angles[k]) + (m->Has(std::string(angles[k]) + "_deg") ? "_deg" : "_rad"),
+              "must be positive");
+    c->default_sigma[k + 1] = *v;
+  }
+}
+
+void ReadLoss(const YamlMap& root, FitCase* c) {
+  c->loss = "none";
+  c->loss_scale = 0.0;
+  const std::optional<YamlMap> m = root.OptionalMap("loss");
+  if (!m) return;
+  m->CheckKeys({"type", "scale"});
+  c->loss =
+      m->Choice<std::string>("type", {{"none", "none"}, {"huber", "huber"}, {"cauchy", "cauchy"}});
+  if (c->loss == "none") {
+    if (m->Has("scale")) m->Fail("scale", "loss type none has no scale");
+    return;
+  }
+  c->loss_scale = m->NumberOr("scale", kDefaultLossScale);
+  if (!(c->loss_scale > 0.0)) m->Fail("scale", "must be positive (in units of sigma)");
+}
+
+void ReadFitSettings(const YamlMap& m, FitSettings* s) {
+  m.CheckKeys({"integrator", "relative_tolerance", "absolute_tolerance", "fixed_step_s",
+               "max_step_s", "max_steps", "max_iterations", "function_tolerance",
+               "gradient_tolerance", "parameter_tolerance", "attitude_initial_guess_stations"});
+  dynamics::SimulationSettings& sim = s->simulation;
+  if (m.Has("integrator")) {
+    sim.integrator = m.Choice("integrator", IntegratorNames());
+    if (sim.integrator == dynamics::IntegratorKind::kIdas)
+      m.Fail("integrator",
+             "idas integrates the implicit formulation, which a fit does not use; use dop853, "
+             "dopri5, rk4, cvodes_bdf or cvodes_adams");
+  }
+  auto positive = [&](const char* key, double* value) {
+    *value = m.NumberOr(key, *value);
+    if (!(*value > 0.0)) m.Fail(key, "must be positive");
+  };
+  auto non_negative = [&](const char* key, double* value) {
+    *value = m.NumberOr(key, *value);
+    if (*value < 0.0) m.Fail(key, "must not be negative");
+  };
+  positive("relative_tolerance", &sim.relative_tolerance);
+  non_negative("absolute_tolerance", &sim.absolute_tolerance);
+  positive("fixed_step_s", &sim.fixed_step_s);
+  positive("max_step_s", &sim.max_step_s);
+  sim.max_steps = m.Integer("max_steps", sim.max_steps);
+  if (sim.max_steps <= 0) m.Fail("max_steps", "must be positive");
+  std::string error;
+  if (!sim.IsValid(&error)) throw InputError(m.file(), m.line(), m.path(), error);
+
+  const long iterations = m.Integer("max_iterations", s->max_iterations);
+  if (iterations <= 0 || iterations > kMaxIterations)
+    m.Fail("max_iterations", "must be from 1 to " + std::to_string(kMaxIterations));
+  s->max_iterations = static_cast<int>(iterations);
+  non_negative("function_tolerance", &s->function_tolerance);
+  non_negative("gradient_tolerance", &s->gradient_tolerance);
+  non_negative("parameter_tolerance", &s->parameter_tolerance);
+  const long guess =
+      m.Integer("attitude_initial_guess_stations", s->attitude_initial_guess_stations);
+  if (guess < 2 || guess > kMaxGuessStations)
+    m.Fail("attitude_initial_guess_stations",
+           "must be from 2 to " + std::to_string(kMaxGuessStations));
+  s->attitude_initial_guess_stations = static_cast<int>(guess);
+}
+
+// More measured values than parameters, over the whole fit.
+void CheckDegreesOfFreedom(const YamlMap& root, const FitCase& c) {
+  long terms = 0, measured = 0;
+  for (const FreeCoefficientSpec& f : c.free) terms += static_cast<long>(f.terms.size());
+  for (const FitShot& s : c.shots)
+    for (const RangeStation& st : s.data.stations)
+      for (bool p : st.present) measured += p ? 1 : 0;
+  const long parameters = terms + kStateParametersPerShot * static_cast<long>(c.shots.size());
+  if (measured <= parameters)
+    root.Fail(root.Has("free") ? "free" : "shots",
+              "the fit has " + std::to_string(parameters) + " parameters (" +
+                  std::to_string(terms) + " free coefficient terms and " +
+                  std::to_string(kStateParametersPerShot) + " per shot for its initial state) " +
+                  "but the shots hold only " + std::to_string(measured) +
+                  " measured values; it needs more values than parameters");
+}
+
+}  // namespace
+
+FitCase ReadFitCase(const std::string& path) {
+  const YamlMap root(path, LoadYamlFile(path), "", 1);
+  root.CheckKeys({"name", "description", "vehicle", "environment", "aero", "free",
+                  "tie_yaw_to_pitch", "sigmas", "sigmas_nominal", "loss", "settings", "shots"});
+  FitCase c;
+  c.path = path;
+  c.name = root.String("name");
+  if (!IsSafeName(c.name))
+    root.Fail("name", "use letters, digits, '_', '-' and '.' only (it names the output folder)");
+  c.description = root.OptionalString("description").value_or("");
+
+  const YamlMap vehicle = root.Map("vehicle");
+  case_sections::ReadVehicle(vehicle, &c.model);
+  case_sections::ReadEnvironment(root.Map("environment"), &c.model);
+
+  c.aero_database_path = ResolveRelativeTo(path, root.String("aero"));
+  AeroDatabaseFile aero = ReadAeroDatabaseFile(c.aero_database_path);
+  c.model.aero = std::move(aero.database);
+  c.aero_metadata = std::move(aero.metadata);
+  const Eigen::Vector3d& db_cm = c.aero_metadata.centre_of_mass_m;
+  if ((c.model.r_cm_m - db_cm).cwiseAbs().maxCoeff() > kCentreOfMassTolerance_m)
+    vehicle.Fail("centre_of_mass_m",
+                 VectorText(c.model.r_cm_m) + " m differs from the centre of mass " +
+                     VectorText(db_cm) + " m of the aero database " + c.aero_database_path +
+                     "; dynamic coefficients cannot be moved to another centre of mass");
+
+  fit_case_sections::ReadFree(root, &c);
+  ReadSigmas(root, &c);
+  ReadLoss(root, &c);
+  const std::optional<YamlMap> settings = root.OptionalMap("settings");
+  ReadFitSettings(settings ? *settings : YamlMap(path, YAML::Node(), "settings", 0), &c.settings);
+  std::string error;
+  if (!c.model.IsValid(&error)) throw InputError(path, 0, "", error);  // a safety net
+  fit_case_sections::ReadShots(root, &c);
+  CheckDegreesOfFreedom(root, c);
+  return c;
+}
+
+}  // namespace aerofit::data

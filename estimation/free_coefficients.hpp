@@ -1,0 +1,111 @@
+// Which aero coefficients a fit frees: a curve of the database and the indices of
+// its polynomial coefficients (or table nodes). Shared by all shots of a multiple fit.
+#pragma once
+
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "dynamics/aero_database.hpp"
+
+namespace aerofit::estimation {
+
+enum class CurveId {
+  kCA,
+  kCY,
+  kCN,
+  kCl,
+  kCm,
+  kCn,  // body-axis static
+  kCAT,
+  kCNT,
+  kCl0T,
+  kCm0T,  // axisymmetric static
+  kClp,
+  kCmqPlusAlphaDot,
+  kCnrMinusBetaDot,
+  kCmq,
+  kCnr  // dynamic
+};
+
+/// The database key of a curve (as in docs/aero-database.md), e.g. "C_m0_T".
+const char* CurveKey(CurveId id);
+/// The curve of that id; null for an unknown key.
+bool CurveIdFromKey(const std::string& key, CurveId* id);
+
+template <typename T>
+dynamics::Curve<T>& CurveOf(dynamics::AeroDatabase<T>& db, CurveId id) {
+  switch (id) {
+    case CurveId::kCA:
+      return db.c_a;
+    case CurveId::kCY:
+      return db.c_y;
+    case CurveId::kCN:
+      return db.c_n_force;
+    case CurveId::kCl:
+      return db.c_l;
+    case CurveId::kCm:
+      return db.c_m;
+    case CurveId::kCn:
+      return db.c_n;
+    case CurveId::kCAT:
+      return db.c_a_t;
+    case CurveId::kCNT:
+      return db.c_n_t;
+    case CurveId::kCl0T:
+      return db.c_l0_t;
+    case CurveId::kCm0T:
+      return db.c_m0_t;
+    case CurveId::kClp:
+      return db.c_lp;
+    case CurveId::kCmqPlusAlphaDot:
+      return db.c_m_q_plus_alpha_dot;
+    case CurveId::kCnrMinusBetaDot:
+      return db.c_n_r_minus_beta_dot;
+    case CurveId::kCmq:
+      return db.c_mq;
+    case CurveId::kCnr:
+      return db.c_nr;
+  }
+  return db.c_a;
+}
+
+template <typename T>
+const dynamics::Curve<T>& CurveOf(const dynamics::AeroDatabase<T>& db, CurveId id) {
+  return CurveOf(const_cast<dynamics::AeroDatabase<T>&>(db), id);
+}
+
+/// The values a term index addresses: polynomial/constant coefficients, or table nodes.
+template <typename T>
+std::vector<T>& TermsOf(dynamics::Curve<T>& c) {
+  using Form = typename dynamics::Curve<T>::Form;
+  return (c.form == Form::kConstant || c.form == Form::kPolynomial) ? c.coefficients : c.values;
+}
+
+struct FreeCoefficient {
+  CurveId curve;
+  std::vector<int> terms;
+  std::vector<double> initial;       // starting values, one per term
+  std::vector<double> lower, upper;  // bounds (-inf, +inf when absent)
+
+  std::string Name(std::size_t k) const;  // e.g. "C_m0_T[1]"
+};
+
+/// Writes a parameter block's values into the database (double or Jet).
+template <typename T>
+void ApplyFreeCoefficient(const FreeCoefficient& f, const T* values,
+                          dynamics::AeroDatabase<T>* db) {
+  std::vector<T>& terms = TermsOf(CurveOf(*db, f.curve));
+  for (std::size_t k = 0; k < f.terms.size(); ++k) terms[f.terms[k]] = values[k];
+}
+
+/// For an axisymmetric body: C_n(r - beta_dot)(beta) is C_m(q + alpha_dot)(alpha)
+/// with the argument changed from alpha to beta.
+template <typename T>
+void TieYawToPitch(dynamics::AeroDatabase<T>* db) {
+  db->c_n_r_minus_beta_dot = db->c_m_q_plus_alpha_dot;
+  if (db->c_n_r_minus_beta_dot.argument == dynamics::CurveArgument::kAlpha)
+    db->c_n_r_minus_beta_dot.argument = dynamics::CurveArgument::kBeta;
+}
+
+}  // namespace aerofit::estimation

@@ -1,0 +1,63 @@
+#include "estimation/initial_state.hpp"
+
+#include <Eigen/Dense>
+#include <cmath>
+
+namespace aerofit::estimation {
+
+namespace {
+
+// Value and slope at tau = 0 of the least-squares quadratic (linear with 2 points,
+// constant with 1) through (tau_k, y_k) for the stations where the channel is
+// present. Angles are unwrapped first.
+bool FitValueAndSlope(const ShotMeasurements& shot, int stations, int channel, double* value,
+                      double* slope) {
+  std::vector<double> tau, y;
+  const double t0 = shot.stations[0].t_s;
+  for (int k = 0;
+       k < static_cast<int>(shot.stations.size()) && static_cast<int>(tau.size()) < stations; ++k) {
+    const auto& s = shot.stations[k];
+    if (!s.present[channel]) continue;
+    double v = s.value[channel];
+    if (channel >= kPhi && !y.empty()) v = y.back() + std::remainder(v - y.back(), 2 * M_PI);
+    tau.push_back(s.t_s - t0);
+    y.push_back(v);
+  }
+  if (y.empty()) return false;
+  const int n = static_cast<int>(y.size());
+  const int order = std::min(2, n - 1);
+  Eigen::MatrixXd a(n, order + 1);
+  Eigen::VectorXd b(n);
+  for (int k = 0; k < n; ++k) {
+    for (int j = 0; j <= order; ++j) a(k, j) = std::pow(tau[k], j);
+    b[k] = y[k];
+  }
+  const Eigen::VectorXd c = a.colPivHouseholderQr().solve(b);
+  *value = c[0];
+  *slope = order >= 1 ? c[1] : 0.0;
+  return true;
+}
+
+}  // namespace
+
+dynamics::QuaternionState<double> InitialStateFromData(const ShotMeasurements& shot, int stations) {
+  double pos[3] = {0, 0, 0}, vel[3] = {0, 0, 0};
+  for (int c = 0; c < 3; ++c) FitValueAndSlope(shot, stations, c, &pos[c], &vel[c]);
+  double ang[3] = {0, 0, 0}, rate[3] = {0, 0, 0};  // phi, theta, psi and their rates
+  for (int c = 0; c < 3; ++c)
+    if (!FitValueAndSlope(shot, stations, kPhi + c, &ang[c], &rate[c])) ang[c] = rate[c] = 0;
+  const double phi = ang[0], theta = ang[1], psi = ang[2];
+  const double dphi = rate[0], dtheta = rate[1], dpsi = rate[2];
+  const Eigen::Matrix3d t_bp = dynamics::BodyToPlanetFromEuler<double>(psi, theta, phi);
+  const Eigen::Vector3d v_body = t_bp.transpose() * Eigen::Vector3d(vel[0], vel[1], vel[2]);
+  // Inverse of eqs (19)-(21).
+  const double p = dphi - dpsi * std::sin(theta);
+  const double q = dtheta * std::cos(phi) + dpsi * std::cos(theta) * std::sin(phi);
+  const double r = -dtheta * std::sin(phi) + dpsi * std::cos(theta) * std::cos(phi);
+  dynamics::QuaternionState<double> x;
+  x << pos[0], pos[1], pos[2], v_body[0], v_body[1], v_body[2], p, q, r, 0, 0, 0, 1;
+  x.segment<4>(dynamics::kAttitudeIndex) = dynamics::QuaternionFromBodyToPlanet<double>(t_bp);
+  return x;
+}
+
+}  // namespace aerofit::estimation

@@ -1,0 +1,112 @@
+// The ballistic-range multiple fit: aero coefficients shared by all shots, each
+// shot's initial state its own, fitted by Levenberg-Marquardt (Ceres) to positions
+// and attitudes at the stations, with a 1-sigma covariance that says which
+// parameters the data cannot determine.
+#pragma once
+
+#include <Eigen/Core>
+#include <array>
+#include <string>
+#include <vector>
+
+#include "dynamics/aero_database.hpp"
+#include "dynamics/runge_kutta.hpp"
+#include "estimation/free_coefficients.hpp"
+#include "estimation/measurements.hpp"
+
+namespace aerofit::estimation {
+
+enum class LossKind { kNone, kHuber, kCauchy };
+
+struct FitOptions {
+  LossKind loss = LossKind::kNone;
+  double loss_scale = 3.0;     // in units of sigma
+  bool sigmas_nominal = true;  // scale the covariance by the reduced chi-square
+  bool tie_yaw_to_pitch = false;
+  /// Integration of each shot. max_steps is kept small: a trial step of the
+  /// optimiser far from the data (huge rates) would otherwise integrate for minutes;
+  /// past the limit the evaluation fails and Ceres shortens its step.
+  dynamics::RungeKuttaSettings integration = [] {
+    dynamics::RungeKuttaSettings s;
+    s.relative_tolerance = 1e-10;
+    s.absolute_tolerance = 1e-13;
+    s.max_steps = 20000;
+    return s;
+  }();
+  int max_iterations = 50;
+  double function_tolerance = 1e-12;
+  double gradient_tolerance = 1e-12;
+  double parameter_tolerance = 1e-12;
+  /// Continuation over the arc: the fraction of each shot's stations fitted in
+  /// successive stages. The first stage fits the initial states only (aero held at
+  /// its guess), later stages everything. Short arcs first make the fit converge
+  /// from coefficient guesses far off, where fitting all stations at once would lock
+  /// onto a wrong phase of the pitching motion.
+  std::vector<double> arc_fractions = {0.06, 0.15, 0.3, 0.6, 1.0};
+  int initial_guess_stations = 3;
+  double outlier_threshold_sigma = 5.0;  // |residual| / sigma above which a station is listed
+  bool progress = false;                 // one line per iteration on stdout
+};
+
+struct ParameterEstimate {
+  std::string name;  // "C_m0_T[1]", "shot 2 u_m_s"
+  double value = 0.0;
+  double sigma = 0.0;  // 1-sigma (scaled if sigmas are nominal); NaN if undetermined
+  bool determined = true;
+};
+
+struct ShotStatistics {
+  std::string id;
+  int stations_used = 0;
+  std::array<int, kChannels> count{};
+  std::array<double, kChannels> rms{};      // m or rad
+  std::array<double, kChannels> max_abs{};  // m or rad
+};
+
+struct ResidualRow {
+  std::string shot;
+  int station, line, channel;
+  double t_s, measured, simulated, residual, sigma;  // residual = measured - simulated
+  bool present;
+};
+
+struct Outlier {
+  std::string shot;
+  int station, line, channel;
+  double normalized_residual;
+};
+
+struct FitResult {
+  bool converged = false;
+  bool usable = false;                      // converged and the covariance computed
+  std::string termination;                  // Ceres' termination message
+  int iterations = 0;                       // over all stages
+  double initial_cost = 0, final_cost = 0;  // Ceres cost (with the loss) of the last stage
+  double chi_square = 0;                    // sum of squared normalised residuals, no loss
+  int measurements = 0, parameters = 0, dof = 0;
+  double reduced_chi_square = 0;
+  bool sigmas_scaled = false;  // the covariance was scaled by the reduced chi-square
+  double wall_time_s = 0, residual_time_s = 0, jacobian_time_s = 0, linear_solver_time_s = 0;
+  int residual_evaluations = 0, jacobian_evaluations = 0;
+
+  dynamics::AeroDatabase<double> database;  // the starting database with the fit applied
+  std::vector<FreeCoefficient> free;        // as fitted (initial = fitted values)
+  std::vector<ParameterEstimate> aero;      // one per free term, in block order
+  Eigen::MatrixXd aero_correlation;         // aero x aero
+  std::vector<std::string> undetermined;    // names of parameters the data cannot see
+  std::vector<std::string> shot_ids;
+  std::vector<double> t0_s;
+  std::vector<Eigen::Matrix<double, 13, 1>> initial_states;  // fitted, at t0
+  std::vector<std::vector<ParameterEstimate>> states;        // per shot, 12 tangent params
+  std::vector<ShotStatistics> shots;
+  std::vector<ResidualRow> residuals;
+  std::vector<Outlier> outliers;
+};
+
+/// Fits. `start` is the starting database; the free terms' values in it are
+/// replaced by FreeCoefficient::initial before the fit.
+FitResult FitRange(const std::vector<ShotMeasurements>& shots,
+                   const dynamics::AeroDatabase<double>& start,
+                   const std::vector<FreeCoefficient>& free, const FitOptions& options);
+
+}  // namespace aerofit::estimation

@@ -1,0 +1,113 @@
+// The residual block of one range shot (a Ceres functor, as in Ceres' examples/):
+// integrate the 6-DOF model from the shot's first station through every measured
+// station time and return (measured - simulated) / sigma per channel and station.
+//
+// Parameter blocks: [0] the shot's state at its first station (dim 13: X_P, Y_P,
+// Z_P, u, v, w, p, q, r, e1..e4, see dynamics/state.hpp; the Euler parameters live
+// on a quaternion manifold), [1..] one block per free aero coefficient (shared by
+// all shots: the multiple fit). Missing channels give a zero residual, so the
+// residual count is fixed per shot.
+#pragma once
+
+#include <ceres/ceres.h>
+
+#include <cmath>
+#include <vector>
+
+#include "dynamics/dop853.hpp"
+#include "dynamics/equations_of_motion.hpp"
+#include "dynamics/propagate.hpp"
+#include "estimation/free_coefficients.hpp"
+#include "estimation/measurements.hpp"
+
+namespace aerofit::estimation {
+
+/// Jet width of the dynamic autodiff: one pass for up to 24 parameters per shot
+/// (13 state + 11 aero).
+inline constexpr int kResidualStride = 24;
+
+template <typename T>
+struct ModelRhs {
+  const dynamics::VehicleModel<T>* model;
+  bool operator()(double, const dynamics::QuaternionState<T>& x,
+                  dynamics::QuaternionState<T>* xdot) const {
+    return dynamics::EvaluateRhs<T, dynamics::kQuaternionStateSize>(*model, x, xdot);
+  }
+};
+
+struct ShotResidual {
+  const ShotMeasurements* shot;
+  const std::vector<FreeCoefficient>* free;
+  bool tie_yaw_to_pitch;
+  dynamics::RungeKuttaSettings integration;
+  int last_station;  // the arc fitted: stations [0, last_station]
+
+  int NumResiduals() const { return (last_station + 1) * kChannels; }
+
+  /// Simulated states at the stations [0, last_station], in T.
+  template <typename T>
+  bool Simulate(T const* const* p, std::vector<dynamics::QuaternionState<T>>* states) const {
+    dynamics::VehicleModel<T> model = shot->model.template cast<T>();
+    for (std::size_t b = 0; b < free->size(); ++b)
+      ApplyFreeCoefficient((*free)[b], p[1 + b], &model.aero);
+    if (tie_yaw_to_pitch) TieYawToPitch(&model.aero);
+
+    dynamics::QuaternionState<T> x0;
+    for (int i = 0; i < dynamics::kQuaternionStateSize; ++i) x0[i] = p[0][i];
+    const double t0 = shot->stations[0].t_s;
+    dynamics::OutputPlan plan;
+    plan.stop_at_ground = false;
+    plan.t_end_s = shot->stations[last_station].t_s;
+    for (int k = 0; k <= last_station; ++k) plan.times_s.push_back(shot->stations[k].t_s);
+    ModelRhs<T> rhs{&model};
+    dynamics::Dop853<T, dynamics::kQuaternionStateSize, ModelRhs<T>> stepper(rhs, integration);
+    const auto traj = dynamics::Propagate<T, dynamics::kQuaternionStateSize>(stepper, t0, x0, plan);
+    if (traj.status != dynamics::IntegrationStatus::kOk) return false;
+    states->clear();
+    for (const auto& s : traj.samples)
+      if (s.kind == dynamics::SampleKind::kTime) states->push_back(s.x);
+    return static_cast<int>(states->size()) == last_station + 1;
+  }
+
+  template <typename T>
+  bool operator()(T const* const* p, T* residual) const {
+    std::vector<dynamics::QuaternionState<T>> states;
+    if (!Simulate(p, &states)) return false;
+    for (int k = 0; k <= last_station; ++k) {
+      const StationMeasurement& m = shot->stations[k];
+      const dynamics::QuaternionState<T>& x = states[k];
+      const auto e = dynamics::EulerFromBodyToPlanet<T>(
+          dynamics::BodyToPlanet<T, dynamics::kQuaternionStateSize>(x));
+      const T sim[kChannels] = {x[0], x[1], x[2], e.phi_rad, e.theta_rad, e.psi_rad};
+      for (int c = 0; c < kChannels; ++c) {
+        T& r = residual[k * kChannels + c];
+        if (!m.present[c]) {
+          r = T(0);
+          continue;
+        }
+        T d = T(m.value[c]) - sim[c];
+        if (c >= kPhi) {  // angle differences wrapped to (-pi, pi]
+          const double turns = std::round(dynamics::ScalarPart(d) / (2 * M_PI));
+          d -= T(turns * 2 * M_PI);
+        }
+        r = d / T(m.sigma[c]);
+      }
+    }
+    return true;
+  }
+
+  static ceres::CostFunction* Create(const ShotMeasurements* shot,
+                                     const std::vector<FreeCoefficient>* free,
+                                     bool tie_yaw_to_pitch,
+                                     const dynamics::RungeKuttaSettings& integration,
+                                     int last_station) {
+    auto* functor = new ShotResidual{shot, free, tie_yaw_to_pitch, integration, last_station};
+    auto* cost = new ceres::DynamicAutoDiffCostFunction<ShotResidual, kResidualStride>(functor);
+    cost->AddParameterBlock(dynamics::kQuaternionStateSize);
+    for (const auto& f : *free) cost->AddParameterBlock(static_cast<int>(f.terms.size()));
+    cost->SetNumResiduals(functor->NumResiduals());
+    return cost;
+  }
+};
+
+}  // namespace aerofit::estimation
