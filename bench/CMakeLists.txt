@@ -10,3 +10,7 @@ endfunction()
 
 aerofit_bench(rhs_bench rhs_bench.cpp)
 aerofit_bench(shot_bench shot_bench.cpp)
+
+# The 5-shot capsule multiple fit (a timed command).
+add_executable(fit_bench fit_bench.cpp)
+target_link_libraries(fit_bench PRIVATE aerofit::estimation aerofit::dynamics Ceres::ceres)

@@ -29,7 +29,7 @@ FlowState<T> MakeFlowState(const Vec3<T>& v_body_m_s, const T& rho, const T& a,
   f.density_kg_m3 = rho;
   f.speed_of_sound_m_s = a;
   f.mach = f.angles.airspeed_m_s / a;
-  f.dynamic_pressure_pa = T(0.5) * rho * f.angles.airspeed_m_s * f.angles.airspeed_m_s;
+  f.dynamic_pressure_pa = 0.5 * rho * f.angles.airspeed_m_s * f.angles.airspeed_m_s;
   f.point = {f.angles.alpha_rad, f.angles.beta_rad, f.angles.alpha_total_rad, f.mach};
   return f;
 }
@@ -78,7 +78,7 @@ StaticCoefficients<T> ComputeStaticCoefficients(const AeroDatabase<T>& db, const
 template <typename T>
 Vec3<T> AeroForceBody(const AeroDatabase<T>& db, const FlowState<T>& f,
                       const StaticCoefficients<T>& s) {
-  const T qs = f.dynamic_pressure_pa * T(db.reference_area_m2);
+  const T qs = f.dynamic_pressure_pa * db.reference_area_m2;
   return Vec3<T>(-qs * s.c_a, qs * s.c_y, -qs * s.c_n_force);
 }
 
@@ -94,25 +94,25 @@ Vec3<T> AeroMomentBody(const AeroDatabase<T>& db, const FlowState<T>& f,
   const T& q = omega_body_rad_s[1];
   const T& r = omega_body_rad_s[2];
   const double area = db.reference_area_m2;
-  const T qs = f.dynamic_pressure_pa * T(area);
+  const T qs = f.dynamic_pressure_pa * area;
   // Static moments: the axisymmetric model's coefficients are normalised by D
   // (eqs 85-87); the body-axis model's by each axis' length.
   const bool axi = db.static_model == StaticModel::kAxisymmetric;
   const double d = db.reference_length_m;
   const double l_roll = db.roll_length_m, l_pitch = db.pitch_length_m, l_yaw = db.yaw_length_m;
-  Vec3<T> m(qs * T(axi ? d : l_roll) * s.c_l, qs * T(axi ? d : l_pitch) * s.c_m,
-            qs * T(axi ? d : l_yaw) * s.c_n);
+  Vec3<T> m(qs * (axi ? d : l_roll) * s.c_l, qs * (axi ? d : l_pitch) * s.c_m,
+            qs * (axi ? d : l_yaw) * s.c_n);
   // Dynamic terms: (rho V / 2) S l^2 / k times coefficient times rate.
-  const T half_rho_v = T(0.5) * f.density_kg_m3 * f.angles.airspeed_m_s;
+  const T half_rho_v = 0.5 * f.density_kg_m3 * f.angles.airspeed_m_s;
   const double k = db.RateDivisor();
-  const T g_roll = half_rho_v * T(area * l_roll * l_roll / k);
-  const T g_pitch = half_rho_v * T(area * l_pitch * l_pitch / k);
-  const T g_yaw = half_rho_v * T(area * l_yaw * l_yaw / k);
+  const T g_roll = half_rho_v * (area * l_roll * l_roll / k);
+  const T g_pitch = half_rho_v * (area * l_pitch * l_pitch / k);
+  const T g_yaw = half_rho_v * (area * l_yaw * l_yaw / k);
   if (!db.c_lp.IsZero()) m[0] += g_roll * db.c_lp.Evaluate(f.point) * p;  // eq (61)
   if (!db.c_m_q_plus_alpha_dot.IsZero())                                  // eq (62)
-    m[1] += g_pitch * db.c_m_q_plus_alpha_dot.Evaluate(f.point) * (q + alpha_dot_rad_s) / T(2);
+    m[1] += g_pitch * db.c_m_q_plus_alpha_dot.Evaluate(f.point) * ((q + alpha_dot_rad_s) * 0.5);
   if (!db.c_n_r_minus_beta_dot.IsZero())  // eq (63), corrected
-    m[2] += g_yaw * db.c_n_r_minus_beta_dot.Evaluate(f.point) * (r - beta_dot_rad_s) / T(2);
+    m[2] += g_yaw * db.c_n_r_minus_beta_dot.Evaluate(f.point) * ((r - beta_dot_rad_s) * 0.5);
   if (!db.c_mq.IsZero()) m[1] += g_pitch * db.c_mq.Evaluate(f.point) * q;
   if (!db.c_nr.IsZero()) m[2] += g_yaw * db.c_nr.Evaluate(f.point) * r;
   return m;

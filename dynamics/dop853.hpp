@@ -178,7 +178,7 @@ class Dop853 {
         last = true;
       }
       if ((h < s_.min_step_s && !last) || h <= 0.0) return IntegrationStatus::kStepTooSmall;
-      const T th(h);
+      const double th = h;  // a double step: double x Jet is cheap
       for (int s = 1; s < 12; ++s) {
         Vec acc = kA[s][0] * k_[0];
         for (int j = 1; j < s; ++j)
@@ -277,7 +277,7 @@ class Dop853 {
   bool DenseOutput() {
     using namespace dop853;
     const double h = dense_.h_s, t0 = dense_.t0_s;
-    const T th(h);
+    const double th = h;  // a double step: double x Jet is cheap
     Vec* k = k_step_;
     for (int s = 13; s < 16; ++s) {
       Vec acc = kA[s][0] * k[0];
@@ -288,7 +288,7 @@ class Dop853 {
     const Vec dy = y_new_ - dense_.y0;
     dense_.f[0] = dy;
     dense_.f[1] = th * k[0] - dy;
-    dense_.f[2] = T(2) * dy - th * (k[12] + k[0]);
+    dense_.f[2] = 2.0 * dy - th * (k[12] + k[0]);
     for (int r = 0; r < 4; ++r) {
       Vec acc = kD[r][0] * k[0];
       for (int j = 5; j < 16; ++j) acc += kD[r][j] * k[j];
@@ -309,7 +309,7 @@ class Dop853 {
     double h0 = (d0 < 1e-5 || d1 < 1e-5) ? 1e-6 : 0.01 * d0 / d1;
     h0 = std::min(h0, s_.max_step_s);
     Vec f1;
-    if (!Eval(t_ + h0, Vec(y_ + T(h0) * k_[0]), &f1)) return h0 * 1e-3;
+    if (!Eval(t_ + h0, Vec(y_ + h0 * k_[0]), &f1)) return h0 * 1e-3;
     double d2 = 0;
     for (int i = 0; i < N; ++i) {
       const double sc = s_.absolute_tolerance + s_.relative_tolerance * std::abs(ScalarPart(y_[i]));

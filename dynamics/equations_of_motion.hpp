@@ -76,9 +76,11 @@ bool EvaluateRhs(const VehicleModel<T>& model, const Eigen::Matrix<T, N, 1>& x,
   ws.force_gravity_body_n = model.gravity.template ForceBody<T>(mass, ws.t_bp);
   const Vec3<T> force = ws.force_aero_body_n + ws.force_gravity_body_n;
   Vec3<T> dv;
-  dv[0] = r * v_body[1] - q * v_body[2] + force[0] / T(mass);   // eq (6), corrected
-  dv[1] = -r * v_body[0] + p * v_body[2] + force[1] / T(mass);  // eq (7)
-  dv[2] = -p * v_body[1] + q * v_body[0] + force[2] / T(mass);  // eq (8)
+  // Constants stay double (a double times a Jet is far cheaper than Jet times Jet).
+  const double inv_mass = 1.0 / mass;
+  dv[0] = r * v_body[1] - q * v_body[2] + force[0] * inv_mass;   // eq (6), corrected
+  dv[1] = -r * v_body[0] + p * v_body[2] + force[1] * inv_mass;  // eq (7)
+  dv[2] = -p * v_body[1] + q * v_body[0] + force[2] * inv_mass;  // eq (8)
 
   // alpha_dot, beta_dot. eqs (74)-(77)
   T alpha_dot = alpha_dot_given, beta_dot = beta_dot_given;
@@ -98,9 +100,8 @@ bool EvaluateRhs(const VehicleModel<T>& model, const Eigen::Matrix<T, N, 1>& x,
       AeroMomentBody(model.aero, ws.flow, ws.coefficients, omega, alpha_dot, beta_dot);
   Eigen::Matrix<T, 6, 1> quad;
   quad << p * p, q * q, r * r, p * q, p * r, q * r;
-  const Vec3<T> domega =
-      model.body.inertia_inverse.template cast<T>() *
-      (ws.moment_aero_body_n_m - model.body.gyroscopic.template cast<T>() * quad);  // eq (89)
+  const Vec3<T> domega = model.body.inertia_inverse *
+                         (ws.moment_aero_body_n_m - model.body.gyroscopic * quad);  // eq (89)
 
   // Kinematics. eq (22) and eqs (24)-(27) or (19)-(21)
   xdot->template segment<3>(kPositionIndex) = ws.t_bp * v_body;

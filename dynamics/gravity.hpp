@@ -19,7 +19,7 @@ struct Gravity {
   Vec3<T> ForceBody(double mass_kg, const Mat3<T>& t_bp) const {
     const double weight_n = mass_kg * g_m_s2;  // eq (48)
     // Third row of [T_BP] is the planet k_P axis seen in body axes.
-    return Vec3<T>(t_bp(2, 0), t_bp(2, 1), t_bp(2, 2)) * T(weight_n);
+    return Vec3<T>(t_bp(2, 0) * weight_n, t_bp(2, 1) * weight_n, t_bp(2, 2) * weight_n);
   }
 };
 

@@ -49,12 +49,10 @@ Mat3<T> BodyToPlanetFromQuaternion(const Vec4<T>& eps) {
   const T& e3 = eps[2];
   const T& e4 = eps[3];
   Mat3<T> t_bp;
-  t_bp << e1 * e1 - e2 * e2 - e3 * e3 + e4 * e4, T(2) * (e1 * e2 - e3 * e4),
-      T(2) * (e1 * e3 + e2 * e4),  //
-      T(2) * (e1 * e2 + e3 * e4), -e1 * e1 + e2 * e2 - e3 * e3 + e4 * e4,
-      T(2) * (e2 * e3 - e1 * e4),  //
-      T(2) * (e1 * e3 - e2 * e4), T(2) * (e2 * e3 + e1 * e4),
-      -e1 * e1 - e2 * e2 + e3 * e3 + e4 * e4;
+  const T e11 = e1 * e1, e22 = e2 * e2, e33 = e3 * e3, e44 = e4 * e4;
+  t_bp << e11 - e22 - e33 + e44, 2.0 * (e1 * e2 - e3 * e4), 2.0 * (e1 * e3 + e2 * e4),  //
+      2.0 * (e1 * e2 + e3 * e4), -e11 + e22 - e33 + e44, 2.0 * (e2 * e3 - e1 * e4),     //
+      2.0 * (e1 * e3 - e2 * e4), 2.0 * (e2 * e3 + e1 * e4), -e11 - e22 + e33 + e44;
   return t_bp;
 }
 
@@ -118,10 +116,10 @@ Vec4<T> QuaternionRate(const Vec4<T>& eps, const T& p, const T& q, const T& r) {
   const T& e3 = eps[2];
   const T& e4 = eps[3];
   Vec4<T> d;
-  d << (e4 * p - e3 * q + e2 * r) / T(2),  // eq (24)
-      (e3 * p + e4 * q - e1 * r) / T(2),   // eq (25)
-      (-e2 * p + e1 * q + e4 * r) / T(2),  // eq (26)
-      (-e1 * p - e2 * q - e3 * r) / T(2);  // eq (27)
+  d << (e4 * p - e3 * q + e2 * r) * 0.5,  // eq (24)
+      (e3 * p + e4 * q - e1 * r) * 0.5,   // eq (25)
+      (-e2 * p + e1 * q + e4 * r) * 0.5,  // eq (26)
+      (-e1 * p - e2 * q - e3 * r) * 0.5;  // eq (27)
   return d;
 }
 

@@ -126,7 +126,7 @@ class DormandPrince {
       // below the minimum means trouble.
       if (h < s_.min_step_s && !last) return IntegrationStatus::kStepTooSmall;
       if (h <= 0.0) return IntegrationStatus::kStepTooSmall;
-      const T th(h);
+      const double th = h;  // a double step: double x Jet is cheap
       Vec y;
       y = y_ + th * (a21 * k1_);
       if (!Eval(t_ + c2 * h, y, &k2_)) return IntegrationStatus::kRhsFailed;
@@ -224,7 +224,7 @@ class DormandPrince {
     d1 = std::sqrt(d1 / N);
     double h0 = (d0 < 1e-5 || d1 < 1e-5) ? 1e-6 : 0.01 * d0 / d1;
     h0 = std::min(h0, s_.max_step_s);
-    Vec y1 = y_ + T(h0) * k1_, f1;
+    Vec y1 = y_ + h0 * k1_, f1;
     if (!Eval(t_ + h0, y1, &f1)) return h0 * 1e-3;
     double d2 = 0;
     for (int i = 0; i < N; ++i) {
@@ -270,13 +270,13 @@ class ClassicalRk4 {
       last = true;
     }
     if (h <= 0) return IntegrationStatus::kStepTooSmall;
-    const T th(h);
+    const double th = h;  // a double step: double x Jet is cheap
     Vec k2, k3, k4, y_new, f_new;
     evaluations_ += 4;
     if (!rhs_(t_ + 0.5 * h, Vec(y_ + (0.5 * th) * f_), &k2)) return IntegrationStatus::kRhsFailed;
     if (!rhs_(t_ + 0.5 * h, Vec(y_ + (0.5 * th) * k2), &k3)) return IntegrationStatus::kRhsFailed;
     if (!rhs_(t_ + h, Vec(y_ + th * k3), &k4)) return IntegrationStatus::kRhsFailed;
-    y_new = y_ + (th / T(6)) * (f_ + T(2) * k2 + T(2) * k3 + k4);
+    y_new = y_ + (th / 6.0) * (f_ + 2.0 * k2 + 2.0 * k3 + k4);
     if (!rhs_(t_ + h, y_new, &f_new)) return IntegrationStatus::kRhsFailed;
     for (int i = 0; i < N; ++i)
       if (!std::isfinite(ScalarPart(y_new[i]))) return IntegrationStatus::kNonFinite;

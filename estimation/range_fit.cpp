@@ -73,7 +73,14 @@ struct StageProblem {
 
 StageProblem BuildProblem(const std::vector<ShotMeasurements>& shots,
                           const std::vector<FreeCoefficient>& free, const FitOptions& o,
-                          double fraction, bool aero_free, Blocks* b) {
+                          double fraction, bool aero_free, bool last_stage, Blocks* b) {
+  dynamics::RungeKuttaSettings integration = o.integration;
+  if (!last_stage) {
+    integration.relative_tolerance =
+        std::max(integration.relative_tolerance, o.early_stage_relative_tolerance);
+    integration.absolute_tolerance =
+        std::max(integration.absolute_tolerance, 1e-3 * o.early_stage_relative_tolerance);
+  }
   StageProblem sp;
   ceres::Problem::Options po;
   po.loss_function_ownership = ceres::TAKE_OWNERSHIP;
@@ -83,9 +90,9 @@ StageProblem BuildProblem(const std::vector<ShotMeasurements>& shots,
     const int last = LastStationOfArc(static_cast<int>(shots[s].stations.size()), fraction);
     std::vector<double*> blocks = {b->states[s].data()};
     for (double* a : sp.aero_blocks) blocks.push_back(a);
-    sp.problem->AddResidualBlock(
-        ShotResidual::Create(&shots[s], &free, o.tie_yaw_to_pitch, o.integration, last),
-        MakeLoss(o), blocks);
+    sp.problem->AddResidualBlock(ShotResidual::Create(&shots[s], &free, o.tie_yaw_to_pitch,
+                                                      integration, last, o.numeric_jacobian),
+                                 MakeLoss(o), blocks);
     sp.problem->SetManifold(
         b->states[s].data(),
         new ceres::ProductManifold<ceres::EuclideanManifold<9>, ceres::EigenQuaternionManifold>(
@@ -166,11 +173,12 @@ FitResult FitRange(const std::vector<ShotMeasurements>& shots_in,
   StageProblem sp;
   for (std::size_t stage = 0; stage < o.arc_fractions.size(); ++stage) {
     const bool aero_free = stage > 0 || o.arc_fractions.size() == 1;
-    sp = BuildProblem(shots, free, o, o.arc_fractions[stage], aero_free, &b);
+    const bool last_stage = stage + 1 == o.arc_fractions.size();
+    sp = BuildProblem(shots, free, o, o.arc_fractions[stage], aero_free, last_stage, &b);
     ceres::Solver::Options so;
     so.linear_solver_type = ceres::DENSE_QR;
-    so.max_num_iterations = o.max_iterations;
-    so.function_tolerance = o.function_tolerance;
+    so.max_num_iterations = last_stage ? o.max_iterations : o.early_stage_max_iterations;
+    so.function_tolerance = last_stage ? o.function_tolerance : o.early_stage_function_tolerance;
     so.gradient_tolerance = o.gradient_tolerance;
     so.parameter_tolerance = o.parameter_tolerance;
     so.num_threads = 1;

@@ -28,15 +28,18 @@ struct FitOptions {
   /// past the limit the evaluation fails and Ceres shortens its step.
   dynamics::RungeKuttaSettings integration = [] {
     dynamics::RungeKuttaSettings s;
-    s.relative_tolerance = 1e-10;
-    s.absolute_tolerance = 1e-13;
+    s.relative_tolerance = 1e-9;  // ~3e-8 relative state error over 26 cycles (shot_bench)
+    s.absolute_tolerance = 1e-12;
     s.max_steps = 20000;
     return s;
   }();
   int max_iterations = 50;
-  double function_tolerance = 1e-12;
-  double gradient_tolerance = 1e-12;
-  double parameter_tolerance = 1e-12;
+  double function_tolerance = 1e-10;
+  double gradient_tolerance = 1e-10;
+  double parameter_tolerance = 1e-10;
+  /// The stages before the last stop early: they only need to bring the last close.
+  double early_stage_function_tolerance = 1e-6;
+  int early_stage_max_iterations = 50;
   /// Continuation over the arc: the fraction of each shot's stations fitted in
   /// successive stages. The first stage fits the initial states only (aero held at
   /// its guess), later stages everything. Short arcs first make the fit converge
@@ -46,6 +49,10 @@ struct FitOptions {
   int initial_guess_stations = 3;
   double outlier_threshold_sigma = 5.0;  // |residual| / sigma above which a station is listed
   bool progress = false;                 // one line per iteration on stdout
+  bool numeric_jacobian = false;         // central differences (benchmark comparison only)
+  /// Relative tolerance of the integration in the stages before the last (the last
+  /// uses `integration`): early stages only need to get close.
+  double early_stage_relative_tolerance = 1e-7;
 };
 
 struct ParameterEstimate {

@@ -96,17 +96,24 @@ struct ShotResidual {
     return true;
   }
 
+  /// \param[in] numeric  central finite differences instead of autodiff (for
+  ///            comparison only: slower and less accurate).
   static ceres::CostFunction* Create(const ShotMeasurements* shot,
                                      const std::vector<FreeCoefficient>* free,
                                      bool tie_yaw_to_pitch,
                                      const dynamics::RungeKuttaSettings& integration,
-                                     int last_station) {
+                                     int last_station, bool numeric = false) {
     auto* functor = new ShotResidual{shot, free, tie_yaw_to_pitch, integration, last_station};
-    auto* cost = new ceres::DynamicAutoDiffCostFunction<ShotResidual, kResidualStride>(functor);
-    cost->AddParameterBlock(dynamics::kQuaternionStateSize);
-    for (const auto& f : *free) cost->AddParameterBlock(static_cast<int>(f.terms.size()));
-    cost->SetNumResiduals(functor->NumResiduals());
-    return cost;
+    auto setup = [&](auto* cost) {
+      cost->AddParameterBlock(dynamics::kQuaternionStateSize);
+      for (const auto& f : *free) cost->AddParameterBlock(static_cast<int>(f.terms.size()));
+      cost->SetNumResiduals(functor->NumResiduals());
+      return cost;
+    };
+    if (numeric)
+      return setup(
+          new ceres::DynamicNumericDiffCostFunction<ShotResidual, ceres::CENTRAL>(functor));
+    return setup(new ceres::DynamicAutoDiffCostFunction<ShotResidual, kResidualStride>(functor));
   }
 };
 
