@@ -1,9 +1,15 @@
-# The aerofit command line program: wires data/ and dynamics/ together.
+# The aerofit command line program: wires data/, dynamics/ and estimation/ together.
 add_executable(aerofit
   main.cpp
+  fit_command.cpp
+  fit_inputs.cpp
+  fit_summary.cpp
+  range_data_command.cpp
+  replay_command.cpp
   simulate_command.cpp
   simulate_summary.cpp
 )
 set_target_properties(aerofit PROPERTIES OUTPUT_NAME aerofit)
 target_include_directories(aerofit PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(aerofit PRIVATE aerofit::data aerofit::dynamics CLI11::CLI11)
+target_link_libraries(aerofit PRIVATE aerofit::data aerofit::dynamics aerofit::estimation
+                      CLI11::CLI11)

@@ -1,7 +1,10 @@
-// The aerofit command: one verb per job (docs/case-format.md for `simulate`).
+// The aerofit command: one verb per job (docs/case-format.md for `simulate`,
+// docs/fit-case.md for `fit` and `replay`).
 #include <CLI/CLI.hpp>
 #include <iostream>
 
+#include "app/fit_command.hpp"
+#include "app/replay_command.hpp"
 #include "app/simulate_command.hpp"
 
 int main(int argc, char** argv) {
@@ -9,6 +12,10 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   aerofit::app::SimulateOptions simulate;
   CLI::App* simulate_cmd = aerofit::app::AddSimulateCommand(app, &simulate);
+  aerofit::app::FitCommandOptions fit;
+  CLI::App* fit_cmd = aerofit::app::AddFitCommand(app, &fit);
+  aerofit::app::ReplayOptions replay;
+  CLI::App* replay_cmd = aerofit::app::AddReplayCommand(app, &replay);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -18,5 +25,7 @@ int main(int argc, char** argv) {
     return aerofit::app::kExitBadInput;
   }
   if (simulate_cmd->parsed()) return aerofit::app::RunSimulate(simulate, std::cout, std::cerr);
+  if (fit_cmd->parsed()) return aerofit::app::RunFit(fit, std::cout, std::cerr);
+  if (replay_cmd->parsed()) return aerofit::app::RunReplay(replay, std::cout, std::cerr);
   return aerofit::app::kExitBadInput;
 }

@@ -89,8 +89,10 @@ CLI::App* AddSimulateCommand(CLI::App& app, SimulateOptions* options) {
   cmd->add_option("-o,--output", options->out_dir,
                   "Output folder (default: ./out/<case name>/); created only on success")
       ->type_name("OUT_DIR");
+  AddRangeDataOptions(cmd, &options->range_data);
   cmd->footer(
-      "Writes OUT_DIR/trajectory.csv and OUT_DIR/simulate_summary.json.\n"
+      "Writes OUT_DIR/trajectory.csv and OUT_DIR/simulate_summary.json (and OUT.csv with\n"
+      "--range-data).\n"
       "Exit status: 0 ok, 1 integration failed or output not written, 2 bad input.");
   return cmd;
 }
@@ -106,6 +108,11 @@ int RunSimulate(const SimulateOptions& options, std::ostream& out, std::ostream&
     // Not expected (every reader reports InputError); a bug, but still one line.
     err << "aerofit: error: " << options.case_path << ": " << e.what() << "\n";
     return kExitFailure;
+  }
+  const RangeDataOptions& range = options.range_data;
+  if (const std::string bad = CheckRangeDataOptions(range, c.name); !bad.empty()) {
+    err << "aerofit: error: " << bad << " (see aerofit simulate --help)\n";
+    return kExitBadInput;
   }
 
   const auto start = std::chrono::steady_clock::now();
@@ -129,6 +136,16 @@ int RunSimulate(const SimulateOptions& options, std::ostream& out, std::ostream&
       options.out_dir.empty() ? fs::path("out") / c.name : fs::path(options.out_dir);
   const fs::path trajectory = dir / "trajectory.csv";
   const fs::path summary = dir / "simulate_summary.json";
+  data::RangeShotData range_shot;
+  if (!range.path.empty()) {
+    range_shot = RangeDataFromSimulation(result, range, c.name);
+    if (range_shot.stations.empty()) {
+      err << "aerofit: error: " << c.path
+          << ": output: --range-data needs station or time samples (output.stations_x_m or "
+             "output times)\n";
+      return kExitBadInput;
+    }
+  }
   long rows = 0;
   try {
     const std::string csv = data::TrajectoryCsv(c.model, result);
@@ -138,13 +155,31 @@ int RunSimulate(const SimulateOptions& options, std::ostream& out, std::ostream&
     data::AtomicFileSet files;
     files.Write(trajectory.string(), csv);
     files.Write(summary.string(), json);
-    files.Commit();
+    if (range.path.empty()) {
+      files.Commit();
+    } else {
+      const fs::path range_path(range.path);
+      CreatedDirectories range_dir(range_path.parent_path().empty() ? fs::path(".")
+                                                                    : range_path.parent_path());
+      data::WriteRangeData(range.path, {range_shot});
+      try {
+        files.Commit();
+      } catch (...) {
+        std::error_code ec;
+        fs::remove(range_path, ec);
+        throw;
+      }
+      range_dir.Keep();
+    }
     created.Keep();
   } catch (const std::exception& e) {
     err << "aerofit: error: cannot write the output: " << e.what() << "\n";
     return kExitFailure;
   }
   PrintSummary(c, result, rows, wall_s, trajectory, summary, out);
+  if (!range.path.empty())
+    out << "        " << range.path << " (range data, " << range_shot.stations.size()
+        << " stations, shot " << range_shot.shot << ")\n";
   return kExitOk;
 }
 

@@ -1,16 +1,20 @@
-// `aerofit simulate CASE.yaml [-o OUT_DIR]`: read a case, fly it, write
-// OUT_DIR/trajectory.csv and OUT_DIR/simulate_summary.json.
+// `aerofit simulate CASE.yaml [-o OUT_DIR] [--range-data OUT.csv ...]`: read a case,
+// fly it, write OUT_DIR/trajectory.csv and OUT_DIR/simulate_summary.json, and on
+// request the station samples as noisy range data (app/range_data_command.hpp).
 #pragma once
 
 #include <CLI/CLI.hpp>
 #include <ostream>
 #include <string>
 
+#include "app/range_data_command.hpp"
+
 namespace aerofit::app {
 
 struct SimulateOptions {
   std::string case_path;
   std::string out_dir;  // empty: ./out/<case name>/
+  RangeDataOptions range_data;
 };
 
 /// Exit status of the command.

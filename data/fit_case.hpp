@@ -45,16 +45,24 @@ struct FreeCoefficientSpec {
 struct FitSettings {
   /// How each shot is integrated: integrator (default dop853), tolerances, steps.
   /// Always the quaternion attitude form and the exact formulation.
-  dynamics::SimulationSettings simulation;
+  /// Defaults as estimation::FitOptions: rtol 1e-9 (~3e-8 relative state error over
+  /// a 26-cycle shot, far below range noise), atol 1e-12.
+  dynamics::SimulationSettings simulation = [] {
+    dynamics::SimulationSettings s;
+    s.integrator = dynamics::IntegratorKind::kDop853;
+    s.relative_tolerance = 1e-9;
+    s.absolute_tolerance = 1e-12;
+    return s;
+  }();
   // Ceres' Solver::Options of the same names (max_iterations is
-  // max_num_iterations), with Ceres' defaults.
+  // max_num_iterations), for the last stage of the fit (estimation::FitOptions).
   int max_iterations = 50;
-  double function_tolerance = 1e-6;
+  double function_tolerance = 1e-10;
   double gradient_tolerance = 1e-10;
-  double parameter_tolerance = 1e-8;
+  double parameter_tolerance = 1e-10;
   /// How many first stations of a shot the automatic initial state is estimated
   /// from (>= 2; a shot with fewer stations uses all it has).
-  int attitude_initial_guess_stations = 5;
+  int attitude_initial_guess_stations = 3;
 };
 
 /// One shot of the fit: its model (the case's, with this shot's conditions) and its

@@ -281,7 +281,12 @@ FitResult FitRange(const std::vector<ShotMeasurements>& shots_in,
   res.dof = res.measurements - determined_count;
   res.reduced_chi_square = res.dof > 0 ? res.chi_square / res.dof : 0.0;
   res.sigmas_scaled = o.sigmas_nominal && res.dof > 0;
-  const double sigma_scale = res.sigmas_scaled ? std::sqrt(res.reduced_chi_square) : 1.0;
+  // With a robust loss the scale comes from the robustified cost, 2 F / dof, so that
+  // a rejected outlier does not inflate every sigma.
+  res.scaling_chi_square =
+      o.loss == LossKind::kNone ? res.reduced_chi_square
+                                : (res.dof > 0 ? 2.0 * res.final_cost / res.dof : 0.0);
+  const double sigma_scale = res.sigmas_scaled ? std::sqrt(res.scaling_chi_square) : 1.0;
 
   // Covariance (Ceres, dense SVD: exact null directions are dropped, the rest of the
   // matrix is the pseudo-inverse of J^T J).

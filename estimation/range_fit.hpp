@@ -92,6 +92,9 @@ struct FitResult {
   double chi_square = 0;                    // sum of squared normalised residuals, no loss
   int measurements = 0, parameters = 0, dof = 0;
   double reduced_chi_square = 0;
+  /// What the sigmas were scaled by (squared): the reduced chi-square, or with a
+  /// robust loss 2 x (robust cost) / dof.
+  double scaling_chi_square = 0;
   bool sigmas_scaled = false;  // the covariance was scaled by the reduced chi-square
   double wall_time_s = 0, residual_time_s = 0, jacobian_time_s = 0, linear_solver_time_s = 0;
   int residual_evaluations = 0, jacobian_evaluations = 0;

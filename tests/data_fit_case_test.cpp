@@ -224,9 +224,9 @@ TEST_F(FitCaseTest, CompleteCaseReads) {
   EXPECT_EQ(c.loss, "cauchy");
   EXPECT_EQ(c.loss_scale, 2.0);
   EXPECT_EQ(c.settings.simulation.integrator, dynamics::IntegratorKind::kDormandPrince);
-  EXPECT_EQ(c.settings.simulation.relative_tolerance, 1e-10);
+  EXPECT_EQ(c.settings.simulation.relative_tolerance, 1e-9);
   EXPECT_EQ(c.settings.max_iterations, 20);
-  EXPECT_EQ(c.settings.function_tolerance, 1e-6);
+  EXPECT_EQ(c.settings.function_tolerance, 1e-10);
   EXPECT_EQ(c.settings.attitude_initial_guess_stations, 4);
 
   ASSERT_EQ(c.shots.size(), 2u);
@@ -280,7 +280,7 @@ TEST_F(FitCaseTest, DefaultsWhenBlocksAreLeftOut) {
   EXPECT_EQ(c.loss, "none");
   EXPECT_EQ(c.settings.simulation.integrator, dynamics::IntegratorKind::kDop853);
   EXPECT_EQ(c.settings.max_iterations, 50);
-  EXPECT_EQ(c.settings.attitude_initial_guess_stations, 5);
+  EXPECT_EQ(c.settings.attitude_initial_guess_stations, 3);
   ASSERT_EQ(c.shots.size(), 2u);
   EXPECT_EQ(c.shots[1].model.atmosphere.density_kg_m3, 1.2);
 }

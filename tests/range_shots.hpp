@@ -3,6 +3,7 @@
 // DOP853), sampled at range stations, with optional Gaussian noise.
 #pragma once
 
+#include <array>
 #include <random>
 #include <string>
 #include <vector>
@@ -22,6 +23,8 @@ struct ShotSpec {
 struct Noise {
   double position_m = 0.0, angle_rad = 0.0;
   bool roll_measured = true;
+  double roll_rad = -1.0;  // sigma of phi; < 0: angle_rad
+  double RollSigma() const { return roll_rad < 0 ? angle_rad : roll_rad; }
 };
 
 /// Launch level down-range (theta = alpha, psi = -beta, phi = 0, eqs 70-71).
@@ -68,7 +71,8 @@ inline estimation::ShotMeasurements MakeShot(const std::string& id,
         dynamics::EulerFromBodyToPlanet<double>(dynamics::BodyToPlanet<double, 13>(smp.x));
     const double v[6] = {smp.x[0], smp.x[1], smp.x[2], e.phi_rad, e.theta_rad, e.psi_rad};
     for (int c = 0; c < 6; ++c) {
-      const double sigma = c < 3 ? noise.position_m : noise.angle_rad;
+      const double sigma =
+          c < 3 ? noise.position_m : (c == estimation::kPhi ? noise.RollSigma() : noise.angle_rad);
       m.present[c] = (c != estimation::kPhi) || noise.roll_measured;
       m.sigma[c] = sigma > 0 ? sigma : (c < 3 ? 5e-4 : 1.7e-3);  // nominal when noise-free
       m.value[c] = v[c] + (sigma > 0 ? sigma * n01(*rng) : 0.0);
@@ -79,6 +83,33 @@ inline estimation::ShotMeasurements MakeShot(const std::string& id,
   // Station 0 at x = 0 is the launch point itself (sampled by Propagate as a station
   // at t0 only if it is crossed): make sure the first measured time is the start.
   return shot;
+}
+
+/// The six measured channels (X, Y, Z, phi, theta, psi) of `model` flown from
+/// (t0, x0) by the same separate path as MakeShot (Dormand-Prince 5(4) at rtol 1e-13),
+/// sampled at `times_s` (increasing, > t0 or equal to it). Empty if the run fails.
+inline std::vector<std::array<double, estimation::kChannels>> ReplayAtTimes(
+    const dynamics::VehicleModel<double>& model, double t0_s,
+    const dynamics::QuaternionState<double>& x0, const std::vector<double>& times_s) {
+  dynamics::OutputPlan plan;
+  plan.t_end_s = times_s.back();
+  plan.stop_at_ground = false;
+  plan.times_s = times_s;
+  dynamics::SimulationSettings s;
+  s.integrator = dynamics::IntegratorKind::kDormandPrince;
+  s.relative_tolerance = 1e-13;
+  s.absolute_tolerance = 1e-15;
+  const auto r = dynamics::Simulate(model, t0_s, x0, plan, s);
+  std::vector<std::array<double, estimation::kChannels>> out;
+  if (!r.ok()) return out;
+  for (const auto& smp : r.samples) {
+    if (smp.kind != dynamics::SampleKind::kTime) continue;
+    const auto e =
+        dynamics::EulerFromBodyToPlanet<double>(dynamics::BodyToPlanet<double, 13>(smp.x));
+    out.push_back({smp.x[0], smp.x[1], smp.x[2], e.phi_rad, e.theta_rad, e.psi_rad});
+  }
+  if (out.size() != times_s.size()) out.clear();
+  return out;
 }
 
 }  // namespace aerofit::testing

@@ -1,0 +1,164 @@
+#include "app/fit_command.hpp"
+
+#include <ctime>
+#include <filesystem>
+#include <stdexcept>
+
+#include "app/fit_inputs.hpp"
+#include "app/fit_summary.hpp"
+#include "app/simulate_command.hpp"
+#include "data/aero_database_io.hpp"
+#include "data/atomic_file.hpp"
+#include "data/fit_case.hpp"
+#include "data/input_error.hpp"
+#include "data/numbers.hpp"
+#include "estimation/range_fit.hpp"
+
+namespace aerofit::app {
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr char kDatabaseFile[] = "fitted.aero.yaml";
+constexpr char kStatesFile[] = "fitted_states.yaml";
+constexpr char kSummaryFile[] = "fit_summary.json";
+constexpr char kResidualsFile[] = "residuals.csv";
+
+std::string NowUtc() {
+  const std::time_t now = std::time(nullptr);
+  std::tm tm{};
+  gmtime_r(&now, &tm);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return buf;
+}
+
+// The database files a fit writes into `dir`: fitted.aero.yaml and its tables
+// (fitted.aero.KEY.csv, see data::WriteAeroDatabase).
+std::vector<fs::path> DatabaseFiles(const fs::path& dir) {
+  std::vector<fs::path> files = {dir / kDatabaseFile};
+  for (const std::string& key : data::FreeableCoefficientNames())
+    files.push_back(dir / ("fitted.aero." + key + ".csv"));
+  return files;
+}
+
+void RemoveFiles(const std::vector<fs::path>& files) {
+  std::error_code ec;
+  for (const auto& f : files) fs::remove(f, ec);
+}
+
+}  // namespace
+
+CLI::App* AddFitCommand(CLI::App& app, FitCommandOptions* options) {
+  CLI::App* cmd = app.add_subcommand(
+      "fit",
+      "Fit aero coefficients to ballistic-range data: read CASE.yaml, fit, write the fitted "
+      "database and a summary");
+  cmd->add_option("case", options->case_path, "Fit case (YAML, docs/fit-case.md)")
+      ->required()
+      ->type_name("CASE.yaml");
+  cmd->add_option("-o,--output", options->out_dir,
+                  "Output folder (default: ./out/<case name>-fit/); created only when written")
+      ->type_name("OUT_DIR");
+  cmd->add_flag("-q,--quiet", options->quiet, "No progress lines and no report on stdout");
+  cmd->footer(
+      "Writes OUT_DIR/fitted.aero.yaml and fitted_states.yaml (only if the fit converged),\n"
+      "fit_summary.json and residuals.csv. Exit status: 0 converged, 1 not converged (no\n"
+      "database written) or output not written, 2 bad input.");
+  return cmd;
+}
+
+int RunFit(const FitCommandOptions& options, std::ostream& out, std::ostream& err) {
+  data::FitCase c;
+  FitInputs in;
+  try {
+    c = data::ReadFitCase(options.case_path);
+    in = MakeFitInputs(c, !options.quiet);
+  } catch (const data::InputError& e) {
+    err << "aerofit: error: " << e.what() << "\n";
+    return kExitBadInput;
+  } catch (const std::exception& e) {
+    err << "aerofit: error: " << options.case_path << ": " << e.what() << "\n";
+    return kExitFailure;
+  }
+
+  if (!options.quiet) {
+    int free_terms = 0;
+    for (const auto& f : in.free) free_terms += static_cast<int>(f.terms.size());
+    out << "aerofit fit: " << c.name << ": " << in.shots.size() << " shot"
+        << (in.shots.size() == 1 ? "" : "s") << ", " << free_terms
+        << " free aero terms, 12 state parameters per shot\n";
+    out.flush();  // the progress lines come from printf
+  }
+  const std::string time_utc = NowUtc();
+  estimation::FitResult r;
+  try {
+    r = estimation::FitRange(in.shots, c.model.aero, in.free, in.options);
+  } catch (const std::exception& e) {
+    err << "aerofit: error: " << c.path << ": the fit failed: " << e.what() << "\n";
+    return kExitFailure;
+  }
+
+  const fs::path dir =
+      options.out_dir.empty() ? fs::path("out") / (c.name + "-fit") : fs::path(options.out_dir);
+  FitRunInfo info;
+  info.time_utc = time_utc;
+  if (r.converged) info.fitted_database = kDatabaseFile;
+  try {
+    const std::string json = FitSummaryJson(c, in, r, info);
+    const std::string residuals = ResidualsCsv(r.residuals);
+    CreatedDirectories created(dir);
+    data::AtomicFileSet files;
+    files.Write((dir / kSummaryFile).string(), json);
+    files.Write((dir / kResidualsFile).string(), residuals);
+    if (r.converged) {
+      files.Write((dir / kStatesFile).string(), FittedStatesYaml(c, r));
+      data::AeroDatabaseMetadata meta;
+      meta.name = c.name + "-fit";
+      meta.description = "fitted by aerofit fit from case " + c.name + " (" + c.path +
+                         "), starting from " + c.aero_database_path + ", " + time_utc;
+      meta.source = "aerofit fit " + c.path + " (" + std::to_string(c.shots.size()) +
+                    " shots; fit_summary.json beside this file)";
+      meta.centre_of_mass_m = c.aero_metadata.centre_of_mass_m;
+      data::WriteAeroDatabase((dir / kDatabaseFile).string(), r.database, meta);
+      try {
+        files.Commit();
+      } catch (...) {
+        RemoveFiles(DatabaseFiles(dir));
+        throw;
+      }
+    } else {
+      files.Commit();
+      // A database (and states) left by an earlier run would look like this run's
+      // result beside a summary that says it did not converge.
+      std::vector<fs::path> stale = DatabaseFiles(dir);
+      stale.push_back(dir / kStatesFile);
+      RemoveFiles(stale);
+    }
+    created.Keep();
+  } catch (const std::exception& e) {
+    err << "aerofit: error: cannot write the output: " << e.what() << "\n";
+    return kExitFailure;
+  }
+
+  if (!options.quiet) {
+    PrintFitReport(c, in, r, out);
+    if (r.converged && !r.usable)
+      out << "  warning: the covariance could not be computed; the sigmas are null\n";
+    out << "  wrote " << (dir / kSummaryFile).string() << "\n"
+        << "        " << (dir / kResidualsFile).string() << "\n";
+    if (r.converged)
+      out << "        " << (dir / kDatabaseFile).string() << "\n"
+          << "        " << (dir / kStatesFile).string() << "\n";
+  }
+  if (!r.converged) {
+    err << "aerofit: error: " << c.path << ": the fit did not converge after " << r.iterations
+        << " iterations: " << r.termination << "; last cost " << data::FormatG(r.final_cost, 6)
+        << "; no database written (" << (dir / kSummaryFile).string()
+        << " says \"converged\": false)\n";
+    return kExitFailure;
+  }
+  return kExitOk;
+}
+
+}  // namespace aerofit::app

@@ -1,0 +1,105 @@
+#include "app/fit_inputs.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "data/input_error.hpp"
+#include "data/settings_names.hpp"
+#include "data/yaml_map.hpp"
+
+namespace aerofit::app {
+namespace {
+
+// The `settings` mapping of the case file, for the line of a key (null when absent).
+std::optional<data::YamlMap> SettingsMap(const data::FitCase& c) {
+  const data::YamlMap root(c.path, data::LoadYamlFile(c.path), "", 1);
+  return root.OptionalMap("settings");
+}
+
+void CheckIntegrator(const data::FitCase& c) {
+  const dynamics::IntegratorKind kind = c.settings.simulation.integrator;
+  if (kind == dynamics::IntegratorKind::kDop853) return;
+  const std::string message =
+      "a fit integrates with dop853 (its Jacobians are differentiated through that "
+      "integrator), not " +
+      data::NameOf(data::IntegratorNames(), kind) + "; write integrator: dop853 or leave it out";
+  const std::optional<data::YamlMap> settings = SettingsMap(c);
+  if (settings) settings->Fail("integrator", message);
+  throw data::InputError(c.path, 0, "settings.integrator", message);  // not reached
+}
+
+}  // namespace
+
+estimation::LossKind LossKindOf(const std::string& loss) {
+  if (loss == "huber") return estimation::LossKind::kHuber;
+  if (loss == "cauchy") return estimation::LossKind::kCauchy;
+  return estimation::LossKind::kNone;
+}
+
+FitInputs MakeFitInputs(const data::FitCase& c, bool progress) {
+  CheckIntegrator(c);
+  FitInputs in;
+  for (const data::FitShot& s : c.shots) {
+    estimation::ShotMeasurements m;
+    m.id = s.id;
+    m.model = s.model;
+    for (const data::RangeStation& r : s.data.stations) {
+      estimation::StationMeasurement st;
+      st.station = r.station;
+      st.line = r.line;
+      st.t_s = r.t_s;
+      // data::RangeChannel and estimation::Channel have the same order: x, y, z,
+      // phi, theta, psi (m and rad).
+      static_assert(data::kRangeChannels == estimation::kChannels);
+      static_assert(static_cast<int>(data::kRangePhi) == static_cast<int>(estimation::kPhi) &&
+                    static_cast<int>(data::kRangePsi) == static_cast<int>(estimation::kPsi));
+      st.value = r.value;
+      st.present = r.present;
+      st.sigma = r.sigma;  // resolved by the reader: the row's or the case's default
+      m.stations.push_back(st);
+    }
+    in.shots.push_back(std::move(m));
+  }
+  for (const data::FreeCoefficientSpec& f : c.free) {
+    estimation::FreeCoefficient fc;
+    if (!estimation::CurveIdFromKey(f.coefficient, &fc.curve))
+      throw data::InputError(c.path, f.line, "free", "unknown coefficient " + f.coefficient);
+    fc.terms = f.terms;
+    fc.initial = f.initial;
+    fc.lower = f.lower;
+    fc.upper = f.upper;
+    in.free.push_back(std::move(fc));
+  }
+
+  estimation::FitOptions& o = in.options;
+  o.loss = LossKindOf(c.loss);
+  if (c.loss_scale > 0.0) o.loss_scale = c.loss_scale;
+  o.sigmas_nominal = c.sigmas_nominal;
+  o.tie_yaw_to_pitch = c.tie_yaw_to_pitch;
+  const dynamics::SimulationSettings& sim = c.settings.simulation;
+  o.integration.relative_tolerance = sim.relative_tolerance;
+  o.integration.absolute_tolerance = sim.absolute_tolerance;
+  o.integration.max_step_s = sim.max_step_s;
+  const std::optional<data::YamlMap> settings = SettingsMap(c);
+  if (settings && settings->Has("max_steps")) o.integration.max_steps = sim.max_steps;
+  o.max_iterations = c.settings.max_iterations;
+  // The case's limit bounds every continuation stage, not only the last.
+  o.early_stage_max_iterations = std::min(o.early_stage_max_iterations, o.max_iterations);
+  o.function_tolerance = c.settings.function_tolerance;
+  o.gradient_tolerance = c.settings.gradient_tolerance;
+  o.parameter_tolerance = c.settings.parameter_tolerance;
+  o.initial_guess_stations = c.settings.attitude_initial_guess_stations;
+  o.progress = progress;
+  return in;
+}
+
+dynamics::SimulationSettings ReplaySettings(const data::FitCase& c) {
+  CheckIntegrator(c);
+  dynamics::SimulationSettings s = c.settings.simulation;
+  s.attitude = dynamics::AttitudeForm::kQuaternion;
+  s.formulation = dynamics::Formulation::kExact;
+  return s;
+}
+
+}  // namespace aerofit::app

@@ -1,0 +1,526 @@
+#include "app/fit_summary.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <map>
+#include <memory>
+#include <system_error>
+#include <utility>
+
+#include "data/numbers.hpp"
+#include "data/settings_names.hpp"
+#include "dynamics/rotation.hpp"
+#include "dynamics/state.hpp"
+
+namespace aerofit::app {
+namespace {
+
+using estimation::kChannels;
+
+// ---------------------------------------------------------------------------
+// A small JSON value, written with two-space indentation; arrays of plain values
+// stay on one line.
+
+class Json {
+ public:
+  enum class Kind { kNull, kBool, kNumber, kInteger, kString, kArray, kObject };
+
+  Json() = default;
+  static Json Null() { return Json(); }
+  static Json Bool(bool b) {
+    Json j(Kind::kBool);
+    j.bool_ = b;
+    return j;
+  }
+  static Json Number(double v) {  // non-finite: null (JSON has no NaN or infinity)
+    if (!std::isfinite(v)) return Null();
+    Json j(Kind::kNumber);
+    j.number_ = v;
+    return j;
+  }
+  static Json Integer(long v) {
+    Json j(Kind::kInteger);
+    j.integer_ = v;
+    return j;
+  }
+  static Json String(std::string s) {
+    Json j(Kind::kString);
+    j.string_ = std::move(s);
+    return j;
+  }
+  static Json Array() { return Json(Kind::kArray); }
+  static Json Object() { return Json(Kind::kObject); }
+  static Json Numbers(const std::vector<double>& v) {
+    Json a = Array();
+    for (double x : v) a.Push(Number(x));
+    return a;
+  }
+  static Json Strings(const std::vector<std::string>& v) {
+    Json a = Array();
+    for (const auto& s : v) a.Push(String(s));
+    return a;
+  }
+
+  Json& Push(Json v) {
+    items_.push_back(std::move(v));
+    return *this;
+  }
+  Json& Set(const std::string& key, Json v) {
+    members_.emplace_back(key, std::move(v));
+    return *this;
+  }
+
+  std::string Text(int indent = 0) const {
+    switch (kind_) {
+      case Kind::kNull:
+        return "null";
+      case Kind::kBool:
+        return bool_ ? "true" : "false";
+      case Kind::kNumber:
+        return data::FormatExact(number_);
+      case Kind::kInteger:
+        return std::to_string(integer_);
+      case Kind::kString:
+        return Quoted(string_);
+      case Kind::kArray: {
+        if (items_.empty()) return "[]";
+        bool flat = true;
+        for (const auto& i : items_)
+          flat = flat && i.kind_ != Kind::kArray && i.kind_ != Kind::kObject;
+        std::string s = "[";
+        for (std::size_t k = 0; k < items_.size(); ++k) {
+          if (k) s += flat ? ", " : ",";
+          if (!flat) s += "\n" + std::string(indent + 2, ' ');
+          s += items_[k].Text(indent + 2);
+        }
+        if (!flat) s += "\n" + std::string(indent, ' ');
+        return s + "]";
+      }
+      case Kind::kObject: {
+        if (members_.empty()) return "{}";
+        std::string s = "{";
+        for (std::size_t k = 0; k < members_.size(); ++k) {
+          s += (k ? ",\n" : "\n") + std::string(indent + 2, ' ');
+          s += Quoted(members_[k].first) + ": " + members_[k].second.Text(indent + 2);
+        }
+        return s + "\n" + std::string(indent, ' ') + "}";
+      }
+    }
+    return "null";
+  }
+
+ private:
+  explicit Json(Kind k) : kind_(k) {}
+
+  static std::string Quoted(const std::string& s) {
+    std::string out = "\"";
+    for (const char c : s) {
+      switch (c) {
+        case '"':
+          out += "\\\"";
+          break;
+        case '\\':
+          out += "\\\\";
+          break;
+        case '\n':
+          out += "\\n";
+          break;
+        case '\t':
+          out += "\\t";
+          break;
+        case '\r':
+          out += "\\r";
+          break;
+        default:
+          if (static_cast<unsigned char>(c) < 0x20) {
+            char buf[8];
+            std::snprintf(buf, sizeof buf, "\\u%04x", static_cast<unsigned char>(c));
+            out += buf;
+          } else {
+            out += c;  // UTF-8 passes through
+          }
+      }
+    }
+    return out + "\"";
+  }
+
+  Kind kind_ = Kind::kNull;
+  bool bool_ = false;
+  double number_ = 0.0;
+  long integer_ = 0;
+  std::string string_;
+  std::vector<Json> items_;
+  std::vector<std::pair<std::string, Json>> members_;
+};
+
+constexpr const char* kChannelNamesWithUnit[kChannels] = {"x_m",     "y_m",       "z_m",
+                                                          "phi_deg", "theta_deg", "psi_deg"};
+
+std::string Csv(double v) { return std::isfinite(v) ? data::FormatExact(v) : ""; }
+
+// The 12 tangent-space names of a shot's state estimates, without "shot ID ".
+std::string StateParameterName(const std::string& full, const std::string& shot) {
+  const std::string prefix = "shot " + shot + " ";
+  return full.rfind(prefix, 0) == 0 ? full.substr(prefix.size()) : full;
+}
+
+Json ChannelStatistics(const estimation::ShotStatistics& st) {
+  Json ch = Json::Object();
+  for (int c = 0; c < kChannels; ++c) {
+    Json one = Json::Object();
+    one.Set("count", Json::Integer(st.count[c]));
+    one.Set("rms", st.count[c] ? Json::Number(InChannelUnit(c, st.rms[c])) : Json::Null());
+    one.Set("max_abs", st.count[c] ? Json::Number(InChannelUnit(c, st.max_abs[c])) : Json::Null());
+    ch.Set(kChannelNamesWithUnit[c], std::move(one));
+  }
+  return ch;
+}
+
+Json StateJson(double t0_s, const Eigen::Matrix<double, 13, 1>& x) {
+  const auto e = dynamics::EulerFromBodyToPlanet<double>(dynamics::BodyToPlanet<double, 13>(x));
+  Json s = Json::Object();
+  s.Set("t0_s", Json::Number(t0_s));
+  s.Set("position_m", Json::Numbers({x[0], x[1], x[2]}));
+  s.Set("velocity_body_m_s", Json::Numbers({x[3], x[4], x[5]}));
+  s.Set("rates_rad_s", Json::Numbers({x[6], x[7], x[8]}));
+  s.Set("quaternion", Json::Numbers({x[9], x[10], x[11], x[12]}));
+  Json euler = Json::Object();
+  euler.Set("phi", Json::Number(e.phi_rad / data::kRadPerDeg));
+  euler.Set("theta", Json::Number(e.theta_rad / data::kRadPerDeg));
+  euler.Set("psi", Json::Number(e.psi_rad / data::kRadPerDeg));
+  s.Set("euler_deg", std::move(euler));
+  return s;
+}
+
+std::string Fixed(double v, int significant) {
+  return std::isfinite(v) ? data::FormatG(v, significant) : "-";
+}
+
+std::string Pad(const std::string& s, std::size_t width, bool right = true) {
+  if (s.size() >= width) return s;
+  return right ? std::string(width - s.size(), ' ') + s : s + std::string(width - s.size(), ' ');
+}
+
+}  // namespace
+
+const char* ChannelNameWithUnit(int channel) { return kChannelNamesWithUnit[channel]; }
+
+double InChannelUnit(int channel, double value_si) {
+  return channel >= estimation::kPhi ? value_si / data::kRadPerDeg : value_si;
+}
+
+std::string FitSummaryJson(const data::FitCase& c, const FitInputs& in,
+                           const estimation::FitResult& r, const FitRunInfo& info) {
+  const auto& db = c.model.aero;
+  Json top = Json::Object();
+  top.Set("format", Json::String("aerofit-fit-summary"));
+  top.Set("version", Json::Integer(1));
+  top.Set("case", Json::String(c.name));
+  top.Set("case_file", Json::String(c.path));
+  top.Set("description", Json::String(c.description));
+  top.Set("time_utc", Json::String(info.time_utc));
+  top.Set("starting_database", Json::String(c.aero_database_path));
+  top.Set("fitted_database",
+          info.fitted_database.empty() ? Json::Null() : Json::String(info.fitted_database));
+  top.Set("converged", Json::Bool(r.converged));
+  top.Set("covariance_computed", Json::Bool(r.usable));
+
+  // The settings that define the coefficients.
+  Json ref = Json::Object();
+  ref.Set("length_m", Json::Number(db.reference_length_m));
+  ref.Set("area_m2", Json::Number(db.reference_area_m2));
+  ref.Set("roll_length_m", Json::Number(db.roll_length_m));
+  ref.Set("pitch_length_m", Json::Number(db.pitch_length_m));
+  ref.Set("yaw_length_m", Json::Number(db.yaw_length_m));
+  ref.Set("rate_nondim", Json::String(data::NameOf(data::RateNondimNames(), db.rate_nondim)));
+  ref.Set("static_model", Json::String(data::NameOf(data::StaticModelNames(), db.static_model)));
+  const Eigen::Vector3d& cm = c.aero_metadata.centre_of_mass_m;
+  Json cm_json = Json::Object();
+  cm_json.Set("xi_m", Json::Number(cm[0]));
+  cm_json.Set("eta_m", Json::Number(cm[1]));
+  cm_json.Set("zeta_m", Json::Number(cm[2]));
+  ref.Set("centre_of_mass_m", std::move(cm_json));
+  top.Set("reference", std::move(ref));
+  top.Set("tie_yaw_to_pitch", Json::Bool(c.tie_yaw_to_pitch));
+
+  Json loss = Json::Object();
+  loss.Set("type", Json::String(c.loss));
+  loss.Set("scale_sigma", c.loss == "none" ? Json::Null() : Json::Number(in.options.loss_scale));
+  top.Set("loss", std::move(loss));
+  top.Set("sigmas_nominal", Json::Bool(c.sigmas_nominal));
+  top.Set("sigmas_scaled_by_reduced_chi_square", Json::Bool(r.sigmas_scaled));
+  top.Set("sigma_scale_factor",
+          Json::Number(r.sigmas_scaled ? std::sqrt(r.scaling_chi_square) : 1.0));
+
+  const estimation::FitOptions& o = in.options;
+  Json settings = Json::Object();
+  settings.Set("integrator", Json::String("dop853"));
+  settings.Set("relative_tolerance", Json::Number(o.integration.relative_tolerance));
+  settings.Set("absolute_tolerance", Json::Number(o.integration.absolute_tolerance));
+  settings.Set("max_step_s", Json::Number(o.integration.max_step_s));
+  settings.Set("max_steps", Json::Integer(o.integration.max_steps));
+  settings.Set("max_iterations", Json::Integer(o.max_iterations));
+  settings.Set("function_tolerance", Json::Number(o.function_tolerance));
+  settings.Set("gradient_tolerance", Json::Number(o.gradient_tolerance));
+  settings.Set("parameter_tolerance", Json::Number(o.parameter_tolerance));
+  settings.Set("attitude_initial_guess_stations", Json::Integer(o.initial_guess_stations));
+  settings.Set("early_stage_max_iterations", Json::Integer(o.early_stage_max_iterations));
+  settings.Set("early_stage_function_tolerance", Json::Number(o.early_stage_function_tolerance));
+  settings.Set("early_stage_relative_tolerance", Json::Number(o.early_stage_relative_tolerance));
+  settings.Set("outlier_threshold_sigma", Json::Number(o.outlier_threshold_sigma));
+  top.Set("settings", std::move(settings));
+
+  // The free aero parameters, in block order (as FitResult::aero).
+  Json params = Json::Array();
+  std::vector<std::string> names;
+  std::size_t i = 0;
+  for (std::size_t f = 0; f < in.free.size(); ++f)
+    for (std::size_t k = 0; k < in.free[f].terms.size(); ++k, ++i) {
+      Json p = Json::Object();
+      const estimation::ParameterEstimate* e = i < r.aero.size() ? &r.aero[i] : nullptr;
+      const std::string name = e ? e->name : in.free[f].Name(k);
+      names.push_back(name);
+      p.Set("name", Json::String(name));
+      p.Set("coefficient", Json::String(estimation::CurveKey(in.free[f].curve)));
+      p.Set("term", Json::Integer(in.free[f].terms[k]));
+      p.Set("initial", Json::Number(in.free[f].initial[k]));
+      p.Set("value", e ? Json::Number(e->value) : Json::Null());
+      p.Set("sigma", e && e->determined ? Json::Number(e->sigma) : Json::Null());
+      p.Set("determined", Json::Bool(e && e->determined));
+      p.Set("lower", Json::Number(in.free[f].lower[k]));
+      p.Set("upper", Json::Number(in.free[f].upper[k]));
+      params.Push(std::move(p));
+    }
+  top.Set("parameters", std::move(params));
+  Json corr = Json::Object();
+  corr.Set("names", Json::Strings(names));
+  Json matrix = Json::Array();
+  for (Eigen::Index a = 0; a < r.aero_correlation.rows(); ++a) {
+    std::vector<double> row;
+    for (Eigen::Index b = 0; b < r.aero_correlation.cols(); ++b)
+      row.push_back(r.aero_correlation(a, b));
+    matrix.Push(Json::Numbers(row));
+  }
+  corr.Set("matrix", std::move(matrix));
+  top.Set("correlation", std::move(corr));
+  top.Set("undetermined", Json::Strings(r.undetermined));
+
+  Json shots = Json::Array();
+  for (std::size_t s = 0; s < r.shot_ids.size(); ++s) {
+    Json shot = Json::Object();
+    shot.Set("id", Json::String(r.shot_ids[s]));
+    shot.Set("t0_s", Json::Number(r.t0_s[s]));
+    shot.Set(
+        "stations",
+        Json::Integer(s < in.shots.size() ? static_cast<long>(in.shots[s].stations.size()) : 0));
+    shot.Set("stations_used", Json::Integer(s < r.shots.size() ? r.shots[s].stations_used : 0));
+    shot.Set("initial_state", StateJson(r.t0_s[s], r.initial_states[s]));
+    Json sig = Json::Object();
+    if (s < r.states.size())
+      for (const auto& p : r.states[s])
+        sig.Set(StateParameterName(p.name, r.shot_ids[s]),
+                p.determined ? Json::Number(p.sigma) : Json::Null());
+    shot.Set("state_sigmas", std::move(sig));
+    if (s < r.shots.size()) shot.Set("residuals", ChannelStatistics(r.shots[s]));
+    shots.Push(std::move(shot));
+  }
+  top.Set("shots", std::move(shots));
+
+  Json stats = Json::Object();
+  stats.Set("chi_square", Json::Number(r.chi_square));
+  stats.Set("measurements", Json::Integer(r.measurements));
+  stats.Set("parameters", Json::Integer(r.parameters));
+  stats.Set("dof", Json::Integer(r.dof));
+  stats.Set("reduced_chi_square", Json::Number(r.reduced_chi_square));
+  top.Set("statistics", std::move(stats));
+
+  Json solver = Json::Object();
+  solver.Set("converged", Json::Bool(r.converged));
+  solver.Set("termination", Json::String(r.termination));
+  solver.Set("iterations", Json::Integer(r.iterations));
+  solver.Set("initial_cost", Json::Number(r.initial_cost));
+  solver.Set("final_cost", Json::Number(r.final_cost));
+  solver.Set("wall_time_s", Json::Number(r.wall_time_s));
+  solver.Set("residual_time_s", Json::Number(r.residual_time_s));
+  solver.Set("jacobian_time_s", Json::Number(r.jacobian_time_s));
+  solver.Set("linear_solver_time_s", Json::Number(r.linear_solver_time_s));
+  solver.Set("residual_evaluations", Json::Integer(r.residual_evaluations));
+  solver.Set("jacobian_evaluations", Json::Integer(r.jacobian_evaluations));
+  top.Set("solver", std::move(solver));
+
+  Json outliers = Json::Array();
+  for (const auto& ol : r.outliers) {
+    Json one = Json::Object();
+    one.Set("shot", Json::String(ol.shot));
+    one.Set("station", Json::Integer(ol.station));
+    one.Set("line", Json::Integer(ol.line));
+    one.Set("channel", Json::String(kChannelNamesWithUnit[ol.channel]));
+    one.Set("normalized_residual", Json::Number(ol.normalized_residual));
+    outliers.Push(std::move(one));
+  }
+  top.Set("outliers", std::move(outliers));
+  return top.Text() + "\n";
+}
+
+std::string ResidualsCsv(const std::vector<estimation::ResidualRow>& rows) {
+  std::string s =
+      "shot,station,line,t_s,channel,measured,simulated,residual,sigma,normalized_residual\n";
+  // Appended cell by cell: GCC 12 warns falsely (-Wrestrict) on a + chain.
+  auto cell = [&s](const std::string& text, char end = ',') {
+    s.append(text);
+    s.push_back(end);
+  };
+  for (const auto& row : rows) {
+    const int c = row.channel;
+    cell(row.shot);
+    cell(std::to_string(row.station));
+    cell(std::to_string(row.line));
+    cell(data::FormatExact(row.t_s));
+    cell(kChannelNamesWithUnit[c]);
+    cell(row.present ? Csv(InChannelUnit(c, row.measured)) : "");
+    cell(Csv(InChannelUnit(c, row.simulated)));
+    cell(row.present ? Csv(InChannelUnit(c, row.residual)) : "");
+    cell(row.present ? Csv(InChannelUnit(c, row.sigma)) : "");
+    cell(row.present ? Csv(row.residual / row.sigma) : "", '\n');
+  }
+  return s;
+}
+
+std::string FittedStatesYaml(const data::FitCase& c, const estimation::FitResult& r) {
+  auto list = [](const Eigen::Matrix<double, 13, 1>& x, int from, int n) {
+    std::string s = "[";
+    for (int i = 0; i < n; ++i) s += (i ? ", " : "") + data::FormatExact(x[from + i]);
+    return s + "]";
+  };
+  std::string y =
+      "# The fitted initial state of each shot (written by aerofit fit, read by aerofit\n"
+      "# replay), at the shot's first station t0_s: planet-frame position (Z down), body\n"
+      "# velocity, body rates, Euler parameters e1, e2, e3, e4 (e4 the scalar part).\n"
+      "format: aerofit-fitted-states\n"
+      "version: 1\n"
+      "case: \"" +
+      c.name + "\"\nshots:\n";
+  for (std::size_t s = 0; s < r.shot_ids.size(); ++s) {
+    const auto& x = r.initial_states[s];
+    y += "  - id: \"" + r.shot_ids[s] + "\"\n";
+    y += "    t0_s: " + data::FormatExact(r.t0_s[s]) + "\n";
+    y += "    position_m: " + list(x, 0, 3) + "\n";
+    y += "    velocity_body_m_s: " + list(x, 3, 3) + "\n";
+    y += "    rates_rad_s: " + list(x, 6, 3) + "\n";
+    y += "    quaternion: " + list(x, 9, 4) + "\n";
+  }
+  return y;
+}
+
+estimation::ShotStatistics StatisticsOf(const std::string& shot,
+                                        const std::vector<estimation::ResidualRow>& rows) {
+  estimation::ShotStatistics st;
+  st.id = shot;
+  std::map<int, bool> stations;  // station -> any channel measured
+  for (const auto& row : rows) {
+    if (row.shot != shot) continue;
+    bool& any = stations[row.station];
+    if (!row.present) continue;
+    any = true;
+    ++st.count[row.channel];
+    st.rms[row.channel] += row.residual * row.residual;
+    st.max_abs[row.channel] = std::max(st.max_abs[row.channel], std::abs(row.residual));
+  }
+  for (const auto& [station, any] : stations) st.stations_used += any ? 1 : 0;
+  for (int c = 0; c < kChannels; ++c)
+    st.rms[c] = st.count[c] ? std::sqrt(st.rms[c] / st.count[c]) : 0.0;
+  return st;
+}
+
+void PrintShotTable(const std::vector<estimation::ShotStatistics>& shots, std::ostream& out) {
+  std::size_t w = 4;
+  for (const auto& s : shots) w = std::max(w, s.id.size());
+  out << "  " << Pad("shot", w, false) << "  stations  RMS residual:";
+  for (int c = 0; c < kChannels; ++c) out << Pad(kChannelNamesWithUnit[c], 11);
+  out << "\n";
+  for (const auto& s : shots) {
+    out << "  " << Pad(s.id, w, false) << "  " << Pad(std::to_string(s.stations_used), 8)
+        << "               ";
+    for (int c = 0; c < kChannels; ++c)
+      out << Pad(s.count[c] ? Fixed(InChannelUnit(c, s.rms[c]), 3) : "-", 11);
+    out << "\n";
+  }
+}
+
+void PrintFitReport(const data::FitCase& c, const FitInputs& in, const estimation::FitResult& r,
+                    std::ostream& out) {
+  out << "aerofit fit: " << c.name << ": " << r.shot_ids.size() << " shot"
+      << (r.shot_ids.size() == 1 ? "" : "s") << ", " << r.measurements << " measured values, "
+      << r.parameters << " determined parameters\n";
+  std::size_t w = 9;
+  for (const auto& p : r.aero) w = std::max(w, p.name.size());
+  if (!r.aero.empty()) {
+    out << "  " << Pad("parameter", w, false) << Pad("start", 16) << Pad("fitted", 20) << "   "
+        << "1-sigma\n";
+    std::size_t i = 0;
+    for (const auto& f : in.free)
+      for (std::size_t k = 0; k < f.terms.size() && i < r.aero.size(); ++k, ++i) {
+        const auto& p = r.aero[i];
+        out << "  " << Pad(p.name, w, false) << Pad(Fixed(f.initial[k], 8), 16)
+            << Pad(Fixed(p.value, 10), 20) << " ± "
+            << (p.determined ? Fixed(p.sigma, 3) : "UNDETERMINED (the data cannot see it)") << "\n";
+      }
+    if (r.sigmas_scaled)
+      out << "  sigmas scaled by sqrt(reduced chi-square) = "
+          << Fixed(std::sqrt(r.reduced_chi_square), 4) << " (the stated sigmas are nominal)\n";
+    else
+      out << "  sigmas from the stated measurement sigmas (not scaled)\n";
+  }
+  if (!r.undetermined.empty()) {
+    out << "  undetermined (the data cannot see them):";
+    for (std::size_t k = 0; k < r.undetermined.size(); ++k)
+      out << (k ? ", " : " ") << r.undetermined[k];
+    out << "\n";
+  }
+  PrintShotTable(r.shots, out);
+  out << "  chi-square " << Fixed(r.chi_square, 6) << ", " << r.dof << " dof, reduced "
+      << Fixed(r.reduced_chi_square, 4) << "\n"
+      << "  " << r.iterations << " iterations, " << Fixed(r.wall_time_s, 3) << " s (residuals "
+      << Fixed(r.residual_time_s, 3) << " s, Jacobians " << Fixed(r.jacobian_time_s, 3)
+      << " s, linear solver " << Fixed(r.linear_solver_time_s, 3) << " s), "
+      << r.residual_evaluations << " residual and " << r.jacobian_evaluations
+      << " Jacobian evaluations\n"
+      << "  termination: " << r.termination << (r.converged ? "" : " (NOT CONVERGED)") << "\n";
+  if (r.outliers.empty()) {
+    out << "  outliers (|residual| > " << Fixed(in.options.outlier_threshold_sigma, 3)
+        << " sigma): none\n";
+  } else {
+    out << "  outliers (|residual| > " << Fixed(in.options.outlier_threshold_sigma, 3)
+        << " sigma):\n";
+    for (const auto& o : r.outliers)
+      out << "    shot " << o.shot << " station " << o.station << " (line " << o.line << ") "
+          << kChannelNamesWithUnit[o.channel] << ": " << Fixed(o.normalized_residual, 3)
+          << " sigma\n";
+  }
+}
+
+CreatedDirectories::CreatedDirectories(const std::filesystem::path& dir) {
+  namespace fs = std::filesystem;
+  for (fs::path p = dir; !p.empty() && !fs::exists(p); p = p.parent_path()) {
+    created_.push_back(p);
+    if (p == p.parent_path()) break;
+  }
+  try {
+    fs::create_directories(dir);  // throws fs::filesystem_error with the reason
+  } catch (...) {
+    RemoveCreated();  // the destructor does not run when the constructor throws
+    throw;
+  }
+}
+
+CreatedDirectories::~CreatedDirectories() {
+  if (!keep_) RemoveCreated();
+}
+
+void CreatedDirectories::RemoveCreated() {
+  std::error_code ec;
+  for (const auto& p : created_) std::filesystem::remove(p, ec);  // only if empty
+}
+
+}  // namespace aerofit::app

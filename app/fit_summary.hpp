@@ -1,0 +1,78 @@
+// What `aerofit fit` and `aerofit replay` write (docs/fit-case.md, "Output files"):
+// OUT_DIR/fit_summary.json (the record of a fit: the settings that define the
+// coefficients, the estimates with their sigmas and correlations, per-shot
+// statistics, the solver's figures), residuals.csv (one row per station and
+// channel, also replay_residuals.csv), fitted_states.yaml (each shot's fitted
+// initial state, which `replay` starts from), and the readable tables on stdout.
+#pragma once
+
+#include <filesystem>
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include "app/fit_inputs.hpp"
+#include "data/fit_case.hpp"
+#include "estimation/range_fit.hpp"
+
+namespace aerofit::app {
+
+/// The channel names of the residual files and summaries, with the unit the values
+/// are written in: x_m, y_m, z_m, phi_deg, theta_deg, psi_deg.
+const char* ChannelNameWithUnit(int channel);
+/// `value_si` (m or rad) in the unit of ChannelNameWithUnit (m or deg).
+double InChannelUnit(int channel, double value_si);
+
+/// Facts about the run that FitResult does not hold.
+struct FitRunInfo {
+  std::string fitted_database;  // file name written in OUT_DIR; empty when none
+  std::string time_utc;         // when the fit ran, ISO 8601
+};
+
+/// The JSON text of fit_summary.json (valid JSON: non-finite numbers are null).
+std::string FitSummaryJson(const data::FitCase& c, const FitInputs& in,
+                           const estimation::FitResult& r, const FitRunInfo& info);
+
+/// The CSV text of residuals.csv: header
+///   shot,station,line,t_s,channel,measured,simulated,residual,sigma,normalized_residual
+/// then one row per station and channel (all six channels, in the order x_m, y_m,
+/// z_m, phi_deg, theta_deg, psi_deg); `line` is the station's line in its data
+/// file; measured, simulated, residual (measured - simulated, angles wrapped to
+/// (-180, 180]) and sigma are in the unit the channel's name carries (m or deg);
+/// normalized_residual = residual / sigma. A channel not measured at a station has
+/// empty measured, residual, sigma and normalized_residual cells.
+std::string ResidualsCsv(const std::vector<estimation::ResidualRow>& rows);
+
+/// The YAML text of fitted_states.yaml: per shot its id, t0_s and the fitted
+/// 13-state at t0 (position_m, velocity_body_m_s, rates_rad_s, quaternion e1..e4),
+/// every number printed exactly.
+std::string FittedStatesYaml(const data::FitCase& c, const estimation::FitResult& r);
+
+/// Residual statistics per channel of one shot, from its residual rows.
+estimation::ShotStatistics StatisticsOf(const std::string& shot,
+                                        const std::vector<estimation::ResidualRow>& rows);
+
+/// The per-shot table (stations used, RMS residual per channel in m and deg).
+void PrintShotTable(const std::vector<estimation::ShotStatistics>& shots, std::ostream& out);
+
+/// The readable report of a fit on stdout.
+void PrintFitReport(const data::FitCase& c, const FitInputs& in, const estimation::FitResult& r,
+                    std::ostream& out);
+
+/// Creates `dir` and its missing parents, and removes those it created (if still
+/// empty) unless Keep() is called: a failed run leaves no empty folders behind.
+class CreatedDirectories {
+ public:
+  explicit CreatedDirectories(const std::filesystem::path& dir);
+  CreatedDirectories(const CreatedDirectories&) = delete;
+  CreatedDirectories& operator=(const CreatedDirectories&) = delete;
+  ~CreatedDirectories();
+  void Keep() { keep_ = true; }
+
+ private:
+  void RemoveCreated();
+  std::vector<std::filesystem::path> created_;  // deepest first
+  bool keep_ = false;
+};
+
+}  // namespace aerofit::app

@@ -1,0 +1,82 @@
+#include "app/range_data_command.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+
+#include "data/numbers.hpp"
+#include "dynamics/rotation.hpp"
+#include "dynamics/state.hpp"
+
+namespace aerofit::app {
+
+void AddRangeDataOptions(CLI::App* cmd, RangeDataOptions* o) {
+  CLI::Option* path =
+      cmd->add_option("--range-data", o->path,
+                      "Also write the station and time samples as range data (docs/range-data.md)")
+          ->type_name("OUT.csv");
+  cmd->add_option("--shot-id", o->shot_id, "Shot id in the range data (default: the case name)")
+      ->type_name("ID")
+      ->needs(path);
+  cmd->add_option("--noise-seed", o->noise_seed, "Seed of the noise (std::mt19937_64; default 1)")
+      ->type_name("S")
+      ->needs(path);
+  cmd->add_option("--sigma-position-m", o->sigma_position_m,
+                  "1-sigma Gaussian noise on x, y, z, m (default 0)")
+      ->type_name("A")
+      ->needs(path);
+  cmd->add_option("--sigma-angle-deg", o->sigma_angle_deg,
+                  "1-sigma Gaussian noise on phi, theta, psi, deg (default 0)")
+      ->type_name("B")
+      ->needs(path);
+  cmd->add_flag("--no-roll", o->no_roll, "Roll (phi) not measured: empty cells")->needs(path);
+}
+
+std::string CheckRangeDataOptions(const RangeDataOptions& o, const std::string& case_name) {
+  if (o.path.empty()) return "";
+  const std::string id = o.shot_id.empty() ? case_name : o.shot_id;
+  if (!data::IsValidShotId(id))
+    return "--shot-id: '" + id + "' is not a shot id (letters, digits, '_', '-', '.')";
+  if (!(std::isfinite(o.sigma_position_m) && o.sigma_position_m >= 0.0))
+    return "--sigma-position-m: must be finite and not negative";
+  if (!(std::isfinite(o.sigma_angle_deg) && o.sigma_angle_deg >= 0.0))
+    return "--sigma-angle-deg: must be finite and not negative";
+  return "";
+}
+
+data::RangeShotData RangeDataFromSimulation(const dynamics::SimulationResult& result,
+                                            const RangeDataOptions& o,
+                                            const std::string& case_name) {
+  data::RangeShotData shot;
+  shot.shot = o.shot_id.empty() ? case_name : o.shot_id;
+  shot.file = o.path;
+  std::mt19937_64 rng(o.noise_seed);
+  std::normal_distribution<double> n01(0.0, 1.0);
+  const double sigma_angle_rad = o.sigma_angle_deg * data::kRadPerDeg;
+  for (const auto& smp : result.samples) {
+    if (smp.kind != dynamics::SampleKind::kStation && smp.kind != dynamics::SampleKind::kTime)
+      continue;
+    if (!shot.stations.empty() && !(smp.t_s > shot.stations.back().t_s)) continue;
+    data::RangeStation s;
+    s.shot = shot.shot;
+    s.station = static_cast<int>(shot.stations.size()) + 1;
+    s.t_s = smp.t_s;
+    const auto e =
+        dynamics::EulerFromBodyToPlanet<double>(dynamics::BodyToPlanet<double, 13>(smp.x));
+    const double truth[data::kRangeChannels] = {smp.x[0],  smp.x[1],    smp.x[2],
+                                                e.phi_rad, e.theta_rad, e.psi_rad};
+    for (int c = 0; c < data::kRangeChannels; ++c) {
+      const double sigma = c < data::kRangePhi ? o.sigma_position_m : sigma_angle_rad;
+      double v = truth[c] + sigma * n01(rng);
+      if (c == data::kRangePhi || c == data::kRangePsi) v = std::remainder(v, 2 * data::kPi);
+      if (c == data::kRangeTheta) v = std::clamp(v, -data::kPi / 2, data::kPi / 2);
+      s.present[c] = !(c == data::kRangePhi && o.no_roll);
+      s.value[c] = s.present[c] ? v : 0.0;
+      s.sigma[c] = s.present[c] ? sigma : 0.0;
+    }
+    shot.stations.push_back(s);
+  }
+  return shot;
+}
+
+}  // namespace aerofit::app
