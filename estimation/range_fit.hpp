@@ -45,7 +45,7 @@ struct FitOptions {
   /// its guess), later stages everything. Short arcs first make the fit converge
   /// from coefficient guesses far off, where fitting all stations at once would lock
   /// onto a wrong phase of the pitching motion.
-  std::vector<double> arc_fractions = {0.06, 0.15, 0.3, 0.6, 1.0};
+  std::vector<double> arc_fractions = {0.06, 0.08, 0.12, 0.18, 0.27, 0.4, 0.6, 1.0};
   int initial_guess_stations = 3;
   double outlier_threshold_sigma = 5.0;  // |residual| / sigma above which a station is listed
   bool progress = false;                 // one line per iteration on stdout
