@@ -1,5 +1,7 @@
 // The aerofit command: one verb per job (docs/case-format.md for `simulate`,
 // docs/fit-case.md for `fit` and `replay`).
+#include <glog/logging.h>
+
 #include <CLI/CLI.hpp>
 #include <iostream>
 
@@ -8,6 +10,10 @@
 #include "app/simulate_command.hpp"
 
 int main(int argc, char** argv) {
+  // Ceres logs through glog; aerofit reports solver outcomes itself (termination
+  // reason, cost), so glog's own messages below FATAL are silenced.
+  google::InitGoogleLogging("aerofit");
+  FLAGS_minloglevel = google::FATAL;
   CLI::App app{"aerofit: 6-DOF flight dynamics and aerodynamic parameter estimation", "aerofit"};
   app.require_subcommand(1);
   aerofit::app::SimulateOptions simulate;
