@@ -43,16 +43,13 @@ class ProgressPrinter : public ceres::IterationCallback {
   std::string stage_;
 };
 
-ceres::LossFunction* MakeLoss(const FitOptions& o) {
-  switch (o.loss) {
-    case LossKind::kHuber:
-      return new ceres::HuberLoss(o.loss_scale);
-    case LossKind::kCauchy:
-      return new ceres::CauchyLoss(o.loss_scale);
-    case LossKind::kNone:
-      break;
-  }
-  return nullptr;
+RobustLoss MakeLoss(const FitOptions& o) {
+  RobustLoss l;
+  l.scale = o.loss_scale;
+  l.kind = o.loss == LossKind::kHuber    ? RobustLoss::Kind::kHuber
+           : o.loss == LossKind::kCauchy ? RobustLoss::Kind::kCauchy
+                                         : RobustLoss::Kind::kNone;
+  return l;
 }
 
 int LastStationOfArc(int stations, double fraction) {
@@ -90,9 +87,11 @@ StageProblem BuildProblem(const std::vector<ShotMeasurements>& shots,
     const int last = LastStationOfArc(static_cast<int>(shots[s].stations.size()), fraction);
     std::vector<double*> blocks = {b->states[s].data()};
     for (double* a : sp.aero_blocks) blocks.push_back(a);
-    sp.problem->AddResidualBlock(ShotResidual::Create(&shots[s], &free, o.tie_yaw_to_pitch,
-                                                      integration, last, o.numeric_jacobian),
-                                 MakeLoss(o), blocks);
+    // The robust loss is applied per residual inside the functor (see RobustLoss).
+    sp.problem->AddResidualBlock(
+        ShotResidual::Create(&shots[s], &free, o.tie_yaw_to_pitch, integration, last,
+                             o.numeric_jacobian, MakeLoss(o)),
+        nullptr, blocks);
     sp.problem->SetManifold(
         b->states[s].data(),
         new ceres::ProductManifold<ceres::EuclideanManifold<9>, ceres::EigenQuaternionManifold>(
@@ -122,7 +121,7 @@ std::vector<bool> UndeterminedColumns(ceres::Problem& problem, const std::vector
   eo.parameter_blocks = order;
   eo.apply_loss_function = false;
   ceres::CRSMatrix crs;
-  problem.Evaluate(eo, nullptr, nullptr, nullptr, &crs);
+  if (!problem.Evaluate(eo, nullptr, nullptr, nullptr, &crs)) return {};
   Eigen::MatrixXd j = Eigen::MatrixXd::Zero(crs.num_rows, crs.num_cols);
   for (int r = 0; r < crs.num_rows; ++r)
     for (int k = crs.rows[r]; k < crs.rows[r + 1]; ++k) j(r, crs.cols[k]) = crs.values[k];
@@ -171,10 +170,15 @@ FitResult FitRange(const std::vector<ShotMeasurements>& shots_in,
 
   ceres::Solver::Summary summary;
   StageProblem sp;
-  for (std::size_t stage = 0; stage < o.arc_fractions.size(); ++stage) {
-    const bool aero_free = stage > 0 || o.arc_fractions.size() == 1;
-    const bool last_stage = stage + 1 == o.arc_fractions.size();
-    sp = BuildProblem(shots, free, o, o.arc_fractions[stage], aero_free, last_stage, &b);
+  // The arc schedule; a stage whose start cannot even be integrated (the previous,
+  // shorter arc left the parameters where the longer one diverges) gets a stage
+  // half-way in between first, at most a few times.
+  std::vector<double> fractions = o.arc_fractions;
+  int backtracks = 0;
+  for (std::size_t stage = 0; stage < fractions.size(); ++stage) {
+    const bool aero_free = stage > 0 || fractions.size() == 1;
+    const bool last_stage = stage + 1 == fractions.size();
+    sp = BuildProblem(shots, free, o, fractions[stage], aero_free, last_stage, &b);
     ceres::Solver::Options so;
     so.linear_solver_type = ceres::DENSE_QR;
     so.max_num_iterations = last_stage ? o.max_iterations : o.early_stage_max_iterations;
@@ -184,8 +188,7 @@ FitResult FitRange(const std::vector<ShotMeasurements>& shots_in,
     so.num_threads = 1;
     so.logging_type = ceres::SILENT;
     char label[64];
-    std::snprintf(label, sizeof label, "stage %zu (%3.0f%%)", stage + 1,
-                  100 * o.arc_fractions[stage]);
+    std::snprintf(label, sizeof label, "stage %zu (%3.0f%%)", stage + 1, 100 * fractions[stage]);
     ProgressPrinter printer(label);
     if (o.progress) {
       so.callbacks.push_back(&printer);
@@ -198,7 +201,18 @@ FitResult FitRange(const std::vector<ShotMeasurements>& shots_in,
     res.linear_solver_time_s += summary.linear_solver_time_in_seconds;
     res.residual_evaluations += summary.num_residual_evaluations;
     res.jacobian_evaluations += summary.num_jacobian_evaluations;
-    if (summary.termination_type == ceres::FAILURE) break;
+    if (summary.termination_type == ceres::FAILURE) {
+      const bool at_start = summary.iterations.size() <= 1;
+      if (at_start && stage > 0 && backtracks < 6 &&
+          fractions[stage] - fractions[stage - 1] > 0.01) {
+        fractions.insert(fractions.begin() + stage,
+                         0.5 * (fractions[stage - 1] + fractions[stage]));
+        ++backtracks;
+        --stage;  // run the inserted stage next
+        continue;
+      }
+      break;
+    }
   }
   res.termination = summary.message;
   res.initial_cost = summary.initial_cost;
@@ -274,7 +288,16 @@ FitResult FitRange(const std::vector<ShotMeasurements>& shots_in,
   // Which parameters the data determine.
   std::vector<double*> order = sp.state_blocks;
   for (double* a : sp.aero_blocks) order.push_back(a);
-  const std::vector<bool> undetermined = UndeterminedColumns(*sp.problem, order);
+  std::vector<bool> undetermined;
+  if (summary.termination_type != ceres::FAILURE)
+    undetermined = UndeterminedColumns(*sp.problem, order);
+  if (undetermined.empty()) {  // the Jacobian could not be evaluated: nothing is usable
+    res.converged = false;
+    res.termination += "; the Jacobian at the end point could not be evaluated";
+    res.wall_time_s =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+    return res;
+  }
   int determined_count = 0;
   for (bool u : undetermined) determined_count += u ? 0 : 1;
   res.parameters = determined_count;
@@ -282,18 +305,22 @@ FitResult FitRange(const std::vector<ShotMeasurements>& shots_in,
   res.reduced_chi_square = res.dof > 0 ? res.chi_square / res.dof : 0.0;
   res.sigmas_scaled = o.sigmas_nominal && res.dof > 0;
   // With a robust loss the scale comes from the robustified cost, 2 F / dof, so that
-  // a rejected outlier does not inflate every sigma.
-  res.scaling_chi_square =
-      o.loss == LossKind::kNone ? res.reduced_chi_square
-                                : (res.dof > 0 ? 2.0 * res.final_cost / res.dof : 0.0);
+  // a rejected outlier does not inflate every sigma (the loss is inside the
+  // residuals, so Ceres' cost F is already the robust one).
+  res.scaling_chi_square = o.loss == LossKind::kNone
+                               ? res.reduced_chi_square
+                               : (res.dof > 0 ? 2.0 * res.final_cost / res.dof : 0.0);
   const double sigma_scale = res.sigmas_scaled ? std::sqrt(res.scaling_chi_square) : 1.0;
 
-  // Covariance (Ceres, dense SVD: exact null directions are dropped, the rest of the
-  // matrix is the pseudo-inverse of J^T J).
+  // Covariance (Ceres, dense SVD). Only exactly null directions are dropped: the
+  // threshold is on the eigenvalues of the unscaled J^T J, whose spread between a
+  // position in metres and a damping coefficient is legitimately ~1e-15 (the
+  // singular values of J, ~3e-8 apart, are still far above round-off). Parameters
+  // that the data cannot determine are named by the column-scaled analysis above.
   ceres::Covariance::Options co;
   co.algorithm_type = ceres::DENSE_SVD;
   co.null_space_rank = -1;
-  co.min_reciprocal_condition_number = 1e-14;
+  co.min_reciprocal_condition_number = 1e-24;
   co.apply_loss_function = true;
   ceres::Covariance cov(co);
   std::vector<std::pair<const double*, const double*>> pairs;

@@ -35,12 +35,40 @@ struct ModelRhs {
   }
 };
 
+/// A robust loss applied residual by residual inside the functor. (A Ceres
+/// LossFunction on this block would act on the whole shot's squared norm at once and
+/// so reject nothing.) The residual r becomes sign(r) sqrt(rho(r^2)), whose square
+/// is rho: Huber rho(s) = s for s <= a^2, 2 a sqrt(s) - a^2 beyond; Cauchy
+/// rho(s) = a^2 log(1 + s / a^2). Both have slope 1 at r = 0.
+struct RobustLoss {
+  enum class Kind { kNone, kHuber, kCauchy } kind = Kind::kNone;
+  double scale = 3.0;  // a, in units of sigma
+
+  template <typename T>
+  T Apply(const T& r) const {
+    const double rs = dynamics::ScalarPart(r), a = scale;
+    const double sign = rs < 0 ? -1.0 : 1.0;
+    switch (kind) {
+      case Kind::kNone:
+        return r;
+      case Kind::kHuber:
+        if (std::abs(rs) <= a) return r;
+        return sign * sqrt(2.0 * a * (sign * r) - a * a);
+      case Kind::kCauchy:
+        if (std::abs(rs) < 1e-8 * a) return r;  // rho ~ s there; avoids sqrt'(0)
+        return sign * a * sqrt(log(1.0 + r * r / (a * a)));
+    }
+    return r;
+  }
+};
+
 struct ShotResidual {
   const ShotMeasurements* shot;
   const std::vector<FreeCoefficient>* free;
   bool tie_yaw_to_pitch;
   dynamics::RungeKuttaSettings integration;
   int last_station;  // the arc fitted: stations [0, last_station]
+  RobustLoss loss;
 
   int NumResiduals() const { return (last_station + 1) * kChannels; }
 
@@ -90,7 +118,7 @@ struct ShotResidual {
           const double turns = std::round(dynamics::ScalarPart(d) / (2 * M_PI));
           d -= T(turns * 2 * M_PI);
         }
-        r = d / T(m.sigma[c]);
+        r = loss.Apply(T(d / m.sigma[c]));
       }
     }
     return true;
@@ -102,8 +130,8 @@ struct ShotResidual {
                                      const std::vector<FreeCoefficient>* free,
                                      bool tie_yaw_to_pitch,
                                      const dynamics::RungeKuttaSettings& integration,
-                                     int last_station, bool numeric = false) {
-    auto* functor = new ShotResidual{shot, free, tie_yaw_to_pitch, integration, last_station};
+                                     int last_station, bool numeric = false, RobustLoss loss = {}) {
+    auto* functor = new ShotResidual{shot, free, tie_yaw_to_pitch, integration, last_station, loss};
     auto setup = [&](auto* cost) {
       cost->AddParameterBlock(dynamics::kQuaternionStateSize);
       for (const auto& f : *free) cost->AddParameterBlock(static_cast<int>(f.terms.size()));
