@@ -12,6 +12,7 @@
 #include "data/case_file.hpp"
 #include "data/csv_table.hpp"
 #include "data/input_error.hpp"
+#include "tests/test_lines.hpp"
 
 namespace aerofit {
 namespace {
@@ -66,28 +67,7 @@ const std::vector<std::string> kTable = {
     "20,1.3",             // 4
 };
 
-// A line-numbered text with edits: Set(n, text) replaces line n, Insert(n, text)
-// puts a line before line n, Erase(n) removes it.
-struct Lines {
-  std::vector<std::string> lines;
-  Lines& Set(int n, const std::string& s) {
-    lines.at(n - 1) = s;
-    return *this;
-  }
-  Lines& Insert(int n, const std::string& s) {
-    lines.insert(lines.begin() + (n - 1), s);
-    return *this;
-  }
-  Lines& Erase(int n) {
-    lines.erase(lines.begin() + (n - 1));
-    return *this;
-  }
-  std::string Text() const {
-    std::string t;
-    for (const auto& l : lines) t += l + "\n";
-    return t;
-  }
-};
+using aerofit::testing::Lines;
 
 class BadInput : public ::testing::Test {
  protected:

@@ -14,6 +14,7 @@
 #include "data/fit_case.hpp"
 #include "data/input_error.hpp"
 #include "data/numbers.hpp"
+#include "tests/test_lines.hpp"
 
 namespace aerofit {
 namespace {
@@ -105,26 +106,7 @@ const std::vector<std::string> kRange = {
     "B,3,0.02,2,0,-20,0,-3,0,,",                                                           // 9
 };
 
-struct Lines {
-  std::vector<std::string> lines;
-  Lines& Set(int n, const std::string& s) {
-    lines.at(n - 1) = s;
-    return *this;
-  }
-  Lines& Insert(int n, const std::string& s) {
-    lines.insert(lines.begin() + (n - 1), s);
-    return *this;
-  }
-  Lines& Erase(int n) {
-    lines.erase(lines.begin() + (n - 1));
-    return *this;
-  }
-  std::string Text() const {
-    std::string t;
-    for (const auto& l : lines) t += l + "\n";
-    return t;
-  }
-};
+using aerofit::testing::Lines;
 
 class FitCaseTest : public ::testing::Test {
  protected:

@@ -14,6 +14,7 @@
 #include "data/input_error.hpp"
 #include "data/numbers.hpp"
 #include "data/range_data.hpp"
+#include "tests/test_lines.hpp"
 
 namespace aerofit {
 namespace {
@@ -36,22 +37,7 @@ const std::vector<std::string> kCsv = {
     "s2,2,0.025,2,-0.002,-1.4969,4,-2.15,-2.02,,",                                         // 8
 };
 
-struct Lines {
-  std::vector<std::string> lines;
-  Lines& Set(int n, const std::string& s) {
-    lines.at(n - 1) = s;
-    return *this;
-  }
-  Lines& Insert(int n, const std::string& s) {
-    lines.insert(lines.begin() + (n - 1), s);
-    return *this;
-  }
-  std::string Text() const {
-    std::string t;
-    for (const auto& l : lines) t += l + "\n";
-    return t;
-  }
-};
+using aerofit::testing::Lines;
 
 class RangeData : public ::testing::Test {
  protected:
