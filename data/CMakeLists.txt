@@ -6,6 +6,7 @@ add_library(aerofit_data
   aero_database_io.cpp
   atomic_file.cpp
   case_file.cpp
+  case_common.cpp
   case_initial_state.cpp
   case_run.cpp
   case_vehicle.cpp

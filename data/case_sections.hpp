@@ -7,6 +7,15 @@
 
 namespace aerofit::data::case_sections {
 
+/// `name:` (safe as a folder name) and optional `description:`.
+void ReadNameAndDescription(const YamlMap& root, std::string* name, std::string* description);
+
+/// `aero:` the database file (relative to the case), and the check that its centre of
+/// mass is the vehicle's (dynamic coefficients cannot be moved). Sets model->aero.
+void ReadCaseAeroDatabase(const YamlMap& root, const YamlMap& vehicle, const std::string& case_path,
+                          dynamics::VehicleModel<double>* model, std::string* database_path,
+                          AeroDatabaseMetadata* metadata);
+
 /// `vehicle:` mass properties and centre of mass. Sets model->body, model->r_cm_m.
 void ReadVehicle(const YamlMap& vehicle, dynamics::VehicleModel<double>* model);
 
