@@ -11,12 +11,28 @@ endif()
 option(AEROFIT_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(AEROFIT_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(AEROFIT_BUILD_BENCH "Build the Google Benchmark programs" ON)
+option(AEROFIT_NATIVE "Compile for this machine's CPU (-march=native)" ON)
 
 if(AEROFIT_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+# aerofit is built from source where it runs. -march=native lets the compiler use
+# AVX2/AVX-512 for the Jet arithmetic of the fit's Jacobians (1.3-2x faster,
+# docs/decisions.md). Eigen's alignment stays at the 16 bytes that Debian's Ceres
+# (built for baseline x86-64) was compiled with, so Eigen objects keep one layout
+# on both sides of the library boundary.
+if(AEROFIT_NATIVE)
+  include(CheckCXXCompilerFlag)
+  check_cxx_compiler_flag(-march=native AEROFIT_HAS_MARCH_NATIVE)
+  if(AEROFIT_HAS_MARCH_NATIVE)
+    # GCC 12 warns "may be used uninitialized" inside its own avx512fintrin.h
+    # when Eigen uses AVX-512 (a false positive in the compiler's header).
+    add_compile_options(-march=native -Wno-maybe-uninitialized)
+    add_compile_definitions(EIGEN_MAX_ALIGN_BYTES=16)
+  endif()
+endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(SUNDIALS 6 REQUIRED)

@@ -6,7 +6,9 @@
 // Shots: the synthetic capsule of cases/capsule (tests/test_models.hpp), launched at
 // alpha_T 6-14 deg, stations every 2 m to 200 m, noise 0.5 mm and 0.1 deg (roll
 // 0.2 deg); free: C_A_T[0], C_N_T[1], C_m0_T[1], C_m_q_plus_alpha_dot[0,2] (yaw tied),
-// started 40 % off. Run: build/bench/fit_bench [--numeric]
+// started 40 % off. Run: build/bench/fit_bench [--numeric] [--jacobian-rtol R]
+// (--jacobian-rtol 0: the Jacobian's Jet integration at the residuals' tolerance).
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -17,7 +19,18 @@
 
 int main(int argc, char** argv) {
   using namespace aerofit;
-  const bool with_numeric = argc > 1 && std::strcmp(argv[1], "--numeric") == 0;
+  bool with_numeric = false;
+  double jacobian_rtol = estimation::FitOptions{}.jacobian_relative_tolerance;
+  for (int i = 1; i < argc; ++i) {
+    if (std::strcmp(argv[i], "--numeric") == 0) {
+      with_numeric = true;
+    } else if (std::strcmp(argv[i], "--jacobian-rtol") == 0 && i + 1 < argc) {
+      jacobian_rtol = std::atof(argv[++i]);
+    } else {
+      std::fprintf(stderr, "usage: fit_bench [--numeric] [--jacobian-rtol R]\n");
+      return 2;
+    }
+  }
   const auto truth = testing::CapsuleModel();
   std::mt19937 rng(2026);
   std::vector<estimation::ShotMeasurements> shots;
@@ -51,10 +64,12 @@ int main(int argc, char** argv) {
     estimation::FitOptions o;
     o.tie_yaw_to_pitch = true;
     o.numeric_jacobian = pass == 1;
+    o.jacobian_relative_tolerance = jacobian_rtol;
     o.progress = std::getenv("AEROFIT_PROGRESS") != nullptr;
     const auto r = estimation::FitRange(shots, truth.aero, free, o);
-    std::printf("%s Jacobian: %s\n", pass ? "finite-difference" : "autodiff",
-                r.termination.c_str());
+    std::printf("%s Jacobian (Jet integration rtol %.1e): %s\n",
+                pass ? "finite-difference" : "autodiff",
+                std::max(jacobian_rtol, o.integration.relative_tolerance), r.termination.c_str());
     std::printf(
         "  wall %.3f s, %d iterations (%.1f ms each), %d Jacobian evaluations (%.1f ms each)\n",
         r.wall_time_s, r.iterations, 1e3 * r.wall_time_s / std::max(1, r.iterations),

@@ -78,6 +78,13 @@ StageProblem BuildProblem(const std::vector<ShotMeasurements>& shots,
     integration.absolute_tolerance =
         std::max(integration.absolute_tolerance, 1e-3 * o.early_stage_relative_tolerance);
   }
+  dynamics::RungeKuttaSettings jacobian_integration = ShotResidual::NoSettings();
+  if (o.jacobian_relative_tolerance > integration.relative_tolerance) {
+    jacobian_integration = integration;
+    jacobian_integration.relative_tolerance = o.jacobian_relative_tolerance;
+    jacobian_integration.absolute_tolerance =
+        std::max(integration.absolute_tolerance, 1e-3 * o.jacobian_relative_tolerance);
+  }
   StageProblem sp;
   ceres::Problem::Options po;
   po.loss_function_ownership = ceres::TAKE_OWNERSHIP;
@@ -90,7 +97,7 @@ StageProblem BuildProblem(const std::vector<ShotMeasurements>& shots,
     // The robust loss is applied per residual inside the functor (see RobustLoss).
     sp.problem->AddResidualBlock(
         ShotResidual::Create(&shots[s], &free, o.tie_yaw_to_pitch, integration, last,
-                             o.numeric_jacobian, MakeLoss(o)),
+                             o.numeric_jacobian, MakeLoss(o), jacobian_integration),
         nullptr, blocks);
     sp.problem->SetManifold(
         b->states[s].data(),
@@ -239,8 +246,13 @@ FitResult FitRange(const std::vector<ShotMeasurements>& shots_in,
     Eigen::Matrix<double, 13, 1> x0;
     for (int i = 0; i < kStateSize; ++i) x0[i] = b.states[s][i];
     res.initial_states.push_back(x0);
-    ShotResidual functor{&shot, &free, o.tie_yaw_to_pitch, o.integration,
-                         static_cast<int>(shot.stations.size()) - 1};
+    ShotResidual functor{&shot,
+                         &free,
+                         o.tie_yaw_to_pitch,
+                         o.integration,
+                         static_cast<int>(shot.stations.size()) - 1,
+                         RobustLoss{},
+                         ShotResidual::NoSettings()};
     std::vector<const double*> params = {b.states[s].data()};
     for (auto& a : b.aero) params.push_back(a.data());
     std::vector<dynamics::QuaternionState<double>> states;

@@ -53,6 +53,12 @@ struct FitOptions {
   /// Relative tolerance of the integration in the stages before the last (the last
   /// uses `integration`): early stages only need to get close.
   double early_stage_relative_tolerance = 1e-7;
+  /// Relative tolerance of the Jet integration that gives the Jacobian (the
+  /// residuals always use `integration`); never tighter than the residuals'. The
+  /// Jacobian's relative error is of this order, the optimum moves by about this
+  /// fraction of a sigma, and the Jet integration takes about half the steps of
+  /// rtol 1e-9 (docs/estimation.md). 0: the same as the residuals.
+  double jacobian_relative_tolerance = 1e-6;
 };
 
 struct ParameterEstimate {

@@ -12,6 +12,8 @@
 #include <ceres/ceres.h>
 
 #include <cmath>
+#include <memory>
+#include <type_traits>
 #include <vector>
 
 #include "dynamics/dop853.hpp"
@@ -62,13 +64,26 @@ struct RobustLoss {
   }
 };
 
+class ShotCostFunction;
+
 struct ShotResidual {
   const ShotMeasurements* shot;
   const std::vector<FreeCoefficient>* free;
   bool tie_yaw_to_pitch;
-  dynamics::RungeKuttaSettings integration;
-  int last_station;  // the arc fitted: stations [0, last_station]
+  dynamics::RungeKuttaSettings integration;  // residuals (double)
+  int last_station;                          // the arc fitted: stations [0, last_station]
   RobustLoss loss;
+  /// The Jacobian's integration (Jet): the derivative needs a few digits, not the
+  /// residual's ten, and a looser tolerance means fewer steps under Jets, the cost
+  /// of the fit. Unset (rtol 0) = `integration`. See ShotCostFunction.
+  dynamics::RungeKuttaSettings jacobian_integration = NoSettings();
+
+  static dynamics::RungeKuttaSettings NoSettings() {
+    dynamics::RungeKuttaSettings s;
+    s.relative_tolerance = 0.0;
+    return s;
+  }
+  bool SplitTolerance() const { return jacobian_integration.relative_tolerance > 0.0; }
 
   int NumResiduals() const { return (last_station + 1) * kChannels; }
 
@@ -88,7 +103,10 @@ struct ShotResidual {
     plan.t_end_s = shot->stations[last_station].t_s;
     for (int k = 0; k <= last_station; ++k) plan.times_s.push_back(shot->stations[k].t_s);
     ModelRhs<T> rhs{&model};
-    dynamics::Dop853<T, dynamics::kQuaternionStateSize, ModelRhs<T>> stepper(rhs, integration);
+    const bool jet = !std::is_same_v<T, double>;
+    const dynamics::RungeKuttaSettings& settings =
+        (jet && SplitTolerance()) ? jacobian_integration : integration;
+    dynamics::Dop853<T, dynamics::kQuaternionStateSize, ModelRhs<T>> stepper(rhs, settings);
     const auto traj = dynamics::Propagate<T, dynamics::kQuaternionStateSize>(stepper, t0, x0, plan);
     if (traj.status != dynamics::IntegrationStatus::kOk) return false;
     states->clear();
@@ -126,23 +144,63 @@ struct ShotResidual {
 
   /// \param[in] numeric  central finite differences instead of autodiff (for
   ///            comparison only: slower and less accurate).
-  static ceres::CostFunction* Create(const ShotMeasurements* shot,
-                                     const std::vector<FreeCoefficient>* free,
-                                     bool tie_yaw_to_pitch,
-                                     const dynamics::RungeKuttaSettings& integration,
-                                     int last_station, bool numeric = false, RobustLoss loss = {}) {
-    auto* functor = new ShotResidual{shot, free, tie_yaw_to_pitch, integration, last_station, loss};
-    auto setup = [&](auto* cost) {
-      cost->AddParameterBlock(dynamics::kQuaternionStateSize);
-      for (const auto& f : *free) cost->AddParameterBlock(static_cast<int>(f.terms.size()));
-      cost->SetNumResiduals(functor->NumResiduals());
-      return cost;
-    };
-    if (numeric)
-      return setup(
-          new ceres::DynamicNumericDiffCostFunction<ShotResidual, ceres::CENTRAL>(functor));
-    return setup(new ceres::DynamicAutoDiffCostFunction<ShotResidual, kResidualStride>(functor));
-  }
+  /// \param[in] jacobian_integration  the Jet integration's settings (rtol 0: the
+  ///            same as `integration`); see ShotCostFunction.
+  static ceres::CostFunction* Create(
+      const ShotMeasurements* shot, const std::vector<FreeCoefficient>* free, bool tie_yaw_to_pitch,
+      const dynamics::RungeKuttaSettings& integration, int last_station, bool numeric = false,
+      RobustLoss loss = {},
+      const dynamics::RungeKuttaSettings& jacobian_integration = NoSettings());
 };
+
+/// The shot's cost with the residuals and the Jacobian integrated at their own
+/// tolerances: the residuals always come from a double integration at
+/// ShotResidual::integration; the Jacobian is the autodiff derivative of the same
+/// model integrated (in Jets) at ShotResidual::jacobian_integration. The Jacobian is
+/// thus the exact derivative of a slightly coarser discretisation, as CVODES'
+/// forward sensitivities are of theirs: its relative error is of the order of that
+/// tolerance (shot_residual_jacobian_test), which moves an optimum by that fraction
+/// of a sigma at most, while the Jet integration, the cost of the fit, takes about
+/// half the steps (docs/estimation.md).
+class ShotCostFunction final : public ceres::CostFunction {
+ public:
+  /// Takes ownership of `autodiff`, which owns `functor`.
+  ShotCostFunction(ceres::CostFunction* autodiff, const ShotResidual* functor)
+      : autodiff_(autodiff), functor_(functor) {
+    *mutable_parameter_block_sizes() = autodiff->parameter_block_sizes();
+    set_num_residuals(autodiff->num_residuals());
+  }
+
+  bool Evaluate(double const* const* parameters, double* residuals,
+                double** jacobians) const override {
+    if (jacobians != nullptr && !autodiff_->Evaluate(parameters, residuals, jacobians))
+      return false;
+    return (*functor_)(parameters, residuals);  // overwrites the Jet run's values
+  }
+
+ private:
+  std::unique_ptr<ceres::CostFunction> autodiff_;
+  const ShotResidual* functor_;
+};
+
+inline ceres::CostFunction* ShotResidual::Create(
+    const ShotMeasurements* shot, const std::vector<FreeCoefficient>* free, bool tie_yaw_to_pitch,
+    const dynamics::RungeKuttaSettings& integration, int last_station, bool numeric,
+    RobustLoss loss, const dynamics::RungeKuttaSettings& jacobian_integration) {
+  auto* functor = new ShotResidual{shot,         free, tie_yaw_to_pitch,    integration,
+                                   last_station, loss, jacobian_integration};
+  auto setup = [&](auto* cost) {
+    cost->AddParameterBlock(dynamics::kQuaternionStateSize);
+    for (const auto& f : *free) cost->AddParameterBlock(static_cast<int>(f.terms.size()));
+    cost->SetNumResiduals(functor->NumResiduals());
+    return cost;
+  };
+  if (numeric)
+    return setup(new ceres::DynamicNumericDiffCostFunction<ShotResidual, ceres::CENTRAL>(functor));
+  auto* autodiff =
+      setup(new ceres::DynamicAutoDiffCostFunction<ShotResidual, kResidualStride>(functor));
+  if (!functor->SplitTolerance()) return autodiff;
+  return new ShotCostFunction(autodiff, functor);
+}
 
 }  // namespace aerofit::estimation
