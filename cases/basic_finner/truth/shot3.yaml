@@ -1,0 +1,53 @@
+# Truth of range shot 3 of the Army-Navy Basic Finner case (docs/basic-finner-case.md):
+# Mach 2.375 in a constant sea-level range, total angle of attack 6 deg at
+# phi_aT = 135 deg, spinning at 2500 deg/s. A station every 4 m, 0 to 200 m.
+# The range data shot3.csv was made from it with (in cases/basic_finner/):
+#   aerofit simulate truth/shot3.yaml -o out/shot3 --range-data shot3.csv --shot-id shot3 \
+#     --noise-seed 203 --sigma-position-m 0.0005 --sigma-angle-deg 0.1
+name: basic_finner_shot3
+description: truth of range shot 3 of the Basic Finner range test (made with aerofit simulate --range-data)
+
+vehicle:
+  mass_kg: 1.5894
+  ixx_kg_m2: 1.92e-4
+  iyy_kg_m2: 9.785e-3
+  izz_kg_m2: 9.785e-3
+  ixy_kg_m2: 0
+  ixz_kg_m2: 0
+  iyz_kg_m2: 0
+  centre_of_mass_m: {xi_m: 0, eta_m: 0, zeta_m: 0}   # the moment reference is the CM, 5.5 calibres from the nose
+
+environment:
+  gravity: {preset: earth}
+  atmosphere: {model: constant, rho_kg_m3: 1.225, speed_of_sound_m_s: 340.29}
+
+aero: basic_finner.aero.yaml
+
+initial_state:
+  t0_s: 0
+  position_m: {x_m: 0, y_m: 0, altitude_m: 1.5}   # the line of flight, 1.5 m above the floor
+  speed_m_s: 808.18875   # Mach 2.375 x 340.29 m/s
+  alpha_t_deg: 6
+  phi_alpha_t_deg: 135
+  # Attitude that puts the velocity along X_P (level, down-range) at this alpha_T,
+  # phi_aT: theta = alpha = atan2(sin aT cos phi_aT, cos aT), psi = -beta =
+  # -asin(sin aT sin phi_aT) (eqs 70-71), phi = 0.
+  psi_deg: -4.2387560929649615
+  theta_deg: -4.25040346857071
+  phi_deg: 0
+  p_deg_s: 2500
+  q_deg_s: -300
+  r_deg_s: 200
+
+output:
+  t_end_s: 0.5
+  stations_x_m: [0, 4, 8, 12, 16, 20, 24, 28, 32, 36, 40, 44, 48, 52, 56, 60, 64, 68, 72, 76, 80, 84, 88, 92, 96, 100, 104, 108, 112, 116, 120, 124, 128, 132, 136, 140, 144, 148, 152, 156, 160, 164, 168, 172, 176, 180, 184, 188, 192, 196, 200]
+  stop_after_last_station: true
+  stop_at_ground: true
+
+settings:
+  attitude: quaternion
+  formulation: exact
+  integrator: dop853
+  relative_tolerance: 1.0e-12
+  absolute_tolerance: 1.0e-14
