@@ -84,11 +84,13 @@ bool EvaluateRhs(const VehicleModel<T>& model, const Eigen::Matrix<T, N, 1>& x,
 
   // alpha_dot, beta_dot. eqs (74)-(77)
   T alpha_dot = alpha_dot_given, beta_dot = beta_dot_given;
+  // alpha_T' and phi_alphaT' only when the caller keeps the workspace (output).
+  const bool all_rates = ws_out != nullptr;
   if (source == AngleRateSource::kExact) {
-    ws.angle_rates = ComputeWindAngleRates(v_body, dv);
+    ws.angle_rates = ComputeWindAngleRates(ws.flow.angles, v_body, dv, all_rates);
   } else if (source == AngleRateSource::kFromXdot) {
-    ws.angle_rates =
-        ComputeWindAngleRates<T>(v_body, xdot_given->template segment<3>(kVelocityIndex));
+    ws.angle_rates = ComputeWindAngleRates<T>(
+        ws.flow.angles, v_body, xdot_given->template segment<3>(kVelocityIndex), all_rates);
   } else {
     ws.angle_rates = {alpha_dot_given, beta_dot_given, T(0), T(0)};
   }

@@ -31,6 +31,12 @@ struct WindAngles {
   T phi_alpha_total_rad;  // phi_alphaT, eq (69)
   T cos_phi_alpha_total;  // w / sqrt(v^2 + w^2), without a trig call
   T sin_phi_alpha_total;  // v / sqrt(v^2 + w^2)
+  // The velocity-only factors of eqs (74)-(75), 1 / (u^2 + w^2) and
+  // 1 / (V^2 sqrt(u^2 + w^2)), 0 where alpha is undefined. Computed here, before
+  // u', v', w' are known, so that their divisions run beside the angles' and not on
+  // the right-hand side's critical path (Case 2: the rates wait for u', v', w').
+  T inv_uw2;
+  T inv_v2_uw;
 };
 
 /// \param[in] v_body_m_s       (u, v, w), m/s
@@ -46,7 +52,7 @@ WindAngles<T> ComputeWindAngles(const Vec3<T>& v_body_m_s, bool with_clock_angle
   const T v2 = u * u + v * v + w * w;
   if (ScalarPart(v2) < tiny2) {
     const T zero(0);
-    a = {sqrt(v2 + T(tiny2)) - T(kMinAirspeed_m_s), zero, zero, zero, zero, T(1), zero};
+    a = {sqrt(v2 + T(tiny2)) - T(kMinAirspeed_m_s), zero, zero, zero, zero, T(1), zero, zero, zero};
     return a;
   }
   a.airspeed_m_s = sqrt(v2);  // eq (64)
@@ -58,8 +64,12 @@ WindAngles<T> ComputeWindAngles(const Vec3<T>& v_body_m_s, bool with_clock_angle
   // itself beta is +-pi/2 exactly, held constant like alpha there.
   if (ScalarPart(uw2) < tiny2) {
     a.beta_rad = T(ScalarPart(v) >= 0.0 ? M_PI / 2 : -M_PI / 2);
+    a.inv_uw2 = a.inv_v2_uw = T(0);
   } else {
-    a.beta_rad = Atan2(v, sqrt(uw2));  // eq (67)
+    const T uw = sqrt(uw2);
+    a.beta_rad = Atan2(v, uw);  // eq (67)
+    a.inv_uw2 = 1.0 / uw2;
+    a.inv_v2_uw = 1.0 / (v2 * uw);
   }
   const T vw2 = v * v + w * w;
   if (ScalarPart(vw2) < tiny2) {
@@ -73,8 +83,9 @@ WindAngles<T> ComputeWindAngles(const Vec3<T>& v_body_m_s, bool with_clock_angle
     // near 0 and pi where acos loses digits and its derivative is infinite).
     a.alpha_total_rad = Atan2(vw, u);
     a.phi_alpha_total_rad = with_clock_angle ? atan2(v, w) : T(0);  // eq (69)
-    a.cos_phi_alpha_total = w / vw;
-    a.sin_phi_alpha_total = v / vw;
+    const T inv_vw = 1.0 / vw;                                      // one division for both
+    a.cos_phi_alpha_total = w * inv_vw;
+    a.sin_phi_alpha_total = v * inv_vw;
   }
   return a;
 }
@@ -87,9 +98,13 @@ struct WindAngleRates {
   T phi_alpha_total_dot_rad_s;
 };
 
-/// Rates of the wind angles from (u, v, w) and their derivatives. eqs (74)-(77)
+/// Rates of the wind angles from (u, v, w), their derivatives and the angles
+/// computed from (u, v, w) by ComputeWindAngles. eqs (74)-(77)
+/// \param[in] with_total  also alpha_T' and phi_alphaT' (eqs 76-77); the
+///            right-hand side needs only alpha' and beta' and skips them for speed.
 template <typename T>
-WindAngleRates<T> ComputeWindAngleRates(const Vec3<T>& v_body_m_s, const Vec3<T>& dv_body_m_s2) {
+WindAngleRates<T> ComputeWindAngleRates(const WindAngles<T>& a, const Vec3<T>& v_body_m_s,
+                                        const Vec3<T>& dv_body_m_s2, bool with_total = true) {
   const T& u = v_body_m_s[0];
   const T& v = v_body_m_s[1];
   const T& w = v_body_m_s[2];
@@ -101,17 +116,25 @@ WindAngleRates<T> ComputeWindAngleRates(const Vec3<T>& v_body_m_s, const Vec3<T>
   const T v2 = u * u + v * v + w * w;
   if (ScalarPart(v2) < tiny2) return r;
   const T uw2 = u * u + w * w;
-  const T vw2 = v * v + w * w;
   const T v_dot_dv = u * du + v * dv + w * dw;
   if (ScalarPart(uw2) >= tiny2) {
-    r.alpha_dot_rad_s = (u * dw - du * w) / uw2;                     // eq (74)
-    r.beta_dot_rad_s = (dv * v2 - v * v_dot_dv) / (v2 * sqrt(uw2));  // eq (75)
+    r.alpha_dot_rad_s = (u * dw - du * w) * a.inv_uw2;          // eq (74)
+    r.beta_dot_rad_s = (dv * v2 - v * v_dot_dv) * a.inv_v2_uw;  // eq (75)
   }
-  if (ScalarPart(vw2) >= tiny2) {
+  const T vw2 = v * v + w * w;
+  if (with_total && ScalarPart(vw2) >= tiny2) {
     r.alpha_total_dot_rad_s = (u * v_dot_dv - du * v2) / (v2 * sqrt(vw2));  // eq (76)
     r.phi_alpha_total_dot_rad_s = (dv * w - v * dw) / vw2;                  // eq (77)
   }
   return r;
+}
+
+/// The same from (u, v, w) and their derivatives alone. eqs (74)-(77)
+template <typename T>
+WindAngleRates<T> ComputeWindAngleRates(const Vec3<T>& v_body_m_s, const Vec3<T>& dv_body_m_s2,
+                                        bool with_total = true) {
+  return ComputeWindAngleRates(ComputeWindAngles(v_body_m_s, false), v_body_m_s, dv_body_m_s2,
+                               with_total);
 }
 
 /// (alpha, beta) from (alpha_T, phi_alphaT). eqs (70)-(71), (71) as corrected in the
