@@ -4,12 +4,18 @@ add_executable(aerofit
   fit_command.cpp
   fit_inputs.cpp
   fit_summary.cpp
+  fit_trajectories.cpp
   range_data_command.cpp
   replay_command.cpp
+  report_command.cpp
   simulate_command.cpp
   simulate_summary.cpp
 )
 set_target_properties(aerofit PROPERTIES OUTPUT_NAME aerofit)
+# `aerofit report` runs app/report/aerofit_report.py of this source tree
+# (AEROFIT_REPORT_SCRIPT overrides it at run time).
+set_source_files_properties(report_command.cpp PROPERTIES
+  COMPILE_DEFINITIONS AEROFIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_include_directories(aerofit PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(aerofit PRIVATE aerofit::data aerofit::dynamics aerofit::estimation
                       CLI11::CLI11)

@@ -6,6 +6,8 @@
 
 #include "app/fit_inputs.hpp"
 #include "app/fit_summary.hpp"
+#include "app/fit_trajectories.hpp"
+#include "app/report_command.hpp"
 #include "app/simulate_command.hpp"
 #include "data/aero_database_io.hpp"
 #include "data/atomic_file.hpp"
@@ -61,10 +63,13 @@ CLI::App* AddFitCommand(CLI::App& app, FitCommandOptions* options) {
                   "Output folder (default: ./out/<case name>-fit/); created only when written")
       ->type_name("OUT_DIR");
   cmd->add_flag("-q,--quiet", options->quiet, "No progress lines and no report on stdout");
+  cmd->add_flag("--report", options->report,
+                "Then write OUT_DIR/report.html and its figures (as aerofit report OUT_DIR)");
   cmd->footer(
-      "Writes OUT_DIR/fitted.aero.yaml and fitted_states.yaml (only if the fit converged),\n"
-      "fit_summary.json and residuals.csv. Exit status: 0 converged, 1 not converged (no\n"
-      "database written) or output not written, 2 bad input.");
+      "Writes OUT_DIR/fitted.aero.yaml, fitted_states.yaml and fit_trajectory_<shot>.csv,\n"
+      "fit_stations_<shot>.csv (only if the fit converged), fit_summary.json and\n"
+      "residuals.csv. Exit status: 0 converged, 1 not converged (no database written),\n"
+      "output or report not written, 2 bad input.");
   return cmd;
 }
 
@@ -99,6 +104,19 @@ int RunFit(const FitCommandOptions& options, std::ostream& out, std::ostream& er
     return kExitFailure;
   }
 
+  // The fitted motion of every shot, flown as replay flies it (for the report).
+  std::vector<ShotTrajectory> trajectories;
+  for (std::size_t s = 0; r.converged && s < c.shots.size(); ++s) {
+    try {
+      trajectories.push_back(FlyShotTrajectory(c.shots[s], r.database, r.t0_s[s],
+                                               r.initial_states[s], ReplaySettings(c)));
+    } catch (const std::exception& e) {
+      err << "aerofit: error: " << c.path << ": shot " << c.shots[s].id
+          << ": flying the fitted state: " << e.what() << "\n";
+      return kExitFailure;
+    }
+  }
+
   const fs::path dir =
       options.out_dir.empty() ? fs::path("out") / (c.name + "-fit") : fs::path(options.out_dir);
   FitRunInfo info;
@@ -113,6 +131,7 @@ int RunFit(const FitCommandOptions& options, std::ostream& out, std::ostream& er
     files.Write((dir / kResidualsFile).string(), residuals);
     if (r.converged) {
       files.Write((dir / kStatesFile).string(), FittedStatesYaml(c, r));
+      WriteShotTrajectories(dir, "fit", trajectories, &files);
       data::AeroDatabaseMetadata meta;
       meta.name = c.name + "-fit";
       meta.description = "fitted by aerofit fit from case " + c.name + " (" + c.path +
@@ -133,6 +152,7 @@ int RunFit(const FitCommandOptions& options, std::ostream& out, std::ostream& er
       // result beside a summary that says it did not converge.
       std::vector<fs::path> stale = DatabaseFiles(dir);
       stale.push_back(dir / kStatesFile);
+      for (const fs::path& p : ShotTrajectoryPaths(dir, "fit", c)) stale.push_back(p);
       RemoveFiles(stale);
     }
     created.Keep();
@@ -149,8 +169,13 @@ int RunFit(const FitCommandOptions& options, std::ostream& out, std::ostream& er
         << "        " << (dir / kResidualsFile).string() << "\n";
     if (r.converged)
       out << "        " << (dir / kDatabaseFile).string() << "\n"
-          << "        " << (dir / kStatesFile).string() << "\n";
+          << "        " << (dir / kStatesFile).string() << "\n"
+          << "        " << (dir / "fit_trajectory_<shot>.csv").string()
+          << ", fit_stations_<shot>.csv (every shot)\n";
   }
+  // The report of a fit that did not converge still shows its residuals.
+  const int report_status =
+      options.report ? RunReport({dir.string(), options.quiet}, out, err) : kExitOk;
   if (!r.converged) {
     err << "aerofit: error: " << c.path << ": the fit did not converge after " << r.iterations
         << " iterations: " << r.termination << "; last cost " << data::FormatG(r.final_cost, 6)
@@ -158,7 +183,7 @@ int RunFit(const FitCommandOptions& options, std::ostream& out, std::ostream& er
         << " says \"converged\": false)\n";
     return kExitFailure;
   }
-  return kExitOk;
+  return report_status == kExitOk ? kExitOk : kExitFailure;
 }
 
 }  // namespace aerofit::app

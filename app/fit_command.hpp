@@ -15,6 +15,7 @@ struct FitCommandOptions {
   std::string case_path;
   std::string out_dir;  // empty: ./out/<case name>-fit/
   bool quiet = false;   // no progress and no report on stdout
+  bool report = false;  // then write OUT_DIR/report.html (app/report_command.hpp)
 };
 
 /// Registers the subcommand; `options` receives its arguments.

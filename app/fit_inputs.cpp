@@ -90,6 +90,7 @@ FitInputs MakeFitInputs(const data::FitCase& c, bool progress) {
   o.gradient_tolerance = c.settings.gradient_tolerance;
   o.parameter_tolerance = c.settings.parameter_tolerance;
   o.initial_guess_stations = c.settings.attitude_initial_guess_stations;
+  o.jacobian_relative_tolerance = c.settings.jacobian_relative_tolerance;
   o.progress = progress;
   return in;
 }

@@ -1,5 +1,6 @@
 #include "app/fit_summary.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -8,6 +9,7 @@
 #include <system_error>
 #include <utility>
 
+#include "app/report_command.hpp"
 #include "data/numbers.hpp"
 #include "data/settings_names.hpp"
 #include "dynamics/rotation.hpp"
@@ -268,6 +270,8 @@ std::string FitSummaryJson(const data::FitCase& c, const FitInputs& in,
   settings.Set("early_stage_max_iterations", Json::Integer(o.early_stage_max_iterations));
   settings.Set("early_stage_function_tolerance", Json::Number(o.early_stage_function_tolerance));
   settings.Set("early_stage_relative_tolerance", Json::Number(o.early_stage_relative_tolerance));
+  settings.Set("jacobian_relative_tolerance",
+               Json::Number(std::max(o.jacobian_relative_tolerance, o.integration.relative_tolerance)));
   settings.Set("outlier_threshold_sigma", Json::Number(o.outlier_threshold_sigma));
   top.Set("settings", std::move(settings));
 
@@ -284,6 +288,9 @@ std::string FitSummaryJson(const data::FitCase& c, const FitInputs& in,
       p.Set("name", Json::String(name));
       p.Set("coefficient", Json::String(estimation::CurveKey(in.free[f].curve)));
       p.Set("term", Json::Integer(in.free[f].terms[k]));
+      const dynamics::Curve<double>& curve = estimation::CurveOf(db, in.free[f].curve);
+      p.Set("form", Json::String(CurveFormName(curve.form)));
+      p.Set("argument", Json::String(CurveArgumentName(curve.argument)));
       p.Set("initial", Json::Number(in.free[f].initial[k]));
       p.Set("value", e ? Json::Number(e->value) : Json::Null());
       p.Set("sigma", e && e->determined ? Json::Number(e->sigma) : Json::Null());

@@ -1,5 +1,5 @@
 // The aerofit command: one verb per job (docs/case-format.md for `simulate`,
-// docs/fit-case.md for `fit` and `replay`).
+// docs/fit-case.md for `fit` and `replay`, docs/report.md for `report`).
 #include <glog/logging.h>
 
 #include <CLI/CLI.hpp>
@@ -7,6 +7,7 @@
 
 #include "app/fit_command.hpp"
 #include "app/replay_command.hpp"
+#include "app/report_command.hpp"
 #include "app/simulate_command.hpp"
 
 int main(int argc, char** argv) {
@@ -22,6 +23,8 @@ int main(int argc, char** argv) {
   CLI::App* fit_cmd = aerofit::app::AddFitCommand(app, &fit);
   aerofit::app::ReplayOptions replay;
   CLI::App* replay_cmd = aerofit::app::AddReplayCommand(app, &replay);
+  aerofit::app::ReportOptions report;
+  CLI::App* report_cmd = aerofit::app::AddReportCommand(app, &report);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -33,5 +36,6 @@ int main(int argc, char** argv) {
   if (simulate_cmd->parsed()) return aerofit::app::RunSimulate(simulate, std::cout, std::cerr);
   if (fit_cmd->parsed()) return aerofit::app::RunFit(fit, std::cout, std::cerr);
   if (replay_cmd->parsed()) return aerofit::app::RunReplay(replay, std::cout, std::cerr);
+  if (report_cmd->parsed()) return aerofit::app::RunReport(report, std::cout, std::cerr);
   return aerofit::app::kExitBadInput;
 }

@@ -8,6 +8,8 @@
 
 #include "app/fit_inputs.hpp"
 #include "app/fit_summary.hpp"
+#include "app/fit_trajectories.hpp"
+#include "app/report_command.hpp"
 #include "app/simulate_command.hpp"
 #include "data/aero_database_io.hpp"
 #include "data/atomic_file.hpp"
@@ -114,6 +116,7 @@ void CheckCentreOfMass(const data::AeroDatabaseFile& db, const std::string& path
 struct ShotReplay {
   std::string csv;
   std::vector<estimation::ResidualRow> rows;
+  ShotTrajectory trajectory;  // the fine grid and the stations (app/fit_trajectories.hpp)
 };
 
 // Flies one shot; the station states are the time samples at the station times.
@@ -183,9 +186,12 @@ CLI::App* AddReplayCommand(CLI::App& app, ReplayOptions* options) {
   cmd->add_option("-o,--output", options->out_dir,
                   "Output folder (default: ./out/<case name>-replay/); created only on success")
       ->type_name("OUT_DIR");
+  cmd->add_flag("--report", options->report,
+                "Then write OUT_DIR/report.html and its figures (as aerofit report OUT_DIR)");
   cmd->footer(
-      "Writes OUT_DIR/replay_<shot>.csv (the trajectory at the station times) for every shot\n"
-      "and OUT_DIR/replay_residuals.csv (the format of the fit's residuals.csv).\n"
+      "Writes OUT_DIR/replay_<shot>.csv (the trajectory at the station times) for every shot,\n"
+      "OUT_DIR/replay_residuals.csv (the format of the fit's residuals.csv), and per shot\n"
+      "replay_trajectory_<shot>.csv and replay_stations_<shot>.csv (docs/report.md).\n"
       "Exit status: 0 ok, 1 integration failed or output not written, 2 bad input.");
   return cmd;
 }
@@ -224,6 +230,9 @@ int RunReplay(const ReplayOptions& options, std::ostream& out, std::ostream& err
     ShotReplay r;
     try {
       r = Replay(shot, db.database, states.at(shot.id), settings, &error);
+      if (error.empty())
+        r.trajectory = FlyShotTrajectory(shot, db.database, states.at(shot.id).t0_s,
+                                         states.at(shot.id).x, settings);
     } catch (const std::exception& e) {
       error = "shot " + shot.id + ": " + e.what();
     }
@@ -245,6 +254,10 @@ int RunReplay(const ReplayOptions& options, std::ostream& out, std::ostream& err
       written.push_back(dir / ("replay_" + c.shots[s].id + ".csv"));
       files.Write(written.back().string(), replays[s].csv);
     }
+    std::vector<ShotTrajectory> trajectories;
+    for (const ShotReplay& r : replays) trajectories.push_back(r.trajectory);
+    for (const fs::path& p : WriteShotTrajectories(dir, "replay", trajectories, &files))
+      written.push_back(p);
     written.push_back(dir / "replay_residuals.csv");
     files.Write(written.back().string(), ResidualsCsv(rows));
     files.Commit();
@@ -270,6 +283,7 @@ int RunReplay(const ReplayOptions& options, std::ostream& out, std::ostream& err
   PrintShotTable(stats, out);
   for (std::size_t k = 0; k < written.size(); ++k)
     out << (k ? "        " : "  wrote ") << written[k].string() << "\n";
+  if (options.report && RunReport({dir.string(), false}, out, err) != kExitOk) return kExitFailure;
   return kExitOk;
 }
 

@@ -16,6 +16,7 @@ struct ReplayOptions {
   std::string aero_path;
   std::string states_path;  // empty: fitted_states.yaml beside the aero database
   std::string out_dir;      // empty: ./out/<case name>-replay/
+  bool report = false;      // then write OUT_DIR/report.html (app/report_command.hpp)
 };
 
 /// Registers the subcommand; `options` receives its arguments.

@@ -65,7 +65,8 @@ void ReadLoss(const YamlMap& root, FitCase* c) {
 void ReadFitSettings(const YamlMap& m, FitSettings* s) {
   m.CheckKeys({"integrator", "relative_tolerance", "absolute_tolerance", "fixed_step_s",
                "max_step_s", "max_steps", "max_iterations", "function_tolerance",
-               "gradient_tolerance", "parameter_tolerance", "attitude_initial_guess_stations"});
+               "gradient_tolerance", "parameter_tolerance", "attitude_initial_guess_stations",
+               "jacobian_relative_tolerance"});
   dynamics::SimulationSettings& sim = s->simulation;
   if (m.Has("integrator")) {
     sim.integrator = m.Choice("integrator", IntegratorNames());
@@ -98,6 +99,7 @@ void ReadFitSettings(const YamlMap& m, FitSettings* s) {
   non_negative("function_tolerance", &s->function_tolerance);
   non_negative("gradient_tolerance", &s->gradient_tolerance);
   non_negative("parameter_tolerance", &s->parameter_tolerance);
+  non_negative("jacobian_relative_tolerance", &s->jacobian_relative_tolerance);
   const long guess =
       m.Integer("attitude_initial_guess_stations", s->attitude_initial_guess_stations);
   if (guess < 2 || guess > kMaxGuessStations)

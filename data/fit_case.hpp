@@ -63,6 +63,9 @@ struct FitSettings {
   /// How many first stations of a shot the automatic initial state is estimated
   /// from (>= 2; a shot with fewer stations uses all it has).
   int attitude_initial_guess_stations = 3;
+  /// Relative tolerance of the Jet integration that gives the Jacobian (0: the
+  /// residuals' own), as estimation::FitOptions::jacobian_relative_tolerance.
+  double jacobian_relative_tolerance = 1e-6;
 };
 
 /// One shot of the fit: its model (the case's, with this shot's conditions) and its

@@ -1,0 +1,193 @@
+#include "app/fit_trajectories.hpp"
+
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+#include "data/numbers.hpp"
+#include "data/range_data.hpp"
+#include "dynamics/derived.hpp"
+#include "dynamics/rotation.hpp"
+#include "dynamics/wind_angles.hpp"
+
+namespace aerofit::app {
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr double kDegPerRad = 1.0 / data::kRadPerDeg;
+constexpr int kX = 0, kPhi = 3, kTheta = 4, kPsi = 5;  // range-data channels
+
+std::string Cell(double v) { return std::isfinite(v) ? data::FormatExact(v) : ""; }
+
+void AppendRow(std::string* csv, const std::vector<std::string>& cells) {
+  for (std::size_t k = 0; k < cells.size(); ++k) {
+    if (k) csv->push_back(',');
+    csv->append(cells[k]);
+  }
+  csv->push_back('\n');
+}
+
+std::string Header(const std::vector<std::string>& columns) {
+  std::string s;
+  AppendRow(&s, columns);
+  return s;
+}
+
+// The sample times: every station time, and kTrajectorySubdivisions - 1 evenly
+// spaced times in each interval between stations. `station_at[i]` is the index of
+// the station sampled at times[i], or -1.
+void SampleTimes(const data::RangeShotData& d, std::vector<double>* times,
+                 std::vector<int>* station_at) {
+  const auto& st = d.stations;
+  for (std::size_t k = 0; k < st.size(); ++k) {
+    times->push_back(st[k].t_s);
+    station_at->push_back(static_cast<int>(k));
+    if (k + 1 == st.size()) break;
+    const double t0 = st[k].t_s, t1 = st[k + 1].t_s;
+    for (int j = 1; j < kTrajectorySubdivisions; ++j) {
+      times->push_back(t0 + (t1 - t0) * j / kTrajectorySubdivisions);
+      station_at->push_back(-1);
+    }
+  }
+}
+
+}  // namespace
+
+const std::vector<std::string>& TrajectoryFileColumns() {
+  static const std::vector<std::string> kColumns = {
+      "t_s",           "station",         "x_m",     "y_m",       "z_m",       "vx_planet_m_s",
+      "vy_planet_m_s", "vz_planet_m_s",   "V_m_s",   "mach",      "alpha_deg", "beta_deg",
+      "alpha_t_deg",   "phi_alpha_t_deg", "phi_deg", "theta_deg", "psi_deg",   "p_deg_s",
+      "q_deg_s",       "r_deg_s"};
+  return kColumns;
+}
+
+const std::vector<std::string>& StationsFileColumns() {
+  static const std::vector<std::string> kColumns = {"shot",
+                                                    "station",
+                                                    "line",
+                                                    "t_s",
+                                                    "measured_x_m",
+                                                    "measured_phi_deg",
+                                                    "measured_theta_deg",
+                                                    "measured_psi_deg",
+                                                    "phi_measured",
+                                                    "measured_alpha_deg",
+                                                    "measured_beta_deg",
+                                                    "measured_alpha_t_deg",
+                                                    "simulated_x_m",
+                                                    "simulated_alpha_deg",
+                                                    "simulated_beta_deg",
+                                                    "simulated_alpha_t_deg",
+                                                    "vx_planet_m_s",
+                                                    "vy_planet_m_s",
+                                                    "vz_planet_m_s"};
+  return kColumns;
+}
+
+ShotTrajectory FlyShotTrajectory(const data::FitShot& shot,
+                                 const dynamics::AeroDatabase<double>& aero, double t0_s,
+                                 const dynamics::QuaternionState<double>& x0,
+                                 const dynamics::SimulationSettings& settings) {
+  dynamics::VehicleModel<double> model = shot.model;
+  model.aero = aero;
+  dynamics::OutputPlan plan;
+  plan.stop_at_ground = false;  // as the fit and replay
+  std::vector<int> station_at;
+  SampleTimes(shot.data, &plan.times_s, &station_at);
+  plan.t_end_s = plan.times_s.back();
+  const dynamics::SimulationResult result = dynamics::Simulate(model, t0_s, x0, plan, settings);
+  if (!result.ok())
+    throw std::runtime_error("integration failed at t = " + data::FormatG(result.t_final_s, 9) +
+                             " s: " + result.termination);
+  std::vector<const dynamics::QuaternionState<double>*> at(plan.times_s.size(), nullptr);
+  for (const auto& smp : result.samples)
+    if (smp.kind == dynamics::SampleKind::kTime && smp.index >= 0 &&
+        smp.index < static_cast<int>(at.size()))
+      at[smp.index] = &smp.x;
+
+  ShotTrajectory out;
+  out.shot = shot.id;
+  out.trajectory_csv = Header(TrajectoryFileColumns());
+  out.stations_csv = Header(StationsFileColumns());
+  for (std::size_t i = 0; i < at.size(); ++i) {
+    if (!at[i])
+      throw std::runtime_error("no sample at t = " + data::FormatG(plan.times_s[i], 9) + " s");
+    const auto& x = *at[i];
+    const dynamics::FlightQuantities<double> f = dynamics::ComputeFlightQuantities(model, x);
+    const Eigen::Vector3d& vp = f.velocity_planet_m_s;
+    const int k = station_at[i];
+    AppendRow(&out.trajectory_csv, {Cell(plan.times_s[i]),
+                                    k >= 0 ? std::to_string(shot.data.stations[k].station) : "",
+                                    Cell(x[0]),
+                                    Cell(x[1]),
+                                    Cell(x[2]),
+                                    Cell(vp[0]),
+                                    Cell(vp[1]),
+                                    Cell(vp[2]),
+                                    Cell(f.airspeed_m_s),
+                                    Cell(f.mach),
+                                    Cell(f.alpha_rad * kDegPerRad),
+                                    Cell(f.beta_rad * kDegPerRad),
+                                    Cell(f.alpha_total_rad * kDegPerRad),
+                                    Cell(f.phi_alpha_total_rad * kDegPerRad),
+                                    Cell(f.euler.phi_rad * kDegPerRad),
+                                    Cell(f.euler.theta_rad * kDegPerRad),
+                                    Cell(f.euler.psi_rad * kDegPerRad),
+                                    Cell(x[6] * kDegPerRad),
+                                    Cell(x[7] * kDegPerRad),
+                                    Cell(x[8] * kDegPerRad)});
+    if (k < 0) continue;
+
+    // The measured attitude against the simulated velocity: v_body = T_BP^T V_P.
+    const data::RangeStation& m = shot.data.stations[k];
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    const bool phi_measured = m.present[kPhi];
+    double alpha = nan, beta = nan, alpha_t = nan;
+    if (m.present[kTheta] && m.present[kPsi]) {
+      const double phi = phi_measured ? m.value[kPhi] : f.euler.phi_rad;
+      const Eigen::Matrix3d t_bp =
+          dynamics::BodyToPlanetFromEuler<double>(m.value[kPsi], m.value[kTheta], phi);
+      const Eigen::Vector3d v_body = t_bp.transpose() * vp;
+      const dynamics::WindAngles<double> w = dynamics::ComputeWindAngles<double>(v_body);
+      alpha = w.alpha_rad * kDegPerRad;
+      beta = w.beta_rad * kDegPerRad;
+      alpha_t = w.alpha_total_rad * kDegPerRad;
+    }
+    auto measured = [&](int c, double scale) { return m.present[c] ? m.value[c] * scale : nan; };
+    AppendRow(&out.stations_csv,
+              {shot.id, std::to_string(m.station), std::to_string(m.line), Cell(m.t_s),
+               Cell(measured(kX, 1.0)), Cell(measured(kPhi, kDegPerRad)),
+               Cell(measured(kTheta, kDegPerRad)), Cell(measured(kPsi, kDegPerRad)),
+               phi_measured ? "1" : "0", Cell(alpha), Cell(beta), Cell(alpha_t), Cell(x[0]),
+               Cell(f.alpha_rad * kDegPerRad), Cell(f.beta_rad * kDegPerRad),
+               Cell(f.alpha_total_rad * kDegPerRad), Cell(vp[0]), Cell(vp[1]), Cell(vp[2])});
+  }
+  return out;
+}
+
+std::vector<fs::path> ShotTrajectoryPaths(const fs::path& dir, const std::string& prefix,
+                                          const data::FitCase& c) {
+  std::vector<fs::path> paths;
+  for (const data::FitShot& s : c.shots) {
+    paths.push_back(dir / (prefix + "_trajectory_" + s.id + ".csv"));
+    paths.push_back(dir / (prefix + "_stations_" + s.id + ".csv"));
+  }
+  return paths;
+}
+
+std::vector<fs::path> WriteShotTrajectories(const fs::path& dir, const std::string& prefix,
+                                            const std::vector<ShotTrajectory>& shots,
+                                            data::AtomicFileSet* files) {
+  std::vector<fs::path> paths;
+  for (const ShotTrajectory& s : shots) {
+    paths.push_back(dir / (prefix + "_trajectory_" + s.shot + ".csv"));
+    files->Write(paths.back().string(), s.trajectory_csv);
+    paths.push_back(dir / (prefix + "_stations_" + s.shot + ".csv"));
+    files->Write(paths.back().string(), s.stations_csv);
+  }
+  return paths;
+}
+
+}  // namespace aerofit::app
