@@ -9,8 +9,6 @@
 #include <cmath>
 #include <type_traits>
 
-#include "dynamics/fast_atan.hpp"
-
 namespace aerofit::dynamics {
 
 using std::abs;
@@ -33,23 +31,14 @@ template <typename T>
 requires requires(const T& t) { t.a; }
 inline double ScalarPart(const T& x) { return ScalarPart(x.a); }
 
-/// atan2(y, x), the same value (within 1 ulp) and derivative, computed as
-/// AtanUnit(y / x) where x > 0 and |y| <= |x| (a quarter of the cost of glibc's
-/// atan2, which the right-hand side would call three times); atan2 itself
-/// elsewhere. For a Jet z = y / x: value AtanUnit(z.a), derivative z.v / (1 + z.a^2).
+/// atan2(y, x), the same value and derivative, computed as atan(y / x) where x > 0
+/// and |y| <= |x| (half the cost of glibc's atan2, which the right-hand side calls
+/// three times); atan2 itself elsewhere.
 template <typename T>
-[[gnu::always_inline]] inline T Atan2(const T& y, const T& x) {
+T Atan2(const T& y, const T& x) {
   const double xs = ScalarPart(x), ys = ScalarPart(y);
-  if (!(xs > 0.0 && std::abs(ys) <= xs)) return atan2(y, x);
-  if constexpr (std::is_same_v<T, double>) {
-    return AtanUnit(y / x);
-  } else {
-    T z = y / x;
-    const double slope = 1.0 / (1.0 + z.a * z.a);
-    z.v *= slope;
-    z.a = AtanUnit(z.a);
-    return z;
-  }
+  if (xs > 0.0 && std::abs(ys) <= xs) return atan(y / x);
+  return atan2(y, x);
 }
 
 }  // namespace aerofit::dynamics
