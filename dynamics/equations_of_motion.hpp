@@ -65,7 +65,8 @@ bool EvaluateRhs(const VehicleModel<T>& model, const Eigen::Matrix<T, N, 1>& x,
 
   ws.t_bp = BodyToPlanet<T, N>(x);
   const T altitude_m = -x[kPositionIndex + 2];  // h = -Z_P
-  const AtmosphereSample<T> air = model.atmosphere.Evaluate(altitude_m);
+  AtmosphereSample<T> air = model.atmosphere.Evaluate(altitude_m);
+  if (model.scale_density) air.density_kg_m3 *= model.density_scale;
   // phi_alphaT itself is not needed here (only its cosine and sine): skipped for speed.
   ws.flow = MakeFlowState(v_body, air.density_kg_m3, air.speed_of_sound_m_s, ws_out != nullptr);
   ws.coefficients = ComputeStaticCoefficients(model.aero, ws.flow, model.r_cm_m);

@@ -22,6 +22,10 @@ struct VehicleModel {
   Gravity gravity;
   Atmosphere atmosphere;
   AeroDatabase<T> aero;
+  /// rho = density_scale * rho(h) when scale_density is set: a flight
+  /// reconstruction may estimate how far the day's atmosphere is from the model's.
+  bool scale_density = false;
+  T density_scale = T(1.0);
 
   template <typename U>
   VehicleModel<U> cast() const {
@@ -31,6 +35,8 @@ struct VehicleModel {
     m.gravity = gravity;
     m.atmosphere = atmosphere;
     m.aero = aero.template cast<U>();
+    m.scale_density = scale_density;
+    m.density_scale = U(density_scale);
     return m;
   }
 

@@ -1,5 +1,7 @@
 # aerofit::estimation — Ceres problems built on the forward model.
 add_library(aerofit_estimation
+  flight_fit.cpp
+  flight_guess.cpp
   free_coefficients.cpp
   initial_state.cpp
   range_fit.cpp

@@ -1,0 +1,130 @@
+// The residuals of one multiple-shooting segment: (measured - read) / sigma for
+// every fitted sample and channel, a sensor's constant bias added to what the model
+// reads (gyros: p, q, r; accelerometers: ax, ay, az), and, when another segment
+// follows, the continuity residuals (x(t_end) - x_next) / sigma_continuity that join
+// the segments into one trajectory.
+//
+// Parameter blocks: those of SegmentModel (segment_model.hpp), then the gyro bias
+// (3) and the accelerometer bias (3) when estimated, then the next segment's state
+// (13) when one follows.
+//
+// Values come from a double integration at SegmentModel::integration; the Jacobian
+// of the model's readings from Jets (ceres::DynamicAutoDiffCostFunction) at
+// SegmentModel::jacobian_integration (see ShotCostFunction for why); the biases'
+// and the next state's columns are exact constants.
+#pragma once
+
+#include <ceres/ceres.h>
+
+#include <cmath>
+#include <memory>
+#include <vector>
+
+#include "estimation/segment_model.hpp"
+
+namespace aerofit::estimation {
+
+/// Jet width of a segment's autodiff: one pass for up to 32 parameters (13 state,
+/// the free aero terms, the density scale).
+inline constexpr int kSegmentStride = 32;
+
+/// Continuity sigmas per state component (X_P Y_P Z_P m, u v w m/s, p q r rad/s,
+/// e1..e4): a thousandth of what a flight's data determine, so that the joined
+/// trajectory is continuous to far below its own uncertainty.
+inline constexpr double kContinuitySigma[13] = {1e-1, 1e-1, 1e-1, 1e-3, 1e-3, 1e-3, 1e-5,
+                                                1e-5, 1e-5, 1e-5, 1e-5, 1e-5, 1e-5};
+
+class SegmentCost final : public ceres::CostFunction {
+ public:
+  /// Takes ownership of `model`.
+  SegmentCost(SegmentModel* model, bool gyro_bias, bool accel_bias)
+      : model_(model), gyro_bias_(gyro_bias), accel_bias_(accel_bias) {
+    auto* ad = new ceres::DynamicAutoDiffCostFunction<SegmentModel, kSegmentStride>(
+        model, ceres::DO_NOT_TAKE_OWNERSHIP);
+    ad->AddParameterBlock(dynamics::kQuaternionStateSize);
+    for (const auto& f : *model->free) ad->AddParameterBlock(static_cast<int>(f.terms.size()));
+    if (model->density_free) ad->AddParameterBlock(1);
+    ad->SetNumResiduals(model->NumOutputs());
+    autodiff_.reset(ad);
+    *mutable_parameter_block_sizes() = ad->parameter_block_sizes();
+    if (gyro_bias_) mutable_parameter_block_sizes()->push_back(3);
+    if (accel_bias_) mutable_parameter_block_sizes()->push_back(3);
+    if (model->with_end_state) mutable_parameter_block_sizes()->push_back(13);
+    set_num_residuals(model->NumOutputs());
+  }
+
+  bool Evaluate(double const* const* p, double* residuals, double** jacobians) const override {
+    const SegmentModel& m = *model_;
+    const int n_in = m.NumParameterBlocks();
+    const int n_out = m.NumOutputs();
+    const int n_pairs = static_cast<int>(m.outputs.size());
+    const auto& sizes = parameter_block_sizes();
+    std::vector<double> y(n_out);
+    if (jacobians != nullptr) {
+      // Jacobian of the readings (and the end state) from the Jet integration.
+      std::vector<double*> jin(n_in, nullptr);
+      for (int b = 0; b < n_in; ++b) jin[b] = jacobians[b];
+      if (!autodiff_->Evaluate(p, y.data(), jin.data())) return false;
+    }
+    if (!m(p, y.data())) return false;  // values at the residuals' tolerance
+    int block = n_in;
+    const double* gyro = gyro_bias_ ? p[block++] : nullptr;
+    const double* accel = accel_bias_ ? p[block++] : nullptr;
+    const double* next = m.with_end_state ? p[block++] : nullptr;
+
+    std::vector<double> scale(n_out);  // d residual / d y
+    for (int i = 0; i < n_pairs; ++i) {
+      const auto [s, c] = m.outputs[i];
+      const FlightSample& smp = m.flight->samples[s];
+      double d = smp.value[c] - y[i] - Bias(c, gyro, accel);
+      if (IsAngleChannel(c)) d -= std::round(d / (2 * M_PI)) * 2 * M_PI;
+      residuals[i] = d / smp.sigma[c];
+      scale[i] = -1.0 / smp.sigma[c];
+    }
+    for (int j = 0; next && j < dynamics::kQuaternionStateSize; ++j) {
+      residuals[n_pairs + j] = (y[n_pairs + j] - next[j]) / kContinuitySigma[j];
+      scale[n_pairs + j] = 1.0 / kContinuitySigma[j];
+    }
+    if (jacobians == nullptr) return true;
+
+    for (int b = 0; b < n_in; ++b) {
+      if (jacobians[b] == nullptr) continue;
+      for (int r = 0; r < n_out; ++r)
+        for (int k = 0; k < sizes[b]; ++k) jacobians[b][r * sizes[b] + k] *= scale[r];
+    }
+    block = n_in;
+    auto bias_jacobian = [&](int first_channel) {
+      double* j = jacobians[block++];
+      if (j == nullptr) return;
+      std::fill(j, j + n_out * 3, 0.0);
+      for (int i = 0; i < n_pairs; ++i) {
+        const int k = m.outputs[i].second - first_channel;
+        if (k >= 0 && k < 3) j[i * 3 + k] = scale[i];
+      }
+    };
+    if (gyro_bias_) bias_jacobian(Index(FlightChannel::kP));
+    if (accel_bias_) bias_jacobian(Index(FlightChannel::kAx));
+    if (next && jacobians[block] != nullptr) {
+      double* j = jacobians[block];
+      std::fill(j, j + n_out * 13, 0.0);
+      for (int k = 0; k < 13; ++k) j[(n_pairs + k) * 13 + k] = -scale[n_pairs + k];
+    }
+    return true;
+  }
+
+  const SegmentModel& model() const { return *model_; }
+
+ private:
+  double Bias(int c, const double* gyro, const double* accel) const {
+    const int g = c - Index(FlightChannel::kP), a = c - Index(FlightChannel::kAx);
+    if (gyro && g >= 0 && g < 3) return gyro[g];
+    if (accel && a >= 0 && a < 3) return accel[a];
+    return 0.0;
+  }
+
+  std::unique_ptr<SegmentModel> model_;
+  std::unique_ptr<ceres::CostFunction> autodiff_;
+  bool gyro_bias_, accel_bias_;
+};
+
+}  // namespace aerofit::estimation

@@ -1,0 +1,98 @@
+// One multiple-shooting segment of a flight reconstruction as a Ceres functor (the
+// style of Ceres' examples): from the segment's initial state, integrate the 6-DOF
+// model through the segment's sample times and return what the sensors would read
+// (estimation/flight_outputs.hpp), plus the state at the segment's end (for the
+// continuity residuals, when a segment follows).
+//
+// Parameter blocks: [0] the segment's 13-state at t_start, [1..n_free] the free aero
+// coefficient blocks (shared by every segment and flight), then the density scale
+// factor (1) when it is estimated. Sensor biases and the next segment's state enter
+// the residuals linearly and are handled by SegmentCost (segment_cost.hpp), so that
+// the Jets carry only the parameters the integration depends on.
+#pragma once
+
+#include <array>
+#include <utility>
+#include <vector>
+
+#include "dynamics/dop853.hpp"
+#include "dynamics/propagate.hpp"
+#include "estimation/flight_outputs.hpp"
+#include "estimation/free_coefficients.hpp"
+#include "estimation/shot_residual.hpp"
+
+namespace aerofit::estimation {
+
+struct SegmentModel {
+  const FlightMeasurements* flight = nullptr;
+  const std::vector<FreeCoefficient>* free = nullptr;
+  bool tie_yaw_to_pitch = false;
+  bool density_free = false;
+  dynamics::RungeKuttaSettings integration;           // values (double)
+  dynamics::RungeKuttaSettings jacobian_integration;  // Jets (rtol 0: `integration`)
+  double t_start_s = 0.0;
+  double t_end_s = 0.0;         // where the next segment starts (continuity)
+  bool with_end_state = false;  // output the 13-state at t_end_s last
+  std::vector<int> samples;     // indices into flight->samples, increasing time
+  /// The fitted (sample, channel) pairs, grouped by sample in `samples` order.
+  std::vector<std::pair<int, int>> outputs;
+
+  int NumOutputs() const {
+    return static_cast<int>(outputs.size()) + (with_end_state ? dynamics::kQuaternionStateSize : 0);
+  }
+  int NumParameterBlocks() const {
+    return 1 + static_cast<int>(free->size()) + (density_free ? 1 : 0);
+  }
+
+  template <typename T>
+  bool operator()(T const* const* p, T* y) const {
+    dynamics::VehicleModel<T> model = flight->model.template cast<T>();
+    for (std::size_t b = 0; b < free->size(); ++b)
+      ApplyFreeCoefficient((*free)[b], p[1 + b], &model.aero);
+    if (tie_yaw_to_pitch) TieYawToPitch(&model.aero);
+    if (density_free) {
+      model.scale_density = true;
+      model.density_scale = p[1 + free->size()][0];
+    }
+    dynamics::QuaternionState<T> x0;
+    for (int i = 0; i < dynamics::kQuaternionStateSize; ++i) x0[i] = p[0][i];
+
+    dynamics::OutputPlan plan;
+    plan.stop_at_ground = false;
+    for (int s : samples) plan.times_s.push_back(flight->samples[s].t_s);
+    if (with_end_state) plan.times_s.push_back(t_end_s);
+    plan.t_end_s = plan.times_s.empty() ? t_start_s : plan.times_s.back();
+    const bool jet = !std::is_same_v<T, double>;
+    const dynamics::RungeKuttaSettings& settings =
+        (jet && jacobian_integration.relative_tolerance > 0.0) ? jacobian_integration : integration;
+    ModelRhs<T> rhs{&model};
+    dynamics::Dop853<T, dynamics::kQuaternionStateSize, ModelRhs<T>> stepper(rhs, settings);
+    const auto traj =
+        dynamics::Propagate<T, dynamics::kQuaternionStateSize>(stepper, t_start_s, x0, plan);
+    if (traj.status != dynamics::IntegrationStatus::kOk) return false;
+    std::vector<const dynamics::QuaternionState<T>*> at;
+    for (const auto& s : traj.samples)
+      if (s.kind == dynamics::SampleKind::kTime) at.push_back(&s.x);
+    if (at.size() != plan.times_s.size()) return false;
+
+    // Sensor readings, sample by sample (outputs are grouped by sample).
+    std::size_t o = 0;
+    for (std::size_t k = 0; k < samples.size(); ++k) {
+      std::array<bool, kFlightChannels> wanted{};
+      std::size_t end = o;
+      while (end < outputs.size() && outputs[end].first == samples[k]) {
+        wanted[outputs[end].second] = true;
+        ++end;
+      }
+      if (end == o) continue;
+      std::array<T, kFlightChannels> reading;
+      PredictFlightChannels<T>(model, *at[k], wanted, &reading);
+      for (; o < end; ++o) y[o] = reading[outputs[o].second];
+    }
+    if (with_end_state)
+      for (int i = 0; i < dynamics::kQuaternionStateSize; ++i) y[o + i] = (*at.back())[i];
+    return true;
+  }
+};
+
+}  // namespace aerofit::estimation
