@@ -5,6 +5,7 @@
 // flight never reaches reported as undetermined, or as held by the regularisation.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -50,7 +51,7 @@ TEST(Reconstruct, RecoversCoefficientsBiasesWithinThreeSigma) {
   std::mt19937 rng(1);
   testing::FlightSpec spec;
   const auto flight = testing::MakeFlight(truth, spec, &rng);
-  // The flight spans about Mach 3.3 to 2.4: nodes 4 (2.4) .. 7 (3.6).
+  // The flight spans Mach 3.24 to 1.86: nodes 4 (2.4) .. 7 (3.6) are well inside.
   const auto free = Free(truth.aero, {4, 5, 6, 7}, 1.3);
   const auto r = estimation::Reconstruct({flight}, truth.aero, free, Options());
   ASSERT_TRUE(r.converged) << r.termination;
@@ -91,6 +92,76 @@ TEST(Reconstruct, MeasurementModelMatchesIndependentDataAtTruth) {
     if (st.count == 0) continue;
     const double bound = c < 3 ? 0.5 : 0.1;
     EXPECT_NEAR(st.rms_normalised, 1.0, bound) << estimation::kFlightChannelNames[c];
+  }
+}
+
+// The same data and the same far-off start (attitude 12 deg off, velocity 3 % off,
+// rates off, coefficients 30 % off): single shooting integrates 50 pitch cycles
+// from the wrong state and locks onto a wrong phase; multiple shooting restarts
+// each segment from the data (position fixes, integrated gyros) and converges.
+TEST(Reconstruct, MultipleShootingConvergesWhereSingleShootingFails) {
+  const auto truth = testing::EntryCapsule();
+  std::mt19937 rng(2);
+  testing::FlightSpec spec;
+  const auto flight = testing::MakeFlight(truth, spec, &rng);
+  const auto free = Free(truth.aero, {4, 5, 6, 7}, 1.3);
+  auto start = testing::EntryState();
+  start.segment<3>(3) *= 1.03;
+  start[7] += 0.05;
+  start[8] -= 0.05;
+  const Eigen::Vector4d e = start.segment<4>(9);
+  const Eigen::Matrix3d tilt =
+      Eigen::AngleAxisd(12 * M_PI / 180, Eigen::Vector3d(0, 1, 0)).toRotationMatrix();
+  start.segment<4>(9) = dynamics::QuaternionFromBodyToPlanet<double>(
+      Eigen::Matrix3d(dynamics::BodyToPlanetFromQuaternion<double>(e) * tilt));
+  auto o = Options();
+  o.has_initial_guess = true;
+  o.initial_guess = start;
+  const auto multiple = estimation::Reconstruct({flight}, truth.aero, free, o);
+  o.segments = 1;
+  const auto single = estimation::Reconstruct({flight}, truth.aero, free, o);
+  std::printf("multiple: %s, reduced chi-square %.3f; single: %s, reduced chi-square %.3g\n",
+              multiple.termination.c_str(), multiple.reduced_chi_square, single.termination.c_str(),
+              single.reduced_chi_square);
+  EXPECT_TRUE(multiple.converged);
+  EXPECT_LT(multiple.reduced_chi_square, 1.2);
+  EXPECT_FALSE(single.converged && single.reduced_chi_square < 2.0);
+}
+
+// C_A_T and C_m(q+alpha_dot) free at every Mach node, the flight covering only
+// Mach 3.24 to 1.86: the node at Mach 0.8 influences nothing the data see (C1
+// Hermite: a node moves the curve between its neighbours, and through their slope
+// estimates one interval further, so the 1.2 node still reaches 1.6-2.0) and is
+// named undetermined; with the smoothness regularisation it is held by it, and said so.
+TEST(Reconstruct, MachNodesBeyondTheFlightAreUndeterminedOrHeldByRegularisation) {
+  const auto truth = testing::EntryCapsule();
+  std::mt19937 rng(3);
+  testing::FlightSpec spec;
+  const auto flight = testing::MakeFlight(truth, spec, &rng);
+  const auto free = Free(truth.aero, {0, 1, 2, 3, 4, 5, 6, 7}, 1.2);
+  auto o = Options();
+  const auto plain = estimation::Reconstruct({flight}, truth.aero, free, o);
+  ASSERT_TRUE(plain.converged) << plain.termination;
+  std::printf("Mach %.3f to %.3f; undetermined:", plain.trajectories[0].front().mach,
+              plain.trajectories[0].back().mach);
+  for (const auto& n : plain.undetermined) std::printf(" %s", n.c_str());
+  std::printf("\n");
+  auto named = [](const std::vector<std::string>& v, const std::string& n) {
+    return std::find(v.begin(), v.end(), n) != v.end();
+  };
+  for (const char* c : {"C_A_T", "C_m_q_plus_alpha_dot"})
+    for (int k : {0}) {
+      const std::string n = std::string(c) + "[" + std::to_string(k) + "]";
+      EXPECT_TRUE(named(plain.undetermined, n)) << n;
+    }
+  for (const char* n : {"C_A_T[1]", "C_A_T[5]", "C_A_T[6]"})
+    EXPECT_FALSE(named(plain.undetermined, n)) << n;
+  o.regularisation_weight = 1.0;
+  const auto smooth = estimation::Reconstruct({flight}, truth.aero, free, o);
+  ASSERT_TRUE(smooth.converged) << smooth.termination;
+  for (const char* n : {"C_A_T[0]", "C_m_q_plus_alpha_dot[0]"}) {
+    EXPECT_FALSE(named(smooth.undetermined, n)) << n;
+    EXPECT_TRUE(named(smooth.held_by_regularisation, n)) << n;
   }
 }
 
