@@ -14,3 +14,7 @@ aerofit_bench(shot_bench shot_bench.cpp)
 # The 5-shot capsule multiple fit (a timed command).
 add_executable(fit_bench fit_bench.cpp)
 target_link_libraries(fit_bench PRIVATE aerofit::estimation aerofit::dynamics Ceres::ceres)
+
+# Flight reconstruction of a synthetic 60 s, 100 Hz entry flight (a timed command).
+add_executable(reconstruct_bench reconstruct_bench.cpp)
+target_link_libraries(reconstruct_bench PRIVATE aerofit::estimation aerofit::dynamics Ceres::ceres)

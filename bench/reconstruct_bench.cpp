@@ -1,0 +1,58 @@
+// Flight reconstruction, timed (a timed command, not a unit test): the synthetic
+// entry capsule of tests/flight_data.hpp flown for 20, 40 and 60 s, 100 Hz IMU
+// (gyros and accelerometers with biases and noise) and 1 Hz position fixes;
+// estimated: C_A_T and C_m(q+alpha_dot) at every Mach node (8 + 8, regularised),
+// gyro and accelerometer biases, the segment states (one segment per 10 s). Prints
+// the wall time and its split (Jacobians, residuals, linear solver, covariance) and
+// how it grows with the flight's length.
+//
+// Run: build/bench/reconstruct_bench [max_seconds]   (default 60)
+#include <cstdio>
+#include <cstdlib>
+#include <random>
+
+#include "estimation/flight_fit.hpp"
+#include "tests/flight_data.hpp"
+
+int main(int argc, char** argv) {
+  using namespace aerofit;
+  const double max_s = argc > 1 ? std::atof(argv[1]) : 60.0;
+  const auto truth = testing::EntryCapsule();
+  for (double duration = 20.0; duration <= max_s + 1e-9; duration += 20.0) {
+    std::mt19937 rng(42);
+    testing::FlightSpec spec;
+    spec.duration_s = duration;
+    spec.imu_rate_hz = 100.0;
+    const auto flight = testing::MakeFlight(truth, spec, &rng);
+    std::vector<estimation::FreeCoefficient> free;
+    for (auto id : {estimation::CurveId::kCAT, estimation::CurveId::kCmqPlusAlphaDot}) {
+      estimation::FreeCoefficient f{id, {0, 1, 2, 3, 4, 5, 6, 7}, {}, {}, {}};
+      for (int k = 0; k < 8; ++k) {
+        f.initial.push_back(estimation::CurveOf(truth.aero, id).values[k] * 1.2);
+        f.lower.push_back(-INFINITY);
+        f.upper.push_back(INFINITY);
+      }
+      free.push_back(f);
+    }
+    estimation::ReconstructOptions o;
+    o.segments = static_cast<int>(duration / 10.0);
+    o.gyro_bias = o.accel_bias = true;
+    o.tie_yaw_to_pitch = true;
+    o.regularisation_weight = 1.0;
+    o.progress = std::getenv("AEROFIT_PROGRESS") != nullptr;
+    const auto r = estimation::Reconstruct({flight}, truth.aero, free, o);
+    const auto& tr = r.trajectories[0];
+    std::printf(
+        "%4.0f s flight (Mach %.2f to %.2f), %zu samples, %d measured values, %d segments: %s\n",
+        duration, tr.front().mach, tr.back().mach, flight.samples.size(), r.measurements,
+        o.segments, r.converged ? "converged" : r.termination.c_str());
+    std::printf(
+        "  wall %.2f s: Jacobians %.2f s (%d, %.0f ms each), residuals %.2f s (%d), linear solver "
+        "%.2f s, covariance %.2f s; %d iterations; reduced chi-square %.3f\n",
+        r.wall_time_s, r.jacobian_time_s, r.jacobian_evaluations,
+        1e3 * r.jacobian_time_s / std::max(1, r.jacobian_evaluations), r.residual_time_s,
+        r.residual_evaluations, r.linear_solver_time_s, r.covariance_time_s, r.iterations,
+        r.reduced_chi_square);
+  }
+  return 0;
+}
