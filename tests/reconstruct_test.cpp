@@ -64,6 +64,39 @@ TEST(Reconstruct, RecoversCoefficientsBiasesWithinThreeSigma) {
       EXPECT_LT(std::abs(e.value - t), 3 * e.sigma)
           << e.name << " " << e.value << " +- " << e.sigma;
     }
+  // The best-estimate trajectory with its 1-sigma: the truth's altitude and speed
+  // within 3 sigma at (nearly) every sample. (The errors are correlated along the
+  // flight, so this is one realisation, not a coverage rate; 90 % allows for it.)
+  dynamics::OutputPlan plan;
+  plan.stop_at_ground = false;
+  for (const auto& pt : r.trajectories[0]) plan.times_s.push_back(pt.t_s);
+  plan.t_end_s = plan.times_s.back();
+  dynamics::SimulationSettings ss;
+  ss.integrator = dynamics::IntegratorKind::kDormandPrince;
+  ss.relative_tolerance = 1e-12;
+  ss.absolute_tolerance = 1e-12;
+  ss.max_steps = 10000000;
+  const auto true_traj = dynamics::Simulate(truth, 0.0, testing::EntryState(), plan, ss);
+  int inside_h = 0, inside_v = 0, n = 0;
+  std::size_t k = 0;
+  for (const auto& smp : true_traj.samples) {
+    if (smp.kind != dynamics::SampleKind::kTime) continue;
+    const auto& pt = r.trajectories[0][k++];
+    ASSERT_TRUE(std::isfinite(pt.altitude_sigma_m) && pt.altitude_sigma_m > 0);
+    ASSERT_TRUE(std::isfinite(pt.speed_sigma_m_s) && pt.speed_sigma_m_s > 0);
+    inside_h += std::abs(pt.altitude_m + smp.x[2]) < 3 * pt.altitude_sigma_m;
+    inside_v +=
+        std::abs(pt.x.segment<3>(3).norm() - smp.x.segment<3>(3).norm()) < 3 * pt.speed_sigma_m_s;
+    ++n;
+  }
+  std::printf(
+      "truth within 3 sigma: altitude %d of %d, speed %d of %d (sigma at the end %.2f m, %.3f "
+      "m/s)\n",
+      inside_h, n, inside_v, n, r.trajectories[0].back().altitude_sigma_m,
+      r.trajectories[0].back().speed_sigma_m_s);
+  EXPECT_GE(inside_h, 0.9 * n);
+  EXPECT_GE(inside_v, 0.9 * n);
+
   const auto& fe = r.flights[0];
   for (int a = 0; a < 3; ++a) {
     EXPECT_LT(std::abs(fe.gyro_bias_rad_s[a] - spec.gyro_bias_rad_s[a]), 3 * fe.gyro_bias_sigma[a]);
