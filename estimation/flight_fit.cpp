@@ -186,7 +186,7 @@ void Analyse(const Eigen::MatrixXd& j, std::vector<bool>* undetermined,
 }
 
 /// Lanes of the Jet that carries the trajectory's sensitivities for its 1-sigma.
-constexpr int kSigmaLanes = 32;
+constexpr int kSigmaLanes = 40;
 using SigmaJet = ceres::Jet<double, kSigmaLanes>;
 
 /// Altitude, speed, Mach and alpha_T at `times` along one segment, with their
@@ -293,14 +293,27 @@ ReconstructResult Reconstruct(const std::vector<FlightMeasurements>& flights_in,
   std::vector<std::vector<double>> aero;
   for (const auto& f : free) aero.push_back(f.initial);
 
-  // Two stages: the states and biases with the aero at its guess, then everything.
+  // One stage, everything free at once; optionally first the states and biases
+  // with the aero at its guess. (The accelerometers see C_A and the static moment
+  // directly, so holding a database 30 % off while the states move only drags the
+  // states away from the data; measured on cases/capsule_descent.)
   ceres::Solver::Summary summary;
   Problem p;
-  for (int stage = 0; stage < 2; ++stage) {
+  for (int stage = o.states_first ? 0 : 1; stage < 2; ++stage) {
     const bool aero_free = stage == 1;
     p = Build(flights, free, o, fitted, &fb, &aero, start, aero_free);
     ceres::Solver::Options so;
+    // The Jacobian is block-sparse (each segment sees its own state, the next one,
+    // and the shared terms): sparse Cholesky of J^T J when a sparse library is
+    // there; dense QR otherwise.
     so.linear_solver_type = ceres::DENSE_QR;
+    if (ceres::IsSparseLinearAlgebraLibraryTypeAvailable(ceres::SUITE_SPARSE)) {
+      so.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
+      so.sparse_linear_algebra_library_type = ceres::SUITE_SPARSE;
+    } else if (ceres::IsSparseLinearAlgebraLibraryTypeAvailable(ceres::EIGEN_SPARSE)) {
+      so.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
+      so.sparse_linear_algebra_library_type = ceres::EIGEN_SPARSE;
+    }
     so.max_num_iterations = o.max_iterations;
     so.function_tolerance = aero_free ? o.function_tolerance : 1e-6;
     so.gradient_tolerance = o.gradient_tolerance;

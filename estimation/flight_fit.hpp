@@ -48,6 +48,8 @@ struct ReconstructOptions {
   int max_iterations = 50;
   double function_tolerance = 1e-10, gradient_tolerance = 1e-10, parameter_tolerance = 1e-10;
   bool progress = false;
+  /// A first stage with the aero held at its guess (states, biases only).
+  bool states_first = false;
 };
 
 /// Per flight: sensor biases, density scale, segment states.

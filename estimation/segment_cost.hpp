@@ -24,9 +24,9 @@
 
 namespace aerofit::estimation {
 
-/// Jet width of a segment's autodiff: one pass for up to 32 parameters (13 state,
+/// Jet width of a segment's autodiff: one pass for up to 40 parameters (13 state,
 /// the free aero terms, the density scale).
-inline constexpr int kSegmentStride = 32;
+inline constexpr int kSegmentStride = 40;
 
 /// Continuity sigmas per state component (X_P Y_P Z_P m, u v w m/s, p q r rad/s,
 /// e1..e4): a thousandth of what a flight's data determine, so that the joined
