@@ -128,7 +128,7 @@ TEST(Reconstruct, MeasurementModelMatchesIndependentDataAtTruth) {
   }
 }
 
-// The same data and the same far-off start (attitude 12 deg off, velocity 3 % off,
+// The same data and the same far-off start (attitude 25 deg off, velocity 8 % off,
 // rates off, coefficients 30 % off): single shooting integrates 50 pitch cycles
 // from the wrong state and locks onto a wrong phase; multiple shooting restarts
 // each segment from the data (position fixes, integrated gyros) and converges.
@@ -139,12 +139,12 @@ TEST(Reconstruct, MultipleShootingConvergesWhereSingleShootingFails) {
   const auto flight = testing::MakeFlight(truth, spec, &rng);
   const auto free = Free(truth.aero, {4, 5, 6, 7}, 1.3);
   auto start = testing::EntryState();
-  start.segment<3>(3) *= 1.03;
+  start.segment<3>(3) *= 1.08;
   start[7] += 0.05;
   start[8] -= 0.05;
   const Eigen::Vector4d e = start.segment<4>(9);
   const Eigen::Matrix3d tilt =
-      Eigen::AngleAxisd(12 * M_PI / 180, Eigen::Vector3d(0, 1, 0)).toRotationMatrix();
+      Eigen::AngleAxisd(25 * M_PI / 180, Eigen::Vector3d(0, 1, 0)).toRotationMatrix();
   start.segment<4>(9) = dynamics::QuaternionFromBodyToPlanet<double>(
       Eigen::Matrix3d(dynamics::BodyToPlanetFromQuaternion<double>(e) * tilt));
   auto o = Options();
