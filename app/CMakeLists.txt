@@ -5,7 +5,9 @@ add_executable(aerofit
   fit_inputs.cpp
   fit_summary.cpp
   fit_trajectories.cpp
+  flight_data_writer.cpp
   range_data_command.cpp
+  reconstruct_command.cpp
   replay_command.cpp
   report_command.cpp
   simulate_command.cpp

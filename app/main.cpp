@@ -1,11 +1,13 @@
 // The aerofit command: one verb per job (docs/case-format.md for `simulate`,
-// docs/fit-case.md for `fit` and `replay`, docs/report.md for `report`).
+// docs/fit-case.md for `fit` and `replay`, docs/reconstruct.md for `reconstruct`,
+// docs/report.md for `report`).
 #include <glog/logging.h>
 
 #include <CLI/CLI.hpp>
 #include <iostream>
 
 #include "app/fit_command.hpp"
+#include "app/reconstruct_command.hpp"
 #include "app/replay_command.hpp"
 #include "app/report_command.hpp"
 #include "app/simulate_command.hpp"
@@ -23,6 +25,8 @@ int main(int argc, char** argv) {
   CLI::App* fit_cmd = aerofit::app::AddFitCommand(app, &fit);
   aerofit::app::ReplayOptions replay;
   CLI::App* replay_cmd = aerofit::app::AddReplayCommand(app, &replay);
+  aerofit::app::ReconstructCommandOptions reconstruct;
+  CLI::App* reconstruct_cmd = aerofit::app::AddReconstructCommand(app, &reconstruct);
   aerofit::app::ReportOptions report;
   CLI::App* report_cmd = aerofit::app::AddReportCommand(app, &report);
   try {
@@ -36,6 +40,8 @@ int main(int argc, char** argv) {
   if (simulate_cmd->parsed()) return aerofit::app::RunSimulate(simulate, std::cout, std::cerr);
   if (fit_cmd->parsed()) return aerofit::app::RunFit(fit, std::cout, std::cerr);
   if (replay_cmd->parsed()) return aerofit::app::RunReplay(replay, std::cout, std::cerr);
+  if (reconstruct_cmd->parsed())
+    return aerofit::app::RunReconstruct(reconstruct, std::cout, std::cerr);
   if (report_cmd->parsed()) return aerofit::app::RunReport(report, std::cout, std::cerr);
   return aerofit::app::kExitBadInput;
 }

@@ -2,11 +2,14 @@
 
 #include <chrono>
 #include <filesystem>
+#include <optional>
 #include <stdexcept>
+#include <vector>
 
 #include "app/simulate_summary.hpp"
 #include "data/atomic_file.hpp"
 #include "data/case_file.hpp"
+#include "data/flight_data.hpp"
 #include "data/input_error.hpp"
 #include "data/numbers.hpp"
 #include "data/settings_names.hpp"
@@ -90,9 +93,18 @@ CLI::App* AddSimulateCommand(CLI::App& app, SimulateOptions* options) {
                   "Output folder (default: ./out/<case name>/); created only on success")
       ->type_name("OUT_DIR");
   AddRangeDataOptions(cmd, &options->range_data);
+  AddFlightDataOptions(cmd, &options->flight_data);
+  // --noise-seed seeds the range data's noise and the flight data's: it needs one.
+  CLI::Option* seed = cmd->get_option("--noise-seed");
+  seed->remove_needs(cmd->get_option("--range-data"));
+  cmd->parse_complete_callback([cmd] {
+    if (cmd->count("--noise-seed") > 0 && cmd->count("--range-data") == 0 &&
+        cmd->count("--flight-data") == 0)
+      throw CLI::RequiresError("--noise-seed", "--range-data or --flight-data");
+  });
   cmd->footer(
       "Writes OUT_DIR/trajectory.csv and OUT_DIR/simulate_summary.json (and OUT.csv with\n"
-      "--range-data).\n"
+      "--range-data or --flight-data).\n"
       "Exit status: 0 ok, 1 integration failed or output not written, 2 bad input.");
   return cmd;
 }
@@ -112,6 +124,19 @@ int RunSimulate(const SimulateOptions& options, std::ostream& out, std::ostream&
   const RangeDataOptions& range = options.range_data;
   if (const std::string bad = CheckRangeDataOptions(range, c.name); !bad.empty()) {
     err << "aerofit: error: " << bad << " (see aerofit simulate --help)\n";
+    return kExitBadInput;
+  }
+  const FlightDataOptions& flight = options.flight_data;
+  std::string bad_flight = CheckFlightDataOptions(flight);
+  if (bad_flight.empty() && !flight.path.empty() && !range.path.empty() &&
+      fs::path(flight.path).lexically_normal() == fs::path(range.path).lexically_normal())
+    bad_flight = "--flight-data: names the file of --range-data";
+  dynamics::OutputPlan flight_plan;
+  std::vector<unsigned> flight_masks;
+  if (bad_flight.empty() && !flight.path.empty())
+    bad_flight = FlightDataPlan(c, flight, &flight_plan, &flight_masks);
+  if (!bad_flight.empty()) {
+    err << "aerofit: error: " << bad_flight << " (see aerofit simulate --help)\n";
     return kExitBadInput;
   }
 
@@ -146,6 +171,32 @@ int RunSimulate(const SimulateOptions& options, std::ostream& out, std::ostream&
       return kExitBadInput;
     }
   }
+  data::FlightData flight_data;
+  if (!flight.path.empty()) {
+    // The same flight again, sampled at the flight-data times: sample times do not
+    // change the integrator's steps (samples come from its dense output), so this is
+    // the trajectory above, sampled elsewhere.
+    dynamics::SimulationResult sampled;
+    try {
+      sampled = dynamics::Simulate(c.model, c.t0_s, c.initial_state, flight_plan, c.settings);
+    } catch (const std::exception& e) {
+      err << "aerofit: error: " << c.name << ": integration failed: " << e.what() << "\n";
+      return kExitFailure;
+    }
+    if (!sampled.ok()) {
+      err << "aerofit: error: " << c.name
+          << ": integration failed at t = " << data::FormatG(sampled.t_final_s, 9)
+          << " s: " << sampled.termination << "\n";
+      return kExitFailure;
+    }
+    flight_data =
+        FlightDataFromSimulation(c.model, sampled, flight_masks, flight, range.noise_seed);
+    if (flight_data.rows.empty()) {
+      err << "aerofit: error: " << c.path
+          << ": output: --flight-data: the flight ends before its first sample\n";
+      return kExitBadInput;
+    }
+  }
   long rows = 0;
   try {
     const std::string csv = data::TrajectoryCsv(c.model, result);
@@ -155,22 +206,34 @@ int RunSimulate(const SimulateOptions& options, std::ostream& out, std::ostream&
     data::AtomicFileSet files;
     files.Write(trajectory.string(), csv);
     files.Write(summary.string(), json);
-    if (range.path.empty()) {
-      files.Commit();
-    } else {
-      const fs::path range_path(range.path);
-      CreatedDirectories range_dir(range_path.parent_path().empty() ? fs::path(".")
-                                                                    : range_path.parent_path());
-      data::WriteRangeData(range.path, {range_shot});
-      try {
-        files.Commit();
-      } catch (...) {
-        std::error_code ec;
-        fs::remove(range_path, ec);
-        throw;
+    // Range and flight data are written in place (atomically each) before the
+    // commit, and removed again if anything fails.
+    auto folder_of = [](const std::string& path) {
+      const fs::path parent = fs::path(path).parent_path();
+      return parent.empty() ? fs::path(".") : parent;
+    };
+    std::optional<CreatedDirectories> range_dir, flight_dir;
+    std::vector<fs::path> written;
+    try {
+      if (!range.path.empty()) {
+        range_dir.emplace(folder_of(range.path));
+        data::WriteRangeData(range.path, {range_shot});
+        written.emplace_back(range.path);
       }
-      range_dir.Keep();
+      if (!flight.path.empty()) {
+        flight_dir.emplace(folder_of(flight.path));
+        data::WriteFlightData(flight.path, flight_data,
+                              {.comment = FlightDataComment(c, flight, range.noise_seed)});
+        written.emplace_back(flight.path);
+      }
+      files.Commit();
+    } catch (...) {
+      std::error_code ec;
+      for (const fs::path& p : written) fs::remove(p, ec);
+      throw;
     }
+    if (range_dir) range_dir->Keep();
+    if (flight_dir) flight_dir->Keep();
     created.Keep();
   } catch (const std::exception& e) {
     err << "aerofit: error: cannot write the output: " << e.what() << "\n";
@@ -180,6 +243,10 @@ int RunSimulate(const SimulateOptions& options, std::ostream& out, std::ostream&
   if (!range.path.empty())
     out << "        " << range.path << " (range data, " << range_shot.stations.size()
         << " stations, shot " << range_shot.shot << ")\n";
+  if (!flight.path.empty())
+    out << "        " << flight.path << " (flight data, " << flight_data.rows.size() << " rows, "
+        << data::FormatG(flight_data.rows.front().t_s, 6) << " to "
+        << data::FormatG(flight_data.rows.back().t_s, 6) << " s)\n";
   return kExitOk;
 }
 

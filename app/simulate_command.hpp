@@ -1,12 +1,15 @@
-// `aerofit simulate CASE.yaml [-o OUT_DIR] [--range-data OUT.csv ...]`: read a case,
-// fly it, write OUT_DIR/trajectory.csv and OUT_DIR/simulate_summary.json, and on
-// request the station samples as noisy range data (app/range_data_command.hpp).
+// `aerofit simulate CASE.yaml [-o OUT_DIR] [--range-data OUT.csv ...]
+// [--flight-data OUT.csv ...]`: read a case, fly it, write OUT_DIR/trajectory.csv and
+// OUT_DIR/simulate_summary.json, and on request the station samples as noisy range
+// data (app/range_data_command.hpp) or the flight as noisy IMU, position and
+// altitude measurements (app/flight_data_writer.hpp).
 #pragma once
 
 #include <CLI/CLI.hpp>
 #include <ostream>
 #include <string>
 
+#include "app/flight_data_writer.hpp"
 #include "app/range_data_command.hpp"
 
 namespace aerofit::app {
@@ -15,6 +18,7 @@ struct SimulateOptions {
   std::string case_path;
   std::string out_dir;  // empty: ./out/<case name>/
   RangeDataOptions range_data;
+  FlightDataOptions flight_data;
 };
 
 /// Exit status of the command.

@@ -1,7 +1,8 @@
 # aerofit::data — the formats at the boundary: case files, aero databases, CSV tables,
-# range data, fit cases, trajectory output. Every reader reports bad input as one
+# range data, fit cases, flight data, trajectory output. Every reader reports bad input as one
 # InputError line (FILE:LINE: KEY: message); docs/case-format.md,
-# docs/aero-database.md, docs/range-data.md and docs/fit-case.md describe the formats.
+# docs/aero-database.md, docs/range-data.md, docs/fit-case.md and docs/flight-data.md
+# describe the formats.
 add_library(aerofit_data
   aero_database_io.cpp
   atomic_file.cpp
@@ -15,6 +16,8 @@ add_library(aerofit_data
   fit_case.cpp
   fit_case_free.cpp
   fit_case_shots.cpp
+  flight_case.cpp
+  flight_data.cpp
   input_error.cpp
   key_suggestion.cpp
   numbers.cpp

@@ -62,6 +62,27 @@ void ReadLoss(const YamlMap& root, FitCase* c) {
   if (!(c->loss_scale > 0.0)) m->Fail("scale", "must be positive (in units of sigma)");
 }
 
+// More measured values than parameters, over the whole fit.
+void CheckDegreesOfFreedom(const YamlMap& root, const FitCase& c) {
+  long terms = 0, measured = 0;
+  for (const FreeCoefficientSpec& f : c.free) terms += static_cast<long>(f.terms.size());
+  for (const FitShot& s : c.shots)
+    for (const RangeStation& st : s.data.stations)
+      for (bool p : st.present) measured += p ? 1 : 0;
+  const long parameters = terms + kStateParametersPerShot * static_cast<long>(c.shots.size());
+  if (measured <= parameters)
+    root.Fail(root.Has("free") ? "free" : "shots",
+              "the fit has " + std::to_string(parameters) + " parameters (" +
+                  std::to_string(terms) + " free coefficient terms and " +
+                  std::to_string(kStateParametersPerShot) + " per shot for its initial state) " +
+                  "but the shots hold only " + std::to_string(measured) +
+                  " measured values; it needs more values than parameters");
+}
+
+}  // namespace
+
+namespace fit_case_sections {
+
 void ReadFitSettings(const YamlMap& m, FitSettings* s) {
   m.CheckKeys({"integrator", "relative_tolerance", "absolute_tolerance", "fixed_step_s",
                "max_step_s", "max_steps", "max_iterations", "function_tolerance",
@@ -108,24 +129,7 @@ void ReadFitSettings(const YamlMap& m, FitSettings* s) {
   s->attitude_initial_guess_stations = static_cast<int>(guess);
 }
 
-// More measured values than parameters, over the whole fit.
-void CheckDegreesOfFreedom(const YamlMap& root, const FitCase& c) {
-  long terms = 0, measured = 0;
-  for (const FreeCoefficientSpec& f : c.free) terms += static_cast<long>(f.terms.size());
-  for (const FitShot& s : c.shots)
-    for (const RangeStation& st : s.data.stations)
-      for (bool p : st.present) measured += p ? 1 : 0;
-  const long parameters = terms + kStateParametersPerShot * static_cast<long>(c.shots.size());
-  if (measured <= parameters)
-    root.Fail(root.Has("free") ? "free" : "shots",
-              "the fit has " + std::to_string(parameters) + " parameters (" +
-                  std::to_string(terms) + " free coefficient terms and " +
-                  std::to_string(kStateParametersPerShot) + " per shot for its initial state) " +
-                  "but the shots hold only " + std::to_string(measured) +
-                  " measured values; it needs more values than parameters");
-}
-
-}  // namespace
+}  // namespace fit_case_sections
 
 FitCase ReadFitCase(const std::string& path) {
   const YamlMap root(path, LoadYamlFile(path), "", 1);
@@ -146,7 +150,8 @@ FitCase ReadFitCase(const std::string& path) {
   ReadSigmas(root, &c);
   ReadLoss(root, &c);
   const std::optional<YamlMap> settings = root.OptionalMap("settings");
-  ReadFitSettings(settings ? *settings : YamlMap(path, YAML::Node(), "settings", 0), &c.settings);
+  fit_case_sections::ReadFitSettings(
+      settings ? *settings : YamlMap(path, YAML::Node(), "settings", 0), &c.settings);
   std::string error;
   if (!c.model.IsValid(&error)) throw InputError(path, 0, "", error);  // a safety net
   fit_case_sections::ReadShots(root, &c);

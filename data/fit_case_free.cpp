@@ -160,9 +160,13 @@ void ReadReshape(const YamlMap& item, const std::string& name, Curve<double>* cu
 }
 
 std::vector<int> ReadTerms(const YamlMap& item, const std::string& name, const Curve<double>& curve,
-                           std::size_t n_numbers) {
+                           std::size_t n_numbers, bool allow_terms_all) {
   std::vector<int> terms;
-  if (!item.Has("terms")) {
+  const YAML::Node given = item.Has("terms") ? item.node()["terms"] : YAML::Node();
+  const bool all = allow_terms_all && given.IsScalar() && given.Scalar() == "all";
+  if (allow_terms_all && given.IsScalar() && !all)
+    item.Fail("terms", "expected a list of term indices, or all");
+  if (!item.Has("terms") || all) {
     for (std::size_t k = 0; k < n_numbers; ++k) terms.push_back(static_cast<int>(k));
     return terms;
   }
@@ -188,7 +192,7 @@ std::vector<int> ReadTerms(const YamlMap& item, const std::string& name, const C
   return terms;
 }
 
-FreeCoefficientSpec ReadFreeItem(const YamlMap& item, const FitCase& c,
+FreeCoefficientSpec ReadFreeItem(const YamlMap& item, const fit_case_sections::FreeListContext& c,
                                  std::map<std::string, int>* seen, AeroDatabase<double>* db) {
   item.CheckKeys(
       {"coefficient", "terms", "initial", "lower", "upper", "form", "argument", "degree"});
@@ -217,7 +221,7 @@ FreeCoefficientSpec ReadFreeItem(const YamlMap& item, const FitCase& c,
   Curve<double>* curve = &(db->*(named->member));
   ReadReshape(item, spec.coefficient, curve);
   std::vector<double>& numbers = Numbers(curve);
-  spec.terms = ReadTerms(item, spec.coefficient, *curve, numbers.size());
+  spec.terms = ReadTerms(item, spec.coefficient, *curve, numbers.size(), c.allow_terms_all);
 
   const std::size_t n = spec.terms.size();
   const double inf = std::numeric_limits<double>::infinity();
@@ -279,9 +283,10 @@ const dynamics::Curve<double>* CurveByName(const dynamics::AeroDatabase<double>&
 
 namespace fit_case_sections {
 
-void ReadFree(const YamlMap& root, FitCase* c) {
-  c->tie_yaw_to_pitch = root.Bool("tie_yaw_to_pitch", false);
-  const AeroDatabase<double> starting = c->model.aero;
+std::vector<FreeCoefficientSpec> ReadFreeList(const YamlMap& root, const FreeListContext& context,
+                                              dynamics::AeroDatabase<double>* db) {
+  std::vector<FreeCoefficientSpec> free;
+  const AeroDatabase<double> starting = *db;
   if (root.Has("free")) {
     const YAML::Node list = root.node()["free"];
     if (!list.IsNull() && !list.IsSequence())
@@ -290,18 +295,24 @@ void ReadFree(const YamlMap& root, FitCase* c) {
     for (std::size_t i = 0; list.IsSequence() && i < list.size(); ++i) {
       const YamlMap item(root.file(), list[i], "free[" + std::to_string(i) + "]",
                          root.LineOf("free"));
-      c->free.push_back(ReadFreeItem(item, *c, &seen, &c->model.aero));
+      free.push_back(ReadFreeItem(item, context, &seen, db));
     }
   }
-  if (c->tie_yaw_to_pitch) {
+  if (context.tie_yaw_to_pitch) {
     const Curve<double>& yaw = starting.c_n_r_minus_beta_dot;
     if (!yaw.IsZero() && !SameCurve(yaw, YawFromPitch(starting.c_m_q_plus_alpha_dot)))
-      root.Fail("tie_yaw_to_pitch", std::string("the aero database ") + c->aero_database_path +
+      root.Fail("tie_yaw_to_pitch", std::string("the aero database ") + context.aero_database_path +
                                         " gives " + kYawCurve + " different from " + kPitchCurve +
                                         " (with beta for alpha); remove it there "
                                         "or set tie_yaw_to_pitch: false");
-    c->model.aero.c_n_r_minus_beta_dot = YawFromPitch(c->model.aero.c_m_q_plus_alpha_dot);
+    db->c_n_r_minus_beta_dot = YawFromPitch(db->c_m_q_plus_alpha_dot);
   }
+  return free;
+}
+
+void ReadFree(const YamlMap& root, FitCase* c) {
+  c->tie_yaw_to_pitch = root.Bool("tie_yaw_to_pitch", false);
+  c->free = ReadFreeList(root, {c->aero_database_path, c->tie_yaw_to_pitch, false}, &c->model.aero);
 }
 
 }  // namespace fit_case_sections

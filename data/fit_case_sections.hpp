@@ -2,6 +2,9 @@
 // to aerofit_data: ReadFitCase in fit_case.cpp is the interface.
 #pragma once
 
+#include <string>
+#include <vector>
+
 #include "data/fit_case.hpp"
 #include "data/yaml_map.hpp"
 
@@ -11,6 +14,24 @@ namespace aerofit::data::fit_case_sections {
 /// database); sets c->free and c->tie_yaw_to_pitch, and puts every free term's
 /// initial value (and the tied yaw curve) into c->model.aero.
 void ReadFree(const YamlMap& root, FitCase* c);
+
+/// What the `free:` list of a case is read against: ReadFree's, shared with the
+/// flight case (data/flight_case.cpp).
+struct FreeListContext {
+  std::string aero_database_path;  // for messages
+  bool tie_yaw_to_pitch = false;   // C_n_r_minus_beta_dot is C_m_q_plus_alpha_dot
+  bool allow_terms_all = false;    // `terms: all` accepted (flight cases)
+};
+
+/// The `free:` list of `root` (optional; none: empty), the terms' initial values put
+/// into `db`, and with the tie the yaw curve set from the pitch curve (after checking
+/// that the starting database gives no other). ReadFree without the FitCase.
+std::vector<FreeCoefficientSpec> ReadFreeList(const YamlMap& root, const FreeListContext& context,
+                                              dynamics::AeroDatabase<double>* db);
+
+/// `settings:` of a fit case (integrator, tolerances, Ceres settings); also the
+/// flight case's. `m` may be an empty mapping (all defaults).
+void ReadFitSettings(const YamlMap& m, FitSettings* s);
 
 /// `shots:` (required list): reads every data file, checks that each shot has enough
 /// rows and that every row belongs to a shot, resolves sigmas (needs

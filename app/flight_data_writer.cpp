@@ -1,0 +1,171 @@
+#include "app/flight_data_writer.hpp"
+
+#include <cmath>
+#include <map>
+#include <random>
+
+#include "data/numbers.hpp"
+#include "dynamics/equations_of_motion.hpp"
+
+namespace aerofit::app {
+namespace {
+
+constexpr unsigned kImu = 1, kPosition = 2, kAltitude = 4;
+
+// Above this a rate is a typing mistake (and far above any flight instrumentation).
+constexpr double kMaxRate_hz = 1e5;
+
+std::string Finite(const std::string& name, double v) {
+  return std::isfinite(v) && v >= 0.0 ? "" : name + ": must be finite and not negative";
+}
+
+}  // namespace
+
+void AddFlightDataOptions(CLI::App* cmd, FlightDataOptions* o) {
+  CLI::Option* path =
+      cmd->add_option("--flight-data", o->path,
+                      "Also write the flight as IMU, position and altitude measurements "
+                      "(docs/flight-data.md)")
+          ->type_name("OUT.csv");
+  auto number = [&](const char* name, double* value, const std::string& help) {
+    cmd->add_option(name, *value, help)->type_name("X")->needs(path);
+  };
+  number("--imu-rate-hz", &o->imu_rate_hz,
+         "Rate of the gyro and accelerometer rows, Hz (default 100; 0: none)");
+  number("--position-rate-hz", &o->position_rate_hz,
+         "Rate of the position (x_m, y_m, z_m) rows, Hz (default 1; 0: none)");
+  number("--altitude-rate-hz", &o->altitude_rate_hz,
+         "Rate of the altitude (h_m, a radar) rows, Hz (default 0: none)");
+  cmd->add_option("--gyro-bias-deg-s", o->gyro_bias_deg_s,
+                  "Constant gyro bias on p, q, r, deg/s (default 0,0,0)")
+      ->delimiter(',')
+      ->type_name("BX,BY,BZ")
+      ->needs(path);
+  cmd->add_option("--accel-bias-m-s2", o->accel_bias_m_s2,
+                  "Constant accelerometer bias on ax, ay, az, m/s^2 (default 0,0,0)")
+      ->delimiter(',')
+      ->type_name("BX,BY,BZ")
+      ->needs(path);
+  number("--gyro-noise-deg-s", &o->gyro_noise_deg_s,
+         "1-sigma white noise on p, q, r, deg/s (default 0)");
+  number("--accel-noise-m-s2", &o->accel_noise_m_s2,
+         "1-sigma white noise on ax, ay, az, m/s^2 (default 0)");
+  number("--position-noise-m", &o->position_noise_m,
+         "1-sigma white noise on x, y, z, m (default 0)");
+  number("--altitude-noise-m", &o->altitude_noise_m, "1-sigma white noise on h, m (default 0)");
+}
+
+std::string CheckFlightDataOptions(const FlightDataOptions& o) {
+  if (o.path.empty()) return "";
+  for (const auto& [name, rate] : {std::pair{"--imu-rate-hz", o.imu_rate_hz},
+                                   std::pair{"--position-rate-hz", o.position_rate_hz},
+                                   std::pair{"--altitude-rate-hz", o.altitude_rate_hz}}) {
+    if (std::string bad = Finite(name, rate); !bad.empty()) return bad;
+    if (rate > kMaxRate_hz) return std::string(name) + ": must not exceed 1e5 Hz";
+  }
+  if (o.imu_rate_hz == 0.0 && o.position_rate_hz == 0.0 && o.altitude_rate_hz == 0.0)
+    return "--imu-rate-hz, --position-rate-hz, --altitude-rate-hz: all 0, nothing to write";
+  for (const auto& [name, bias] : {std::pair{"--gyro-bias-deg-s", &o.gyro_bias_deg_s},
+                                   std::pair{"--accel-bias-m-s2", &o.accel_bias_m_s2}}) {
+    if (bias->size() != 3) return std::string(name) + ": give three numbers, BX,BY,BZ";
+    for (const double b : *bias)
+      if (!std::isfinite(b)) return std::string(name) + ": must be finite";
+  }
+  for (const auto& [name, sigma] : {std::pair{"--gyro-noise-deg-s", o.gyro_noise_deg_s},
+                                    std::pair{"--accel-noise-m-s2", o.accel_noise_m_s2},
+                                    std::pair{"--position-noise-m", o.position_noise_m},
+                                    std::pair{"--altitude-noise-m", o.altitude_noise_m}})
+    if (std::string bad = Finite(name, sigma); !bad.empty()) return bad;
+  return "";
+}
+
+std::string FlightDataPlan(const data::CaseFile& c, const FlightDataOptions& o,
+                           dynamics::OutputPlan* plan, std::vector<unsigned>* masks) {
+  std::map<double, unsigned> times;
+  const double duration = c.plan.t_end_s - c.t0_s;
+  for (const auto& [rate, bit] :
+       {std::pair{o.imu_rate_hz, kImu}, std::pair{o.position_rate_hz, kPosition},
+        std::pair{o.altitude_rate_hz, kAltitude}}) {
+    if (rate == 0.0) continue;
+    if (duration * rate + 1.0 > static_cast<double>(kMaxFlightDataRows))
+      return "more than " + std::to_string(kMaxFlightDataRows) +
+             " flight-data rows (lower a rate or output.t_end_s)";
+    // t0 + k / rate: equal rational times of two rates are the same double, since
+    // each division is correctly rounded.
+    for (long k = 0;; ++k) {
+      const double t = c.t0_s + static_cast<double>(k) / rate;
+      if (t > c.plan.t_end_s) break;
+      times[t] |= bit;
+    }
+  }
+  *plan = c.plan;
+  plan->times_s.clear();
+  masks->clear();
+  for (const auto& [t, mask] : times) {
+    plan->times_s.push_back(t);
+    masks->push_back(mask);
+  }
+  return "";
+}
+
+data::FlightData FlightDataFromSimulation(const dynamics::VehicleModel<double>& model,
+                                          const dynamics::SimulationResult& result,
+                                          const std::vector<unsigned>& masks,
+                                          const FlightDataOptions& o, std::uint64_t seed) {
+  data::FlightData d;
+  d.path = o.path;
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> n01(0.0, 1.0);
+  const double gyro_sigma = o.gyro_noise_deg_s * data::kRadPerDeg;
+  const double inv_mass = 1.0 / model.body.properties.mass_kg;
+  for (const auto& smp : result.samples) {
+    if (smp.kind != dynamics::SampleKind::kTime) continue;
+    if (smp.index < 0 || static_cast<std::size_t>(smp.index) >= masks.size()) continue;
+    if (!d.rows.empty() && !(smp.t_s > d.rows.back().t_s)) continue;
+    const unsigned mask = masks[static_cast<std::size_t>(smp.index)];
+    data::FlightDataRow row;
+    row.t_s = smp.t_s;
+    auto put = [&](int channel, double truth, double sigma) {
+      row.value[channel] = truth + sigma * n01(rng);
+      row.present[channel] = true;
+    };
+    if (mask & kImu) {
+      dynamics::QuaternionState<double> xdot;
+      dynamics::RhsWorkspace<double> ws;
+      dynamics::EvaluateRhs<double, dynamics::kQuaternionStateSize>(model, smp.x, &xdot, &ws);
+      for (int i = 0; i < 3; ++i)
+        put(data::kFlightP + i,
+            smp.x[dynamics::kRateIndex + i] + o.gyro_bias_deg_s[i] * data::kRadPerDeg, gyro_sigma);
+      for (int i = 0; i < 3; ++i)  // specific force: aerodynamic force / mass
+        put(data::kFlightAx + i, ws.force_aero_body_n[i] * inv_mass + o.accel_bias_m_s2[i],
+            o.accel_noise_m_s2);
+    }
+    if (mask & kPosition)
+      for (int i = 0; i < 3; ++i)
+        put(data::kFlightX + i, smp.x[dynamics::kPositionIndex + i], o.position_noise_m);
+    if (mask & kAltitude)
+      put(data::kFlightAltitude, -smp.x[dynamics::kPositionIndex + 2], o.altitude_noise_m);
+    d.rows.push_back(row);
+  }
+  return d;
+}
+
+std::string FlightDataComment(const data::CaseFile& c, const FlightDataOptions& o,
+                              std::uint64_t seed) {
+  auto g = [](double v) { return data::FormatExact(v); };
+  std::string s = "aerofit flight data, format described in docs/flight-data.md\n";
+  s += "simulated by aerofit simulate from case " + c.name + ", noise seed " +
+       std::to_string(seed) + "\n";
+  if (o.imu_rate_hz > 0.0)
+    s += "IMU (p, q, r, ax, ay, az) at " + g(o.imu_rate_hz) + " Hz, white noise " +
+         g(o.gyro_noise_deg_s) + " deg/s and " + g(o.accel_noise_m_s2) + " m/s^2\n";
+  if (o.position_rate_hz > 0.0)
+    s += "position (x, y, z) at " + g(o.position_rate_hz) + " Hz, white noise " +
+         g(o.position_noise_m) + " m\n";
+  if (o.altitude_rate_hz > 0.0)
+    s += "altitude (h) at " + g(o.altitude_rate_hz) + " Hz, white noise " + g(o.altitude_noise_m) +
+         " m\n";
+  return s;
+}
+
+}  // namespace aerofit::app

@@ -1,0 +1,77 @@
+// `aerofit simulate CASE.yaml --flight-data OUT.csv ...`: also write the simulated
+// flight as the measurements of a flight-test instrumentation (docs/flight-data.md):
+// an IMU (gyros: body rates; accelerometer: body-axis specific force at the CM) at
+// one rate, position and radar altitude at others, with constant biases and
+// Gaussian white noise. How cases/capsule_descent/descent.csv is made
+// (docs/capsule-descent-case.md).
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "data/case_file.hpp"
+#include "data/flight_data.hpp"
+#include "dynamics/simulate.hpp"
+
+namespace aerofit::app {
+
+struct FlightDataOptions {
+  std::string path;                                       // empty: no flight data written
+  double imu_rate_hz = 100.0;                             // gyros and accelerometer (0: none)
+  double position_rate_hz = 1.0;                          // x_m, y_m, z_m (0: none)
+  double altitude_rate_hz = 0.0;                          // h_m (0: none)
+  std::vector<double> gyro_bias_deg_s = {0.0, 0.0, 0.0};  // added to p, q, r
+  std::vector<double> accel_bias_m_s2 = {0.0, 0.0, 0.0};  // added to ax, ay, az
+  double gyro_noise_deg_s = 0.0;                          // 1-sigma white noise on p, q, r
+  double accel_noise_m_s2 = 0.0;                          // on ax, ay, az
+  double position_noise_m = 0.0;                          // on x, y, z
+  double altitude_noise_m = 0.0;                          // on h
+};
+
+/// Adds --flight-data and its options (--imu-rate-hz, --position-rate-hz,
+/// --altitude-rate-hz, --gyro-bias-deg-s, --accel-bias-m-s2, --gyro-noise-deg-s,
+/// --accel-noise-m-s2, --position-noise-m, --altitude-noise-m; they need
+/// --flight-data) to `cmd`. The seed is --noise-seed, shared with --range-data.
+void AddFlightDataOptions(CLI::App* cmd, FlightDataOptions* options);
+
+/// An empty string if the options are usable, else the message for the one-line
+/// error ("--imu-rate-hz: must be finite and not negative").
+std::string CheckFlightDataOptions(const FlightDataOptions& options);
+
+/// The case's output plan with its sample times replaced by the flight-data sample
+/// times: t0 + k / rate for every k >= 0 up to t_end_s, for each rate that is not 0,
+/// merged (equal times once). Stations and stop rules stay, so the flight ends as
+/// the case's does. Sets `masks` to one bit set per time: 1 IMU, 2 position, 4
+/// altitude. Fails (returns an error message) above kMaxFlightDataRows times.
+std::string FlightDataPlan(const data::CaseFile& c, const FlightDataOptions& options,
+                           dynamics::OutputPlan* plan, std::vector<unsigned>* masks);
+
+/// More rows than this is a mistake in a rate (and a file of gigabytes).
+inline constexpr long kMaxFlightDataRows = 10'000'000;
+
+/// The flight data of a simulation flown with FlightDataPlan: one row per sample of
+/// kind `time`, with
+///   - IMU rows: p, q, r = body rates + gyro bias + noise; ax, ay, az = aerodynamic
+///     force in body axes (dynamics::EvaluateRhs, RhsWorkspace::force_aero_body_n)
+///     / mass + accelerometer bias + noise: the specific force at the CM, gravity
+///     excluded;
+///   - position rows: x, y, z (planet frame, Z down) + noise; altitude rows: h = -z
+///     + its own noise.
+/// Noise: std::normal_distribution<double> draws from std::mt19937_64 seeded with
+/// `seed`, row by row in time order, in each row in the order p, q, r, ax, ay, az
+/// (IMU rows), x, y, z (position rows), h (altitude rows), each draw times its
+/// sigma (drawn also when the sigma is 0, so that one channel's noise does not
+/// depend on another's sigma). No sigma columns are written.
+data::FlightData FlightDataFromSimulation(const dynamics::VehicleModel<double>& model,
+                                          const dynamics::SimulationResult& result,
+                                          const std::vector<unsigned>& masks,
+                                          const FlightDataOptions& options, std::uint64_t seed);
+
+/// The comment at the head of the written file: where it comes from, the rates and
+/// the noise levels (not the biases: they are what a reconstruction estimates).
+std::string FlightDataComment(const data::CaseFile& c, const FlightDataOptions& options,
+                              std::uint64_t seed);
+
+}  // namespace aerofit::app

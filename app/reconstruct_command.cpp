@@ -1,0 +1,433 @@
+#include "app/reconstruct_command.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <ctime>
+#include <filesystem>
+#include <sstream>
+
+#include "app/fit_summary.hpp"
+#include "app/json.hpp"
+#include "app/simulate_command.hpp"
+#include "data/aero_database_io.hpp"
+#include "data/atomic_file.hpp"
+#include "data/input_error.hpp"
+#include "data/numbers.hpp"
+
+namespace aerofit::app {
+namespace {
+
+namespace fs = std::filesystem;
+using estimation::kFlightChannelNames;
+using estimation::kFlightChannels;
+
+constexpr char kDatabaseFile[] = "reconstructed.aero.yaml";
+constexpr char kSummaryFile[] = "reconstruct_summary.json";
+constexpr char kResidualsFile[] = "residuals.csv";
+constexpr double kDeg = 180.0 / M_PI;
+
+static_assert(data::kFlightDataChannels == kFlightChannels,
+              "data::FlightDataChannel and estimation::FlightChannel must match");
+
+std::string NowUtc() {
+  const std::time_t now = std::time(nullptr);
+  std::tm tm{};
+  gmtime_r(&now, &tm);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return buf;
+}
+
+std::string Csv(double v) { return std::isfinite(v) ? data::FormatExact(v) : ""; }
+
+std::string TrajectoryCsv(const std::vector<estimation::TrajectoryPoint>& points) {
+  std::ostringstream s;
+  s << "t_s,x_m,y_m,z_m,u_m_s,v_m_s,w_m_s,p_rad_s,q_rad_s,r_rad_s,e1,e2,e3,e4,"
+       "psi_deg,theta_deg,phi_deg,h_m,h_sigma_m,speed_m_s,speed_sigma_m_s,mach,mach_sigma,"
+       "q_inf_pa,alpha_t_deg,alpha_t_sigma_deg\n";
+  for (const auto& p : points) {
+    s << Csv(p.t_s);
+    for (int i = 0; i < 13; ++i) s << "," << Csv(p.x[i]);
+    const auto e = dynamics::EulerFromBodyToPlanet<double>(dynamics::BodyToPlanet<double, 13>(p.x));
+    s << "," << Csv(e.psi_rad * kDeg) << "," << Csv(e.theta_rad * kDeg) << ","
+      << Csv(e.phi_rad * kDeg) << "," << Csv(p.altitude_m) << "," << Csv(p.altitude_sigma_m) << ","
+      << Csv(p.x.segment<3>(3).norm()) << "," << Csv(p.speed_sigma_m_s) << "," << Csv(p.mach) << ","
+      << Csv(p.mach_sigma) << "," << Csv(p.dynamic_pressure_pa) << ","
+      << Csv(p.alpha_total_rad * kDeg) << "," << Csv(p.alpha_total_sigma_rad * kDeg) << "\n";
+  }
+  return s.str();
+}
+
+std::string ResidualCsv(const std::vector<estimation::FlightResidualRow>& rows) {
+  std::ostringstream s;
+  s << "flight,line,t_s,channel,measured,simulated,residual,sigma,normalized_residual\n";
+  for (const auto& r : rows)
+    s << r.flight << "," << r.line << "," << Csv(r.t_s) << "," << kFlightChannelNames[r.channel]
+      << "," << Csv(r.measured) << "," << Csv(r.simulated) << "," << Csv(r.residual) << ","
+      << Csv(r.sigma) << "," << Csv(r.residual / r.sigma) << "\n";
+  return s.str();
+}
+
+Json Parameter(const estimation::ParameterEstimate& e, double initial, bool held) {
+  Json j = Json::Object();
+  j.Set("name", Json::String(e.name));
+  j.Set("initial", Json::Number(initial));
+  j.Set("value", Json::Number(e.value));
+  j.Set("sigma", e.determined ? Json::Number(e.sigma) : Json::Null());
+  j.Set("determined", Json::Bool(e.determined));
+  j.Set("held_by_regularisation", Json::Bool(held));
+  return j;
+}
+
+std::string SummaryJson(const data::FlightCase& c, const ReconstructInputs& in,
+                        const estimation::ReconstructResult& r, const std::string& time_utc) {
+  const auto& o = in.options;
+  Json j = Json::Object();
+  j.Set("format", Json::String("aerofit-reconstruct-summary"));
+  j.Set("version", Json::Integer(1));
+  j.Set("case", Json::String(c.name));
+  j.Set("case_file", Json::String(c.path));
+  j.Set("description", Json::String(c.description));
+  j.Set("time_utc", Json::String(time_utc));
+  j.Set("starting_database", Json::String(c.aero_database_path));
+  j.Set("fitted_database", r.converged ? Json::String(kDatabaseFile) : Json::Null());
+  j.Set("converged", Json::Bool(r.converged));
+  j.Set("covariance_computed", Json::Bool(r.usable));
+  const auto& db = c.model.aero;
+  Json ref = Json::Object();
+  ref.Set("length_m", Json::Number(db.reference_length_m));
+  ref.Set("area_m2", Json::Number(db.reference_area_m2));
+  ref.Set(
+      "rate_nondim",
+      Json::String(db.rate_nondim == dynamics::RateNondim::kHalfLengthOverSpeed ? "D/2V" : "D/V"));
+  Json cm = Json::Object();
+  cm.Set("xi_m", Json::Number(c.aero_metadata.centre_of_mass_m[0]));
+  cm.Set("eta_m", Json::Number(c.aero_metadata.centre_of_mass_m[1]));
+  cm.Set("zeta_m", Json::Number(c.aero_metadata.centre_of_mass_m[2]));
+  ref.Set("centre_of_mass_m", cm);
+  j.Set("reference", ref);
+  Json settings = Json::Object();
+  settings.Set("segments", Json::Integer(o.segments));
+  settings.Set("regularisation_weight", Json::Number(o.regularisation_weight));
+  settings.Set("gyro_bias", Json::Bool(o.gyro_bias));
+  settings.Set("accelerometer_bias", Json::Bool(o.accel_bias));
+  settings.Set("density_scale_free", Json::Bool(o.density_scale));
+  settings.Set("relative_tolerance", Json::Number(o.integration.relative_tolerance));
+  settings.Set("absolute_tolerance", Json::Number(o.integration.absolute_tolerance));
+  settings.Set(
+      "jacobian_relative_tolerance",
+      Json::Number(std::max(o.jacobian_relative_tolerance, o.integration.relative_tolerance)));
+  settings.Set("max_iterations", Json::Integer(o.max_iterations));
+  j.Set("settings", settings);
+  j.Set("sigmas_nominal", Json::Bool(o.sigmas_nominal));
+  j.Set("sigmas_scaled_by_reduced_chi_square", Json::Bool(r.sigmas_scaled));
+  Json params = Json::Array();
+  std::size_t p = 0;
+  for (const auto& f : in.free)
+    for (std::size_t k = 0; k < f.terms.size(); ++k, ++p) {
+      const auto& e = r.aero[p];
+      const bool held = std::find(r.held_by_regularisation.begin(), r.held_by_regularisation.end(),
+                                  e.name) != r.held_by_regularisation.end();
+      params.Push(Parameter(e, f.initial[k], held));
+    }
+  j.Set("parameters", params);
+  Json corr = Json::Object();
+  std::vector<std::string> names;
+  for (const auto& e : r.aero) names.push_back(e.name);
+  corr.Set("names", Json::Strings(names));
+  Json rows = Json::Array();
+  for (int a = 0; a < r.aero_correlation.rows(); ++a) {
+    std::vector<double> row;
+    for (int b = 0; b < r.aero_correlation.cols(); ++b) row.push_back(r.aero_correlation(a, b));
+    rows.Push(Json::Numbers(row));
+  }
+  corr.Set("matrix", rows);
+  j.Set("correlation", corr);
+  j.Set("undetermined", Json::Strings(r.undetermined));
+  j.Set("held_by_regularisation", Json::Strings(r.held_by_regularisation));
+  Json flights = Json::Array();
+  for (std::size_t f = 0; f < r.flights.size(); ++f) {
+    const auto& fe = r.flights[f];
+    Json fj = Json::Object();
+    fj.Set("id", Json::String(fe.id));
+    auto vec = [](const std::array<double, 3>& v) {
+      return Json::Numbers(std::vector<double>(v.begin(), v.end()));
+    };
+    if (o.gyro_bias) {
+      fj.Set("gyro_bias_rad_s", vec(fe.gyro_bias_rad_s));
+      fj.Set("gyro_bias_sigma_rad_s", vec(fe.gyro_bias_sigma));
+    }
+    if (o.accel_bias) {
+      fj.Set("accelerometer_bias_m_s2", vec(fe.accel_bias_m_s2));
+      fj.Set("accelerometer_bias_sigma_m_s2", vec(fe.accel_bias_sigma));
+    }
+    fj.Set("density_scale", Json::Number(fe.density_scale));
+    fj.Set("density_scale_sigma",
+           o.density_scale ? Json::Number(fe.density_scale_sigma) : Json::Null());
+    fj.Set("segment_start_s", Json::Numbers(fe.segment_start_s));
+    fj.Set("trajectory", Json::String("trajectory_" + fe.id + ".csv"));
+    Json stats = Json::Object();
+    for (int ch = 0; ch < kFlightChannels; ++ch) {
+      const auto& st = r.statistics[f][ch];
+      if (st.count == 0) continue;
+      Json s = Json::Object();
+      s.Set("count", Json::Integer(st.count));
+      s.Set("rms", Json::Number(st.rms));
+      s.Set("max_abs", Json::Number(st.max_abs));
+      s.Set("rms_normalised", Json::Number(st.rms_normalised));
+      s.Set("worst_t_s", Json::Number(st.worst_t_s));
+      s.Set("worst_line", Json::Integer(st.worst_line));
+      stats.Set(kFlightChannelNames[ch], s);
+    }
+    fj.Set("channels", stats);
+    flights.Push(fj);
+  }
+  j.Set("flights", flights);
+  Json st = Json::Object();
+  st.Set("chi_square", Json::Number(r.chi_square));
+  st.Set("measurements", Json::Integer(r.measurements));
+  st.Set("parameters", Json::Integer(r.parameters));
+  st.Set("dof", Json::Integer(r.dof));
+  st.Set("reduced_chi_square", Json::Number(r.reduced_chi_square));
+  j.Set("statistics", st);
+  Json solver = Json::Object();
+  solver.Set("termination", Json::String(r.termination));
+  solver.Set("iterations", Json::Integer(r.iterations));
+  solver.Set("wall_time_s", Json::Number(r.wall_time_s));
+  solver.Set("jacobian_time_s", Json::Number(r.jacobian_time_s));
+  solver.Set("residual_time_s", Json::Number(r.residual_time_s));
+  solver.Set("linear_solver_time_s", Json::Number(r.linear_solver_time_s));
+  solver.Set("covariance_time_s", Json::Number(r.covariance_time_s));
+  j.Set("solver", solver);
+  return j.Text() + "\n";
+}
+
+void PrintReport(const data::FlightCase& c, const ReconstructInputs& in,
+                 const estimation::ReconstructResult& r, std::ostream& out) {
+  out << "aerofit reconstruct: " << c.name << ": " << r.measurements << " measured values, "
+      << r.parameters << " parameters (single-shooting equivalent)\n";
+  char line[256];
+  std::size_t p = 0;
+  out << "  parameter                         start              fitted   1-sigma\n";
+  for (const auto& f : in.free)
+    for (std::size_t k = 0; k < f.terms.size(); ++k, ++p) {
+      const auto& e = r.aero[p];
+      const bool held = std::find(r.held_by_regularisation.begin(), r.held_by_regularisation.end(),
+                                  e.name) != r.held_by_regularisation.end();
+      if (e.determined)
+        std::snprintf(line, sizeof line, "  %-28s %10.4g %19.10g ± %.3g%s\n", e.name.c_str(),
+                      f.initial[k], e.value, e.sigma, held ? "  (held by the regularisation)" : "");
+      else
+        std::snprintf(line, sizeof line, "  %-28s %10.4g %19.10g   undetermined\n", e.name.c_str(),
+                      f.initial[k], e.value);
+      out << line;
+    }
+  for (const auto& fe : r.flights) {
+    if (in.options.gyro_bias) {
+      std::snprintf(line, sizeof line,
+                    "  %s gyro bias (deg/s): %.4g ± %.2g, %.4g ± %.2g, %.4g ± %.2g\n",
+                    fe.id.c_str(), fe.gyro_bias_rad_s[0] * kDeg, fe.gyro_bias_sigma[0] * kDeg,
+                    fe.gyro_bias_rad_s[1] * kDeg, fe.gyro_bias_sigma[1] * kDeg,
+                    fe.gyro_bias_rad_s[2] * kDeg, fe.gyro_bias_sigma[2] * kDeg);
+      out << line;
+    }
+    if (in.options.accel_bias) {
+      std::snprintf(line, sizeof line,
+                    "  %s accelerometer bias (m/s^2): %.4g ± %.2g, %.4g ± %.2g, %.4g ± %.2g\n",
+                    fe.id.c_str(), fe.accel_bias_m_s2[0], fe.accel_bias_sigma[0],
+                    fe.accel_bias_m_s2[1], fe.accel_bias_sigma[1], fe.accel_bias_m_s2[2],
+                    fe.accel_bias_sigma[2]);
+      out << line;
+    }
+    if (in.options.density_scale) {
+      std::snprintf(line, sizeof line, "  %s density scale: %.5g ± %.2g\n", fe.id.c_str(),
+                    fe.density_scale, fe.density_scale_sigma);
+      out << line;
+    }
+  }
+  if (r.sigmas_scaled)
+    std::snprintf(
+        line, sizeof line,
+        "  sigmas scaled by sqrt(reduced chi-square) = %.3f (the stated sigmas are nominal)\n",
+        std::sqrt(r.reduced_chi_square));
+  else
+    std::snprintf(line, sizeof line, "  sigmas as stated (not scaled)\n");
+  out << line;
+  for (std::size_t f = 0; f < r.flights.size(); ++f) {
+    out << "  " << r.flights[f].id << ": channel   count      RMS  RMS/sigma      max\n";
+    for (int ch = 0; ch < kFlightChannels; ++ch) {
+      const auto& st = r.statistics[f][ch];
+      if (st.count == 0) continue;
+      std::snprintf(line, sizeof line, "    %-14s %6d %9.3g %9.3f %9.3g\n", kFlightChannelNames[ch],
+                    st.count, st.rms, st.rms_normalised, st.max_abs);
+      out << line;
+    }
+  }
+  std::snprintf(
+      line, sizeof line,
+      "  chi-square %.6g, %d dof, reduced %.4g\n  %d iterations, %.2f s (Jacobians %.2f s, "
+      "residuals %.2f s, linear solver %.2f s, covariance %.2f s)\n",
+      r.chi_square, r.dof, r.reduced_chi_square, r.iterations, r.wall_time_s, r.jacobian_time_s,
+      r.residual_time_s, r.linear_solver_time_s, r.covariance_time_s);
+  out << line << "  termination: " << r.termination << "\n";
+  if (!r.undetermined.empty()) {
+    out << "  undetermined (the data cannot see them):";
+    for (const auto& n : r.undetermined) out << " " << n;
+    out << "\n";
+  }
+}
+
+}  // namespace
+
+ReconstructInputs MakeReconstructInputs(const data::FlightCase& c, bool progress,
+                                        bool free_database) {
+  ReconstructInputs in;
+  for (const auto& fl : c.flights) {
+    estimation::FlightMeasurements m;
+    m.id = fl.id;
+    m.file = fl.data_path;
+    m.model = c.model;
+    for (const auto& row : fl.data.rows) {
+      estimation::FlightSample s;
+      s.line = row.line;
+      s.t_s = row.t_s;
+      for (int ch = 0; ch < kFlightChannels; ++ch) {
+        s.present[ch] = c.fitted[ch] && row.present[ch];
+        if (!s.present[ch]) continue;
+        s.value[ch] = row.value[ch];
+        s.sigma[ch] = row.sigma[ch] > 0 ? row.sigma[ch] : c.default_sigma[ch];
+      }
+      m.samples.push_back(s);
+    }
+    in.flights.push_back(std::move(m));
+  }
+  if (free_database)
+    for (const data::FreeCoefficientSpec& f : c.free) {
+      estimation::FreeCoefficient fc;
+      if (!estimation::CurveIdFromKey(f.coefficient, &fc.curve))
+        throw data::InputError(c.path, f.line, "free", "unknown coefficient " + f.coefficient);
+      fc.terms = f.terms;
+      fc.initial = f.initial;
+      fc.lower = f.lower;
+      fc.upper = f.upper;
+      in.free.push_back(std::move(fc));
+    }
+  estimation::ReconstructOptions& o = in.options;
+  o.segments = c.segment_count;
+  o.gyro_bias = c.gyro_bias;
+  o.accel_bias = c.accel_bias;
+  o.density_scale = c.density_scale_free && free_database;
+  o.density_scale_initial = c.density_scale_initial;
+  o.regularisation_weight = c.regularisation_weight;
+  o.tie_yaw_to_pitch = c.tie_yaw_to_pitch;
+  if (c.initial_state) {
+    o.has_initial_guess = true;
+    o.initial_guess = *c.initial_state;
+  } else if (!c.flights.empty() && c.flights[0].initial_state) {
+    o.has_initial_guess = true;
+    o.initial_guess = *c.flights[0].initial_state;
+  }
+  const auto& sim = c.settings.simulation;
+  o.integration.relative_tolerance = sim.relative_tolerance;
+  o.integration.absolute_tolerance = sim.absolute_tolerance;
+  o.integration.max_step_s = sim.max_step_s;
+  o.max_iterations = c.settings.max_iterations;
+  o.function_tolerance = c.settings.function_tolerance;
+  o.gradient_tolerance = c.settings.gradient_tolerance;
+  o.parameter_tolerance = c.settings.parameter_tolerance;
+  o.jacobian_relative_tolerance = c.settings.jacobian_relative_tolerance;
+  o.progress = progress;
+  return in;
+}
+
+CLI::App* AddReconstructCommand(CLI::App& app, ReconstructCommandOptions* options) {
+  CLI::App* cmd = app.add_subcommand(
+      "reconstruct",
+      "Reconstruct flights from their sensor data (multiple shooting): read CASE.yaml, fit the "
+      "segment states, aero tables, biases, write the trajectory, database and a summary");
+  cmd->add_option("case", options->case_path, "Flight case (YAML, docs/flight-case.md)")
+      ->required()
+      ->type_name("CASE.yaml");
+  cmd->add_option("-o,--output", options->out_dir,
+                  "Output folder (default: ./out/<case name>-reconstruct/)")
+      ->type_name("OUT_DIR");
+  cmd->add_flag("-q,--quiet", options->quiet, "No progress lines and no report on stdout");
+  cmd->footer(
+      "Writes OUT_DIR/reconstructed.aero.yaml (only if converged), trajectory_<flight>.csv,\n"
+      "residuals.csv and reconstruct_summary.json. Exit status: 0 converged, 1 not\n"
+      "converged (no database written) or output not written, 2 bad input.");
+  return cmd;
+}
+
+int RunReconstruct(const ReconstructCommandOptions& options, std::ostream& out, std::ostream& err) {
+  data::FlightCase c;
+  ReconstructInputs in;
+  try {
+    c = data::ReadFlightCase(options.case_path);
+    in = MakeReconstructInputs(c, !options.quiet);
+  } catch (const data::InputError& e) {
+    err << "aerofit: error: " << e.what() << "\n";
+    return kExitBadInput;
+  } catch (const std::exception& e) {
+    err << "aerofit: error: " << options.case_path << ": " << e.what() << "\n";
+    return kExitFailure;
+  }
+  if (!options.quiet) {
+    out << "aerofit reconstruct: " << c.name << ": " << in.flights.size() << " flight"
+        << (in.flights.size() == 1 ? "" : "s") << ", " << in.options.segments << " segments each\n";
+    out.flush();
+  }
+  const std::string time_utc = NowUtc();
+  estimation::ReconstructResult r;
+  try {
+    r = estimation::Reconstruct(in.flights, c.model.aero, in.free, in.options);
+  } catch (const std::exception& e) {
+    err << "aerofit: error: " << c.path << ": the reconstruction failed: " << e.what() << "\n";
+    return kExitFailure;
+  }
+  const fs::path dir = options.out_dir.empty() ? fs::path("out") / (c.name + "-reconstruct")
+                                               : fs::path(options.out_dir);
+  try {
+    CreatedDirectories created(dir);
+    data::AtomicFileSet files;
+    files.Write((dir / kResidualsFile).string(), ResidualCsv(r.residuals));
+    for (std::size_t f = 0; f < r.trajectories.size(); ++f)
+      files.Write((dir / ("trajectory_" + r.flights[f].id + ".csv")).string(),
+                  TrajectoryCsv(r.trajectories[f]));
+    files.Write((dir / kSummaryFile).string(), SummaryJson(c, in, r, time_utc));
+    std::error_code ec;
+    if (r.converged) {
+      data::AeroDatabaseMetadata meta;
+      meta.name = c.name + "-reconstruct";
+      meta.description = "reconstructed by aerofit reconstruct from case " + c.name + " (" +
+                         c.path + "), starting from " + c.aero_database_path + ", " + time_utc;
+      meta.source =
+          "aerofit reconstruct " + c.path + " (reconstruct_summary.json beside this file)";
+      meta.centre_of_mass_m = c.aero_metadata.centre_of_mass_m;
+      data::WriteAeroDatabase((dir / kDatabaseFile).string(), r.database, meta);
+    } else {
+      fs::remove(dir / kDatabaseFile, ec);  // an earlier run's would look like this one's
+    }
+    files.Commit();
+    created.Keep();
+  } catch (const std::exception& e) {
+    err << "aerofit: error: cannot write the output: " << e.what() << "\n";
+    return kExitFailure;
+  }
+  if (!options.quiet) {
+    PrintReport(c, in, r, out);
+    out << "  wrote " << (dir / kSummaryFile).string() << "\n        "
+        << (dir / kResidualsFile).string() << "\n        "
+        << (dir / "trajectory_<flight>.csv").string() << "\n";
+    if (r.converged) out << "        " << (dir / kDatabaseFile).string() << "\n";
+  }
+  if (!r.converged) {
+    err << "aerofit: error: " << c.path << ": the reconstruction did not converge after "
+        << r.iterations << " iterations: " << r.termination << "; no database written ("
+        << (dir / kSummaryFile).string() << " says \"converged\": false)\n";
+    return kExitFailure;
+  }
+  return kExitOk;
+}
+
+}  // namespace aerofit::app

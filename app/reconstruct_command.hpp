@@ -1,0 +1,41 @@
+// `aerofit reconstruct CASE.yaml [-o OUT_DIR] [--quiet]`: read a flight case
+// (docs/flight-case.md), reconstruct each flight by multiple shooting
+// (estimation::Reconstruct, docs/reconstruct.md) and write OUT_DIR/
+// reconstructed.aero.yaml (only when converged), trajectory_<flight>.csv,
+// residuals.csv and reconstruct_summary.json; a readable report on stdout.
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <ostream>
+#include <string>
+
+#include "data/flight_case.hpp"
+#include "estimation/flight_fit.hpp"
+
+namespace aerofit::app {
+
+struct ReconstructCommandOptions {
+  std::string case_path;
+  std::string out_dir;  // empty: ./out/<case name>-reconstruct/
+  bool quiet = false;   // no progress lines and no report on stdout
+};
+
+CLI::App* AddReconstructCommand(CLI::App& app, ReconstructCommandOptions* options);
+
+/// Exit status: 0 converged and written; 1 not converged (summary and residuals
+/// written, marked "converged": false, no database) or an output not written; 2 bad
+/// input (one line naming file, line and key or column; nothing written).
+int RunReconstruct(const ReconstructCommandOptions& options, std::ostream& out, std::ostream& err);
+
+/// The estimator's inputs from a flight case: the flights (fitted channels only,
+/// sigmas resolved), the free coefficients and the options. `free_database` false
+/// holds every coefficient (validate: only the states, biases and density scale).
+struct ReconstructInputs {
+  std::vector<estimation::FlightMeasurements> flights;
+  std::vector<estimation::FreeCoefficient> free;
+  estimation::ReconstructOptions options;
+};
+ReconstructInputs MakeReconstructInputs(const data::FlightCase& c, bool progress,
+                                        bool free_database = true);
+
+}  // namespace aerofit::app

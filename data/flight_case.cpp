@@ -1,0 +1,279 @@
+#include "data/flight_case.hpp"
+
+#include <cmath>
+#include <map>
+
+#include "data/case_sections.hpp"
+#include "data/fit_case_sections.hpp"
+#include "data/input_error.hpp"
+#include "data/numbers.hpp"
+#include "data/range_data.hpp"
+#include "data/text_file.hpp"
+
+namespace aerofit::data {
+namespace {
+
+// Per segment, the initial state's free parameters on the manifold: 3 position, 3
+// velocity, 3 attitude, 3 rates.
+constexpr int kStateParametersPerSegment = 12;
+// More segments than this is a typing mistake.
+constexpr long kMaxSegments = 10000;
+// An initial state's t0_s must be the first sample's time to this, s (relative, at
+// least 1 s).
+constexpr double kTimeTolerance = 1e-9;
+
+void ReadRegularisation(const YamlMap& root, FlightCase* c) {
+  const std::optional<YamlMap> m = root.OptionalMap("regularisation");
+  if (!m) return;
+  m->CheckKeys({"weight"});
+  c->regularisation_weight = m->Number("weight");
+  if (c->regularisation_weight < 0.0) m->Fail("weight", "must not be negative (0: none)");
+}
+
+void ReadBiases(const YamlMap& root, FlightCase* c) {
+  const std::optional<YamlMap> m = root.OptionalMap("biases");
+  if (!m) return;
+  m->CheckKeys({"gyro", "accelerometer"});
+  c->gyro_bias = m->Bool("gyro", false);
+  c->accel_bias = m->Bool("accelerometer", false);
+}
+
+void ReadDensityScale(const YamlMap& root, FlightCase* c) {
+  const std::optional<YamlMap> m = root.OptionalMap("density_scale");
+  if (!m) return;
+  m->CheckKeys({"free", "initial"});
+  c->density_scale_free = m->Bool("free", false);
+  c->density_scale_initial = m->NumberOr("initial", 1.0);
+  if (!(c->density_scale_initial > 0.0))
+    m->Fail("initial", "must be positive (rho = k rho_model; 1 = the model atmosphere)");
+}
+
+void ReadSegments(const YamlMap& root, FlightCase* c) {
+  const std::optional<YamlMap> m = root.OptionalMap("segments");
+  if (!m) return;
+  m->CheckKeys({"count"});
+  if (!m->Has("count")) m->Fail("count", "missing (required in the block)");
+  const long n = m->Integer("count", 1);
+  if (n < 1 || n > kMaxSegments)
+    m->Fail("count", "must be from 1 (single shooting) to " + std::to_string(kMaxSegments));
+  c->segment_count = static_cast<int>(n);
+}
+
+/// `sigmas:` the fitted channels, each with its default sigma in the unit its key
+/// names.
+void ReadSigmas(const YamlMap& root, FlightCase* c) {
+  if (!root.Has("sigmas"))
+    root.Fail("sigmas",
+              "missing (required): name the channels to fit, each with its default sigma "
+              "(e.g. p_deg_s: 0.02, x_m: 5)");
+  const YamlMap m = root.Map("sigmas");
+  // Unknown keys first, with the flight-data channel names' own suggestions;
+  // CheckKeys then catches a repeated key.
+  std::array<std::string, kFlightDataChannels> key_of{};
+  for (const auto& entry : m.node()) {
+    if (!entry.first.IsScalar()) continue;  // CheckKeys reports it
+    const std::string key = entry.first.as<std::string>();
+    int channel = -1;
+    double to_si = 1.0;
+    if (!FlightChannelFromName(key, &channel, &to_si))
+      throw InputError(m.file(), m.KeyLine(key), m.KeyPath(key),
+                       "not a flight-data channel: " + UnknownFlightChannelMessage(key));
+  }
+  m.CheckKeys(FlightChannelAllNames());
+  for (const auto& entry : m.node()) {
+    const std::string key = entry.first.as<std::string>();
+    int channel = -1;
+    double to_si = 1.0;
+    FlightChannelFromName(key, &channel, &to_si);
+    if (!key_of[channel].empty())
+      m.Fail(key, "give " + key_of[channel] + " or " + key + ", not both (one channel, one unit)");
+    key_of[channel] = key;
+    const double v = m.Number(key);
+    if (!(v > 0.0)) m.Fail(key, "must be positive");
+    c->fitted[channel] = true;
+    c->default_sigma[channel] = v * to_si;
+  }
+  if (m.node().size() == 0) root.Fail("sigmas", "names no channel: nothing to fit");
+}
+
+/// A bias is estimated from its sensor's channels: one of them must be fitted.
+void CheckBiasesFitted(const YamlMap& root, const FlightCase& c) {
+  const auto any = [&](int first) {
+    return c.fitted[first] || c.fitted[first + 1] || c.fitted[first + 2];
+  };
+  if (c.gyro_bias && !any(kFlightP))
+    root.Map("biases").Fail("gyro",
+                            "a gyro bias needs a gyro channel to fit (p_deg_s, q_deg_s or "
+                            "r_deg_s in sigmas)");
+  if (c.accel_bias && !any(kFlightAx))
+    root.Map("biases").Fail("accelerometer",
+                            "an accelerometer bias needs an accelerometer channel to fit "
+                            "(ax_m_s2, ay_m_s2 or az_m_s2 in sigmas)");
+}
+
+/// An `initial_state:` block (of the case or of a flight), as a simulate case's.
+/// Returns its t0_s if it gives one.
+dynamics::QuaternionState<double> ReadInitialGuess(const YamlMap& m, std::optional<double>* t0_s) {
+  CaseFile holder;  // ReadInitialState fills a simulate case's fields
+  case_sections::ReadInitialState(m, &holder);
+  *t0_s = m.Has("t0_s") ? std::optional<double>(holder.t0_s) : std::nullopt;
+  return holder.initial_state;
+}
+
+/// An initial state given with t0_s must be at the flight's first sample.
+void CheckInitialTime(const YamlMap& m, const std::optional<double>& t0_s,
+                      const FlightCaseFlight& flight) {
+  if (!t0_s) return;
+  const double first = flight.data.rows.front().t_s;
+  if (std::fabs(*t0_s - first) > kTimeTolerance * std::max(1.0, std::fabs(first)))
+    m.Fail("t0_s", "the initial state is at the first sample of flight " + flight.id +
+                       ", t = " + FormatExact(first) + " s (" + flight.data_path + " line " +
+                       std::to_string(flight.data.rows.front().line) + "); give " +
+                       FormatExact(first) + " or leave t0_s out");
+}
+
+/// Every present value of a fitted channel gets its sigma: the row's, or the case's
+/// default.
+void ResolveSigmas(const FlightCase& c, FlightData* data) {
+  for (FlightDataRow& row : data->rows)
+    for (int ch = 0; ch < kFlightDataChannels; ++ch)
+      if (c.fitted[ch] && row.present[ch] && !(row.sigma[ch] > 0.0))
+        row.sigma[ch] = c.default_sigma[ch];
+}
+
+long FittedValues(const FlightCase& c, const FlightData& data) {
+  long n = 0;
+  for (const FlightDataRow& row : data.rows)
+    for (int ch = 0; ch < kFlightDataChannels; ++ch) n += c.fitted[ch] && row.present[ch];
+  return n;
+}
+
+void ReadFlights(const YamlMap& root, FlightCase* c) {
+  if (!root.Has("flights")) root.Fail("flights", "missing (required)");
+  const YAML::Node list = root.node()["flights"];
+  if (!list.IsSequence() || list.size() == 0)
+    root.Fail("flights", "expected a list of flights (- id: NAME, data: FILE.csv), at least one");
+  const YamlMap sigmas = root.Map("sigmas");
+  std::map<std::string, int> id_lines;
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    const YamlMap item(root.file(), list[i], "flights[" + std::to_string(i) + "]",
+                       root.LineOf("flights"));
+    item.CheckKeys({"id", "data", "initial_state"});
+    FlightCaseFlight flight;
+    flight.line = item.line();
+    flight.id = item.String("id");
+    if (!IsValidShotId(flight.id))
+      item.Fail("id", "use letters, digits, '_', '-' and '.' only (it names output files)");
+    const auto [it, inserted] = id_lines.emplace(flight.id, item.KeyLine("id"));
+    if (!inserted) item.Fail("id", "repeated (first at line " + std::to_string(it->second) + ")");
+    flight.data_path = ResolveRelativeTo(root.file(), item.String("data"));
+    flight.data = ReadFlightData(flight.data_path);
+
+    for (int ch = 0; ch < kFlightDataChannels; ++ch) {
+      if (!c->fitted[ch] || flight.data.Count(ch) > 0) continue;
+      std::string key;
+      for (const auto& entry : sigmas.node()) {
+        int k = -1;
+        double to_si = 1.0;
+        const std::string name = entry.first.as<std::string>();
+        if (FlightChannelFromName(name, &k, &to_si) && k == ch) key = name;
+      }
+      item.Fail("data", "flight " + flight.id + ": the fitted channel " + key + " (sigmas." + key +
+                            ", line " + std::to_string(sigmas.KeyLine(key)) + ") has " +
+                            (flight.data.column[ch] < 0 ? "no column" : "no value") + " in " +
+                            flight.data_path + "; fit only the channels the flight measures");
+    }
+    ResolveSigmas(*c, &flight.data);
+
+    const long values = FittedValues(*c, flight.data);
+    const long state_parameters = static_cast<long>(kStateParametersPerSegment) * c->segment_count;
+    if (values <= state_parameters)
+      item.Fail("id", "flight " + flight.id + " has " + std::to_string(values) +
+                          " values of the fitted channels, but its " +
+                          std::to_string(c->segment_count) + " segment" +
+                          (c->segment_count == 1 ? "" : "s") + " alone have " +
+                          std::to_string(state_parameters) +
+                          " free state parameters (12 each); it needs more values than that");
+
+    if (item.Has("initial_state")) {
+      const YamlMap m = item.Map("initial_state");
+      std::optional<double> t0_s;
+      flight.initial_state = ReadInitialGuess(m, &t0_s);
+      CheckInitialTime(m, t0_s, flight);
+    } else if (c->initial_state) {
+      const YamlMap m = root.Map("initial_state");
+      std::optional<double> t0_s;
+      ReadInitialGuess(m, &t0_s);
+      CheckInitialTime(m, t0_s, flight);
+      flight.initial_state = c->initial_state;
+    }
+    c->flights.push_back(std::move(flight));
+  }
+}
+
+// More fitted values than parameters, over the whole reconstruction.
+void CheckDegreesOfFreedom(const YamlMap& root, const FlightCase& c) {
+  long values = 0;
+  for (const FlightCaseFlight& f : c.flights) values += FittedValues(c, f.data);
+  const long parameters = FlightCaseParameterCount(c);
+  if (values <= parameters)
+    root.Fail(root.Has("free") ? "free" : "flights",
+              "the reconstruction has " + std::to_string(parameters) +
+                  " parameters (free coefficient terms, biases, density scale and 12 per "
+                  "segment of each flight) but the flights hold only " +
+                  std::to_string(values) +
+                  " values of the fitted channels; it needs more values than parameters");
+}
+
+}  // namespace
+
+long FlightCaseParameterCount(const FlightCase& c) {
+  long n = 0;
+  for (const FreeCoefficientSpec& f : c.free) n += static_cast<long>(f.terms.size());
+  n += c.gyro_bias ? 3 : 0;
+  n += c.accel_bias ? 3 : 0;
+  n += c.density_scale_free ? 1 : 0;
+  n += static_cast<long>(kStateParametersPerSegment) * c.segment_count *
+       static_cast<long>(c.flights.size());
+  return n;
+}
+
+FlightCase ReadFlightCase(const std::string& path) {
+  const YamlMap root(path, LoadYamlFile(path), "", 1);
+  root.CheckKeys({"name", "description", "vehicle", "environment", "aero", "free",
+                  "tie_yaw_to_pitch", "regularisation", "biases", "density_scale", "segments",
+                  "sigmas", "initial_state", "settings", "flights"});
+  FlightCase c;
+  c.path = path;
+  case_sections::ReadNameAndDescription(root, &c.name, &c.description);
+
+  const YamlMap vehicle = root.Map("vehicle");
+  case_sections::ReadVehicle(vehicle, &c.model);
+  case_sections::ReadEnvironment(root.Map("environment"), &c.model);
+  case_sections::ReadCaseAeroDatabase(root, vehicle, path, &c.model, &c.aero_database_path,
+                                      &c.aero_metadata);
+
+  c.tie_yaw_to_pitch = root.Bool("tie_yaw_to_pitch", false);
+  c.free = fit_case_sections::ReadFreeList(root, {c.aero_database_path, c.tie_yaw_to_pitch, true},
+                                           &c.model.aero);
+  ReadRegularisation(root, &c);
+  ReadBiases(root, &c);
+  ReadDensityScale(root, &c);
+  ReadSegments(root, &c);
+  ReadSigmas(root, &c);
+  CheckBiasesFitted(root, c);
+  if (root.Has("initial_state")) {
+    std::optional<double> t0_s;
+    c.initial_state = ReadInitialGuess(root.Map("initial_state"), &t0_s);
+  }
+  const std::optional<YamlMap> settings = root.OptionalMap("settings");
+  fit_case_sections::ReadFitSettings(
+      settings ? *settings : YamlMap(path, YAML::Node(), "settings", 0), &c.settings);
+  std::string error;
+  if (!c.model.IsValid(&error)) throw InputError(path, 0, "", error);  // a safety net
+  ReadFlights(root, &c);
+  CheckDegreesOfFreedom(root, c);
+  return c;
+}
+
+}  // namespace aerofit::data

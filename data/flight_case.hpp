@@ -1,0 +1,90 @@
+// A flight case (docs/flight-case.md): one YAML describing a flight-trajectory
+// reconstruction — the vehicle, its environment, the starting aero database, which
+// coefficients are free, the smoothness regularisation, the sensor biases and the
+// density scale to estimate, the multiple-shooting segments, the fitted channels
+// with their default sigmas, an optional initial guess, the solver settings, and
+// the flights with their flight-data files (docs/flight-data.md). ReadFlightCase
+// validates everything and converts to SI units and radians, so that estimation/
+// builds its problem from this struct alone (`aerofit reconstruct`).
+#pragma once
+
+#include <array>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "data/aero_database_io.hpp"
+#include "data/fit_case.hpp"
+#include "data/flight_data.hpp"
+#include "dynamics/state.hpp"
+#include "dynamics/vehicle_model.hpp"
+
+namespace aerofit::data {
+
+/// One flight of the case: its data with every fitted channel's sigma resolved.
+struct FlightCaseFlight {
+  std::string id;         // a plain name, unique in the case
+  int line = 0;           // line of the flight's entry in the case
+  std::string data_path;  // resolved against the case file's directory
+  /// The flight data as read (all its channels, fitted or not), except that every
+  /// present value of a fitted channel has its sigma (SI, > 0): the row's own, or
+  /// the case's default. Channels not fitted keep what the file gave (their sigma
+  /// may be 0); use FlightCase::fitted to choose.
+  FlightData data;
+  /// The initial guess at the flight's first sample: the flight's own
+  /// `initial_state`, else the case's, else none (the estimator guesses from the
+  /// data).
+  std::optional<dynamics::QuaternionState<double>> initial_state;
+};
+
+struct FlightCase {
+  std::string path;  // as given to ReadFlightCase
+  std::string name;  // a file-name-safe identifier: [A-Za-z0-9_.-]+
+  std::string description;
+  /// The vehicle, environment and starting aero database, with every free term at
+  /// its initial value (and C_n_r_minus_beta_dot replaced by the tied
+  /// C_m_q_plus_alpha_dot when tie_yaw_to_pitch). The density of model.atmosphere is
+  /// the model's: the reconstruction multiplies it by the density scale.
+  dynamics::VehicleModel<double> model;
+  AeroDatabaseMetadata aero_metadata;
+  std::string aero_database_path;  // resolved against the case file's directory
+  /// The free coefficients, as in a fit case; a table's terms are its node indices.
+  std::vector<FreeCoefficientSpec> free;
+  /// C_n(r-beta_dot) is the curve C_m(q+alpha_dot), with beta for alpha (an
+  /// axisymmetric body); C_n_r_minus_beta_dot is then never itself free.
+  bool tie_yaw_to_pitch = false;
+  /// Weight of the smoothness penalty: second differences of neighbouring free
+  /// table nodes (>= 0; 0 = none).
+  double regularisation_weight = 0.0;
+  /// Constant sensor biases to estimate: gyros (p, q, r) and accelerometer (ax, ay,
+  /// az), body axes. false: the sensors are taken as unbiased.
+  bool gyro_bias = false;
+  bool accel_bias = false;
+  /// The density scale k (rho = k rho_model): estimated when free, else held at
+  /// density_scale_initial (> 0; 1 = the model atmosphere).
+  bool density_scale_free = false;
+  double density_scale_initial = 1.0;
+  /// Multiple shooting: each flight split into this many segments in time, each with
+  /// its own initial state (1 = single shooting).
+  int segment_count = 1;
+  /// The channels fitted (those `sigmas:` names) and each one's default 1-sigma, SI
+  /// (0 for a channel not fitted). Indexed by FlightDataChannel.
+  std::array<bool, kFlightDataChannels> fitted{};
+  std::array<double, kFlightDataChannels> default_sigma{};
+  /// The case's `initial_state` (at each flight's first sample), if given.
+  std::optional<dynamics::QuaternionState<double>> initial_state;
+  FitSettings settings;
+  std::vector<FlightCaseFlight> flights;  // in the order of the case
+};
+
+/// The free parameters of the reconstruction, for the "more samples than
+/// parameters" check: free terms, 3 per estimated bias, 1 for a free density scale,
+/// 12 (position, velocity, attitude on the manifold, rates) per segment per flight.
+long FlightCaseParameterCount(const FlightCase& c);
+
+/// Reads, converts and validates a flight case, its aero database and its flight-data
+/// files. Throws InputError naming file, line and key (or CSV column) on any bad
+/// input.
+FlightCase ReadFlightCase(const std::string& path);
+
+}  // namespace aerofit::data

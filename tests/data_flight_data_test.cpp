@@ -1,0 +1,420 @@
+// The flight-data CSV (docs/flight-data.md): reading (units, channels at different
+// rates, per-row sigmas), the exact write-read round trip, the channel list against
+// the estimator's, and every bad input with the file, line and column it must name.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <random>
+
+#include "data/flight_data.hpp"
+#include "data/input_error.hpp"
+#include "data/numbers.hpp"
+#include "estimation/flight_measurements.hpp"
+#include "tests/test_lines.hpp"
+
+namespace aerofit {
+namespace {
+
+namespace fs = std::filesystem;
+using data::FlightData;
+using data::FlightDataRow;
+
+constexpr double kDeg = data::kRadPerDeg;
+
+// Line numbers below refer to this text (1-based): a 10 Hz IMU with position at
+// every other row and altitude at the last.
+const std::vector<std::string> kCsv = {
+    "# a short descent",                                                            // 1
+    "t_s,x_m,y_m,z_m,h_m,p_deg_s,q_rad_s,r_deg_s,ax_m_s2,sigma_p_deg_s,sigma_x_m",  // 2
+    "0.0,10,-2,-3000,,1.5,0.01,-0.5,-12.5,,",                                       // 3
+    "0.1,,,,,1.6,0.02,-0.4,-12.4,0.1,",                                             // 4
+    "",                                                                             // 5
+    "0.2,30,-2.5,-2990,,1.7,0.03,-0.3,-12.3,,4",                                    // 6
+    "0.3,,,,,1.8,0.04,-0.2,-12.2,,",                                                // 7
+    "0.4,50,-3,-2980,2980.5,1.9,0.05,-0.1,-12.1,,",                                 // 8
+};
+
+using aerofit::testing::Lines;
+
+class FlightDataTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    dir_ = fs::temp_directory_path() /
+           ("aerofit_flight_data_" + std::string(info->name()) + "_" + std::to_string(::getpid()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+    csv_ = Lines{kCsv};
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  std::string Path(const std::string& name) const { return (dir_ / name).string(); }
+  std::string Write(const std::string& name, const std::string& text) const {
+    std::ofstream(dir_ / name) << text;
+    return Path(name);
+  }
+
+  /// Writes csv_ as flight.csv and reads it; returns the error it must throw.
+  data::InputError ReadError() {
+    const std::string path = Write("flight.csv", csv_.Text());
+    try {
+      data::ReadFlightData(path);
+    } catch (const data::InputError& e) {
+      return e;
+    }
+    ADD_FAILURE() << "no InputError thrown";
+    return data::InputError("", -1, "", "");
+  }
+
+  void Expect(const data::InputError& e, int line, const std::string& key,
+              const std::string& message_part) const {
+    EXPECT_EQ(e.file(), Path("flight.csv")) << e.what();
+    EXPECT_EQ(e.line(), line) << e.what();
+    EXPECT_EQ(e.key(), key) << e.what();
+    EXPECT_NE(e.message().find(message_part), std::string::npos) << e.what();
+    std::string prefix = Path("flight.csv") + (line > 0 ? ":" + std::to_string(line) : "") + ": ";
+    if (!key.empty()) prefix += key + ": ";
+    EXPECT_EQ(std::string(e.what()).rfind(prefix, 0), 0u) << e.what();
+    EXPECT_EQ(std::string(e.what()).find('\n'), std::string::npos) << e.what();
+  }
+
+  fs::path dir_;
+  Lines csv_;
+};
+
+TEST_F(FlightDataTest, ChannelsAreTheEstimatorsInTheSameOrder) {
+  ASSERT_EQ(data::kFlightDataChannels, estimation::kFlightChannels);
+  for (int c = 0; c < data::kFlightDataChannels; ++c) {
+    EXPECT_STREQ(data::FlightChannelSiNames()[c], estimation::kFlightChannelNames[c]);
+    EXPECT_EQ(data::FlightChannelColumnNames(c).front(), data::FlightChannelSiNames()[c]);
+  }
+  EXPECT_EQ(data::kFlightP, estimation::Index(estimation::FlightChannel::kP));
+  EXPECT_EQ(data::kFlightAz, estimation::Index(estimation::FlightChannel::kAz));
+  EXPECT_EQ(data::kFlightBeta, estimation::Index(estimation::FlightChannel::kBeta));
+  int channel = -1;
+  double to_si = 0.0;
+  ASSERT_TRUE(data::FlightChannelFromName("q_deg_s", &channel, &to_si));
+  EXPECT_EQ(channel, data::kFlightQ);
+  EXPECT_EQ(to_si, kDeg);
+  EXPECT_FALSE(data::FlightChannelFromName("q", &channel, &to_si));
+  EXPECT_FALSE(data::FlightChannelFromName("h_deg", &channel, &to_si));
+}
+
+TEST_F(FlightDataTest, ReadsUnitsRatesAndSigmas) {
+  const FlightData f = data::ReadFlightData(Write("flight.csv", csv_.Text()));
+  EXPECT_EQ(f.header_line, 2);
+  ASSERT_EQ(f.rows.size(), 5u);
+  EXPECT_EQ(f.column[data::kFlightX], 1);
+  EXPECT_EQ(f.column[data::kFlightPhi], -1);
+  EXPECT_EQ(f.ColumnKey(data::kFlightQ), "q_rad_s (column 7)");
+  EXPECT_EQ(f.ColumnKey(data::kFlightPhi), "phi_rad");
+  EXPECT_EQ(f.Count(data::kFlightX), 3);
+  EXPECT_EQ(f.Count(data::kFlightAltitude), 1);
+  EXPECT_EQ(f.Count(data::kFlightP), 5);
+  EXPECT_EQ(f.Count(data::kFlightAy), 0);
+
+  const FlightDataRow& a = f.rows[0];
+  EXPECT_EQ(a.line, 3);
+  EXPECT_EQ(a.t_s, 0.0);
+  EXPECT_EQ(a.value[data::kFlightX], 10.0);
+  EXPECT_EQ(a.value[data::kFlightZ], -3000.0);
+  EXPECT_FALSE(a.present[data::kFlightAltitude]);
+  EXPECT_EQ(a.value[data::kFlightP], 1.5 * kDeg);  // converted from deg/s
+  EXPECT_EQ(a.value[data::kFlightQ], 0.01);        // rad/s as given
+  EXPECT_EQ(a.value[data::kFlightAx], -12.5);
+  EXPECT_EQ(a.sigma[data::kFlightP], 0.0);  // the case's default
+
+  const FlightDataRow& b = f.rows[1];
+  EXPECT_EQ(b.line, 4);
+  EXPECT_FALSE(b.present[data::kFlightX]);
+  EXPECT_EQ(b.value[data::kFlightX], 0.0);
+  EXPECT_EQ(b.sigma[data::kFlightP], 0.1 * kDeg);  // row sigma, in the channel's unit
+  EXPECT_EQ(f.rows[2].line, 6);                    // the blank line 5 skipped
+  EXPECT_EQ(f.rows[2].sigma[data::kFlightX], 4.0);
+  EXPECT_TRUE(f.rows[4].present[data::kFlightAltitude]);
+  EXPECT_EQ(f.rows[4].value[data::kFlightAltitude], 2980.5);
+}
+
+TEST_F(FlightDataTest, AcceptsEveryChannelInEveryUnit) {
+  for (int c = 0; c < data::kFlightDataChannels; ++c)
+    for (const std::string& name : data::FlightChannelColumnNames(c)) {
+      SCOPED_TRACE(name);
+      const FlightData f = data::ReadFlightData(
+          Write("one.csv", "t_s," + name + ",sigma_" + name + "\n0,0.5,0.1\n1,0.25,\n"));
+      ASSERT_EQ(f.rows.size(), 2u);
+      const double to_si = name.ends_with("_deg") || name.ends_with("_deg_s") ? kDeg : 1.0;
+      EXPECT_EQ(f.rows[1].value[c], 0.25 * to_si);
+      EXPECT_EQ(f.rows[0].sigma[c], 0.1 * to_si);
+    }
+}
+
+TEST_F(FlightDataTest, IrregularStepsWithinTenTimesTheMedianAreNotGaps) {
+  // Steps of 1/64 s (x8) and one of 10/64 s: exactly 10 times the median, allowed.
+  std::string text = "t_s,p_rad_s\n";
+  for (int k = 0; k <= 8; ++k) text += data::FormatExact(k / 64.0) + ",0.1\n";
+  text += data::FormatExact(18 / 64.0) + ",0.1\n";
+  EXPECT_NO_THROW(data::ReadFlightData(Write("irregular.csv", text)));
+}
+
+TEST_F(FlightDataTest, WriteReadRoundTripIsExact) {
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  FlightData d;
+  for (int i = 0; i < 200; ++i) {
+    FlightDataRow r;
+    r.t_s = 12.5 + 0.01 * i;
+    for (int c = 0; c < data::kFlightDataChannels; ++c) {
+      // Each channel at its own rate: channel c every (c % 4 + 1)-th row.
+      if (i % (c % 4 + 1) != 0) continue;
+      r.present[c] = true;
+      r.value[c] = u(rng) * (c == data::kFlightTheta || c == data::kFlightBeta ? 1.5 : 3.0);
+      if (c == data::kFlightAirspeed) r.value[c] = 300.0 + 100.0 * u(rng);
+      if (c == data::kFlightX) r.value[c] = 1e4 * u(rng);
+      if (i % 7 == 0 && c % 3 == 0) r.sigma[c] = 0.01 + 0.001 * std::fabs(u(rng));
+    }
+    d.rows.push_back(r);
+  }
+  d.rows[3].present[data::kFlightTheta] = true;
+  d.rows[3].value[data::kFlightTheta] = data::kPi / 2;  // at the limit, stays in range
+  for (const bool degrees : {true, false}) {
+    SCOPED_TRACE(degrees ? "degrees" : "radians");
+    const std::string path = Path("round_trip.csv");
+    data::WriteFlightData(path, d,
+                          {.angles_in_degrees = degrees, .comment = "made in a test\nline 2"});
+    EXPECT_FALSE(fs::exists(path + ".tmp"));
+    const FlightData back = data::ReadFlightData(path);
+    EXPECT_EQ(back.header_line, 3);  // after the two comment lines
+    ASSERT_EQ(back.rows.size(), d.rows.size());
+    for (std::size_t i = 0; i < d.rows.size(); ++i) {
+      const FlightDataRow& x = d.rows[i];
+      const FlightDataRow& y = back.rows[i];
+      EXPECT_EQ(x.t_s, y.t_s);
+      EXPECT_EQ(x.present, y.present);
+      for (int c = 0; c < data::kFlightDataChannels; ++c) {
+        if (c == data::kFlightTheta && i == 3 && degrees) {
+          EXPECT_LE(std::fabs(y.value[c]), data::kPi / 2);
+          EXPECT_NEAR(y.value[c], x.value[c], 1e-15);
+          continue;
+        }
+        const bool angular = (c >= data::kFlightPhi && c <= data::kFlightR) ||
+                             c == data::kFlightAlpha || c == data::kFlightBeta;
+        if (!degrees || !angular)
+          EXPECT_EQ(x.value[c], y.value[c]) << data::FlightChannelSiNames()[c];
+        else  // exact where a decimal degree value reads back exactly, else 1 ulp
+          EXPECT_LE(std::fabs(x.value[c] - y.value[c]), 4e-16 * std::fabs(x.value[c]) + 1e-300);
+        EXPECT_NEAR(x.sigma[c], y.sigma[c], 1e-17);
+      }
+    }
+  }
+  // The file names the channels in degrees, and no column for a channel never present.
+  std::ifstream in(Path("round_trip.csv"));
+  std::string l1, l2, header;
+  std::getline(in, l1);
+  std::getline(in, l2);
+  std::getline(in, header);
+  EXPECT_EQ(l1, "# made in a test");
+  EXPECT_EQ(header.rfind("t_s,x_m,y_m,z_m,h_m,vx_m_s", 0), 0u);
+  EXPECT_NE(header.find(",phi_rad,"), std::string::npos);  // the last write: radians
+  EXPECT_NE(header.find("sigma_x_m"), std::string::npos);
+  EXPECT_EQ(header.find("sigma_y_m"), std::string::npos);
+}
+
+TEST_F(FlightDataTest, WriterRefusesWhatTheReaderWouldRefuse) {
+  FlightData d;
+  EXPECT_THROW(data::WriteFlightData(Path("w.csv"), d), std::invalid_argument);  // no rows
+  for (int i = 0; i < 4; ++i) {
+    FlightDataRow r;
+    r.t_s = 0.1 * i;
+    r.present[data::kFlightP] = true;
+    r.value[data::kFlightP] = 0.1;
+    d.rows.push_back(r);
+  }
+  auto refused = [&](const std::function<void(FlightData*)>& edit) {
+    FlightData e = d;
+    edit(&e);
+    try {
+      data::WriteFlightData(Path("w.csv"), e);
+    } catch (const std::invalid_argument&) {
+      return !fs::exists(Path("w.csv"));
+    }
+    return false;
+  };
+  EXPECT_TRUE(refused([](FlightData* e) { e->rows[2].t_s = e->rows[1].t_s; }));
+  EXPECT_TRUE(refused([](FlightData* e) { e->rows[3].t_s = 5.0; }));  // a gap
+  EXPECT_TRUE(refused([](FlightData* e) { e->rows[1].present[data::kFlightP] = false; }));
+  EXPECT_TRUE(refused([](FlightData* e) { e->rows[1].value[data::kFlightP] = NAN; }));
+  EXPECT_TRUE(refused([](FlightData* e) {
+    e->rows[1].present[data::kFlightTheta] = true;
+    e->rows[1].value[data::kFlightTheta] = 1.6;
+  }));
+  EXPECT_TRUE(refused([](FlightData* e) {
+    e->rows[1].present[data::kFlightAirspeed] = true;
+    e->rows[1].value[data::kFlightAirspeed] = -1.0;
+  }));
+  EXPECT_TRUE(refused([](FlightData* e) { e->rows[0].sigma[data::kFlightP] = -0.1; }));
+  EXPECT_NO_THROW(data::WriteFlightData(Path("w.csv"), d));
+}
+
+// --- bad input: one line each, naming the file, the line and the column ----------
+
+TEST_F(FlightDataTest, RowWithTooFewOrTooManyCells) {
+  csv_.Set(4, "0.1,,,,,1.6,0.02,-0.4,-12.4,0.1");
+  Expect(ReadError(), 4, "sigma_x_m (column 11)", "10 cells, but the header (line 2) names 11");
+  csv_ = Lines{kCsv};
+  csv_.Set(7, "0.3,,,,,1.8,0.04,-0.2,-12.2,,,");
+  Expect(ReadError(), 7, "column 12", "12 cells");
+}
+
+TEST_F(FlightDataTest, NonNumericCell) {
+  csv_.Set(6, "0.2,30,-2.5,-2990,,1.7,abc,-0.3,-12.3,,4");
+  Expect(ReadError(), 6, "q_rad_s (column 7)", "'abc' is not a number");
+}
+
+TEST_F(FlightDataTest, NanAndInfinity) {
+  csv_.Set(4, "0.1,,,,,nan,0.02,-0.4,-12.4,0.1,");
+  Expect(ReadError(), 4, "p_deg_s (column 6)", "'nan' is not a finite number");
+  csv_ = Lines{kCsv};
+  csv_.Set(7, "0.3,,,,,1.8,0.04,-0.2,-inf,,");
+  Expect(ReadError(), 7, "ax_m_s2 (column 9)", "'-inf' is not a finite number");
+}
+
+TEST_F(FlightDataTest, EmptyTime) {
+  csv_.Set(7, ",,,,,1.8,0.04,-0.2,-12.2,,");
+  Expect(ReadError(), 7, "t_s (column 1)", "every row needs its time");
+}
+
+TEST_F(FlightDataTest, TimeNotStrictlyIncreasing) {
+  csv_.Set(7, "0.2,,,,,1.8,0.04,-0.2,-12.2,,");
+  Expect(ReadError(), 7, "t_s (column 1)", "0.2 follows 0.2 (line 6)");
+}
+
+TEST_F(FlightDataTest, UnknownColumn) {
+  csv_.Set(2, "t_s,x_m,y_m,z_m,h_m,p_deg_s,q_rad_s,r_deg_s,ax_m_s2,sigma_p_deg_s,mach");
+  Expect(ReadError(), 2, "mach (column 11)", "unknown column");
+}
+
+TEST_F(FlightDataTest, ChannelWithoutItsUnit) {
+  csv_.Set(2, "t_s,x_m,y_m,z_m,h_m,p,q_rad_s,r_deg_s,ax_m_s2,sigma_p_deg_s,sigma_x_m");
+  Expect(ReadError(), 2, "p (column 6)", "a unit is required, use p_deg_s or p_rad_s");
+  csv_.Set(2, "t_s,x_m,y_m,z_m,h_m,phi,q_rad_s,r_deg_s,ax_m_s2,sigma_p_deg_s,sigma_x_m");
+  Expect(ReadError(), 2, "phi (column 6)", "a unit is required, use phi_deg or phi_rad");
+  csv_.Set(2, "t_s,x_m,y_m,z_m,h_m,p_deg_s,q_rad_s,r_deg_s,ax,sigma_p_deg_s,sigma_x_m");
+  Expect(ReadError(), 2, "ax (column 9)", "use ax_m_s2");
+  csv_.Set(2, "t_s,x_m,y_m,z_m,h_m,p_deg_s,q_rad_s,r_deg_s,ax_m_s2,sigma_p_deg_s,sigma_x");
+  Expect(ReadError(), 2, "sigma_x (column 11)", "use sigma_x_m");
+  csv_.Set(2, "t,x_m,y_m,z_m,h_m,p_deg_s,q_rad_s,r_deg_s,ax_m_s2,sigma_p_deg_s,sigma_x_m");
+  Expect(ReadError(), 2, "t (column 1)", "use t_s");
+}
+
+TEST_F(FlightDataTest, WrongUnit) {
+  csv_.Set(2, "t_s,x_m,y_m,z_m,h_m,p_deg,q_rad_s,r_deg_s,ax_m_s2,sigma_p_deg_s,sigma_x_m");
+  Expect(ReadError(), 2, "p_deg (column 6)", "unit not accepted here, use p_deg_s or p_rad_s");
+  csv_.Set(2, "t_s,x_m,y_m,z_m,h_ft,p_deg_s,q_rad_s,r_deg_s,ax_m_s2,sigma_p_deg_s,sigma_x_m");
+  Expect(ReadError(), 2, "h_ft (column 5)", "unit not accepted here, use h_m");
+  csv_.Set(2, "t_s,x_m,y_m,z_m,h_m,p_deg_s,q_rad_s,r_deg_s,ax_m_s2,sigma_p_deg,sigma_x_m");
+  Expect(ReadError(), 2, "sigma_p_deg (column 10)", "use sigma_p_deg_s or sigma_p_rad_s");
+}
+
+TEST_F(FlightDataTest, OneChannelInTwoUnits) {
+  csv_.Set(2, "t_s,x_m,y_m,z_m,h_m,p_deg_s,q_rad_s,p_rad_s,ax_m_s2,sigma_p_deg_s,sigma_x_m");
+  Expect(ReadError(), 2, "p_rad_s (column 8)", "give p_deg_s or p_rad_s, not both");
+}
+
+TEST_F(FlightDataTest, SigmaInAnotherUnitOrWithoutItsChannel) {
+  csv_.Set(2, "t_s,x_m,y_m,z_m,h_m,p_deg_s,q_rad_s,r_deg_s,ax_m_s2,sigma_p_rad_s,sigma_x_m");
+  Expect(ReadError(), 2, "sigma_p_rad_s (column 10)", "use sigma_p_deg_s");
+  csv_.Set(2, "t_s,x_m,y_m,z_m,h_m,p_deg_s,q_rad_s,r_deg_s,ax_m_s2,sigma_p_deg_s,sigma_vx_m_s");
+  Expect(ReadError(), 2, "sigma_vx_m_s (column 11)", "without its channel's column vx_m_s");
+}
+
+TEST_F(FlightDataTest, RepeatedOrEmptyColumnName) {
+  csv_.Set(2, "t_s,x_m,y_m,z_m,h_m,p_deg_s,q_rad_s,r_deg_s,ax_m_s2,sigma_p_deg_s,x_m");
+  Expect(ReadError(), 2, "x_m (column 11)", "repeated");
+  csv_.Set(2, "t_s,x_m,y_m,,h_m,p_deg_s,q_rad_s,r_deg_s,ax_m_s2,sigma_p_deg_s,sigma_x_m");
+  Expect(ReadError(), 2, "column 4", "empty column name");
+}
+
+TEST_F(FlightDataTest, NoTimeOrNoChannelColumn) {
+  csv_ = Lines{{"x_m,y_m", "1,2", "2,3"}};
+  Expect(ReadError(), 1, "t_s", "missing column");
+  csv_ = Lines{{"t_s", "1", "2"}};
+  Expect(ReadError(), 1, "", "no channel columns");
+}
+
+TEST_F(FlightDataTest, Gap) {
+  // Steps of 0.1 s, then 1.1 s: more than 10 times the median.
+  csv_.Set(8, "1.4,50,-3,-2980,2980.5,1.9,0.05,-0.1,-12.1,,");
+  Expect(ReadError(), 8, "t_s (column 1)",
+         "s after t = 0.3 s (line 7) is more than 10 times the median step 0.1 s");
+}
+
+TEST_F(FlightDataTest, NoDataRowsOrEmptyFile) {
+  csv_ = Lines{{"# nothing", "t_s,p_deg_s", "# still nothing"}};
+  Expect(ReadError(), 2, "", "no data rows");
+  csv_ = Lines{{"# only a comment"}};
+  Expect(ReadError(), 0, "", "empty file");
+}
+
+TEST_F(FlightDataTest, RowWithoutAnyValue) {
+  csv_.Set(7, "0.3,,,,,,,,,,");
+  Expect(ReadError(), 7, "t_s (column 1)", "no value in this row");
+}
+
+TEST_F(FlightDataTest, AngleOutOfRange) {
+  csv_ = Lines{{"t_s,phi_deg,theta_deg,psi_rad,alpha_deg,beta_rad", "0,360,-90,6.28,180,1.5",
+                "1,361,0,0,0,0"}};
+  Expect(ReadError(), 3, "phi_deg (column 2)", "361 is outside [-360, 360] deg");
+  csv_.Set(3, "1,0,90.5,0,0,0");
+  Expect(ReadError(), 3, "theta_deg (column 3)", "90.5 is outside [-90, 90] deg");
+  csv_.Set(3, "1,0,0,-6.3,0,0");
+  Expect(ReadError(), 3, "psi_rad (column 4)", "-6.3 is outside [-2 pi, 2 pi] rad");
+  csv_.Set(3, "1,0,0,0,-181,0");
+  Expect(ReadError(), 3, "alpha_deg (column 5)", "outside [-180, 180] deg");
+  csv_.Set(3, "1,0,0,0,0,1.6");
+  Expect(ReadError(), 3, "beta_rad (column 6)", "outside [-pi/2, pi/2] rad");
+}
+
+TEST_F(FlightDataTest, NegativeAirspeedOrSigma) {
+  csv_ = Lines{{"t_s,airspeed_m_s,sigma_airspeed_m_s", "0,300,1", "1,-1,"}};
+  Expect(ReadError(), 3, "airspeed_m_s (column 2)", "must not be negative");
+  csv_.Set(3, "1,299,0");
+  Expect(ReadError(), 3, "sigma_airspeed_m_s (column 3)", "must be positive");
+}
+
+TEST_F(FlightDataTest, DocumentedExampleReads) {
+  std::ifstream doc(fs::path(AEROFIT_SOURCE_DIR) / "docs/flight-data.md");
+  std::string line, csv;
+  bool in_block = false;
+  while (std::getline(doc, line)) {
+    if (line == "```csv") {
+      in_block = true;
+      continue;
+    }
+    if (in_block && line == "```") break;
+    if (in_block) csv += line + "\n";
+  }
+  ASSERT_FALSE(csv.empty()) << "no csv block in docs/flight-data.md";
+  const FlightData f = data::ReadFlightData(Write("example.csv", csv));
+  ASSERT_EQ(f.rows.size(), 11u);
+  EXPECT_EQ(f.Count(data::kFlightX), 2);
+  EXPECT_EQ(f.Count(data::kFlightAz), 11);
+  EXPECT_EQ(f.rows[2].sigma[data::kFlightQ], 0.5 * kDeg);
+  EXPECT_EQ(f.rows[10].value[data::kFlightZ], -47949.9);
+}
+
+TEST_F(FlightDataTest, UnreadableFile) {
+  try {
+    data::ReadFlightData(Path("missing.csv"));
+    ADD_FAILURE() << "no error";
+  } catch (const data::InputError& e) {
+    EXPECT_EQ(e.file(), Path("missing.csv"));
+    EXPECT_NE(e.message().find("cannot read file"), std::string::npos);
+  }
+}
+
+}  // namespace
+}  // namespace aerofit
