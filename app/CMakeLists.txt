@@ -12,6 +12,8 @@ add_executable(aerofit
   report_command.cpp
   simulate_command.cpp
   simulate_summary.cpp
+  validate_command.cpp
+  validate_flight.cpp
 )
 set_target_properties(aerofit PROPERTIES OUTPUT_NAME aerofit)
 # `aerofit report` runs app/report/aerofit_report.py of this source tree

@@ -1,6 +1,6 @@
 // The aerofit command: one verb per job (docs/case-format.md for `simulate`,
 // docs/fit-case.md for `fit` and `replay`, docs/reconstruct.md for `reconstruct`,
-// docs/report.md for `report`).
+// docs/validate.md for `validate`, docs/report.md for `report`).
 #include <glog/logging.h>
 
 #include <CLI/CLI.hpp>
@@ -11,6 +11,7 @@
 #include "app/replay_command.hpp"
 #include "app/report_command.hpp"
 #include "app/simulate_command.hpp"
+#include "app/validate_command.hpp"
 
 int main(int argc, char** argv) {
   // Ceres logs through glog; aerofit reports solver outcomes itself (termination
@@ -29,6 +30,8 @@ int main(int argc, char** argv) {
   CLI::App* reconstruct_cmd = aerofit::app::AddReconstructCommand(app, &reconstruct);
   aerofit::app::ReportOptions report;
   CLI::App* report_cmd = aerofit::app::AddReportCommand(app, &report);
+  aerofit::app::ValidateOptions validate;
+  CLI::App* validate_cmd = aerofit::app::AddValidateCommand(app, &validate);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -43,5 +46,6 @@ int main(int argc, char** argv) {
   if (reconstruct_cmd->parsed())
     return aerofit::app::RunReconstruct(reconstruct, std::cout, std::cerr);
   if (report_cmd->parsed()) return aerofit::app::RunReport(report, std::cout, std::cerr);
+  if (validate_cmd->parsed()) return aerofit::app::RunValidate(validate, std::cout, std::cerr);
   return aerofit::app::kExitBadInput;
 }

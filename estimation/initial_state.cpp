@@ -44,10 +44,16 @@ dynamics::QuaternionState<double> InitialStateFromData(const ShotMeasurements& s
   double pos[3] = {0, 0, 0}, vel[3] = {0, 0, 0};
   for (int c = 0; c < 3; ++c) FitValueAndSlope(shot, stations, c, &pos[c], &vel[c]);
   double ang[3] = {0, 0, 0}, rate[3] = {0, 0, 0};  // phi, theta, psi and their rates
-  for (int c = 0; c < 3; ++c)
-    if (!FitValueAndSlope(shot, stations, kPhi + c, &ang[c], &rate[c])) ang[c] = rate[c] = 0;
+  bool measured[3];
+  for (int c = 0; c < 3; ++c) {
+    measured[c] = FitValueAndSlope(shot, stations, kPhi + c, &ang[c], &rate[c]);
+    if (!measured[c]) ang[c] = rate[c] = 0;
+  }
   const double phi = ang[0], theta = ang[1], psi = ang[2];
-  const double dphi = rate[0], dtheta = rate[1], dpsi = rate[2];
+  const double dtheta = rate[1], dpsi = rate[2];
+  // Without phi the roll rate is unknown: no spin (p = 0), not the spin that a
+  // constant phi = 0 would imply (p = -psi_dot sin theta, an artefact of the guess).
+  const double dphi = measured[0] ? rate[0] : dpsi * std::sin(theta);
   const Eigen::Matrix3d t_bp = dynamics::BodyToPlanetFromEuler<double>(psi, theta, phi);
   const Eigen::Vector3d v_body = t_bp.transpose() * Eigen::Vector3d(vel[0], vel[1], vel[2]);
   // Inverse of eqs (19)-(21).

@@ -1,9 +1,10 @@
 #include "estimation/range_fit.hpp"
 
+#include <ceres/autodiff_manifold.h>
 #include <ceres/ceres.h>
-#include <ceres/product_manifold.h>
 
 #include <Eigen/Eigenvalues>
+#include <Eigen/Geometry>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -27,6 +28,129 @@ constexpr const char* kStateNames[kStateTangent] = {
 /// direction in parameter space counts as not determined by the data: its sigma
 /// would be more than 1e5 times that of the best-determined combination.
 constexpr double kNullRelativeEigenvalue = 1e-10;
+
+/// A free aero term whose 1-sigma exceeds this multiple of its magnitude (the larger
+/// of its starting and its current value) is not determined by the data: its 2-sigma
+/// interval is wider than the term itself, so the data tell it neither from zero nor
+/// from the magnitude it started at. The same ratio decides when the continuation
+/// releases a term (docs/estimation.md, "Covariance and undetermined parameters").
+constexpr double kUndeterminedSigmaRatio = 0.5;
+
+/// Curves that act on the roll rate only (a rolling moment): the data see them
+/// directly only through phi.
+bool RollOnly(CurveId id) {
+  return id == CurveId::kClp || id == CurveId::kCl0T || id == CurveId::kCl;
+}
+
+bool MeasuresRoll(const ShotMeasurements& shot) {
+  for (const auto& m : shot.stations)
+    if (m.present[kPhi]) return true;
+  return false;
+}
+
+bool AnyRollMeasured(const std::vector<ShotMeasurements>& shots) {
+  for (const auto& s : shots)
+    if (MeasuresRoll(s)) return true;
+  return false;
+}
+
+/// The chart of a shot's state block (13 numbers, 12 tangent directions):
+///   delta = (dX_P, dY_P, dZ_P, du, dv, dw, dp, dq, dr, a_x, a_y, a_z).
+/// The attitude turns by a in the body axes (Ceres' quaternion convention: the
+/// increment quaternion is (cos|a|, sin|a| a/|a|), a rotation by 2|a|), and the
+/// body components of the velocity and of the rates turn with the axes, so that
+/// the velocity and angular velocity stay where they are in space:
+///   q' = q (x) dq(a),  v' = R(a)^T (v + dv),  omega' = R(a)^T (omega + domega).
+/// A roll about the shot's own axis is then the single direction a_x, and a pitch
+/// or yaw of the attitude changes the angles of attack, not the flight path. With
+/// the planet-axes chart (EigenQuaternionManifold) and body-axes v, w, q, r, that
+/// roll was a near-cancellation of four columns: the column-scaled analysis took it
+/// for a null direction (and named v, w and the attitude undetermined), and
+/// Levenberg-Marquardt crept along it for hundreds of iterations.
+///
+/// hold_roll: a_x does nothing (its Jacobian column is zero, so the analysis names
+/// the shot's attitude_x undetermined). For a shot that measures no phi: its data
+/// define no roll reference, so the roll angle at the first station is a convention
+/// (the starting value: phi = 0, as for a level launch) and is held there. Fitted,
+/// it drifts to wherever a weak asymmetry of the model puts it (a centre-of-mass
+/// offset; a pitch damping of alpha beside a yaw damping of beta): 80 deg off the
+/// truth in tests/range_fit_noise_test.cpp, dragging the pitch damping along.
+struct StateChart {
+  bool hold_roll = false;
+
+  template <typename T>
+  static Eigen::Quaternion<T> Increment(const T* a) {
+    const T n2 = a[0] * a[0] + a[1] * a[1] + a[2] * a[2];
+    T w, s;
+    if (dynamics::ScalarPart(n2) < 1e-16) {  // series: exact derivatives at a = 0
+      w = T(1.0) - n2 / T(2.0);
+      s = T(1.0) - n2 / T(6.0);
+    } else {
+      const T n = sqrt(n2);
+      w = cos(n);
+      s = sin(n) / n;
+    }
+    return Eigen::Quaternion<T>(w, s * a[0], s * a[1], s * a[2]);
+  }
+
+  template <typename T>
+  bool Plus(const T* x, const T* d, T* y) const {
+    const int a = dynamics::kAttitudeIndex;
+    const T turn[3] = {hold_roll ? T(0.0) : d[9], d[10], d[11]};
+    const Eigen::Quaternion<T> dq = Increment(turn);
+    const Eigen::Quaternion<T> q = Eigen::Quaternion<T>(x[a + 3], x[a], x[a + 1], x[a + 2]) * dq;
+    const Eigen::Matrix<T, 3, 3> rt = dq.toRotationMatrix().transpose();
+    for (int i = 0; i < 3; ++i) y[i] = x[i] + d[i];
+    for (int block = 3; block <= 6; block += 3) {
+      const Eigen::Matrix<T, 3, 1> u(x[block] + d[block], x[block + 1] + d[block + 1],
+                                     x[block + 2] + d[block + 2]);
+      const Eigen::Matrix<T, 3, 1> turned = rt * u;
+      for (int i = 0; i < 3; ++i) y[block + i] = turned[i];
+    }
+    y[a] = q.x();
+    y[a + 1] = q.y();
+    y[a + 2] = q.z();
+    y[a + 3] = q.w();
+    return true;
+  }
+
+  template <typename T>
+  bool Minus(const T* y, const T* x, T* d) const {
+    const int a = dynamics::kAttitudeIndex;
+    const Eigen::Quaternion<T> qx(x[a + 3], x[a], x[a + 1], x[a + 2]);
+    const Eigen::Quaternion<T> qy(y[a + 3], y[a], y[a + 1], y[a + 2]);
+    Eigen::Quaternion<T> dq = qx.conjugate() * qy;
+    if (dynamics::ScalarPart(dq.w()) < 0.0) dq.coeffs() = -dq.coeffs();
+    const T s2 = dq.x() * dq.x() + dq.y() * dq.y() + dq.z() * dq.z();
+    T f;  // a = f (dq.x, dq.y, dq.z), |a| = atan2(|vec|, w)
+    if (dynamics::ScalarPart(s2) < 1e-16) {
+      f = T(1.0) / dq.w();
+    } else {
+      const T sn = sqrt(s2);
+      f = atan2(sn, dq.w()) / sn;
+    }
+    d[9] = hold_roll ? T(0.0) : f * dq.x();
+    d[10] = f * dq.y();
+    d[11] = f * dq.z();
+    const Eigen::Matrix<T, 3, 3> r = dq.toRotationMatrix();
+    for (int i = 0; i < 3; ++i) d[i] = y[i] - x[i];
+    for (int block = 3; block <= 6; block += 3) {
+      const Eigen::Matrix<T, 3, 1> u(y[block], y[block + 1], y[block + 2]);
+      const Eigen::Matrix<T, 3, 1> back = r * u;
+      for (int i = 0; i < 3; ++i) d[block + i] = back[i] - x[block + i];
+    }
+    return true;
+  }
+};
+
+/// Per aero block and term: held at its current value in a stage.
+using TermMask = std::vector<std::vector<bool>>;
+
+TermMask MaskOf(const std::vector<FreeCoefficient>& free, bool value) {
+  TermMask m;
+  for (const auto& f : free) m.emplace_back(f.terms.size(), value);
+  return m;
+}
 
 class ProgressPrinter : public ceres::IterationCallback {
  public:
@@ -68,9 +192,11 @@ struct StageProblem {
   std::vector<double*> state_blocks, aero_blocks;
 };
 
+/// The problem of one continuation stage: every shot on the first `fraction` of its
+/// stations; the aero terms marked in `held` are held at their current values.
 StageProblem BuildProblem(const std::vector<ShotMeasurements>& shots,
                           const std::vector<FreeCoefficient>& free, const FitOptions& o,
-                          double fraction, bool aero_free, bool last_stage, Blocks* b) {
+                          double fraction, const TermMask& held, bool last_stage, Blocks* b) {
   dynamics::RungeKuttaSettings integration = o.integration;
   if (!last_stage) {
     integration.relative_tolerance =
@@ -99,19 +225,24 @@ StageProblem BuildProblem(const std::vector<ShotMeasurements>& shots,
         ShotResidual::Create(&shots[s], &free, o.tie_yaw_to_pitch, integration, last,
                              o.numeric_jacobian, MakeLoss(o), jacobian_integration),
         nullptr, blocks);
-    sp.problem->SetManifold(
-        b->states[s].data(),
-        new ceres::ProductManifold<ceres::EuclideanManifold<9>, ceres::EigenQuaternionManifold>(
-            ceres::EuclideanManifold<9>(), ceres::EigenQuaternionManifold()));
+    sp.problem->SetManifold(b->states[s].data(),
+                            new ceres::AutoDiffManifold<StateChart, kStateSize, kStateTangent>(
+                                new StateChart{!MeasuresRoll(shots[s])}));
     sp.state_blocks.push_back(b->states[s].data());
   }
   for (std::size_t f = 0; f < free.size(); ++f) {
     double* a = sp.aero_blocks[f];
-    if (!aero_free) {
+    const int n = static_cast<int>(free[f].terms.size());
+    std::vector<int> constant;
+    for (int k = 0; k < n; ++k)
+      if (held[f][k]) constant.push_back(k);
+    if (static_cast<int>(constant.size()) == n) {
       sp.problem->SetParameterBlockConstant(a);
       continue;
     }
-    for (std::size_t k = 0; k < free[f].terms.size(); ++k) {
+    if (!constant.empty()) sp.problem->SetManifold(a, new ceres::SubsetManifold(n, constant));
+    for (int k = 0; k < n; ++k) {
+      if (held[f][k]) continue;
       if (std::isfinite(free[f].lower[k]))
         sp.problem->SetParameterLowerBound(a, k, free[f].lower[k]);
       if (std::isfinite(free[f].upper[k]))
@@ -121,17 +252,27 @@ StageProblem BuildProblem(const std::vector<ShotMeasurements>& shots,
   return sp;
 }
 
-// Parameters (tangent-space columns of the Jacobian) that lie in the numerical null
-// space of the column-scaled J^T J.
-std::vector<bool> UndeterminedColumns(ceres::Problem& problem, const std::vector<double*>& order) {
+/// What the Jacobian at a point says about each parameter (tangent-space column).
+struct ColumnAnalysis {
+  bool ok = false;            // false: the Jacobian could not be evaluated
+  std::vector<bool> null;     // in the numerical null space, or nothing depends on it
+  std::vector<double> sigma;  // marginal 1-sigma, sigmas as given (not scaled); inf if null
+};
+
+// The columns of `order` (every other block held): the numerical null space of the
+// column-scaled J^T J, and each column's marginal sigma from its pseudo-inverse on
+// the rest (the covariance with every other parameter of `order` free).
+ColumnAnalysis AnalyseColumns(ceres::Problem& problem, const std::vector<double*>& order) {
+  ColumnAnalysis a;
   ceres::Problem::EvaluateOptions eo;
   eo.parameter_blocks = order;
   eo.apply_loss_function = false;
   ceres::CRSMatrix crs;
-  if (!problem.Evaluate(eo, nullptr, nullptr, nullptr, &crs)) return {};
+  if (!problem.Evaluate(eo, nullptr, nullptr, nullptr, &crs)) return a;
   Eigen::MatrixXd j = Eigen::MatrixXd::Zero(crs.num_rows, crs.num_cols);
   for (int r = 0; r < crs.num_rows; ++r)
     for (int k = crs.rows[r]; k < crs.rows[r + 1]; ++k) j(r, crs.cols[k]) = crs.values[k];
+  if (!j.allFinite()) return a;
   const int n = crs.num_cols;
   Eigen::VectorXd scale(n);
   for (int c = 0; c < n; ++c) {
@@ -140,16 +281,34 @@ std::vector<bool> UndeterminedColumns(ceres::Problem& problem, const std::vector
   }
   const Eigen::MatrixXd js = j * scale.asDiagonal();
   Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(js.transpose() * js);
-  std::vector<bool> undetermined(n, false);
+  a.ok = true;
+  a.null.assign(n, false);
+  a.sigma.assign(n, 0.0);
   for (int c = 0; c < n; ++c)
-    if (scale[c] == 0.0) undetermined[c] = true;  // no residual depends on it at all
-  const double max_ev = eig.eigenvalues().maxCoeff();
+    if (scale[c] == 0.0) a.null[c] = true;  // no residual depends on it at all
+  const double max_ev = n > 0 ? eig.eigenvalues().maxCoeff() : 0.0;
   for (int e = 0; e < n; ++e) {
-    if (eig.eigenvalues()[e] > kNullRelativeEigenvalue * max_ev) continue;
-    for (int c = 0; c < n; ++c)
-      if (eig.eigenvectors()(c, e) * eig.eigenvectors()(c, e) > 0.05) undetermined[c] = true;
+    const double ev = eig.eigenvalues()[e];
+    const bool null_direction = !(ev > kNullRelativeEigenvalue * max_ev);
+    for (int c = 0; c < n; ++c) {
+      const double w = eig.eigenvectors()(c, e) * eig.eigenvectors()(c, e);
+      if (null_direction) {
+        if (w > 0.05) a.null[c] = true;
+      } else {
+        a.sigma[c] += w / ev;
+      }
+    }
   }
-  return undetermined;
+  for (int c = 0; c < n; ++c)
+    a.sigma[c] =
+        a.null[c] ? std::numeric_limits<double>::infinity() : std::sqrt(a.sigma[c]) * scale[c];
+  return a;
+}
+
+// The magnitude an aero term's sigma is judged against: the larger of its starting
+// and its current value (0: no magnitude known).
+double TermScale(const FreeCoefficient& f, std::size_t k, double value) {
+  return std::max(std::abs(f.initial[k]), std::abs(value));
 }
 
 }  // namespace
@@ -175,6 +334,34 @@ FitResult FitRange(const std::vector<ShotMeasurements>& shots_in,
     b.states.push_back(a);
   }
 
+  // Roll-only coefficients (C_lp, C_l0_T, C_l) act on the roll rate alone, and the
+  // data see the roll rate directly only through phi. When no shot measures phi
+  // they are seen only through weak couplings (gyroscopic, a CM offset), and worse,
+  // only multiplied by a roll rate the data hardly fix: held at their starting
+  // values throughout, and reported undetermined.
+  const bool roll_measured = AnyRollMeasured(shots);
+  std::vector<bool> structural(free.size(), false);
+  for (std::size_t f = 0; f < free.size(); ++f)
+    structural[f] = !roll_measured && RollOnly(free[f].curve);
+  TermMask structural_mask = MaskOf(free, false);
+  for (std::size_t f = 0; f < free.size(); ++f)
+    structural_mask[f].assign(free[f].terms.size(), structural[f]);
+  // The tangent columns of the analysis: every state, every aero block not held
+  // structurally.
+  std::vector<int> aero_column(free.size(), -1);
+  int columns = kStateTangent * static_cast<int>(shots.size());
+  for (std::size_t f = 0; f < free.size(); ++f)
+    if (!structural[f]) {
+      aero_column[f] = columns;
+      columns += static_cast<int>(free[f].terms.size());
+    }
+  auto analysis_order = [&](const StageProblem& p) {
+    std::vector<double*> order = p.state_blocks;
+    for (std::size_t f = 0; f < free.size(); ++f)
+      if (!structural[f]) order.push_back(p.aero_blocks[f]);
+    return order;
+  };
+
   ceres::Solver::Summary summary;
   StageProblem sp;
   // The arc schedule; a stage whose start cannot even be integrated (the previous,
@@ -182,10 +369,40 @@ FitResult FitRange(const std::vector<ShotMeasurements>& shots_in,
   // half-way in between first, at most a few times.
   std::vector<double> fractions = o.arc_fractions;
   int backtracks = 0;
+  // Aero terms released so far. Before the last stage a term is released only once
+  // the arc determines it (its sigma on that arc within kUndeterminedSigmaRatio of
+  // its magnitude): Levenberg-Marquardt scales its damping by each parameter's own
+  // curvature, so a term a short arc hardly sees (a damping derivative over two
+  // pitch cycles) would take steps of hundreds of times its size, to where the next,
+  // longer arc cannot be integrated. The last stage frees every term.
+  TermMask released = MaskOf(free, false);
   for (std::size_t stage = 0; stage < fractions.size(); ++stage) {
-    const bool aero_free = stage > 0 || fractions.size() == 1;
     const bool last_stage = stage + 1 == fractions.size();
-    sp = BuildProblem(shots, free, o, fractions[stage], aero_free, last_stage, &b);
+    const bool states_only = stage == 0 && !last_stage;
+    TermMask held = MaskOf(free, true);
+    if (last_stage) {
+      held = structural_mask;
+    } else if (!states_only) {
+      bool pending = false;
+      for (std::size_t f = 0; f < free.size(); ++f)
+        for (std::size_t k = 0; k < free[f].terms.size(); ++k)
+          pending = pending || (!structural[f] && !released[f][k]);
+      // The arc's view of every term, all of them free.
+      StageProblem trial =
+          BuildProblem(shots, free, o, fractions[stage], structural_mask, false, &b);
+      const ColumnAnalysis an =
+          pending ? AnalyseColumns(*trial.problem, analysis_order(trial)) : ColumnAnalysis{};
+      for (std::size_t f = 0; f < free.size(); ++f)
+        for (std::size_t k = 0; k < free[f].terms.size() && an.ok && !structural[f]; ++k) {
+          const double sigma = an.sigma[aero_column[f] + k];
+          const double scale = TermScale(free[f], k, b.aero[f][k]);
+          if (scale > 0 && sigma <= kUndeterminedSigmaRatio * scale) released[f][k] = true;
+        }
+      for (std::size_t f = 0; f < free.size(); ++f)
+        for (std::size_t k = 0; k < free[f].terms.size(); ++k)
+          held[f][k] = structural[f] || !released[f][k];
+    }
+    sp = BuildProblem(shots, free, o, fractions[stage], held, last_stage, &b);
     ceres::Solver::Options so;
     so.linear_solver_type = ceres::DENSE_QR;
     so.max_num_iterations = last_stage ? o.max_iterations : o.early_stage_max_iterations;
@@ -198,6 +415,12 @@ FitResult FitRange(const std::vector<ShotMeasurements>& shots_in,
     std::snprintf(label, sizeof label, "stage %zu (%3.0f%%)", stage + 1, 100 * fractions[stage]);
     ProgressPrinter printer(label);
     if (o.progress) {
+      std::string names;
+      for (std::size_t f = 0; f < free.size(); ++f)
+        for (std::size_t k = 0; k < free[f].terms.size(); ++k)
+          if (held[f][k]) names += " " + free[f].Name(k);
+      if (!names.empty())
+        std::printf("  %-14s held:%s\n", label, states_only ? " all aero terms" : names.c_str());
       so.callbacks.push_back(&printer);
       so.update_state_every_iteration = false;
     }
@@ -298,18 +521,17 @@ FitResult FitRange(const std::vector<ShotMeasurements>& shots_in,
   }
 
   // Which parameters the data determine.
-  std::vector<double*> order = sp.state_blocks;
-  for (double* a : sp.aero_blocks) order.push_back(a);
-  std::vector<bool> undetermined;
+  ColumnAnalysis analysis;
   if (summary.termination_type != ceres::FAILURE)
-    undetermined = UndeterminedColumns(*sp.problem, order);
-  if (undetermined.empty()) {  // the Jacobian could not be evaluated: nothing is usable
+    analysis = AnalyseColumns(*sp.problem, analysis_order(sp));
+  if (!analysis.ok) {  // the Jacobian could not be evaluated: nothing is usable
     res.converged = false;
     res.termination += "; the Jacobian at the end point could not be evaluated";
     res.wall_time_s =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
     return res;
   }
+  const std::vector<bool>& undetermined = analysis.null;
   int determined_count = 0;
   for (bool u : undetermined) determined_count += u ? 0 : 1;
   res.parameters = determined_count;
@@ -362,17 +584,30 @@ FitResult FitRange(const std::vector<ShotMeasurements>& shots_in,
         c_aero.block(offset[j], offset[i], nj, ni) = blk.transpose();
       }
   }
-  const int state_cols = kStateTangent * static_cast<int>(shots.size());
   for (std::size_t f = 0; f < free.size(); ++f)
     for (std::size_t k = 0; k < free[f].terms.size(); ++k) {
-      const int col = state_cols + offset[f] + static_cast<int>(k);
       ParameterEstimate pe;
       pe.name = free[f].Name(k);
       pe.value = b.aero[f][k];
-      pe.determined = !undetermined[col];
-      pe.sigma = pe.determined && cov_ok
-                     ? std::sqrt(std::max(0.0, c_aero(offset[f] + k, offset[f] + k))) * sigma_scale
-                     : std::numeric_limits<double>::quiet_NaN();
+      const double sigma =
+          std::sqrt(std::max(0.0, c_aero(offset[f] + k, offset[f] + k))) * sigma_scale;
+      const double scale = TermScale(free[f], k, pe.value);
+      if (structural[f]) {
+        pe.determined = false;
+        pe.why_undetermined =
+            "roll-only coefficient and no shot measures phi: held at its "
+            "starting value";
+      } else if (undetermined[aero_column[f] + static_cast<int>(k)]) {
+        pe.determined = false;
+        pe.why_undetermined = "in the null space of the data";
+      } else if (cov_ok && scale > 0 && sigma > kUndeterminedSigmaRatio * scale) {
+        pe.determined = false;
+        char why[160];
+        std::snprintf(why, sizeof why, "1-sigma %.3g exceeds half its magnitude %.3g", sigma,
+                      scale);
+        pe.why_undetermined = why;
+      }
+      pe.sigma = pe.determined && cov_ok ? sigma : std::numeric_limits<double>::quiet_NaN();
       if (!pe.determined) res.undetermined.push_back(pe.name);
       res.aero.push_back(pe);
     }
@@ -386,7 +621,8 @@ FitResult FitRange(const std::vector<ShotMeasurements>& shots_in,
                                          : std::nan("");
     }
 
-  // State estimates (tangent space: 9 Euclidean + 3 attitude).
+  // State estimates, in the tangent space of StateChart: position, velocity and rates
+  // along the fitted body axes, attitude turns about them.
   for (std::size_t s = 0; s < shots.size(); ++s) {
     Eigen::Matrix<double, kStateTangent, kStateTangent, Eigen::RowMajor> cs;
     cs.setZero();
@@ -398,6 +634,13 @@ FitResult FitRange(const std::vector<ShotMeasurements>& shots_in,
       pe.name = "shot " + shots[s].id + " " + kStateNames[k];
       pe.value = k < 9 ? b.states[s][k] : 0.0;  // attitude: the tangent offset is 0
       pe.determined = !undetermined[col];
+      if (!pe.determined) pe.why_undetermined = "in the null space of the data";
+      if (k == 9 && !MeasuresRoll(shots[s])) {
+        pe.determined = false;
+        pe.why_undetermined =
+            "the roll angle about the shot's axis: no phi measured, so no roll reference; held "
+            "at its starting value";
+      }
       pe.sigma = pe.determined && cov_ok ? std::sqrt(std::max(0.0, cs(k, k))) * sigma_scale
                                          : std::numeric_limits<double>::quiet_NaN();
       if (!pe.determined) res.undetermined.push_back(pe.name);

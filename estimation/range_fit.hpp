@@ -42,9 +42,10 @@ struct FitOptions {
   int early_stage_max_iterations = 50;
   /// Continuation over the arc: the fraction of each shot's stations fitted in
   /// successive stages. The first stage fits the initial states only (aero held at
-  /// its guess), later stages everything. Short arcs first make the fit converge
-  /// from coefficient guesses far off, where fitting all stations at once would lock
-  /// onto a wrong phase of the pitching motion.
+  /// its guess); each later stage frees the aero terms its arc determines (1-sigma
+  /// within their magnitude), the last stage every term. Short arcs first make the
+  /// fit converge from coefficient guesses far off, where fitting all stations at
+  /// once would lock onto a wrong phase of the pitching motion.
   std::vector<double> arc_fractions = {0.06, 0.08, 0.12, 0.18, 0.27, 0.4, 0.6, 1.0};
   int initial_guess_stations = 3;
   double outlier_threshold_sigma = 5.0;  // |residual| / sigma above which a station is listed
@@ -66,6 +67,7 @@ struct ParameterEstimate {
   double value = 0.0;
   double sigma = 0.0;  // 1-sigma (scaled if sigmas are nominal); NaN if undetermined
   bool determined = true;
+  std::string why_undetermined;  // empty when determined (docs/estimation.md)
 };
 
 struct ShotStatistics {

@@ -292,11 +292,12 @@ TEST_F(NoisySingleShot, HuberLossResistsOutlierAndListsIt) {
 // A 5-shot multiple fit against its own single-shot fits. The shots share the aero
 // coefficients, so their Fisher informations (after each shot's state is profiled
 // out) add: the multiple fit's covariance is smaller than each shot's alone.
-// DISABLED, known failure tracked on issue 3: the single-shot fit of shot 2
-// (8 deg, phi_aT 75 deg, p 4 rad/s, seed 1001) ends a continuation stage where the
-// next, longer arc cannot be integrated ("Residual and Jacobian evaluation failed").
-// The 5-shot multiple fit itself converges within 1 sigma of truth.
-TEST(RangeFitNoise, DISABLED_MultipleFitSigmasBelowEverySingleShotFit) {
+// Shot 2 alone (8 deg, phi_aT 75 deg, p 4 rad/s, seed 1001) once failed: on the first
+// arc with the aero free (8 % of the stations, two pitch cycles) the pitch damping,
+// which so short an arc hardly sees, drifted from c2 = -37.5 to +5900, and the next
+// arc could not be integrated. The continuation now releases a term only once its
+// arc determines it (docs/estimation.md, "Initial states and convergence").
+TEST(RangeFitNoise, MultipleFitSigmasBelowEverySingleShotFit) {
   const auto truth = testing::CapsuleModel();
   const auto free = CapsuleFree(truth.aero);
   const auto truth_values = TruthValues(truth.aero, free);
@@ -339,10 +340,11 @@ TEST(RangeFitNoise, DISABLED_MultipleFitSigmasBelowEverySingleShotFit) {
 // Nothing in this shot sees C_lp: roll is not measured, the shot starts without spin
 // and the CM is on the axis, so no moment ever spins the axisymmetric capsule. C_lp
 // must come back undetermined (no confident number); the others stay determined.
-// DISABLED, known failure tracked on issue 3: with roll unmeasured and p0 = 0 the
-// fitted p0 drifts off zero along the roll gauge, so C_lp gets a small, finite
-// sigma instead of being named undetermined, and the fit hits its iteration limit.
-TEST(RangeFitNoise, DISABLED_UnobservableRollDampingIsReportedUndetermined) {
+// With no shot measuring phi, the roll-only coefficients are held at their starting
+// values and named undetermined, and so is the shot's roll angle (its data define no
+// roll reference); the roll rate p0 stays free, seen through the gyroscopic coupling
+// (docs/estimation.md, "Covariance and undetermined parameters").
+TEST(RangeFitNoise, UnobservableRollDampingIsReportedUndetermined) {
   auto truth = testing::CapsuleModel();
   truth.r_cm_m.setZero();
   testing::ShotSpec spec;
@@ -366,6 +368,16 @@ TEST(RangeFitNoise, DISABLED_UnobservableRollDampingIsReportedUndetermined) {
   EXPECT_TRUE(std::isnan(clp.sigma)) << clp.sigma;
   EXPECT_NE(std::find(r.undetermined.begin(), r.undetermined.end(), "C_lp[0]"),
             r.undetermined.end());
+  // The roll angle is a convention, held and named; the rest of the state is
+  // determined, the roll rate too (truth 0), through the gyroscopic coupling.
+  EXPECT_NE(std::find(r.undetermined.begin(), r.undetermined.end(), "shot 1 attitude_x_rad"),
+            r.undetermined.end());
+  for (const auto& p : r.states[0])
+    EXPECT_TRUE(p.determined || p.name == "shot 1 attitude_x_rad") << p.name;
+  const auto& p0 = r.states[0][6];
+  ASSERT_EQ(p0.name, "shot 1 p_rad_s");
+  ASSERT_TRUE(std::isfinite(p0.sigma) && p0.sigma > 0);
+  EXPECT_LT(std::abs(p0.value), 3.0 * p0.sigma) << p0.value << " +- " << p0.sigma;
   const auto truth_values = TruthValues(truth.aero, free);
   for (std::size_t i = 0; i + 1 < r.aero.size(); ++i) {
     const auto& a = r.aero[i];
@@ -374,6 +386,37 @@ TEST(RangeFitNoise, DISABLED_UnobservableRollDampingIsReportedUndetermined) {
     EXPECT_LT(std::abs(a.value - truth_values[i]), 3.0 * a.sigma)
         << a.name << ": pull " << (a.value - truth_values[i]) / a.sigma;
   }
+}
+
+// A term the data hardly see is named undetermined by its sigma (rule 3 of
+// docs/estimation.md: 1-sigma above half its magnitude): over a 20 m arc (about two
+// pitch cycles) the alpha^2 part of the pitch damping is not even known in sign
+// (sigma ~50 against 25-80 over five seeds), while the static moment is known well.
+TEST(RangeFitNoise, TermWhoseSigmaExceedsItsMagnitudeIsReportedUndetermined) {
+  const auto truth = testing::CapsuleModel();
+  testing::ShotSpec spec;
+  spec.range_m = 20.0;
+  std::mt19937 rng(4242);
+  const auto shot = testing::MakeShot("1", truth, spec, RangeNoise(), &rng);
+  const double inf = std::numeric_limits<double>::infinity();
+  const auto& cmq = truth.aero.c_m_q_plus_alpha_dot.coefficients;
+  const std::vector<FreeCoefficient> free = {
+      {CurveId::kCm0T, {1}, {truth.aero.c_m0_t.coefficients[1] * 1.1}, {-inf}, {inf}},
+      {CurveId::kCmqPlusAlphaDot, {0, 2}, {cmq[0] * 0.9, cmq[2] * 1.1}, {-inf, -inf}, {inf, inf}}};
+  const FitResult r = Fit({shot}, truth.aero, free, NoisyOptions(), "short arc");
+  ASSERT_TRUE(r.converged) << r.termination;
+  ASSERT_EQ(r.aero.size(), 3u);
+  for (const auto& a : r.aero)
+    std::printf("[short arc] %-26s %s\n", a.name.c_str(),
+                a.determined ? "determined" : a.why_undetermined.c_str());
+  EXPECT_TRUE(r.aero[0].determined) << r.aero[0].name;
+  const auto& c2 = r.aero[2];
+  ASSERT_EQ(c2.name, "C_m_q_plus_alpha_dot[2]");
+  EXPECT_FALSE(c2.determined);
+  EXPECT_TRUE(std::isnan(c2.sigma));
+  EXPECT_NE(c2.why_undetermined.find("exceeds half its magnitude"), std::string::npos)
+      << c2.why_undetermined;
+  EXPECT_NE(std::find(r.undetermined.begin(), r.undetermined.end(), c2.name), r.undetermined.end());
 }
 
 }  // namespace

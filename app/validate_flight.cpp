@@ -1,0 +1,218 @@
+#include "app/validate_flight.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <ctime>
+#include <filesystem>
+#include <sstream>
+
+#include "app/fit_summary.hpp"
+#include "app/json.hpp"
+#include "app/reconstruct_command.hpp"
+#include "app/simulate_command.hpp"
+#include "data/aero_database_io.hpp"
+#include "data/atomic_file.hpp"
+#include "data/flight_case.hpp"
+#include "data/input_error.hpp"
+#include "data/numbers.hpp"
+
+namespace aerofit::app {
+namespace {
+
+namespace fs = std::filesystem;
+using estimation::kFlightChannelNames;
+using estimation::kFlightChannels;
+
+constexpr double kRelative = 1e-9;  // reference lengths and areas, as for range cases
+constexpr double kCentreOfMass_m = 1e-9;
+
+const char* const kRule =
+    "a flight's channel is consistent when the RMS of residual/sigma over its samples is "
+    "at most tolerance_sigma; a flight is consistent when its reconstruction with the "
+    "database held converged and every fitted channel is consistent; the database is "
+    "consistent when every flight is";
+
+bool Close(double a, double b) {
+  return std::abs(a - b) <= kRelative * std::max(std::abs(a), std::abs(b));
+}
+
+// The database must be defined with the case's reference geometry, rate
+// non-dimensionalisation and centre of mass, or its numbers mean something else.
+void CheckDatabase(const data::AeroDatabaseFile& f, const std::string& path,
+                   const data::FlightCase& c) {
+  const auto& a = f.database;
+  const auto& b = c.model.aero;
+  auto fail = [&](const std::string& key, const std::string& what) {
+    throw data::InputError(path, 0, key, what + " differs from the case's (" + c.path + ")");
+  };
+  if (!Close(a.reference_length_m, b.reference_length_m))
+    fail("reference_length_m", "the reference length");
+  if (!Close(a.reference_area_m2, b.reference_area_m2))
+    fail("reference_area_m2", "the reference area");
+  if (a.rate_nondim != b.rate_nondim) fail("rate_nondim", "the rate non-dimensionalisation");
+  if (a.static_model != b.static_model) fail("static_model", "the static model");
+  if ((f.metadata.centre_of_mass_m - c.aero_metadata.centre_of_mass_m).cwiseAbs().maxCoeff() >
+      kCentreOfMass_m)
+    fail("centre_of_mass_m", "the centre of mass");
+}
+
+std::string NowUtc() {
+  const std::time_t now = std::time(nullptr);
+  std::tm tm{};
+  gmtime_r(&now, &tm);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return buf;
+}
+
+std::string Csv(double v) { return std::isfinite(v) ? data::FormatExact(v) : ""; }
+
+}  // namespace
+
+int ValidateFlightCase(const ValidateOptions& options, std::ostream& out, std::ostream& err) {
+  data::FlightCase c;
+  data::AeroDatabaseFile db;
+  ReconstructInputs in;
+  try {
+    c = data::ReadFlightCase(options.case_path);
+    if (!fs::exists(options.aero_path))
+      throw data::InputError(options.aero_path, 0, "--aero", "no such file");
+    db = data::ReadAeroDatabaseFile(options.aero_path);
+    CheckDatabase(db, options.aero_path, c);
+    in = MakeReconstructInputs(c, false, /*free_database=*/false);
+  } catch (const data::InputError& e) {
+    err << "aerofit: error: " << e.what() << "\n";
+    return kExitBadInput;
+  } catch (const std::exception& e) {
+    err << "aerofit: error: " << options.case_path << ": " << e.what() << "\n";
+    return kExitFailure;
+  }
+  dynamics::AeroDatabase<double> database = db.database;
+  if (c.tie_yaw_to_pitch) estimation::TieYawToPitch(&database);
+  const std::string time_utc = NowUtc();
+  estimation::ReconstructResult r;
+  try {
+    r = estimation::Reconstruct(in.flights, database, {}, in.options);
+  } catch (const std::exception& e) {
+    err << "aerofit: error: " << c.path << ": the state fit failed: " << e.what() << "\n";
+    return kExitFailure;
+  }
+
+  // The decision, flight by flight and channel by channel.
+  const double tol = options.tolerance_sigma;
+  struct Failure {
+    double rms;
+    std::string what;
+  };
+  std::vector<Failure> failed;
+  bool consistent = r.converged;
+  if (!r.converged)
+    failed.push_back({HUGE_VAL, "the reconstruction did not converge: " + r.termination});
+  Json flights = Json::Array();
+  for (std::size_t f = 0; f < r.flights.size(); ++f) {
+    Json fj = Json::Object();
+    fj.Set("id", Json::String(r.flights[f].id));
+    bool flight_ok = r.converged;
+    Json channels = Json::Object();
+    for (int ch = 0; ch < kFlightChannels; ++ch) {
+      const auto& st = r.statistics[f][ch];
+      if (st.count == 0) continue;
+      const bool ok = st.rms_normalised <= tol;
+      flight_ok = flight_ok && ok;
+      if (!ok)
+        failed.push_back(
+            {st.rms_normalised, r.flights[f].id + " " + kFlightChannelNames[ch] +
+                                    " (worst at t = " + data::FormatG(st.worst_t_s, 6) +
+                                    " s, line " + std::to_string(st.worst_line) + ")"});
+      Json s = Json::Object();
+      s.Set("count", Json::Integer(st.count));
+      s.Set("rms_normalized", Json::Number(st.rms_normalised));
+      s.Set("rms", Json::Number(st.rms));
+      s.Set("max_abs", Json::Number(st.max_abs));
+      s.Set("worst_t_s", Json::Number(st.worst_t_s));
+      s.Set("worst_line", Json::Integer(st.worst_line));
+      s.Set("consistent", Json::Bool(ok));
+      channels.Set(kFlightChannelNames[ch], s);
+    }
+    fj.Set("consistent", Json::Bool(flight_ok));
+    fj.Set("channels", channels);
+    flights.Push(fj);
+    consistent = consistent && flight_ok;
+  }
+  std::sort(failed.begin(), failed.end(),
+            [](const Failure& a, const Failure& b) { return a.rms > b.rms; });
+
+  Json top = Json::Object();
+  top.Set("format", Json::String("aerofit-validate-summary"));
+  top.Set("version", Json::Integer(1));
+  top.Set("case", Json::String(c.name));
+  top.Set("case_file", Json::String(c.path));
+  top.Set("kind", Json::String("flight"));
+  top.Set("database", Json::String(options.aero_path));
+  top.Set("time_utc", Json::String(time_utc));
+  top.Set("tolerance_sigma", Json::Number(tol));
+  top.Set("decision_rule", Json::String(kRule));
+  top.Set("consistent", Json::Bool(consistent));
+  top.Set("converged", Json::Bool(r.converged));
+  top.Set("termination", Json::String(r.termination));
+  top.Set("segments", Json::Integer(in.options.segments));
+  top.Set("reduced_chi_square", Json::Number(r.reduced_chi_square));
+  top.Set("flights", flights);
+  Json worst = Json::Array();
+  for (const auto& w : failed) {
+    Json wj = Json::Object();
+    wj.Set("what", Json::String(w.what));
+    wj.Set("rms_normalized", Json::Number(w.rms));
+    worst.Push(wj);
+  }
+  top.Set("inconsistent", worst);
+
+  std::ostringstream csv;
+  csv << "flight,line,t_s,channel,measured,simulated,residual,sigma,normalized_residual\n";
+  for (const auto& row : r.residuals)
+    csv << row.flight << "," << row.line << "," << Csv(row.t_s) << ","
+        << kFlightChannelNames[row.channel] << "," << Csv(row.measured) << "," << Csv(row.simulated)
+        << "," << Csv(row.residual) << "," << Csv(row.sigma) << "," << Csv(row.residual / row.sigma)
+        << "\n";
+
+  const fs::path dir = options.out_dir.empty() ? fs::path("out") / (c.name + "-validate")
+                                               : fs::path(options.out_dir);
+  try {
+    CreatedDirectories created(dir);
+    data::AtomicFileSet files;
+    files.Write((dir / "validate_residuals.csv").string(), csv.str());
+    files.Write((dir / "validate_summary.json").string(), top.Text() + "\n");
+    files.Commit();
+    created.Keep();
+  } catch (const std::exception& e) {
+    err << "aerofit: error: cannot write the output: " << e.what() << "\n";
+    return kExitFailure;
+  }
+
+  out << "aerofit validate: " << c.name << " against " << options.aero_path << ": "
+      << r.flights.size() << " flight(s), the states (and sensor biases) fitted with the "
+      << "database held; tolerance " << data::FormatG(tol, 4) << " sigma\n";
+  char line[160];
+  for (std::size_t f = 0; f < r.flights.size(); ++f) {
+    out << "  " << r.flights[f].id << ":  channel        count  RMS/sigma\n";
+    for (int ch = 0; ch < kFlightChannels; ++ch) {
+      const auto& st = r.statistics[f][ch];
+      if (st.count == 0) continue;
+      std::snprintf(line, sizeof line, "    %-14s %7d %9.3f%s\n", kFlightChannelNames[ch], st.count,
+                    st.rms_normalised, st.rms_normalised <= tol ? "" : "  *");
+      out << line;
+    }
+  }
+  if (consistent) {
+    out << "  consistent: every flight and channel within " << data::FormatG(tol, 4) << " sigma\n";
+  } else {
+    out << "  NOT consistent; worst:\n";
+    for (std::size_t k = 0; k < failed.size() && k < 5; ++k)
+      out << "    " << failed[k].what << ": RMS/sigma " << data::FormatG(failed[k].rms, 4) << "\n";
+  }
+  out << "  wrote " << (dir / "validate_summary.json").string() << "\n        "
+      << (dir / "validate_residuals.csv").string() << "\n";
+  return consistent ? kExitOk : kExitFailure;
+}
+
+}  // namespace aerofit::app

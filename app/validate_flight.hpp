@@ -1,0 +1,19 @@
+// `aerofit validate` for a flight case (`flights:`, docs/flight-case.md): every
+// flight is reconstructed with the database held (estimation::Reconstruct with no
+// free coefficient: the segment states, and the sensor biases where the case
+// estimates them), and its residuals are judged per flight and channel against the
+// stated sigmas, with the rule of range cases (docs/validate.md).
+#pragma once
+
+#include <ostream>
+
+#include "app/validate_command.hpp"
+
+namespace aerofit::app {
+
+/// Exit status: 0 consistent, 1 not (worst flights, channels and times listed) or
+/// output not written, 2 bad input. Writes OUT_DIR/validate_summary.json and
+/// validate_residuals.csv (the columns of reconstruct's residuals.csv).
+int ValidateFlightCase(const ValidateOptions& options, std::ostream& out, std::ostream& err);
+
+}  // namespace aerofit::app
