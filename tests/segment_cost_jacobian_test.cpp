@@ -1,0 +1,137 @@
+// The Jacobian of a reconstruction segment's residuals (estimation::SegmentCost:
+// autodiff through DOP853 for the state, aero terms and density scale; constant
+// columns for the sensor biases and the next segment's state) against central
+// differences of the same residuals, on a synthetic entry flight.
+#include <ceres/manifold.h>
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "estimation/segment_cost.hpp"
+#include "tests/flight_data.hpp"
+
+namespace aerofit {
+namespace {
+
+TEST(SegmentCostJacobian, EqualsCentralDifferences) {
+  const auto truth = testing::EntryCapsule();
+  std::mt19937 rng(4);
+  testing::FlightSpec spec;
+  spec.duration_s = 3.0;
+  spec.position_rate_hz = 2.0;
+  auto flight = testing::MakeFlight(truth, spec, &rng);
+  flight.model.scale_density = true;
+  const double inf = std::numeric_limits<double>::infinity();
+  std::vector<estimation::FreeCoefficient> free = {
+      {estimation::CurveId::kCAT, {5, 6}, {1.5, 1.6}, {-inf, -inf}, {inf, inf}},
+      {estimation::CurveId::kCmqPlusAlphaDot, {5, 6}, {-0.1, -0.15}, {-inf, -inf}, {inf, inf}}};
+  auto* m = new estimation::SegmentModel;
+  m->flight = &flight;
+  m->free = &free;
+  m->tie_yaw_to_pitch = true;
+  m->density_free = true;
+  m->integration.relative_tolerance = 1e-12;  // FD of an adaptive integration needs it
+  m->integration.absolute_tolerance = 1e-13;
+  m->integration.max_steps = 1000000;
+  m->jacobian_integration = m->integration;
+  m->t_start_s = 0.0;
+  m->t_end_s = 2.0;
+  m->with_end_state = true;
+  for (std::size_t s = 0; s < flight.samples.size(); ++s) {
+    if (flight.samples[s].t_s >= m->t_end_s) break;
+    bool any = false;
+    for (int c = 0; c < estimation::kFlightChannels; ++c)
+      if (flight.samples[s].present[c]) {
+        m->outputs.push_back({static_cast<int>(s), c});
+        any = true;
+      }
+    if (any) m->samples.push_back(static_cast<int>(s));
+  }
+  estimation::SegmentCost cost(m, true, true);
+
+  // Parameters: state (slightly off the truth), aero, density, gyro and accel
+  // biases, the next state (a guess near the flight at 2 s).
+  std::vector<std::vector<double>> p;
+  auto x0 = testing::EntryState();
+  x0[7] += 0.01;
+  p.push_back(std::vector<double>(x0.data(), x0.data() + 13));
+  p.push_back(free[0].initial);
+  p.push_back(free[1].initial);
+  p.push_back({1.05});
+  p.push_back({1e-4, -2e-4, 3e-4});
+  p.push_back({0.01, 0.02, -0.01});
+  std::vector<double> next = p[0];
+  next[0] += 800.0;
+  next[2] += 400.0;
+  p.push_back(next);
+  const int n_blocks = static_cast<int>(p.size());
+  ASSERT_EQ(static_cast<int>(cost.parameter_block_sizes().size()), n_blocks);
+  const int n = cost.num_residuals();
+  std::vector<const double*> ptr;
+  for (auto& b : p) ptr.push_back(b.data());
+  std::vector<double> r(n);
+  std::vector<std::vector<double>> j(n_blocks);
+  std::vector<double*> jp;
+  for (int b = 0; b < n_blocks; ++b) {
+    j[b].assign(n * p[b].size(), 0.0);
+    jp.push_back(j[b].data());
+  }
+  ASSERT_TRUE(cost.Evaluate(ptr.data(), r.data(), jp.data()));
+
+  // Central differences, h = 1e-5 max(|p|, 1) (positions: of max(|p|, 1 km), the
+  // scale of a flight). Each perturbed run takes its own adaptive step sequence,
+  // which moves a residual by far more than rtol alone suggests (measured: h = 1e-6
+  // gave differences of 0.8 on the pitch-damping column, h = 1e-5 none); 1e-5
+  // balances that noise against the h^2 truncation.
+  double plus_jac[12];
+  ceres::EigenQuaternionManifold().PlusJacobian(p[0].data() + 9, plus_jac);
+  std::vector<std::vector<double>> steps(n_blocks);
+  for (int b = 0; b < n_blocks; ++b) {
+    const int size = static_cast<int>(p[b].size());
+    std::vector<double> fd(n * size);
+    for (int k = 0; k < size; ++k) {
+      const double floor = (b == 0 && k < 3) ? 1e3 : 1.0;
+      const double keep = p[b][k], h = 1e-5 * std::max(std::abs(keep), floor);
+      steps[b].push_back(h);
+      std::vector<double> rp(n), rm(n);
+      p[b][k] = keep + h;
+      ASSERT_TRUE(cost.Evaluate(ptr.data(), rp.data(), nullptr));
+      p[b][k] = keep - h;
+      ASSERT_TRUE(cost.Evaluate(ptr.data(), rm.data(), nullptr));
+      p[b][k] = keep;
+      for (int i = 0; i < n; ++i) fd[i * size + k] = (rp[i] - rm[i]) / (2 * h);
+    }
+    // The first state's attitude: compare in its tangent space (the integration
+    // renormalises the Euler parameters, so the radial direction is not a
+    // meaningful derivative; see shot_residual_jacobian_test).
+    std::vector<double> ad = j[b];
+    if (b == 0)
+      for (auto* m2 : {&ad, &fd})
+        for (int i = 0; i < n; ++i) {
+          double t[3] = {0, 0, 0};
+          for (int c = 0; c < 3; ++c)
+            for (int q = 0; q < 4; ++q) t[c] += (*m2)[i * 13 + 9 + q] * plus_jac[q * 3 + c];
+          for (int c = 0; c < 3; ++c) (*m2)[i * 13 + 9 + c] = t[c];
+          (*m2)[i * 13 + 12] = 0.0;
+        }
+    for (int k = 0; k < size; ++k) {
+      double scale = 0;
+      for (int i = 0; i < n; ++i) scale = std::max(scale, std::abs(ad[i * size + k]));
+      if (b == 0 && k == 12) continue;
+      ASSERT_GT(scale, 0.0) << "block " << b << " column " << k << " has no effect";
+      // Allowed: the step-sequence noise, ~1e-9 (1 + |r|) in residual units over h,
+      // plus 1e-4 of the column's scale (the truncation of the stiffest rows, the
+      // continuity of the rates with sigma 1e-5, where the scale is 1e5).
+      for (int i = 0; i < n; ++i)
+        EXPECT_NEAR(ad[i * size + k], fd[i * size + k],
+                    1e-4 * scale + 1e-9 * (1 + std::abs(r[i])) / steps[b][k])
+            << "block " << b << " column " << k << " residual " << i << " channel "
+            << (i < static_cast<int>(cost.model().outputs.size())
+                    ? estimation::kFlightChannelNames[cost.model().outputs[i].second]
+                    : "continuity");
+    }
+  }
+}
+
+}  // namespace
+}  // namespace aerofit
