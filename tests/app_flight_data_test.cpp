@@ -295,8 +295,12 @@ TEST_F(AppFlightData, BiasAndNoiseAtTheirLevelsAndReproducible) {
 }
 
 // The shipped cases/capsule_descent/descent.csv is what its make_data.sh makes. Bytes
-// are compared only as numbers to 1e-9: another CPU may round the integration's
-// last bits differently (the noise itself is the same draws).
+// are compared only as numbers to 1e-6 (relative, or absolute below 1): another CPU,
+// optimisation level or the sanitizer build rounds the integration's last bits
+// differently, and over 60 s of pitching that grows to ~2e-9 (measured: the ASan
+// build, q at 40 s); 1e-6 is still far below the noise in every channel (0.02 deg/s
+// = 3.5e-4 rad/s, 0.01 m/s^2, 5 m), so the data are the same data (the noise
+// itself is the same draws).
 TEST_F(AppFlightData, CapsuleDescentDataIsWhatMakeDataMakes) {
   const fs::path dir = fs::path(AEROFIT_SOURCE_DIR) / "cases/capsule_descent";
   const fs::path made = dir_ / "made";
@@ -315,7 +319,7 @@ TEST_F(AppFlightData, CapsuleDescentDataIsWhatMakeDataMakes) {
     ASSERT_EQ(shipped.rows[i].present, again.rows[i].present);
     for (int c = 0; c < data::kFlightDataChannels; ++c)
       ASSERT_NEAR(shipped.rows[i].value[c], again.rows[i].value[c],
-                  1e-9 * std::max(1.0, std::fabs(shipped.rows[i].value[c])))
+                  1e-6 * std::max(1.0, std::fabs(shipped.rows[i].value[c])))
           << "line " << shipped.rows[i].line << " " << data::FlightChannelSiNames()[c];
   }
 }
