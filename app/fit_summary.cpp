@@ -135,8 +135,9 @@ std::string FitSummaryJson(const data::FitCase& c, const FitInputs& in,
   settings.Set("early_stage_max_iterations", Json::Integer(o.early_stage_max_iterations));
   settings.Set("early_stage_function_tolerance", Json::Number(o.early_stage_function_tolerance));
   settings.Set("early_stage_relative_tolerance", Json::Number(o.early_stage_relative_tolerance));
-  settings.Set("jacobian_relative_tolerance",
-               Json::Number(std::max(o.jacobian_relative_tolerance, o.integration.relative_tolerance)));
+  settings.Set(
+      "jacobian_relative_tolerance",
+      Json::Number(std::max(o.jacobian_relative_tolerance, o.integration.relative_tolerance)));
   settings.Set("outlier_threshold_sigma", Json::Number(o.outlier_threshold_sigma));
   top.Set("settings", std::move(settings));
 

@@ -1,7 +1,5 @@
 #include "app/validate_command.hpp"
 
-#include "app/validate_flight.hpp"
-
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -14,6 +12,7 @@
 #include "app/fit_summary.hpp"
 #include "app/json.hpp"
 #include "app/simulate_command.hpp"
+#include "app/validate_flight.hpp"
 #include "data/aero_database_io.hpp"
 #include "data/atomic_file.hpp"
 #include "data/fit_case.hpp"
@@ -530,7 +529,8 @@ CLI::App* AddValidateCommand(CLI::App& app, ValidateOptions* options) {
       "validate",
       "Check an aero database against a case's data: fit each shot's initial state with the "
       "database held, and judge the residuals against the stated sigmas");
-  cmd->add_option("case", options->case_path, "Range fit case (docs/fit-case.md) or flight case (docs/flight-case.md), YAML")
+  cmd->add_option("case", options->case_path,
+                  "Range fit case (docs/fit-case.md) or flight case (docs/flight-case.md), YAML")
       ->required()
       ->type_name("CASE.yaml");
   cmd->add_option("--aero", options->aero_path, "Aero database to check (docs/aero-database.md)")

@@ -4,8 +4,9 @@
 // free coefficient), the fitted state is flown through every station, and the
 // residuals are judged per shot and channel against the stated sigmas
 // (docs/validate.md). For a flight case (`flights:`) every flight is reconstructed
-// with the database held and judged the same way (app/validate_flight.hpp). Writes OUT_DIR/validate_summary.json and
-// OUT_DIR/validate_residuals.csv (the columns of the fit's residuals.csv).
+// with the database held and judged the same way (app/validate_flight.hpp). Writes
+// OUT_DIR/validate_summary.json and OUT_DIR/validate_residuals.csv (the columns of the fit's
+// residuals.csv).
 #pragma once
 
 #include <CLI/CLI.hpp>

@@ -12,7 +12,6 @@
 
 namespace aerofit::testing {
 
-
 struct Json {
   enum class Kind { kNull, kBool, kNumber, kString, kArray, kObject } kind = Kind::kNull;
   bool boolean = false;

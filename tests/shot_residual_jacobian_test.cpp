@@ -121,7 +121,7 @@ TEST(ShotResidualJacobian, SplitToleranceKeepsTightResidualsAndCloseJacobian) {
   const int n = exact->num_residuals();
   const int sizes[3] = {13, 1, 2};
   auto evaluate = [&](ceres::CostFunction* cost, std::vector<double>* r,
-                      std::vector<double> (*j)[3]) {
+                      std::vector<double>(*j)[3]) {
     r->assign(n, 0.0);
     double* jac[3];
     for (int b = 0; b < 3; ++b) {
