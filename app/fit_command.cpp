@@ -26,15 +26,6 @@ constexpr char kStatesFile[] = "fitted_states.yaml";
 constexpr char kSummaryFile[] = "fit_summary.json";
 constexpr char kResidualsFile[] = "residuals.csv";
 
-std::string NowUtc() {
-  const std::time_t now = std::time(nullptr);
-  std::tm tm{};
-  gmtime_r(&now, &tm);
-  char buf[32];
-  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
-  return buf;
-}
-
 // The database files a fit writes into `dir`: fitted.aero.yaml and its tables
 // (fitted.aero.KEY.csv, see data::WriteAeroDatabase).
 std::vector<fs::path> DatabaseFiles(const fs::path& dir) {

@@ -23,6 +23,9 @@ const char* ChannelNameWithUnit(int channel);
 /// `value_si` (m or rad) in the unit of ChannelNameWithUnit (m or deg).
 double InChannelUnit(int channel, double value_si);
 
+/// The current time, UTC, ISO 8601 ("2026-12-13T08:52:21Z"), as the summaries record it.
+std::string NowUtc();
+
 /// Facts about the run that FitResult does not hold.
 struct FitRunInfo {
   std::string fitted_database;  // file name written in OUT_DIR; empty when none

@@ -29,15 +29,6 @@ constexpr double kDeg = 180.0 / M_PI;
 static_assert(data::kFlightDataChannels == kFlightChannels,
               "data::FlightDataChannel and estimation::FlightChannel must match");
 
-std::string NowUtc() {
-  const std::time_t now = std::time(nullptr);
-  std::tm tm{};
-  gmtime_r(&now, &tm);
-  char buf[32];
-  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
-  return buf;
-}
-
 std::string Csv(double v) { return std::isfinite(v) ? data::FormatExact(v) : ""; }
 
 std::string TrajectoryCsv(const std::vector<estimation::TrajectoryPoint>& points) {

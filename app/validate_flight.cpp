@@ -56,15 +56,6 @@ void CheckDatabase(const data::AeroDatabaseFile& f, const std::string& path,
     fail("centre_of_mass_m", "the centre of mass");
 }
 
-std::string NowUtc() {
-  const std::time_t now = std::time(nullptr);
-  std::tm tm{};
-  gmtime_r(&now, &tm);
-  char buf[32];
-  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
-  return buf;
-}
-
 std::string Csv(double v) { return std::isfinite(v) ? data::FormatExact(v) : ""; }
 
 }  // namespace
