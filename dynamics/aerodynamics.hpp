@@ -22,8 +22,8 @@ struct FlowState {
 };
 
 template <typename T>
-FlowState<T> MakeFlowState(const Vec3<T>& v_body_m_s, const T& rho, const T& a,
-                           bool with_clock_angle = true) {
+AEROFIT_ALWAYS_INLINE FlowState<T> MakeFlowState(const Vec3<T>& v_body_m_s, const T& rho,
+                                                 const T& a, bool with_clock_angle = true) {
   FlowState<T> f;
   f.angles = ComputeWindAngles(v_body_m_s, with_clock_angle);
   f.density_kg_m3 = rho;
@@ -45,8 +45,8 @@ struct StaticCoefficients {
 /// Static coefficients. For the axisymmetric model: eqs (82)-(87) with the centre of
 /// mass at r_CM = (xi, eta, zeta) from the model origin O (eq 85 as corrected).
 template <typename T>
-StaticCoefficients<T> ComputeStaticCoefficients(const AeroDatabase<T>& db, const FlowState<T>& f,
-                                                const Eigen::Vector3d& r_cm_m) {
+AEROFIT_ALWAYS_INLINE StaticCoefficients<T> ComputeStaticCoefficients(
+    const AeroDatabase<T>& db, const FlowState<T>& f, const Eigen::Vector3d& r_cm_m) {
   StaticCoefficients<T> s;
   if (db.static_model == StaticModel::kBodyAxes) {
     s.c_a = db.c_a.Evaluate(f.point);
@@ -76,8 +76,8 @@ StaticCoefficients<T> ComputeStaticCoefficients(const AeroDatabase<T>& db, const
 
 /// Aerodynamic force in body axes, N. eqs (58)-(60)
 template <typename T>
-Vec3<T> AeroForceBody(const AeroDatabase<T>& db, const FlowState<T>& f,
-                      const StaticCoefficients<T>& s) {
+AEROFIT_ALWAYS_INLINE Vec3<T> AeroForceBody(const AeroDatabase<T>& db, const FlowState<T>& f,
+                                            const StaticCoefficients<T>& s) {
   const T qs = f.dynamic_pressure_pa * db.reference_area_m2;
   return Vec3<T>(-qs * s.c_a, qs * s.c_y, -qs * s.c_n_force);
 }
@@ -87,9 +87,10 @@ Vec3<T> AeroForceBody(const AeroDatabase<T>& db, const FlowState<T>& f,
 /// The rate terms q S l C (rate/k)(l/V) are written (rho V / 2) S l^2 C rate / k,
 /// which is the same number and stays finite as V -> 0.
 template <typename T>
-Vec3<T> AeroMomentBody(const AeroDatabase<T>& db, const FlowState<T>& f,
-                       const StaticCoefficients<T>& s, const Vec3<T>& omega_body_rad_s,
-                       const T& alpha_dot_rad_s, const T& beta_dot_rad_s) {
+AEROFIT_ALWAYS_INLINE Vec3<T> AeroMomentBody(const AeroDatabase<T>& db, const FlowState<T>& f,
+                                             const StaticCoefficients<T>& s,
+                                             const Vec3<T>& omega_body_rad_s,
+                                             const T& alpha_dot_rad_s, const T& beta_dot_rad_s) {
   const T& p = omega_body_rad_s[0];
   const T& q = omega_body_rad_s[1];
   const T& r = omega_body_rad_s[2];

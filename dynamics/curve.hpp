@@ -92,7 +92,7 @@ struct Curve {
   /// Value at the flow point. X is the scalar of the state (T itself, or double
   /// state with Jet-valued coefficients promoted by the caller).
   template <typename X>
-  T Evaluate(const CurvePoint<X>& p) const {
+  AEROFIT_ALWAYS_INLINE T Evaluate(const CurvePoint<X>& p) const {
     // The constant and polynomial paths are kept small so they inline into the
     // right-hand side; tables go through an out-of-line call.
     if (form == Form::kConstant) return coefficients[0];

@@ -55,27 +55,31 @@ bool EvaluateRhs(const VehicleModel<T>& model, const Eigen::Matrix<T, N, 1>& x,
                  AngleRateSource source = AngleRateSource::kExact,
                  const Eigen::Matrix<T, N, 1>* xdot_given = nullptr,
                  const T& alpha_dot_given = T(0), const T& beta_dot_given = T(0)) {
-  RhsWorkspace<T> ws_local;
-  RhsWorkspace<T>& ws = ws_out ? *ws_out : ws_local;
+  // Everything is computed in locals and copied into the workspace only when the
+  // caller asks for it: written through a reference, the intermediate vectors went
+  // to memory and came back by store-to-load forwarding on the critical path of
+  // every Runge-Kutta stage.
   const Vec3<T> v_body = x.template segment<3>(kVelocityIndex);
   const Vec3<T> omega = x.template segment<3>(kRateIndex);
   const T& p = omega[0];
   const T& q = omega[1];
   const T& r = omega[2];
 
-  ws.t_bp = BodyToPlanet<T, N>(x);
+  const Mat3<T> t_bp = BodyToPlanet<T, N>(x);
   const T altitude_m = -x[kPositionIndex + 2];  // h = -Z_P
   AtmosphereSample<T> air = model.atmosphere.Evaluate(altitude_m);
   if (model.scale_density) air.density_kg_m3 *= model.density_scale;
   // phi_alphaT itself is not needed here (only its cosine and sine): skipped for speed.
-  ws.flow = MakeFlowState(v_body, air.density_kg_m3, air.speed_of_sound_m_s, ws_out != nullptr);
-  ws.coefficients = ComputeStaticCoefficients(model.aero, ws.flow, model.r_cm_m);
+  const FlowState<T> flow =
+      MakeFlowState(v_body, air.density_kg_m3, air.speed_of_sound_m_s, ws_out != nullptr);
+  const StaticCoefficients<T> coefficients =
+      ComputeStaticCoefficients(model.aero, flow, model.r_cm_m);
 
   // Forces and translational dynamics. eqs (40)-(43), (6)-(8)
-  ws.force_aero_body_n = AeroForceBody(model.aero, ws.flow, ws.coefficients);
+  const Vec3<T> force_aero_body_n = AeroForceBody(model.aero, flow, coefficients);
   const double mass = model.body.properties.mass_kg;
-  ws.force_gravity_body_n = model.gravity.template ForceBody<T>(mass, ws.t_bp);
-  const Vec3<T> force = ws.force_aero_body_n + ws.force_gravity_body_n;
+  const Vec3<T> force_gravity_body_n = model.gravity.template ForceBody<T>(mass, t_bp);
+  const Vec3<T> force = force_aero_body_n + force_gravity_body_n;
   Vec3<T> dv;
   // Constants stay double (a double times a Jet is far cheaper than Jet times Jet).
   const double inv_mass = 1.0 / mass;
@@ -84,42 +88,52 @@ bool EvaluateRhs(const VehicleModel<T>& model, const Eigen::Matrix<T, N, 1>& x,
   dv[2] = -p * v_body[1] + q * v_body[0] + force[2] * inv_mass;  // eq (8)
 
   // alpha_dot, beta_dot. eqs (74)-(77)
-  T alpha_dot = alpha_dot_given, beta_dot = beta_dot_given;
   // alpha_T' and phi_alphaT' only when the caller keeps the workspace (output).
   const bool all_rates = ws_out != nullptr;
+  WindAngleRates<T> angle_rates;
   if (source == AngleRateSource::kExact) {
-    ws.angle_rates = ComputeWindAngleRates(ws.flow.angles, v_body, dv, all_rates);
+    angle_rates = ComputeWindAngleRates(flow.angles, v_body, dv, all_rates);
   } else if (source == AngleRateSource::kFromXdot) {
-    ws.angle_rates = ComputeWindAngleRates<T>(
-        ws.flow.angles, v_body, xdot_given->template segment<3>(kVelocityIndex), all_rates);
+    angle_rates = ComputeWindAngleRates<T>(
+        flow.angles, v_body, xdot_given->template segment<3>(kVelocityIndex), all_rates);
   } else {
-    ws.angle_rates = {alpha_dot_given, beta_dot_given, T(0), T(0)};
+    angle_rates = {alpha_dot_given, beta_dot_given, T(0), T(0)};
   }
-  alpha_dot = ws.angle_rates.alpha_dot_rad_s;
-  beta_dot = ws.angle_rates.beta_dot_rad_s;
 
   // Moments and rotational dynamics. eqs (44)-(47), (54)-(57), (61)-(63), (89)-(91)
-  ws.moment_aero_body_n_m =
-      AeroMomentBody(model.aero, ws.flow, ws.coefficients, omega, alpha_dot, beta_dot);
+  const Vec3<T> moment_aero_body_n_m =
+      AeroMomentBody(model.aero, flow, coefficients, omega, angle_rates.alpha_dot_rad_s,
+                     angle_rates.beta_dot_rad_s);
   Eigen::Matrix<T, 6, 1> quad;
   quad << p * p, q * q, r * r, p * q, p * r, q * r;
   const Vec3<T> domega = model.body.inertia_inverse *
-                         (ws.moment_aero_body_n_m - model.body.gyroscopic * quad);  // eq (89)
+                         (moment_aero_body_n_m - model.body.gyroscopic * quad);  // eq (89)
+
+  if (ws_out) {
+    ws_out->t_bp = t_bp;
+    ws_out->flow = flow;
+    ws_out->coefficients = coefficients;
+    ws_out->force_aero_body_n = force_aero_body_n;
+    ws_out->force_gravity_body_n = force_gravity_body_n;
+    ws_out->moment_aero_body_n_m = moment_aero_body_n_m;
+    ws_out->angle_rates = angle_rates;
+    ws_out->euler_singular = false;
+  }
 
   // Kinematics. eq (22) and eqs (24)-(27) or (19)-(21)
-  xdot->template segment<3>(kPositionIndex) = ws.t_bp * v_body;
+  xdot->template segment<3>(kPositionIndex) = t_bp * v_body;
   xdot->template segment<3>(kVelocityIndex) = dv;
   xdot->template segment<3>(kRateIndex) = domega;
   if constexpr (N == kQuaternionStateSize) {
     xdot->template segment<4>(kAttitudeIndex) =
         QuaternionRate<T>(x.template segment<4>(kAttitudeIndex), p, q, r);
-    ws.euler_singular = false;
   } else {
     const T& theta = x[kAttitudeIndex + 1];
     const T& phi = x[kAttitudeIndex + 2];
     const T cth = cos(theta);
-    ws.euler_singular = abs(ScalarPart(cth)) < kEulerSingularCosTheta;
-    if (ws.euler_singular) return false;
+    const bool singular = abs(ScalarPart(cth)) < kEulerSingularCosTheta;
+    if (ws_out) ws_out->euler_singular = singular;
+    if (singular) return false;
     const T sph = sin(phi), cph = cos(phi);
     const T qr = q * sph + r * cph;
     (*xdot)[kAttitudeIndex] = qr / cth;                       // eq (19)

@@ -9,6 +9,12 @@
 #include <cmath>
 #include <type_traits>
 
+/// For the small pieces of the right-hand side (wind angles, coefficients, forces,
+/// moments): inlined whatever the compiler's size heuristics say, so that their
+/// results stay in registers instead of going through memory on the critical path
+/// of each Runge-Kutta stage (measured in bench/rhs_bench and shot_bench).
+#define AEROFIT_ALWAYS_INLINE [[gnu::always_inline]] inline
+
 namespace aerofit::dynamics {
 
 using std::abs;

@@ -43,7 +43,8 @@ struct WindAngles {
 /// \param[in] with_clock_angle compute phi_alphaT itself (an atan2); the right-hand
 ///            side needs only its cosine and sine and skips it for speed.
 template <typename T>
-WindAngles<T> ComputeWindAngles(const Vec3<T>& v_body_m_s, bool with_clock_angle = true) {
+AEROFIT_ALWAYS_INLINE WindAngles<T> ComputeWindAngles(const Vec3<T>& v_body_m_s,
+                                                      bool with_clock_angle = true) {
   const T& u = v_body_m_s[0];
   const T& v = v_body_m_s[1];
   const T& w = v_body_m_s[2];
@@ -103,8 +104,10 @@ struct WindAngleRates {
 /// \param[in] with_total  also alpha_T' and phi_alphaT' (eqs 76-77); the
 ///            right-hand side needs only alpha' and beta' and skips them for speed.
 template <typename T>
-WindAngleRates<T> ComputeWindAngleRates(const WindAngles<T>& a, const Vec3<T>& v_body_m_s,
-                                        const Vec3<T>& dv_body_m_s2, bool with_total = true) {
+AEROFIT_ALWAYS_INLINE WindAngleRates<T> ComputeWindAngleRates(const WindAngles<T>& a,
+                                                              const Vec3<T>& v_body_m_s,
+                                                              const Vec3<T>& dv_body_m_s2,
+                                                              bool with_total = true) {
   const T& u = v_body_m_s[0];
   const T& v = v_body_m_s[1];
   const T& w = v_body_m_s[2];
