@@ -90,6 +90,20 @@ void BM_RhsDouble(benchmark::State& state, Variant variant) {
   }
 }
 
+// Latency: each evaluation's input is the state plus a small multiple of the last
+// output, as a Runge-Kutta stage's is, so evaluations cannot overlap. The
+// integrators run this way; the throughput figure above is a lower bound.
+void BM_RhsDoubleChain(benchmark::State& state, Variant variant) {
+  const VehicleModel<double> model = Model(variant);
+  const QuaternionState<double> x0 = State();
+  QuaternionState<double> xdot = QuaternionState<double>::Zero();
+  for (auto _ : state) {
+    const QuaternionState<double> x = x0 + 1e-12 * xdot;
+    dynamics::EvaluateRhs<double, 13>(model, x, &xdot);
+  }
+  benchmark::DoNotOptimize(xdot);
+}
+
 // N derivative directions: the 13 states, then N - 13 aero parameters.
 template <int N>
 void BM_RhsJet(benchmark::State& state, Variant variant) {
@@ -123,6 +137,8 @@ int main(int argc, char** argv) {
   for (const Named& v : variants) {
     const std::string tail = std::string("/") + v.name;
     benchmark::RegisterBenchmark(("Rhs/double" + tail).c_str(), aerofit::BM_RhsDouble, v.variant);
+    benchmark::RegisterBenchmark(("Rhs/double_chain" + tail).c_str(), aerofit::BM_RhsDoubleChain,
+                                 v.variant);
     benchmark::RegisterBenchmark(("Rhs/Jet13" + tail).c_str(), aerofit::BM_RhsJet<13>, v.variant);
     benchmark::RegisterBenchmark(("Rhs/Jet19" + tail).c_str(), aerofit::BM_RhsJet<19>, v.variant);
     benchmark::RegisterBenchmark(("Rhs/Jet26" + tail).c_str(), aerofit::BM_RhsJet<26>, v.variant);
