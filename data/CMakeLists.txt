@@ -11,6 +11,7 @@ add_library(aerofit_data
   case_initial_state.cpp
   case_run.cpp
   case_vehicle.cpp
+  csv_cells.cpp
   csv_table.cpp
   curve_io.cpp
   fit_case.cpp

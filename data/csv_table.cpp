@@ -5,45 +5,13 @@
 #include <limits>
 #include <sstream>
 
+#include "data/csv_cells.hpp"
 #include "data/input_error.hpp"
 #include "data/numbers.hpp"
 #include "data/text_file.hpp"
 
 namespace aerofit::data {
-namespace {
-
-std::string_view Trim(std::string_view s) {
-  while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
-  while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r'))
-    s.remove_suffix(1);
-  return s;
-}
-
-std::vector<std::string_view> SplitCells(std::string_view line) {
-  std::vector<std::string_view> cells;
-  std::size_t start = 0;
-  for (;;) {
-    const std::size_t comma = line.find(',', start);
-    cells.push_back(Trim(line.substr(start, comma - start)));
-    if (comma == std::string_view::npos) break;
-    start = comma + 1;
-  }
-  return cells;
-}
-
-bool Skippable(std::string_view line) {
-  const std::string_view t = Trim(line);
-  return t.empty() || t.front() == '#';
-}
-
-/// "nan", "inf", "-Infinity": text that is a number, but not a finite one.
-bool IsNonFiniteNumber(const std::string& cell) {
-  char* end = nullptr;
-  const double v = std::strtod(cell.c_str(), &end);
-  return end == cell.c_str() + cell.size() && !std::isfinite(v);
-}
-
-}  // namespace
+namespace {}  // namespace
 
 int CsvTable::Find(std::string_view name) const {
   for (std::size_t j = 0; j < columns.size(); ++j)
@@ -69,7 +37,7 @@ CsvTable ReadCsvTable(const std::string& path, const CsvOptions& options) {
   int line_number = 0;
   while (std::getline(lines, line)) {
     ++line_number;
-    if (Skippable(line)) continue;
+    if (SkippableLine(line)) continue;
     const std::vector<std::string_view> cells = SplitCells(line);
     if (table.header_line == 0) {
       table.header_line = line_number;

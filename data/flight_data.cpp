@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "data/atomic_file.hpp"
+#include "data/csv_cells.hpp"
 #include "data/input_error.hpp"
 #include "data/key_suggestion.hpp"
 #include "data/numbers.hpp"
@@ -71,42 +72,6 @@ std::vector<std::pair<std::string, double>> Units(Kind kind) {
 bool IsAngular(int channel) {
   const Kind k = Specs()[channel].kind;
   return k == Kind::kAngle || k == Kind::kRate;
-}
-
-std::string_view Trim(std::string_view s) {
-  while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
-  while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r'))
-    s.remove_suffix(1);
-  return s;
-}
-
-std::string_view Unquote(std::string_view s) {
-  if (s.size() >= 2 && s.front() == '"' && s.back() == '"') return s.substr(1, s.size() - 2);
-  return s;
-}
-
-std::vector<std::string_view> SplitCells(std::string_view line) {
-  std::vector<std::string_view> cells;
-  std::size_t start = 0;
-  for (;;) {
-    const std::size_t comma = line.find(',', start);
-    cells.push_back(Trim(line.substr(start, comma - start)));
-    if (comma == std::string_view::npos) break;
-    start = comma + 1;
-  }
-  return cells;
-}
-
-bool Skippable(std::string_view line) {
-  const std::string_view t = Trim(line);
-  return t.empty() || t.front() == '#';
-}
-
-/// "nan", "inf", "-Infinity": text that is a number, but not a finite one.
-bool IsNonFiniteNumber(const std::string& cell) {
-  char* end = nullptr;
-  const double v = std::strtod(cell.c_str(), &end);
-  return end == cell.c_str() + cell.size() && !std::isfinite(v);
 }
 
 std::string ColumnKeyAt(const std::vector<std::string>& columns, std::size_t j) {
@@ -185,7 +150,7 @@ Header ParseHeader(FlightData* f, const std::vector<std::string_view>& cells) {
   Header h;
   h.sigma.fill(-1);
   for (std::string_view raw : cells) {
-    const std::string_view c = Unquote(raw);
+    const std::string_view c = UnquoteCell(raw);
     const std::size_t j = f->columns.size();
     if (c.empty())
       throw InputError(f->path, f->header_line, "column " + std::to_string(j + 1),
@@ -434,7 +399,7 @@ FlightData ReadFlightData(const std::string& path) {
   int line_number = 0;
   while (std::getline(lines, line)) {
     ++line_number;
-    if (Skippable(line)) continue;
+    if (SkippableLine(line)) continue;
     const std::vector<std::string_view> cells = SplitCells(line);
     if (f.header_line == 0) {
       f.header_line = line_number;

@@ -9,6 +9,7 @@
 #include <string_view>
 
 #include "data/atomic_file.hpp"
+#include "data/csv_cells.hpp"
 #include "data/input_error.hpp"
 #include "data/key_suggestion.hpp"
 #include "data/numbers.hpp"
@@ -19,42 +20,6 @@ namespace {
 
 // Largest |station| accepted: a station number, not a distance in mm.
 constexpr double kMaxStation = 1e9;
-
-std::string_view Trim(std::string_view s) {
-  while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
-  while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r'))
-    s.remove_suffix(1);
-  return s;
-}
-
-std::string_view Unquote(std::string_view s) {
-  if (s.size() >= 2 && s.front() == '"' && s.back() == '"') return s.substr(1, s.size() - 2);
-  return s;
-}
-
-std::vector<std::string_view> SplitCells(std::string_view line) {
-  std::vector<std::string_view> cells;
-  std::size_t start = 0;
-  for (;;) {
-    const std::size_t comma = line.find(',', start);
-    cells.push_back(Trim(line.substr(start, comma - start)));
-    if (comma == std::string_view::npos) break;
-    start = comma + 1;
-  }
-  return cells;
-}
-
-bool Skippable(std::string_view line) {
-  const std::string_view t = Trim(line);
-  return t.empty() || t.front() == '#';
-}
-
-/// "nan", "inf", "-Infinity": text that is a number, but not a finite one.
-bool IsNonFiniteNumber(const std::string& cell) {
-  char* end = nullptr;
-  const double v = std::strtod(cell.c_str(), &end);
-  return end == cell.c_str() + cell.size() && !std::isfinite(v);
-}
 
 // What a column holds.
 enum class Role { kShot, kStation, kTime, kValue, kSigmaPosition, kSigmaAngle };
@@ -136,7 +101,7 @@ Header ParseHeader(RangeFile* f, const std::vector<std::string_view>& cells) {
   Header h;
   const std::vector<std::string> allowed = KnownColumnNames();
   for (std::string_view raw : cells) {
-    const std::string_view c = Unquote(raw);
+    const std::string_view c = UnquoteCell(raw);
     const std::size_t j = f->columns.size();
     const std::string where_empty = "column " + std::to_string(j + 1);
     if (c.empty()) throw InputError(f->path, f->header_line, where_empty, "empty column name");
@@ -193,7 +158,7 @@ RangeStation ParseRow(const RangeFile& f, const Header& h, int line,
       throw InputError(f.path, line, ColumnKeyAt(f.columns, j), message);
     };
     if (col.role == Role::kShot) {
-      s.shot = std::string(Unquote(text));
+      s.shot = std::string(UnquoteCell(text));
       if (s.shot.empty()) fail("empty cell: every row needs its shot id");
       if (!IsValidShotId(s.shot))
         fail("shot id '" + s.shot + "' is not a plain name (letters, digits, '_', '-', '.')");
@@ -351,7 +316,7 @@ RangeFile ReadRangeFile(const std::string& path, const std::string& default_shot
   int line_number = 0;
   while (std::getline(lines, line)) {
     ++line_number;
-    if (Skippable(line)) continue;
+    if (SkippableLine(line)) continue;
     const std::vector<std::string_view> cells = SplitCells(line);
     if (f.header_line == 0) {
       f.header_line = line_number;

@@ -1,0 +1,43 @@
+#include "data/csv_cells.hpp"
+
+#include <cmath>
+#include <cstdlib>
+
+namespace aerofit::data {
+
+std::string_view TrimCell(std::string_view s) {
+  while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
+  while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r'))
+    s.remove_suffix(1);
+  return s;
+}
+
+std::string_view UnquoteCell(std::string_view s) {
+  if (s.size() >= 2 && s.front() == '"' && s.back() == '"') return s.substr(1, s.size() - 2);
+  return s;
+}
+
+std::vector<std::string_view> SplitCells(std::string_view line) {
+  std::vector<std::string_view> cells;
+  std::size_t start = 0;
+  for (;;) {
+    const std::size_t comma = line.find(',', start);
+    cells.push_back(TrimCell(line.substr(start, comma - start)));
+    if (comma == std::string_view::npos) break;
+    start = comma + 1;
+  }
+  return cells;
+}
+
+bool SkippableLine(std::string_view line) {
+  const std::string_view t = TrimCell(line);
+  return t.empty() || t.front() == '#';
+}
+
+bool IsNonFiniteNumber(const std::string& cell) {
+  char* end = nullptr;
+  const double v = std::strtod(cell.c_str(), &end);
+  return end == cell.c_str() + cell.size() && !std::isfinite(v);
+}
+
+}  // namespace aerofit::data
