@@ -10,6 +10,7 @@
 #include <memory>
 
 #include "dynamics/simulate.hpp"
+#include "estimation/progress_printer.hpp"
 #include "estimation/segment_cost.hpp"
 #include "estimation/shot_residual.hpp"
 #include "estimation/smoothness_residual.hpp"
@@ -22,21 +23,6 @@ constexpr int kStateSize = dynamics::kQuaternionStateSize;
 /// As in the range fit: below this eigenvalue of the column-scaled J^T J, relative
 /// to its largest, a direction counts as not determined.
 constexpr double kNullRelativeEigenvalue = 1e-10;
-
-class Progress : public ceres::IterationCallback {
- public:
-  explicit Progress(std::string stage) : stage_(std::move(stage)) {}
-  ceres::CallbackReturnType operator()(const ceres::IterationSummary& s) override {
-    std::printf("  %-12s iter %3d  cost %12.6e  |gradient| %9.3e  |step| %9.3e  %7.2f s\n",
-                stage_.c_str(), s.iteration, s.cost, s.gradient_max_norm, s.step_norm,
-                s.cumulative_time_in_seconds);
-    std::fflush(stdout);
-    return ceres::SOLVER_CONTINUE;
-  }
-
- private:
-  std::string stage_;
-};
 
 /// Parameter blocks of one flight.
 struct FlightBlocks {
@@ -320,7 +306,7 @@ ReconstructResult Reconstruct(const std::vector<FlightMeasurements>& flights_in,
     so.parameter_tolerance = o.parameter_tolerance;
     so.num_threads = 1;
     so.logging_type = ceres::SILENT;
-    Progress printer(aero_free ? "all" : "states");
+    ProgressPrinter printer(aero_free ? "all" : "states");
     if (o.progress) so.callbacks.push_back(&printer);
     ceres::Solve(so, p.problem.get(), &summary);
     res.iterations += static_cast<int>(summary.iterations.size()) - 1;

@@ -12,6 +12,7 @@
 #include <memory>
 
 #include "estimation/initial_state.hpp"
+#include "estimation/progress_printer.hpp"
 #include "estimation/shot_residual.hpp"
 
 namespace aerofit::estimation {
@@ -151,21 +152,6 @@ TermMask MaskOf(const std::vector<FreeCoefficient>& free, bool value) {
   for (const auto& f : free) m.emplace_back(f.terms.size(), value);
   return m;
 }
-
-class ProgressPrinter : public ceres::IterationCallback {
- public:
-  explicit ProgressPrinter(std::string stage) : stage_(std::move(stage)) {}
-  ceres::CallbackReturnType operator()(const ceres::IterationSummary& s) override {
-    std::printf("  %-14s iter %3d  cost %12.6e  |gradient| %9.3e  |step| %9.3e  %7.3f s\n",
-                stage_.c_str(), s.iteration, s.cost, s.gradient_max_norm, s.step_norm,
-                s.cumulative_time_in_seconds);
-    std::fflush(stdout);
-    return ceres::SOLVER_CONTINUE;
-  }
-
- private:
-  std::string stage_;
-};
 
 RobustLoss MakeLoss(const FitOptions& o) {
   RobustLoss l;
