@@ -9,6 +9,7 @@
 #include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 #include "dynamics/runge_kutta.hpp"
 
@@ -178,33 +179,14 @@ class Dop853 {
         last = true;
       }
       if ((h < s_.min_step_s && !last) || h <= 0.0) return IntegrationStatus::kStepTooSmall;
-      const double th = h;  // a double step: double x Jet is cheap
-      for (int s = 1; s < 12; ++s) {
-        Vec acc = kA[s][0] * k_[0];
-        for (int j = 1; j < s; ++j)
-          if (kA[s][j] != 0.0) acc += kA[s][j] * k_[j];
-        if (!Eval(t_ + kC[s] * h, Vec(y_ + th * acc), &k_[s])) return IntegrationStatus::kRhsFailed;
-      }
-      Vec incr = kA[12][0] * k_[0];
-      for (int j = 5; j < 12; ++j) incr += kA[12][j] * k_[j];  // b_1..b_4 are zero but b_0
-      const Vec y_new = y_ + th * incr;
+      if (!Stages(h)) return IntegrationStatus::kRhsFailed;
+      Vec y_new;
+      StageInput<12>(k_, y_, h, &y_new);  // row 12 of a: the 8th-order weights
       if (!Eval(t_ + h, y_new, &k_[12])) return IntegrationStatus::kRhsFailed;
 
       // Error norm as in Hairer's dop853: |h| err5^2 / sqrt(n (err5^2 + 0.01 err3^2)).
       double err5 = 0.0, err3 = 0.0;
-      for (int i = 0; i < N; ++i) {
-        double e5 = 0.0, e3 = 0.0;
-        for (int j = 0; j < 12; ++j) {
-          const double kij = ScalarPart(k_[j][i]);
-          e5 += kE5[j] * kij;
-          e3 += (kA[12][j] - kBhat3[j]) * kij;
-        }
-        const double sc = s_.absolute_tolerance +
-                          s_.relative_tolerance *
-                              std::max(std::abs(ScalarPart(y_[i])), std::abs(ScalarPart(y_new[i])));
-        err5 += (e5 / sc) * (e5 / sc);
-        err3 += (e3 / sc) * (e3 / sc);
-      }
+      ErrorSums(y_new, &err5, &err3);
       double err = 0.0;
       if (err5 > 0.0 || err3 > 0.0) err = h * err5 / std::sqrt(N * (err5 + 0.01 * err3));
       if (!std::isfinite(err)) {
@@ -219,13 +201,13 @@ class Dop853 {
         t_ = last ? t_limit : t_ + h;
         y_ = y_new;
         k_[0] = k_[12];
-        const double fac = err > 0 ? 0.9 * std::pow(err, -1.0 / 8.0) : 6.0;
+        const double fac = err > 0 ? 0.9 * InverseEighthRoot(err) : 6.0;
         const double grown = h * std::min(6.0, std::max(0.333, fac));
         if (!last || grown > h_) h_ = grown;
         ++accepted_;
         return IntegrationStatus::kOk;
       }
-      h_ = h * std::max(0.2, 0.9 * std::pow(err, -1.0 / 8.0));
+      h_ = h * std::max(0.2, 0.9 * InverseEighthRoot(err));
       ++rejected_;
     }
   }
@@ -249,6 +231,56 @@ class Dop853 {
   bool dense_failed() const { return dense_failed_; }
 
  private:
+  // y0 + h sum_{j<S} a[S][j] k[j]. Unrolled at compile time, so the zeros of the
+  // tableau cost nothing and each sum stays in registers; the last stage, the one
+  // just evaluated, is added last, so the next evaluation waits on one multiply-add
+  // per component and not on the whole sum (the stages are a dependent chain).
+  template <int S>
+  static void StageInput(const Vec* k, const Vec& y0, double h, Vec* out) {
+    [&]<int... J>(std::integer_sequence<int, J...>) {
+      for (int i = 0; i < N; ++i) {
+        T acc = T(0);
+        ((dop853::kA[S][J] != 0.0 ? (void)(acc += dop853::kA[S][J] * k[J][i]) : (void)0), ...);
+        (*out)[i] = y0[i] + h * acc;
+      }
+    }
+    (std::make_integer_sequence<int, S>{});
+  }
+
+  // Stages 1-11 of a step of size h from (t_, y_), k_[0] = f(t_, y_) given.
+  bool Stages(double h) {
+    return [&]<int... S>(std::integer_sequence<int, S...>) {
+      Vec ys;
+      return (
+          (StageInput<S + 1>(k_, y_, h, &ys), Eval(t_ + dop853::kC[S + 1] * h, ys, &k_[S + 1])) &&
+          ...);
+    }
+    (std::make_integer_sequence<int, 11>{});
+  }
+
+  // The sums of squares of the scaled 5th- and 3rd-order error estimates.
+  void ErrorSums(const Vec& y_new, double* err5, double* err3) const {
+    using namespace dop853;
+    for (int i = 0; i < N; ++i) {
+      double e5 = 0.0, e3 = 0.0;
+      [&]<int... J>(std::integer_sequence<int, J...>) {
+        ((e5 += kE5[J] * ScalarPart(k_[J][i]),
+          e3 += (kA[12][J] - kBhat3[J]) * ScalarPart(k_[J][i])),
+         ...);
+      }
+      (std::make_integer_sequence<int, 12>{});
+      const double sc =
+          s_.absolute_tolerance + s_.relative_tolerance * std::max(std::abs(ScalarPart(y_[i])),
+                                                                   std::abs(ScalarPart(y_new[i])));
+      *err5 += (e5 / sc) * (e5 / sc);
+      *err3 += (e3 / sc) * (e3 / sc);
+    }
+  }
+
+  // err^(-1/8) by three square roots (shorter latency than pow; the next step's
+  // size, and with it every stage of the next step, waits on this).
+  static double InverseEighthRoot(double err) { return 1.0 / std::sqrt(std::sqrt(std::sqrt(err))); }
+
   void PrepareDense(double h, const Vec& y_new) {
     dense_.t0_s = t_;
     dense_.h_s = h;
@@ -279,12 +311,13 @@ class Dop853 {
     const double h = dense_.h_s, t0 = dense_.t0_s;
     const double th = h;  // a double step: double x Jet is cheap
     Vec* k = k_step_;
-    for (int s = 13; s < 16; ++s) {
-      Vec acc = kA[s][0] * k[0];
-      for (int j = 1; j < s; ++j)
-        if (kA[s][j] != 0.0) acc += kA[s][j] * k[j];
-      if (!Eval(t0 + kC[s] * h, Vec(dense_.y0 + th * acc), &k[s])) return false;
-    }
+    Vec ys;
+    StageInput<13>(k, dense_.y0, h, &ys);
+    if (!Eval(t0 + kC[13] * h, ys, &k[13])) return false;
+    StageInput<14>(k, dense_.y0, h, &ys);
+    if (!Eval(t0 + kC[14] * h, ys, &k[14])) return false;
+    StageInput<15>(k, dense_.y0, h, &ys);
+    if (!Eval(t0 + kC[15] * h, ys, &k[15])) return false;
     const Vec dy = y_new_ - dense_.y0;
     dense_.f[0] = dy;
     dense_.f[1] = th * k[0] - dy;
