@@ -10,6 +10,7 @@ add_executable(aerofit
   reconstruct_command.cpp
   replay_command.cpp
   report_command.cpp
+  report_curves.cpp
   simulate_command.cpp
   simulate_summary.cpp
   validate_command.cpp

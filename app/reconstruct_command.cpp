@@ -8,11 +8,13 @@
 
 #include "app/fit_summary.hpp"
 #include "app/json.hpp"
+#include "app/report_command.hpp"
 #include "app/simulate_command.hpp"
 #include "data/aero_database_io.hpp"
 #include "data/atomic_file.hpp"
 #include "data/input_error.hpp"
 #include "data/numbers.hpp"
+#include "estimation/free_coefficients.hpp"
 
 namespace aerofit::app {
 namespace {
@@ -31,11 +33,29 @@ static_assert(data::kFlightDataChannels == kFlightChannels,
 
 std::string Csv(double v) { return std::isfinite(v) ? data::FormatExact(v) : ""; }
 
-std::string TrajectoryCsv(const std::vector<estimation::TrajectoryPoint>& points) {
+// The 1-sigma of the dynamic pressure q = k rho(h) V^2 / 2 from those of the speed,
+// the altitude and the density scale k, taken as independent (the reconstruction
+// gives their variances, not their covariances): (sigma_q / q)^2 = (2 sigma_V / V)^2
+// + (d ln rho/dh sigma_h)^2 + (sigma_k / k)^2.
+double DynamicPressureSigma(const estimation::TrajectoryPoint& p,
+                            const dynamics::Atmosphere& atmosphere, double k, double k_sigma) {
+  constexpr double kStep_m = 1.0;  // central difference of ln rho
+  const double h = p.altitude_m;
+  const double dlnrho_dh = (std::log(atmosphere.Evaluate(h + kStep_m).density_kg_m3) -
+                            std::log(atmosphere.Evaluate(h - kStep_m).density_kg_m3)) /
+                           (2 * kStep_m);
+  const double v = p.x.segment<3>(3).norm();
+  const double rel_v = 2 * p.speed_sigma_m_s / v, rel_h = dlnrho_dh * p.altitude_sigma_m;
+  const double rel_k = k_sigma / k;
+  return p.dynamic_pressure_pa * std::sqrt(rel_v * rel_v + rel_h * rel_h + rel_k * rel_k);
+}
+
+std::string TrajectoryCsv(const std::vector<estimation::TrajectoryPoint>& points,
+                          const dynamics::Atmosphere& atmosphere, double k, double k_sigma) {
   std::ostringstream s;
   s << "t_s,x_m,y_m,z_m,u_m_s,v_m_s,w_m_s,p_rad_s,q_rad_s,r_rad_s,e1,e2,e3,e4,"
        "psi_deg,theta_deg,phi_deg,h_m,h_sigma_m,speed_m_s,speed_sigma_m_s,mach,mach_sigma,"
-       "q_inf_pa,alpha_t_deg,alpha_t_sigma_deg\n";
+       "q_inf_pa,q_inf_sigma_pa,alpha_t_deg,alpha_t_sigma_deg\n";
   for (const auto& p : points) {
     s << Csv(p.t_s);
     for (int i = 0; i < 13; ++i) s << "," << Csv(p.x[i]);
@@ -44,6 +64,7 @@ std::string TrajectoryCsv(const std::vector<estimation::TrajectoryPoint>& points
       << Csv(e.phi_rad * kDeg) << "," << Csv(p.altitude_m) << "," << Csv(p.altitude_sigma_m) << ","
       << Csv(p.x.segment<3>(3).norm()) << "," << Csv(p.speed_sigma_m_s) << "," << Csv(p.mach) << ","
       << Csv(p.mach_sigma) << "," << Csv(p.dynamic_pressure_pa) << ","
+      << Csv(DynamicPressureSigma(p, atmosphere, k, k_sigma)) << ","
       << Csv(p.alpha_total_rad * kDeg) << "," << Csv(p.alpha_total_sigma_rad * kDeg) << "\n";
   }
   return s.str();
@@ -59,9 +80,16 @@ std::string ResidualCsv(const std::vector<estimation::FlightResidualRow>& rows) 
   return s.str();
 }
 
-Json Parameter(const estimation::ParameterEstimate& e, double initial, bool held) {
+Json Parameter(const estimation::ParameterEstimate& e, const estimation::FreeCoefficient& f,
+               std::size_t k, const dynamics::AeroDatabase<double>& db, bool held) {
+  const dynamics::Curve<double>& curve = estimation::CurveOf(db, f.curve);
+  const double initial = f.initial[k];
   Json j = Json::Object();
   j.Set("name", Json::String(e.name));
+  j.Set("coefficient", Json::String(estimation::CurveKey(f.curve)));
+  j.Set("term", Json::Integer(static_cast<int>(f.terms[k])));
+  j.Set("argument", Json::String(CurveArgumentName(curve.argument)));
+  j.Set("form", Json::String(CurveFormName(curve.form)));
   j.Set("initial", Json::Number(initial));
   j.Set("value", Json::Number(e.value));
   j.Set("sigma", e.determined ? Json::Number(e.sigma) : Json::Null());
@@ -88,9 +116,15 @@ std::string SummaryJson(const data::FlightCase& c, const ReconstructInputs& in,
   Json ref = Json::Object();
   ref.Set("length_m", Json::Number(db.reference_length_m));
   ref.Set("area_m2", Json::Number(db.reference_area_m2));
+  ref.Set("roll_length_m", Json::Number(db.roll_length_m));
+  ref.Set("pitch_length_m", Json::Number(db.pitch_length_m));
+  ref.Set("yaw_length_m", Json::Number(db.yaw_length_m));
   ref.Set(
       "rate_nondim",
       Json::String(db.rate_nondim == dynamics::RateNondim::kHalfLengthOverSpeed ? "D/2V" : "D/V"));
+  ref.Set("static_model",
+          Json::String(db.static_model == dynamics::StaticModel::kAxisymmetric ? "axisymmetric"
+                                                                               : "body_axes"));
   Json cm = Json::Object();
   cm.Set("xi_m", Json::Number(c.aero_metadata.centre_of_mass_m[0]));
   cm.Set("eta_m", Json::Number(c.aero_metadata.centre_of_mass_m[1]));
@@ -119,7 +153,7 @@ std::string SummaryJson(const data::FlightCase& c, const ReconstructInputs& in,
       const auto& e = r.aero[p];
       const bool held = std::find(r.held_by_regularisation.begin(), r.held_by_regularisation.end(),
                                   e.name) != r.held_by_regularisation.end();
-      params.Push(Parameter(e, f.initial[k], held));
+      params.Push(Parameter(e, f, k, c.model.aero, held));
     }
   j.Set("parameters", params);
   Json corr = Json::Object();
@@ -343,10 +377,12 @@ CLI::App* AddReconstructCommand(CLI::App& app, ReconstructCommandOptions* option
                   "Output folder (default: ./out/<case name>-reconstruct/)")
       ->type_name("OUT_DIR");
   cmd->add_flag("-q,--quiet", options->quiet, "No progress lines and no report on stdout");
+  cmd->add_flag("--report", options->report,
+                "Then write OUT_DIR/report.html and its figures (as aerofit report OUT_DIR)");
   cmd->footer(
       "Writes OUT_DIR/reconstructed.aero.yaml (only if converged), trajectory_<flight>.csv,\n"
       "residuals.csv and reconstruct_summary.json. Exit status: 0 converged, 1 not\n"
-      "converged (no database written) or output not written, 2 bad input.");
+      "converged (no database written) or output or report not written, 2 bad input.");
   return cmd;
 }
 
@@ -384,7 +420,9 @@ int RunReconstruct(const ReconstructCommandOptions& options, std::ostream& out, 
     files.Write((dir / kResidualsFile).string(), ResidualCsv(r.residuals));
     for (std::size_t f = 0; f < r.trajectories.size(); ++f)
       files.Write((dir / ("trajectory_" + r.flights[f].id + ".csv")).string(),
-                  TrajectoryCsv(r.trajectories[f]));
+                  TrajectoryCsv(r.trajectories[f], in.flights[f].model.atmosphere,
+                                r.flights[f].density_scale,
+                                in.options.density_scale ? r.flights[f].density_scale_sigma : 0.0));
     files.Write((dir / kSummaryFile).string(), SummaryJson(c, in, r, time_utc));
     std::error_code ec;
     if (r.converged) {
@@ -412,13 +450,16 @@ int RunReconstruct(const ReconstructCommandOptions& options, std::ostream& out, 
         << (dir / "trajectory_<flight>.csv").string() << "\n";
     if (r.converged) out << "        " << (dir / kDatabaseFile).string() << "\n";
   }
+  // The report of a reconstruction that did not converge still shows its residuals.
+  const int report_status =
+      options.report ? RunReport({dir.string(), options.quiet}, out, err) : kExitOk;
   if (!r.converged) {
     err << "aerofit: error: " << c.path << ": the reconstruction did not converge after "
         << r.iterations << " iterations: " << r.termination << "; no database written ("
         << (dir / kSummaryFile).string() << " says \"converged\": false)\n";
     return kExitFailure;
   }
-  return kExitOk;
+  return report_status == kExitOk ? kExitOk : kExitFailure;
 }
 
 }  // namespace aerofit::app

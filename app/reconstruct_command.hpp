@@ -2,7 +2,8 @@
 // (docs/flight-case.md), reconstruct each flight by multiple shooting
 // (estimation::Reconstruct, docs/reconstruct.md) and write OUT_DIR/
 // reconstructed.aero.yaml (only when converged), trajectory_<flight>.csv,
-// residuals.csv and reconstruct_summary.json; a readable report on stdout.
+// residuals.csv and reconstruct_summary.json; a readable report on stdout, and with
+// --report OUT_DIR/report.html (docs/report.md).
 #pragma once
 
 #include <CLI/CLI.hpp>
@@ -18,13 +19,15 @@ struct ReconstructCommandOptions {
   std::string case_path;
   std::string out_dir;  // empty: ./out/<case name>-reconstruct/
   bool quiet = false;   // no progress lines and no report on stdout
+  bool report = false;  // then write OUT_DIR/report.html (app/report_command.hpp)
 };
 
 CLI::App* AddReconstructCommand(CLI::App& app, ReconstructCommandOptions* options);
 
 /// Exit status: 0 converged and written; 1 not converged (summary and residuals
 /// written, marked "converged": false, no database) or an output not written; 2 bad
-/// input (one line naming file, line and key or column; nothing written).
+/// input (one line naming file, line and key or column; nothing written). With
+/// `report`, also 1 when the report could not be written.
 int RunReconstruct(const ReconstructCommandOptions& options, std::ostream& out, std::ostream& err);
 
 /// The estimator's inputs from a flight case: the flights (fitted channels only,

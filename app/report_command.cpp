@@ -3,6 +3,7 @@
 #include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
+#include <yaml-cpp/yaml.h>
 
 #include <algorithm>
 #include <cerrno>
@@ -11,18 +12,17 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
-#include <limits>
+#include <map>
 #include <sstream>
 #include <stdexcept>
 #include <system_error>
 #include <vector>
 
+#include "app/report_curves.hpp"
 #include "app/simulate_command.hpp"
 #include "data/aero_database_io.hpp"
 #include "data/atomic_file.hpp"
-#include "data/csv_table.hpp"
 #include "data/input_error.hpp"
-#include "data/numbers.hpp"
 #include "estimation/free_coefficients.hpp"
 
 extern char** environ;
@@ -43,178 +43,78 @@ constexpr char kScriptInSource[] = "/app/report/aerofit_report.py";
 constexpr char kSummaryFile[] = "fit_summary.json";
 constexpr char kReplayResidualsFile[] = "replay_residuals.csv";
 constexpr char kDatabaseFile[] = "fitted.aero.yaml";
+constexpr char kReconstructSummaryFile[] = "reconstruct_summary.json";
+constexpr char kReconstructDatabaseFile[] = "reconstructed.aero.yaml";
+constexpr char kValidateSummaryFile[] = "validate_summary.json";
 constexpr char kCurvesFile[] = "curves.json";
-// Points of each coefficient curve, over the argument range the data covered and a
-// quarter of its width beyond each end (drawn as extrapolation).
-constexpr int kCurvePoints = 241;
-constexpr double kExtrapolationFraction = 0.25;
-constexpr double kDegPerRad = 1.0 / data::kRadPerDeg;
 
-std::string Number(double v) { return std::isfinite(v) ? data::FormatExact(v) : "null"; }
-
-std::string Numbers(const std::vector<double>& v) {
-  std::string s = "[";
-  for (std::size_t k = 0; k < v.size(); ++k) s += (k ? ", " : "") + Number(v[k]);
-  return s + "]";
-}
-
-std::string Quoted(const std::string& s) {
-  std::string q = "\"";
-  for (const char c : s) {
-    if (c == '"' || c == '\\') q += '\\';
-    q += c;
-  }
-  return q + "\"";
-}
-
-// The range of each curve argument over the fitted trajectories (deg, Mach).
-struct Range {
-  double lo = std::numeric_limits<double>::infinity();
-  double hi = -std::numeric_limits<double>::infinity();
-  double sum = 0.0;
-  long count = 0;
-  void Add(double v) {
-    if (!std::isfinite(v)) return;
-    lo = std::min(lo, v);
-    hi = std::max(hi, v);
-    sum += v;
-    ++count;
-  }
-  bool Empty() const { return count == 0; }
-};
-
-struct DataRanges {
-  Range alpha_deg, beta_deg, alpha_t_deg, mach;
-  const Range& Of(dynamics::CurveArgument a) const {
-    switch (a) {
-      case dynamics::CurveArgument::kAlpha:
-        return alpha_deg;
-      case dynamics::CurveArgument::kBeta:
-        return beta_deg;
-      case dynamics::CurveArgument::kMach:
-        return mach;
-      case dynamics::CurveArgument::kAlphaTotal:
-      case dynamics::CurveArgument::kNone:  // a constant is drawn against alpha_t
-        break;
-    }
-    return alpha_t_deg;
-  }
-};
-
-// The fitted trajectory files (fit_trajectory_<shot>.csv) of the run.
-DataRanges ReadDataRanges(const fs::path& dir) {
-  DataRanges r;
-  std::vector<fs::path> files;
+// The run's trajectory files that start with `prefix` (fit_trajectory_, trajectory_).
+std::vector<std::string> TrajectoryFiles(const fs::path& dir, const std::string& prefix) {
+  std::vector<std::string> files;
   for (const auto& e : fs::directory_iterator(dir)) {
     const std::string name = e.path().filename().string();
-    if (name.rfind("fit_trajectory_", 0) == 0 && e.path().extension() == ".csv")
-      files.push_back(e.path());
+    if (name.rfind(prefix, 0) == 0 && e.path().extension() == ".csv")
+      files.push_back(e.path().string());
   }
   std::sort(files.begin(), files.end());
-  data::CsvOptions options;
-  options.allow_empty_cells = true;  // the station column between stations
-  for (const fs::path& f : files) {
-    const data::CsvTable t = data::ReadCsvTable(f.string(), options);
-    const char* names[] = {"alpha_deg", "beta_deg", "alpha_t_deg", "mach"};
-    Range* ranges[] = {&r.alpha_deg, &r.beta_deg, &r.alpha_t_deg, &r.mach};
-    for (int k = 0; k < 4; ++k) {
-      const int c = t.Find(names[k]);
-      if (c < 0)
-        throw data::InputError(
-            f.string(), t.header_line, "",
-            std::string("no column ") + names[k] + " (not a trajectory file of aerofit fit)");
-      for (const auto& row : t.rows) ranges[k]->Add(row.cells[c]);
-    }
-  }
-  return r;
+  return files;
 }
 
-// The curves of the database's static model and the dynamic ones.
-std::vector<CurveId> CurvesOf(const dynamics::AeroDatabase<double>& db) {
-  std::vector<CurveId> ids;
-  if (db.static_model == dynamics::StaticModel::kAxisymmetric)
-    ids = {CurveId::kCAT, CurveId::kCNT, CurveId::kCl0T, CurveId::kCm0T};
-  else
-    ids = {CurveId::kCA, CurveId::kCY, CurveId::kCN, CurveId::kCl, CurveId::kCm, CurveId::kCn};
-  for (CurveId id : {CurveId::kClp, CurveId::kCmqPlusAlphaDot, CurveId::kCnrMinusBetaDot,
-                     CurveId::kCmq, CurveId::kCnr})
-    ids.push_back(id);
-  return ids;
+// For each (Mach, angle) table with free terms in reconstruct_summary.json
+// (parameters[].name "KEY[k]"), the angle node most of its free terms share: the
+// report draws it against Mach there. A summary that cannot be read gives none
+// (the script then names what is wrong with it).
+std::map<std::string, double> FreeTableAngles(const fs::path& summary,
+                                              const dynamics::AeroDatabase<double>& db) {
+  std::map<std::string, std::map<double, int>> votes;
+  try {
+    const YAML::Node root = YAML::LoadFile(summary.string());  // JSON is YAML
+    for (const YAML::Node& p : root["parameters"]) {
+      const std::string name = p["name"].as<std::string>();
+      const std::size_t open = name.find('[');
+      if (open == std::string::npos) continue;
+      const std::string key = name.substr(0, open);
+      const std::size_t term = std::stoul(name.substr(open + 1));
+      CurveId id;
+      if (!estimation::CurveIdFromKey(key, &id)) continue;
+      const dynamics::Curve<double>& curve = estimation::CurveOf(db, id);
+      if (curve.form != Form::kTableMach || term >= curve.values.size()) continue;
+      ++votes[key][curve.nodes[term % curve.nodes.size()]];
+    }
+  } catch (const std::exception&) {
+    return {};
+  }
+  std::map<std::string, double> angles;
+  for (const auto& [key, count] : votes)
+    angles[key] = std::max_element(count.begin(), count.end(), [](const auto& a, const auto& b) {
+                    return a.second < b.second;
+                  })->first;
+  return angles;
 }
 
-// One curve as JSON: its value and its derivative with respect to each of its terms
-// (the curve is linear in its polynomial coefficients and table values alike).
-std::string CurveJson(CurveId id, const dynamics::Curve<double>& curve, const DataRanges& ranges) {
-  const dynamics::CurveArgument arg = curve.argument;
-  const bool is_mach = arg == dynamics::CurveArgument::kMach;
-  const Range& range = ranges.Of(arg);
-  double lo = range.lo, hi = range.hi;
-  const double width = hi - lo;
-  double x0 = lo - kExtrapolationFraction * width, x1 = hi + kExtrapolationFraction * width;
-  if (!(width > 0)) {  // a single value: a degree (or 0.1 Mach) either side
-    x0 = lo - (is_mach ? 0.1 : 1.0);
-    x1 = hi + (is_mach ? 0.1 : 1.0);
-  }
-  if (arg == dynamics::CurveArgument::kAlphaTotal || arg == dynamics::CurveArgument::kNone ||
-      is_mach)
-    x0 = std::max(x0, 0.0);
-  const double mean_mach = ranges.mach.Empty() ? 0.0 : ranges.mach.sum / ranges.mach.count;
-
-  std::vector<double> x(kCurvePoints), value(kCurvePoints);
-  const std::size_t terms = (curve.form == Form::kConstant || curve.form == Form::kPolynomial)
-                                ? curve.coefficients.size()
-                                : curve.values.size();
-  std::vector<std::vector<double>> basis(terms, std::vector<double>(kCurvePoints));
-  dynamics::Curve<double> unit = curve;
-  std::vector<double>& unit_terms = estimation::TermsOf(unit);
-  for (int i = 0; i < kCurvePoints; ++i) {
-    x[i] = x0 + (x1 - x0) * i / (kCurvePoints - 1);
-    dynamics::CurvePoint<double> p{0.0, 0.0, 0.0, mean_mach};
-    const double a = x[i] * data::kRadPerDeg;
-    switch (arg) {
-      case dynamics::CurveArgument::kAlpha:
-        p.alpha_rad = a;
-        break;
-      case dynamics::CurveArgument::kBeta:
-        p.beta_rad = a;
-        break;
-      case dynamics::CurveArgument::kMach:
-        p.mach = x[i];
-        break;
-      case dynamics::CurveArgument::kAlphaTotal:
-      case dynamics::CurveArgument::kNone:
-        p.alpha_total_rad = a;
-        break;
-    }
-    value[i] = curve.Evaluate(p);
-    for (std::size_t k = 0; k < terms; ++k) {
-      std::fill(unit_terms.begin(), unit_terms.end(), 0.0);
-      unit_terms[k] = 1.0;
-      basis[k][i] = unit.Evaluate(p);
-    }
-  }
-  std::vector<double> nodes;
-  for (double n : curve.nodes) nodes.push_back(n * kDegPerRad);
-  std::string s = "    {\"key\": " + Quoted(estimation::CurveKey(id));
-  s += ", \"argument\": " + Quoted(CurveArgumentName(arg));
-  s += ", \"form\": " + Quoted(CurveFormName(curve.form));
-  s += ", \"unit\": " + Quoted(is_mach ? "" : "deg");
-  s += ", \"data_range\": " + (range.Empty() ? std::string("null") : Numbers({lo, hi}));
-  s += ", \"at_mach\": " + Number(mean_mach);
-  s += ", \"nodes\": " + Numbers(curve.form == Form::kTable && is_mach ? curve.nodes : nodes);
-  s += ",\n     \"x\": " + Numbers(x);
-  s += ",\n     \"value\": " + Numbers(value);
-  s += ",\n     \"basis\": [";
-  for (std::size_t k = 0; k < terms; ++k) s += (k ? ",\n       " : "\n       ") + Numbers(basis[k]);
-  return s + "]}";
+// The kind of run the folder holds, from the files it has ("" if none).
+std::string RunKind(const fs::path& dir) {
+  if (fs::exists(dir / kSummaryFile)) return "fit";
+  if (fs::exists(dir / kReplayResidualsFile)) return "replay";
+  if (fs::exists(dir / kReconstructSummaryFile)) return "reconstruct";
+  if (fs::exists(dir / kValidateSummaryFile)) return "validate";
+  return "";
 }
 
-std::string CurvesJson(const dynamics::AeroDatabase<double>& db, const DataRanges& ranges) {
-  std::string s = "{\n  \"format\": \"aerofit-report-curves\",\n  \"curves\": [\n";
-  const std::vector<CurveId> ids = CurvesOf(db);
-  for (std::size_t k = 0; k < ids.size(); ++k)
-    s += (k ? ",\n" : "") + CurveJson(ids[k], estimation::CurveOf(db, ids[k]), ranges);
-  return s + "\n  ]\n}\n";
+// CURVES.json of a fit or a reconstruction that wrote its database, "" otherwise.
+// Throws data::InputError for a database or trajectory file that is malformed.
+std::string RunCurves(const fs::path& dir, const std::string& kind) {
+  if (kind == "fit" && fs::exists(dir / kDatabaseFile)) {
+    const data::AeroDatabaseFile db = data::ReadAeroDatabaseFile((dir / kDatabaseFile).string());
+    return CurvesJson(db.database, ReadDataRanges(TrajectoryFiles(dir, "fit_trajectory_")));
+  }
+  if (kind == "reconstruct" && fs::exists(dir / kReconstructDatabaseFile)) {
+    const data::AeroDatabaseFile db =
+        data::ReadAeroDatabaseFile((dir / kReconstructDatabaseFile).string());
+    return CurvesJson(db.database, ReadDataRanges(TrajectoryFiles(dir, "trajectory_")),
+                      FreeTableAngles(dir / kReconstructSummaryFile, db.database));
+  }
+  return "";
 }
 
 // A temporary folder in the run folder, removed with all it holds unless released.
@@ -318,41 +218,13 @@ void Commit(const fs::path& staging, const fs::path& dir) {
 
 }  // namespace
 
-const char* CurveArgumentName(dynamics::CurveArgument argument) {
-  switch (argument) {
-    case dynamics::CurveArgument::kAlpha:
-      return "alpha";
-    case dynamics::CurveArgument::kBeta:
-      return "beta";
-    case dynamics::CurveArgument::kAlphaTotal:
-      return "alpha_t";
-    case dynamics::CurveArgument::kMach:
-      return "mach";
-    case dynamics::CurveArgument::kNone:
-      break;
-  }
-  return "none";
-}
-
-const char* CurveFormName(dynamics::Curve<double>::Form form) {
-  switch (form) {
-    case Form::kConstant:
-      return "constant";
-    case Form::kPolynomial:
-      return "polynomial";
-    case Form::kTable:
-      return "table";
-    case Form::kTableMach:
-      return "table_mach";
-  }
-  return "?";
-}
-
 CLI::App* AddReportCommand(CLI::App& app, ReportOptions* options) {
   CLI::App* cmd = app.add_subcommand(
-      "report", "Write RUN_DIR/report.html and its figures from the output of a fit or a replay");
+      "report",
+      "Write RUN_DIR/report.html and its figures from the output of a fit, a replay, a "
+      "reconstruction or a validation");
   cmd->add_option("run_dir", options->run_dir,
-                  "Output folder of aerofit fit or aerofit replay (docs/report.md)")
+                  "Output folder of aerofit fit, replay, reconstruct or validate (docs/report.md)")
       ->required()
       ->type_name("RUN_DIR");
   cmd->add_flag("-q,--quiet", options->quiet, "No \"wrote\" line on stdout");
@@ -361,7 +233,8 @@ CLI::App* AddReportCommand(CLI::App& app, ReportOptions* options) {
       "(AEROFIT_PYTHON: the interpreter, default /usr/bin/python3; AEROFIT_REPORT_SCRIPT:\n"
       "the script, default app/report/aerofit_report.py of the source tree).\n"
       "Exit status: 0 written, 1 python3/matplotlib missing or output not written, 2 bad\n"
-      "input (RUN_DIR not a fit or replay output, a needed file missing or malformed).");
+      "input (RUN_DIR not the output of fit, replay, reconstruct or validate, a needed\n"
+      "file missing or malformed).");
   return cmd;
 }
 
@@ -372,14 +245,11 @@ int RunReport(const ReportOptions& options, std::ostream& out, std::ostream& err
     err << "aerofit: error: " << dir.string() << ": no such folder\n";
     return kExitBadInput;
   }
-  std::string kind;
-  if (fs::exists(dir / kSummaryFile)) {
-    kind = "fit";
-  } else if (fs::exists(dir / kReplayResidualsFile)) {
-    kind = "replay";
-  } else {
+  const std::string kind = RunKind(dir);
+  if (kind.empty()) {
     err << "aerofit: error: " << (dir / kSummaryFile).string() << ": no such file (nor "
-        << kReplayResidualsFile << "): not the output folder of aerofit fit or aerofit replay\n";
+        << kReplayResidualsFile << ", " << kReconstructSummaryFile << ", " << kValidateSummaryFile
+        << "): not the output folder of aerofit fit, replay, reconstruct or validate\n";
     return kExitBadInput;
   }
 
@@ -400,17 +270,14 @@ int RunReport(const ReportOptions& options, std::ostream& out, std::ostream& err
 
   // The coefficient curves, evaluated here with the program's own curve code.
   std::string curves;
-  if (kind == "fit" && fs::exists(dir / kDatabaseFile)) {
-    try {
-      const data::AeroDatabaseFile db = data::ReadAeroDatabaseFile((dir / kDatabaseFile).string());
-      curves = CurvesJson(db.database, ReadDataRanges(dir));
-    } catch (const data::InputError& e) {
-      err << "aerofit: error: " << e.what() << "\n";
-      return kExitBadInput;
-    } catch (const std::exception& e) {
-      err << "aerofit: error: " << (dir / kDatabaseFile).string() << ": " << e.what() << "\n";
-      return kExitBadInput;
-    }
+  try {
+    curves = RunCurves(dir, kind);
+  } catch (const data::InputError& e) {
+    err << "aerofit: error: " << e.what() << "\n";
+    return kExitBadInput;
+  } catch (const std::exception& e) {
+    err << "aerofit: error: " << dir.string() << ": " << e.what() << "\n";
+    return kExitBadInput;
   }
 
   try {

@@ -1,7 +1,9 @@
-// `aerofit report RUN_DIR [--quiet]`: the report of a fit or a replay
-// (docs/report.md), made from the run's own output files only, so that it can be
-// rebuilt at any time without refitting: RUN_DIR/report.html and its figures in
-// RUN_DIR/report/. `aerofit fit --report` and `aerofit replay --report` call it at
+// `aerofit report RUN_DIR [--quiet]`: the report of a fit, a replay, a
+// reconstruction or a validation (docs/report.md), the kind told by the files the
+// folder holds (fit_summary.json, replay_residuals.csv, reconstruct_summary.json,
+// validate_summary.json), made from the run's own output files only, so that it can
+// be rebuilt at any time without refitting: RUN_DIR/report.html and its figures in
+// RUN_DIR/report/. `--report` on fit, replay, reconstruct and validate calls it at
 // the end of the run.
 //
 // The figures are drawn by app/report/aerofit_report.py with Debian's
@@ -9,16 +11,17 @@
 // tree the program was built from (AEROFIT_SOURCE_DIR) unless the environment
 // variable AEROFIT_REPORT_SCRIPT names it, and runs it with /usr/bin/python3 unless
 // AEROFIT_PYTHON names another interpreter. It evaluates the fitted coefficient
-// curves itself (the curves of fitted.aero.yaml and the derivative of each with
-// respect to each of its terms, over the range of its argument that the fitted
-// trajectories cover) and hands them to the script as JSON.
+// curves itself (app/report_curves.hpp: the curves of fitted.aero.yaml or
+// reconstructed.aero.yaml and the derivative of each with respect to each of its
+// terms, over the range of its argument that the trajectories cover) and hands them
+// to the script as JSON.
 #pragma once
 
 #include <CLI/CLI.hpp>
 #include <ostream>
 #include <string>
 
-#include "dynamics/curve.hpp"
+#include "app/report_curves.hpp"  // CurveArgumentName, CurveFormName
 
 namespace aerofit::app {
 
@@ -32,16 +35,11 @@ CLI::App* AddReportCommand(CLI::App& app, ReportOptions* options);
 
 /// Runs the command. Exit status (app::ExitStatus): 0 written; 1 python3 or
 /// matplotlib missing, the script failed, or the output could not be written; 2 bad
-/// input: RUN_DIR is not the output of a fit or a replay, or a file the report needs
-/// is missing or malformed (one line "aerofit: error: FILE[:LINE]: message"). All
-/// figures and the page are made in a temporary folder in RUN_DIR and moved into
-/// place together (report.html last, by a rename), so a failure leaves the previous
-/// report, or none, and nothing half-written.
+/// input: RUN_DIR is not the output of fit, replay, reconstruct or validate, or a
+/// file the report needs is missing or malformed (one line "aerofit: error:
+/// FILE[:LINE]: message"). All figures and the page are made in a temporary folder
+/// in RUN_DIR and moved into place together (report.html last, by a rename), so a
+/// failure leaves the previous report, or none, and nothing half-written.
 int RunReport(const ReportOptions& options, std::ostream& out, std::ostream& err);
-
-/// The names of a curve's argument and form as fit_summary.json writes them:
-/// alpha, beta, alpha_t, mach, none; constant, polynomial, table, table_mach.
-const char* CurveArgumentName(dynamics::CurveArgument argument);
-const char* CurveFormName(dynamics::Curve<double>::Form form);
 
 }  // namespace aerofit::app

@@ -11,6 +11,7 @@
 #include "app/fit_inputs.hpp"
 #include "app/fit_summary.hpp"
 #include "app/json.hpp"
+#include "app/report_command.hpp"
 #include "app/simulate_command.hpp"
 #include "app/validate_flight.hpp"
 #include "data/aero_database_io.hpp"
@@ -510,6 +511,7 @@ int ValidateRangeCase(const ValidateOptions& options, std::ostream& out, std::os
   PrintTable(c, options, v, out);
   out << "  wrote " << (dir / kSummaryFile).string() << "\n"
       << "        " << (dir / kResidualsFile).string() << "\n";
+  if (options.report && RunReport({dir.string(), false}, out, err) != kExitOk) return kExitFailure;
   return v.consistent ? kExitOk : kExitFailure;
 }
 
@@ -534,10 +536,12 @@ CLI::App* AddValidateCommand(CLI::App& app, ValidateOptions* options) {
   cmd->add_option("-o,--output", options->out_dir,
                   "Output folder (default: ./out/<case name>-validate/)")
       ->type_name("OUT_DIR");
+  cmd->add_flag("--report", options->report,
+                "Then write OUT_DIR/report.html and its figures (as aerofit report OUT_DIR)");
   cmd->footer(
       "Writes OUT_DIR/validate_summary.json and validate_residuals.csv (docs/validate.md).\n"
       "Exit status: 0 consistent within the tolerance, 1 not consistent (the worst shots,\n"
-      "channels and stations are listed) or output not written, 2 bad input.");
+      "channels and stations are listed) or output or report not written, 2 bad input.");
   return cmd;
 }
 

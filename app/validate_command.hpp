@@ -6,7 +6,7 @@
 // (docs/validate.md). For a flight case (`flights:`) every flight is reconstructed
 // with the database held and judged the same way (app/validate_flight.hpp). Writes
 // OUT_DIR/validate_summary.json and OUT_DIR/validate_residuals.csv (the columns of the fit's
-// residuals.csv).
+// residuals.csv), and with --report OUT_DIR/report.html (docs/report.md).
 #pragma once
 
 #include <CLI/CLI.hpp>
@@ -22,6 +22,7 @@ struct ValidateOptions {
   /// (residual / sigma) is at most N.
   double tolerance_sigma = 3.0;
   std::string out_dir;  // empty: ./out/<case name>-validate/
+  bool report = false;  // then write OUT_DIR/report.html (app/report_command.hpp)
 };
 
 /// Registers the subcommand; `options` receives its arguments.
@@ -29,10 +30,10 @@ CLI::App* AddValidateCommand(CLI::App& app, ValidateOptions* options);
 
 /// Runs the command. Exit status (app::ExitStatus): 0 the database is consistent
 /// with every shot within the tolerance; 1 it is not (the worst shots, channels and
-/// stations are listed), or the output could not be written; 2 bad input (one line
+/// stations are listed), or the output (or the report) could not be written; 2 bad input (one line
 /// "aerofit: error: FILE:LINE: KEY: message", nothing written), among it a database
 /// whose reference (length, area, axis lengths, rate non-dimensionalisation, centre
-/// of mass) is not the case's,. A flight case (`flights:`) goes to ValidateFlightCase
+/// of mass) is not the case's. A flight case (`flights:`) goes to ValidateFlightCase
 /// (app/validate_flight.hpp).
 int RunValidate(const ValidateOptions& options, std::ostream& out, std::ostream& err);
 

@@ -4,11 +4,13 @@
 #include <cmath>
 #include <ctime>
 #include <filesystem>
+#include <map>
 #include <sstream>
 
 #include "app/fit_summary.hpp"
 #include "app/json.hpp"
 #include "app/reconstruct_command.hpp"
+#include "app/report_command.hpp"
 #include "app/simulate_command.hpp"
 #include "data/aero_database_io.hpp"
 #include "data/atomic_file.hpp"
@@ -25,6 +27,8 @@ using estimation::kFlightChannels;
 
 constexpr double kRelative = 1e-9;  // reference lengths and areas, as for range cases
 constexpr double kCentreOfMass_m = 1e-9;
+// How many of the worst samples the summary lists, as for range cases.
+constexpr std::size_t kWorstListed = 10;
 
 const char* const kRule =
     "a flight's channel is consistent when the RMS of residual/sigma over its samples is "
@@ -57,6 +61,34 @@ void CheckDatabase(const data::AeroDatabaseFile& f, const std::string& path,
 }
 
 std::string Csv(double v) { return std::isfinite(v) ? data::FormatExact(v) : ""; }
+
+// The kWorstListed samples of largest |residual / sigma| over all flights, largest
+// first: flight, data file, line, time, channel, residual / sigma.
+Json WorstSamples(const std::vector<estimation::FlightResidualRow>& rows,
+                  const std::map<std::string, std::string>& data_file_of) {
+  std::vector<const estimation::FlightResidualRow*> order;
+  for (const auto& row : rows)
+    if (std::isfinite(row.residual / row.sigma)) order.push_back(&row);
+  const std::size_t n = std::min(kWorstListed, order.size());
+  std::partial_sort(order.begin(), order.begin() + n, order.end(),
+                    [](const auto* a, const auto* b) {
+                      return std::abs(a->residual / a->sigma) > std::abs(b->residual / b->sigma);
+                    });
+  Json worst = Json::Array();
+  for (std::size_t k = 0; k < n; ++k) {
+    const estimation::FlightResidualRow& w = *order[k];
+    const auto file = data_file_of.find(w.flight);
+    Json j = Json::Object();
+    j.Set("flight", Json::String(w.flight));
+    j.Set("data", Json::String(file == data_file_of.end() ? "" : file->second));
+    j.Set("line", Json::Integer(w.line));
+    j.Set("t_s", Json::Number(w.t_s));
+    j.Set("channel", Json::String(kFlightChannelNames[w.channel]));
+    j.Set("normalized_residual", Json::Number(w.residual / w.sigma));
+    worst.Push(std::move(j));
+  }
+  return worst;
+}
 
 }  // namespace
 
@@ -132,6 +164,8 @@ int ValidateFlightCase(const ValidateOptions& options, std::ostream& out, std::o
   }
   std::sort(failed.begin(), failed.end(),
             [](const Failure& a, const Failure& b) { return a.rms > b.rms; });
+  std::map<std::string, std::string> flight_files;
+  for (const auto& fl : c.flights) flight_files[fl.id] = fl.data_path;
 
   Json top = Json::Object();
   top.Set("format", Json::String("aerofit-validate-summary"));
@@ -157,6 +191,7 @@ int ValidateFlightCase(const ValidateOptions& options, std::ostream& out, std::o
     worst.Push(wj);
   }
   top.Set("inconsistent", worst);
+  top.Set("worst_samples", WorstSamples(r.residuals, flight_files));
 
   std::ostringstream csv;
   csv << "flight,line,t_s,channel,measured,simulated,residual,sigma,normalized_residual\n";
@@ -203,6 +238,7 @@ int ValidateFlightCase(const ValidateOptions& options, std::ostream& out, std::o
   }
   out << "  wrote " << (dir / "validate_summary.json").string() << "\n        "
       << (dir / "validate_residuals.csv").string() << "\n";
+  if (options.report && RunReport({dir.string(), false}, out, err) != kExitOk) return kExitFailure;
   return consistent ? kExitOk : kExitFailure;
 }
 
