@@ -6,6 +6,7 @@ add_executable(aerofit
   fit_summary.cpp
   fit_trajectories.cpp
   flight_data_writer.cpp
+  flight_estimates_json.cpp
   range_data_command.cpp
   reconstruct_command.cpp
   replay_command.cpp

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "app/fit_summary.hpp"
+#include "app/flight_estimates_json.hpp"
 #include "app/json.hpp"
 #include "app/report_command.hpp"
 #include "app/simulate_command.hpp"
@@ -175,20 +176,7 @@ std::string SummaryJson(const data::FlightCase& c, const ReconstructInputs& in,
     const auto& fe = r.flights[f];
     Json fj = Json::Object();
     fj.Set("id", Json::String(fe.id));
-    auto vec = [](const std::array<double, 3>& v) {
-      return Json::Numbers(std::vector<double>(v.begin(), v.end()));
-    };
-    if (o.gyro_bias) {
-      fj.Set("gyro_bias_rad_s", vec(fe.gyro_bias_rad_s));
-      fj.Set("gyro_bias_sigma_rad_s", vec(fe.gyro_bias_sigma));
-    }
-    if (o.accel_bias) {
-      fj.Set("accelerometer_bias_m_s2", vec(fe.accel_bias_m_s2));
-      fj.Set("accelerometer_bias_sigma_m_s2", vec(fe.accel_bias_sigma));
-    }
-    fj.Set("density_scale", Json::Number(fe.density_scale));
-    fj.Set("density_scale_sigma",
-           o.density_scale ? Json::Number(fe.density_scale_sigma) : Json::Null());
+    SetFlightEstimates(fe, o, &fj);
     fj.Set("segment_start_s", Json::Numbers(fe.segment_start_s));
     fj.Set("trajectory", Json::String("trajectory_" + fe.id + ".csv"));
     Json stats = Json::Object();

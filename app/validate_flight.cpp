@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "app/fit_summary.hpp"
+#include "app/flight_estimates_json.hpp"
 #include "app/json.hpp"
 #include "app/reconstruct_command.hpp"
 #include "app/report_command.hpp"
@@ -159,6 +160,9 @@ int ValidateFlightCase(const ValidateOptions& options, std::ostream& out, std::o
     }
     fj.Set("consistent", Json::Bool(flight_ok));
     fj.Set("channels", channels);
+    // What the state fit estimated with the database held (the biases can absorb
+    // part of a database error; docs/validate.md).
+    SetFlightEstimates(r.flights[f], in.options, &fj);
     flights.Push(fj);
     consistent = consistent && flight_ok;
   }

@@ -141,8 +141,27 @@ TEST_F(ValidateReport, FlightCaseRendersWithTheSummarysVerdicts) {
   for (std::size_t i = 1; i < s["worst_samples"].items.size(); ++i)
     EXPECT_GE(std::abs(s["worst_samples"].items[i - 1]["normalized_residual"].number),
               std::abs(s["worst_samples"].items[i]["normalized_residual"].number));
+  // The case estimates gyro and accelerometer biases: the summary carries them.
+  const Json& f = s["flights"].items.at(0);
+  ASSERT_TRUE(f.Has("gyro_bias_rad_s") && f.Has("accelerometer_bias_m_s2"));
   if (!HaveChromium()) GTEST_SKIP() << NoChromium();
-  CheckTables(RenderAndCheck(Path("flight")), s, "flights", "worst_samples");
+  const std::string dom = RenderAndCheck(Path("flight"));
+  CheckTables(dom, s, "flights", "worst_samples");
+  // The bias table holds the summary's numbers exactly (SI in data-value).
+  const auto cells = Cells(dom);
+  const std::string id = f["id"].string;
+  for (const std::string key : {"gyro_bias_rad_s", "accelerometer_bias_m_s2"}) {
+    const std::string sigma_key =
+        key == "gyro_bias_rad_s" ? "gyro_bias_sigma_rad_s" : "accelerometer_bias_sigma_m_s2";
+    for (int i = 0; i < 3; ++i) {
+      const std::string row = id + "." + key + "[" + std::to_string(i) + "]";
+      ASSERT_TRUE(cells.count(row)) << row << " is not in the bias table";
+      EXPECT_EQ(Number(cells.at(row).at("value")), f[key].items[i].number) << row;
+      EXPECT_EQ(Number(cells.at(row).at("sigma")), f[sigma_key].items[i].number) << row;
+    }
+  }
+  ASSERT_TRUE(cells.count(id + ".density_scale"));
+  EXPECT_EQ(Number(cells.at(id + ".density_scale").at("value")), f["density_scale"].number);
 }
 
 TEST_F(ValidateReport, RebuildsFromTheRunsFilesAlone) {

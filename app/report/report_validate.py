@@ -19,6 +19,7 @@ from matplotlib.patches import Patch
 from report_fit import CHANNELS as RANGE_CHANNELS, RESIDUAL_COLUMNS as RANGE_COLUMNS
 from report_flight import (FLIGHT_CHANNELS, channel_grid, channel_unit, read_flight_residuals,
                            small_markers)
+from report_reconstruct import bias_table
 
 SUMMARY = "validate_summary.json"
 RESIDUALS = "validate_residuals.csv"
@@ -365,6 +366,14 @@ def validate_report(args):
                                      "rms.png"),
                                 f"RMS of residual / sigma per {k.unit} and channel against the "
                                 "tolerance", "rms"))
+    if k.flight and any("density_scale" in u for u in units):
+        # The flight state fit estimates the sensor biases with the database held: a
+        # bias far from its expected size can be a database error taken up.
+        body.append("<h2 id=\"biases\">Sensor biases and density scale of the state fit</h2>")
+        body.append("<p>Estimated with the database held; a bias can take up part of a "
+                    "database error.</p>")
+        free = any(u.get("density_scale_sigma") is not None for u in units)
+        body.append(bias_table(units, {"density_scale_free": free}))
     body.append("<h2 id=\"worst\">Worst residuals</h2>")
     body.append(worst_table(k, worst))
     if channels:
