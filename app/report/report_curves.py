@@ -184,3 +184,25 @@ def correlation_section(names, corr, out_dir, body, what="fitted"):
     else:
         body.append(f"<p id=\"high-correlations\">No pair with |r| &gt; "
                     f"{HIGH_CORRELATION:g}.</p>")
+
+
+def curve_grid(curves, params, corr_index, corr, out_dir, against, nodes=False):
+    """The figures of every coefficient with free terms, in the order of `params`,
+    as HTML: a note for a coefficient with no curve to draw, then the grid of
+    figures (curve_KEY.png). `against(curve)` names the abscissa in the caption."""
+    by_key = {c.get("key"): c for c in curves.get("curves", [])}
+    notes, done, grid = [], [], []
+    for p in params:
+        key = p["coefficient"]
+        if key in done:
+            continue
+        done.append(key)
+        c = by_key.get(key)
+        if c is None or c.get("data_range") is None:
+            notes.append(f"<p class=\"note\">{esc(key)}: no curve to draw.</p>")
+            continue
+        mine = [q for q in params if q["coefficient"] == key]
+        fig = curve_figure(c, mine, corr_index, corr, nodes=nodes)
+        grid.append(figure_html(save(fig, out_dir, f"curve_{key}.png"),
+                                f"{key} against {against(c)}", f"curve_{key}"))
+    return "".join(notes) + "<div class=\"grid\">" + "".join(grid) + "</div>"

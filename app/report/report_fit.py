@@ -8,7 +8,7 @@ import os
 from report_common import (bad, esc, facts_table, field, figure_html, fmt, need_file, np,
                            num_cell, num_or_none, number, page, plt, read_columns, read_csv,
                            read_json, reference_table, save)
-from report_curves import ARGUMENT_LABELS, correlation_section, curve_figure, unit_of
+from report_curves import ARGUMENT_LABELS, correlation_section, curve_grid, unit_of
 from matplotlib.collections import LineCollection
 
 CHANNELS = ["x_m", "y_m", "z_m", "phi_deg", "theta_deg", "psi_deg"]
@@ -313,23 +313,8 @@ def fit_report(args, curves_path):
                     "terms, C their covariance), drawn solid over the range of its argument that "
                     "the fitted motion covers and dashed over the hatched extrapolation beyond "
                     "it; dotted: the curve the fit started from.</p>")
-        by_key = {c.get("key"): c for c in curves.get("curves", [])}
-        done, grid = [], []
-        for p in params:
-            key = p["coefficient"]
-            if key in done:
-                continue
-            done.append(key)
-            c = by_key.get(key)
-            if c is None or c.get("data_range") is None:
-                body.append(f"<p class=\"note\">{esc(key)}: no curve to draw.</p>")
-                continue
-            mine = [q for q in params if q["coefficient"] == key]
-            fig = curve_figure(c, mine, corr_index, corr)
-            grid.append(figure_html(save(fig, args.out, f"curve_{key}.png"),
-                                    f"{key} against {ARGUMENT_LABELS.get(c['argument'])}",
-                                    f"curve_{key}"))
-        body.append("<div class=\"grid\">" + "".join(grid) + "</div>")
+        body.append(curve_grid(curves, params, corr_index, corr, args.out,
+                               lambda c: ARGUMENT_LABELS.get(c["argument"])))
 
     correlation_section(names, corr, args.out, body)
 

@@ -14,7 +14,7 @@ import os
 
 from report_common import (bad, esc, field, figure_html, fmt, need_file, np, num_cell,
                            num_or_none, page, plt, read_csv, read_json, reference_table, save)
-from report_curves import correlation_section, curve_figure, node_status, unit_of
+from report_curves import correlation_section, curve_grid, node_status, unit_of
 from report_flight import (DEG_PER_RAD, FLIGHT_CHANNELS, channel_unit, flight_residual_figure,
                            read_flight_residuals)
 
@@ -354,22 +354,8 @@ def reconstruct_report(args, curves_path):
                     "drawn at their value with 1-sigma: black where the data determine them, "
                     "orange where the regularisation holds them, red where nothing does (left "
                     "out of the band).</p>")
-        by_key = {c.get("key"): c for c in curves.get("curves", [])}
-        done, grid = [], []
-        for p in params:
-            key = p["coefficient"]
-            if key in done:
-                continue
-            done.append(key)
-            c = by_key.get(key)
-            if c is None or c.get("data_range") is None:
-                body.append(f"<p class=\"note\">{esc(key)}: no curve to draw.</p>")
-                continue
-            mine = [q for q in params if q["coefficient"] == key]
-            fig = curve_figure(c, mine, corr_index, corr, nodes=True)
-            grid.append(figure_html(save(fig, args.out, f"curve_{key}.png"),
-                                    f"{key} against Mach", f"curve_{key}"))
-        body.append("<div class=\"grid\">" + "".join(grid) + "</div>")
+        body.append(curve_grid(curves, params, corr_index, corr, args.out, lambda c: "Mach",
+                               nodes=True))
     correlation_section(names, corr, args.out, body, "reconstructed")
 
     body.append("<h2 id=\"residuals\">Residuals</h2>")
