@@ -4,8 +4,6 @@
 // residuals), a replay that reproduces the data within its noise, and the bad-input
 // and no-convergence paths that must leave no database behind.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
@@ -18,6 +16,7 @@
 #include "data/aero_database_io.hpp"
 #include "data/numbers.hpp"
 #include "data/range_data.hpp"
+#include "tests/app_run.hpp"
 #include "tests/json_reader.hpp"
 
 namespace aerofit {
@@ -25,7 +24,9 @@ namespace {
 
 namespace fs = std::filesystem;
 
-const std::string kAerofit = AEROFIT_BINARY_DIR "/app/aerofit";
+using testing::kAerofit;
+using testing::Read;
+using testing::RunResult;
 
 // The noise of the synthetic data (realistic range levels).
 constexpr double kSigmaPosition_m = 5e-4;
@@ -36,21 +37,6 @@ constexpr double kTruthCAT0 = 1.50;
 
 using testing::Json;
 using testing::JsonParser;
-
-// ---------------------------------------------------------------------------
-
-struct RunResult {
-  int status;
-  std::string out;
-  std::string err;
-};
-
-std::string Read(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 // A capsule shot flown level down-range (theta = alpha, psi = -beta, phi = 0,
 // eqs 70-71), stations every 2 m to 60 m.
@@ -122,9 +108,7 @@ class AppFit : public ::testing::Test {
  protected:
   // The synthetic data, made once for all tests of the suite.
   static void SetUpTestSuite() {
-    dir_ = fs::temp_directory_path() / ("aerofit_app_fit_" + std::to_string(::getpid()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
+    dir_ = testing::FreshTempDir("aerofit_app_fit");
     fs::copy_file(fs::path(AEROFIT_SOURCE_DIR) / "cases/capsule/capsule.aero.yaml",
                   dir_ / "capsule.aero.yaml");
     Write("shot1.yaml", ShotCase("shot1", 10.0, 30.0, 0.0));
@@ -155,16 +139,7 @@ class AppFit : public ::testing::Test {
   }
 
   /// Runs aerofit with `args` in the suite's directory.
-  static RunResult Run(const std::string& args) {
-    const std::string cmd = "cd '" + dir_.string() + "' && '" + kAerofit + "' " + args + " >'" +
-                            Path("stdout.txt") + "' 2>'" + Path("stderr.txt") + "'";
-    const int raw = std::system(cmd.c_str());
-    RunResult r{WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, Read(Path("stdout.txt")),
-                Read(Path("stderr.txt"))};
-    fs::remove(Path("stdout.txt"));
-    fs::remove(Path("stderr.txt"));
-    return r;
-  }
+  static RunResult Run(const std::string& args) { return testing::RunAerofit(dir_, args); }
 
   static Json ParseJsonFile(const std::string& name) {
     Json j;

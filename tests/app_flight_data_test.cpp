@@ -7,8 +7,6 @@
 // asked for, biases and noise of the stated levels, byte-reproducible noise, and the
 // one-line errors of bad options.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
@@ -21,13 +19,16 @@
 #include "data/flight_data.hpp"
 #include "data/numbers.hpp"
 #include "dynamics/rotation.hpp"
+#include "tests/app_run.hpp"
 
 namespace aerofit {
 namespace {
 
 namespace fs = std::filesystem;
 
-const std::string kAerofit = AEROFIT_BINARY_DIR "/app/aerofit";
+using testing::kAerofit;
+using testing::Read;
+using testing::RunResult;
 constexpr double kDeg = data::kRadPerDeg;
 constexpr double kG = 9.80665;  // gravity: preset earth
 
@@ -81,19 +82,6 @@ const char* const kCase =
     "  relative_tolerance: 1.0e-12\n"
     "  absolute_tolerance: 1.0e-12\n";
 
-struct RunResult {
-  int status;
-  std::string out;
-  std::string err;
-};
-
-std::string Read(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 /// trajectory.csv as columns of numbers (the text column `event` left out).
 std::map<std::string, std::vector<double>> ReadTrajectory(const fs::path& p) {
   std::ifstream in(p);
@@ -115,9 +103,7 @@ std::map<std::string, std::vector<double>> ReadTrajectory(const fs::path& p) {
 class AppFlightData : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    dir_ = fs::temp_directory_path() / ("aerofit_app_flight_data_" + std::to_string(::getpid()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
+    dir_ = testing::FreshTempDir("aerofit_app_flight_data");
     std::ofstream(dir_ / "check.aero.yaml") << kAero;
     std::ofstream(dir_ / "check.yaml") << kCase;
     clean_ =
@@ -133,16 +119,7 @@ class AppFlightData : public ::testing::Test {
 
   static std::string Path(const std::string& name) { return (dir_ / name).string(); }
 
-  static RunResult Run(const std::string& args) {
-    const std::string cmd = "cd '" + dir_.string() + "' && '" + kAerofit + "' " + args + " >'" +
-                            Path("stdout.txt") + "' 2>'" + Path("stderr.txt") + "'";
-    const int raw = std::system(cmd.c_str());
-    RunResult r{WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, Read(Path("stdout.txt")),
-                Read(Path("stderr.txt"))};
-    fs::remove(Path("stdout.txt"));
-    fs::remove(Path("stderr.txt"));
-    return r;
-  }
+  static RunResult Run(const std::string& args) { return testing::RunAerofit(dir_, args); }
 
   static fs::path dir_;
   static RunResult clean_;

@@ -1,22 +1,21 @@
 // The aerofit executable, run as a user would: exit status, the one-line error, and
 // that a failed run leaves nothing behind.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 
 #include "data/trajectory_writer.hpp"
+#include "tests/app_run.hpp"
 
 namespace aerofit {
 namespace {
 
 namespace fs = std::filesystem;
 
-const std::string kAerofit = AEROFIT_BINARY_DIR "/app/aerofit";
+using testing::kAerofit;
+using testing::Read;
+using testing::RunResult;
 
 constexpr char kAero[] =
     "reference: {length_m: 0.1, area_m2: 0.01, rate_nondim: D/2V,\n"
@@ -52,21 +51,12 @@ std::string Case(const std::string& theta_deg = "5", const std::string& attitude
          attitude + "}\n";
 }
 
-struct RunResult {
-  int status;
-  std::string out;
-  std::string err;
-};
-
 class AppSimulate : public ::testing::Test {
  protected:
   void SetUp() override {
     ASSERT_TRUE(fs::exists(kAerofit)) << "build the aerofit target first: " << kAerofit;
     const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() /
-           ("aerofit_app_" + std::string(info->name()) + "_" + std::to_string(::getpid()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
+    dir_ = testing::FreshTempDir("aerofit_app_" + std::string(info->name()));
     Write("aero.yaml", kAero);
   }
   void TearDown() override { fs::remove_all(dir_); }
@@ -75,24 +65,9 @@ class AppSimulate : public ::testing::Test {
   void Write(const std::string& name, const std::string& text) const {
     std::ofstream(dir_ / name) << text;
   }
-  static std::string Read(const fs::path& p) {
-    std::ifstream in(p);
-    std::stringstream s;
-    s << in.rdbuf();
-    return s.str();
-  }
 
   /// Runs aerofit with `args` in the test's directory.
-  RunResult Run(const std::string& args) const {
-    const std::string cmd = "cd '" + dir_.string() + "' && '" + kAerofit + "' " + args + " >'" +
-                            Path("stdout.txt") + "' 2>'" + Path("stderr.txt") + "'";
-    const int raw = std::system(cmd.c_str());
-    RunResult r{WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, Read(Path("stdout.txt")),
-                Read(Path("stderr.txt"))};
-    fs::remove(Path("stdout.txt"));
-    fs::remove(Path("stderr.txt"));
-    return r;
-  }
+  RunResult Run(const std::string& args) const { return testing::RunAerofit(dir_, args); }
 
   fs::path dir_;
 };

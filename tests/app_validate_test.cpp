@@ -5,121 +5,34 @@
 // database of another reference length, a yaw damping that breaks the case's tie, a
 // flight case) is exit 2 with nothing written.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <algorithm>
-#include <cctype>
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 #include <string>
 #include <utility>
 #include <vector>
+
+#include "tests/app_run.hpp"
+#include "tests/json_reader.hpp"
 
 namespace aerofit {
 namespace {
 
 namespace fs = std::filesystem;
 
-const std::string kAerofit = AEROFIT_BINARY_DIR "/app/aerofit";
+using testing::kAerofit;
+using testing::Read;
+using testing::RunResult;
 const fs::path kCases = fs::path(AEROFIT_SOURCE_DIR) / "cases";
 const fs::path kCapsuleCase = kCases / "capsule_range/capsule_range.yaml";
 const fs::path kCapsuleTruth = kCases / "capsule_range/truth/capsule.aero.yaml";
 const fs::path kFinnerCase = kCases / "basic_finner/basic_finner.yaml";
 const fs::path kFinnerTruth = kCases / "basic_finner/truth/basic_finner.aero.yaml";
 
-struct RunResult {
-  int status;
-  std::string out;
-  std::string err;
-};
-
-std::string Read(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-// Well-formed JSON (objects, arrays, strings, numbers, true, false, null)?
-class JsonChecker {
- public:
-  explicit JsonChecker(const std::string& s) : s_(s) {}
-  bool Valid() {
-    if (!Value()) return false;
-    Space();
-    return i_ == s_.size();
-  }
-
- private:
-  void Space() {
-    while (i_ < s_.size() && std::isspace(static_cast<unsigned char>(s_[i_]))) ++i_;
-  }
-  bool Take(char c) {
-    Space();
-    if (i_ < s_.size() && s_[i_] == c) return ++i_, true;
-    return false;
-  }
-  bool Word(const char* w) {
-    const std::string word(w);
-    if (s_.compare(i_, word.size(), word) != 0) return false;
-    i_ += word.size();
-    return true;
-  }
-  bool String() {
-    if (!Take('"')) return false;
-    while (i_ < s_.size() && s_[i_] != '"') i_ += s_[i_] == '\\' ? 2 : 1;
-    return i_ < s_.size() && s_[i_++] == '"';
-  }
-  bool Number() {
-    const std::size_t start = i_;
-    while (i_ < s_.size() && (std::isdigit(static_cast<unsigned char>(s_[i_])) ||
-                              std::string("+-.eE").find(s_[i_]) != std::string::npos))
-      ++i_;
-    if (i_ == start) return false;
-    std::size_t used = 0;
-    std::stod(s_.substr(start, i_ - start), &used);
-    return used == i_ - start;
-  }
-  bool Value() {
-    Space();
-    if (i_ >= s_.size()) return false;
-    const char c = s_[i_];
-    if (c == '{') {
-      ++i_;
-      if (Take('}')) return true;
-      do {
-        Space();
-        if (!String() || !Take(':') || !Value()) return false;
-      } while (Take(','));
-      return Take('}');
-    }
-    if (c == '[') {
-      ++i_;
-      if (Take(']')) return true;
-      do {
-        if (!Value()) return false;
-      } while (Take(','));
-      return Take(']');
-    }
-    if (c == '"') return String();
-    if (Word("true") || Word("false") || Word("null")) return true;
-    return Number();
-  }
-
-  const std::string& s_;
-  std::size_t i_ = 0;
-};
-
 class AppValidate : public ::testing::Test {
  protected:
-  static void SetUpTestSuite() {
-    dir_ = fs::temp_directory_path() / ("aerofit_app_validate_" + std::to_string(::getpid()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
+  static void SetUpTestSuite() { dir_ = testing::FreshTempDir("aerofit_app_validate"); }
   static void TearDownTestSuite() { fs::remove_all(dir_); }
 
   void SetUp() override {
@@ -143,16 +56,7 @@ class AppValidate : public ::testing::Test {
   }
 
   /// Runs aerofit with `args` in the suite's directory.
-  static RunResult Run(const std::string& args) {
-    const std::string cmd = "cd '" + dir_.string() + "' && '" + kAerofit + "' " + args + " >'" +
-                            Path("stdout.txt") + "' 2>'" + Path("stderr.txt") + "'";
-    const int raw = std::system(cmd.c_str());
-    RunResult r{WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, Read(Path("stdout.txt")),
-                Read(Path("stderr.txt"))};
-    fs::remove(Path("stdout.txt"));
-    fs::remove(Path("stderr.txt"));
-    return r;
-  }
+  static RunResult Run(const std::string& args) { return testing::RunAerofit(dir_, args); }
 
   static std::string Validate(const fs::path& case_path, const std::string& db,
                               const std::string& out_dir, const std::string& extra = "") {
@@ -166,7 +70,10 @@ class AppValidate : public ::testing::Test {
     for (const auto& e : fs::directory_iterator(Path(out_dir)))
       EXPECT_NE(e.path().extension(), ".tmp") << e.path();
     const std::string json = Read(Path(out_dir + "/validate_summary.json"));
-    EXPECT_TRUE(JsonChecker(json).Valid()) << json.substr(0, 400);
+    testing::Json parsed;
+    std::string error;
+    EXPECT_TRUE(testing::JsonParser(json).Parse(&parsed, &error)) << error << "\n"
+                                                                  << json.substr(0, 400);
     EXPECT_NE(json.find(std::string("\"consistent\": ") + (consistent ? "true" : "false")),
               std::string::npos);
     EXPECT_NE(json.find("\"tolerance_sigma\": 3"), std::string::npos);

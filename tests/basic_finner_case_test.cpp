@@ -4,27 +4,24 @@
 // DREV-TM-9703 multiple-fit values at Mach 2.375), with a sigma that is a real number:
 // positive and below 10 % of the truth.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
-#include <cctype>
 #include <cmath>
-#include <cstdlib>
 #include <filesystem>
-#include <fstream>
 #include <map>
-#include <sstream>
-#include <stdexcept>
 #include <string>
-#include <utility>
-#include <vector>
+
+#include "tests/app_run.hpp"
+#include "tests/json_reader.hpp"
 
 namespace aerofit {
 namespace {
 
 namespace fs = std::filesystem;
+using testing::Json;
+using testing::JsonParser;
+using testing::kAerofit;
+using testing::Read;
 
-const std::string kAerofit = AEROFIT_BINARY_DIR "/app/aerofit";
 const fs::path kCase = fs::path(AEROFIT_SOURCE_DIR) / "cases/basic_finner/basic_finner.yaml";
 
 // The truth (cases/basic_finner/truth/basic_finner.aero.yaml) of every free term.
@@ -36,149 +33,25 @@ const std::map<std::string, double> kTruth = {
     {"C_lp[0]", -18.3},
 };
 
-// ---------------------------------------------------------------------------
-// A minimal JSON reader: enough for fit_summary.json (objects, arrays, strings
-// without unicode escapes, numbers, true/false/null). It throws on anything else.
-
-struct Json {
-  enum class Kind { kNull, kBool, kNumber, kString, kArray, kObject } kind = Kind::kNull;
-  bool boolean = false;
-  double number = 0.0;
-  std::string string;
-  std::vector<Json> items;
-  std::vector<std::pair<std::string, Json>> members;
-
-  const Json& operator[](const std::string& key) const {
-    static const Json null;
-    for (const auto& [k, v] : members)
-      if (k == key) return v;
-    return null;
-  }
-};
-
-class JsonReader {
- public:
-  explicit JsonReader(const std::string& text) : s_(text) {}
-  Json Read() {
-    Json j = Value();
-    Space();
-    if (i_ != s_.size()) Fail("trailing characters");
-    return j;
-  }
-
- private:
-  [[noreturn]] void Fail(const std::string& what) const {
-    throw std::runtime_error(what + " at offset " + std::to_string(i_));
-  }
-  void Space() {
-    while (i_ < s_.size() && std::isspace(static_cast<unsigned char>(s_[i_]))) ++i_;
-  }
-  bool Take(char c) {
-    Space();
-    if (i_ < s_.size() && s_[i_] == c) {
-      ++i_;
-      return true;
-    }
-    return false;
-  }
-  void Expect(char c) {
-    if (!Take(c)) Fail(std::string("expected '") + c + "'");
-  }
-  std::string String() {
-    Expect('"');
-    std::string out;
-    while (i_ < s_.size() && s_[i_] != '"') {
-      if (s_[i_] == '\\') {
-        if (++i_ >= s_.size() || s_[i_] == 'u') Fail("unsupported escape");
-        const char e = s_[i_];
-        out += e == 'n' ? '\n' : e == 't' ? '\t' : e;
-      } else {
-        out += s_[i_];
-      }
-      ++i_;
-    }
-    Expect('"');
-    return out;
-  }
-  Json Value() {
-    Json j;
-    Space();
-    if (i_ >= s_.size()) Fail("unexpected end");
-    if (Take('{')) {
-      j.kind = Json::Kind::kObject;
-      if (Take('}')) return j;
-      do {
-        std::string key = String();
-        Expect(':');
-        j.members.emplace_back(std::move(key), Value());
-      } while (Take(','));
-      Expect('}');
-    } else if (Take('[')) {
-      j.kind = Json::Kind::kArray;
-      if (Take(']')) return j;
-      do j.items.push_back(Value());
-      while (Take(','));
-      Expect(']');
-    } else if (s_[i_] == '"') {
-      j.kind = Json::Kind::kString;
-      j.string = String();
-    } else if (s_.compare(i_, 4, "true") == 0 || s_.compare(i_, 5, "false") == 0) {
-      j.kind = Json::Kind::kBool;
-      j.boolean = s_[i_] == 't';
-      i_ += j.boolean ? 4 : 5;
-    } else if (s_.compare(i_, 4, "null") == 0) {
-      i_ += 4;
-    } else {
-      std::size_t used = 0;
-      try {
-        j.number = std::stod(s_.substr(i_, 32), &used);
-      } catch (const std::exception&) {
-        Fail("unexpected character");
-      }
-      j.kind = Json::Kind::kNumber;
-      i_ += used;
-    }
-    return j;
-  }
-
-  const std::string& s_;
-  std::size_t i_ = 0;
-};
-
-std::string ReadFile(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-// ---------------------------------------------------------------------------
-
 TEST(BasicFinnerCase, FitRecoversTheDrevValuesWithinThreeSigma) {
   ASSERT_TRUE(fs::exists(kAerofit)) << "build the aerofit target first: " << kAerofit;
   ASSERT_TRUE(fs::exists(kCase)) << kCase;
-  const fs::path out =
-      fs::temp_directory_path() / ("aerofit_basic_finner_" + std::to_string(::getpid()));
-  fs::remove_all(out);
+  const fs::path work = testing::FreshTempDir("aerofit_basic_finner");
+  const fs::path out = work / "out";
 
-  const std::string cmd = "'" + kAerofit + "' fit '" + kCase.string() + "' -o '" + out.string() +
-                          "' --quiet >'" + out.string() + ".log' 2>&1";
-  const int raw = std::system(cmd.c_str());
-  const int status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-  const std::string log = ReadFile(out.string() + ".log");
-  fs::remove(out.string() + ".log");
-  EXPECT_EQ(status, 0) << log;
+  const testing::RunResult run =
+      testing::RunAerofit(work, "fit '" + kCase.string() + "' -o out --quiet");
+  const std::string log = run.out + run.err;
+  EXPECT_EQ(run.status, 0) << log;
 
-  const std::string text = ReadFile(out / "fit_summary.json");
+  const std::string text = Read(out / "fit_summary.json");
   ASSERT_FALSE(text.empty()) << "no fit_summary.json; aerofit said:\n" << log;
   Json summary;
-  try {
-    summary = JsonReader(text).Read();
-  } catch (const std::exception& e) {
-    FAIL() << "fit_summary.json: invalid JSON: " << e.what();
-  }
+  std::string error;
+  ASSERT_TRUE(JsonParser(text).Parse(&summary, &error))
+      << "fit_summary.json: invalid JSON: " << error;
   EXPECT_TRUE(fs::exists(out / "fitted.aero.yaml"));
-  fs::remove_all(out);
+  fs::remove_all(work);
 
   ASSERT_EQ(summary["converged"].kind, Json::Kind::kBool);
   EXPECT_TRUE(summary["converged"].boolean) << summary["solver"]["termination"].string;

@@ -1,16 +1,15 @@
-// What the report tests of reconstruct and validate share (tests/report_*_test.cpp):
-// running aerofit in a folder, reading a page's tables (rows `data-param`, cells
-// `data-field` / `data-value` and other data- attributes), and loading a page in
-// headless Chromium: it loads, every figure it names exists under RUN_DIR/report/,
-// was decoded by the browser and is not blank (decoded again with matplotlib: more
-// than one colour), and a screenshot of the page is not blank.
+// What the report tests share (tests/report_test.cpp, tests/report_*_test.cpp):
+// running aerofit in a folder (tests/app_run.hpp), reading a page's tables (rows
+// `data-param`, cells `data-field` / `data-value` and other data- attributes), and
+// loading a page in headless Chromium: it loads, every figure it names exists under
+// RUN_DIR/report/, was decoded by the browser and is not blank (decoded again with
+// matplotlib: more than one colour), and a screenshot of the page is not blank.
 //
 // The figures need /usr/bin/python3 with python3-matplotlib, the rendering check
 // /usr/bin/chromium (Debian packages, .ci/install-deps); the tests skip without them.
 #pragma once
 
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -23,22 +22,20 @@
 #include <utility>
 #include <vector>
 
+#include "tests/app_run.hpp"
 #include "tests/json_reader.hpp"
 
 namespace aerofit::testing::report {
 
 namespace fs = std::filesystem;
 
-inline const std::string kAerofit = AEROFIT_BINARY_DIR "/app/aerofit";
+using aerofit::testing::kAerofit;
+using aerofit::testing::Read;
+using aerofit::testing::RunAerofit;
+using aerofit::testing::RunResult;
+
 inline const std::string kPython = "/usr/bin/python3";
 inline const std::string kChromium = "/usr/bin/chromium";
-
-inline std::string Read(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 inline std::vector<std::string> Lines(const std::string& text) {
   std::vector<std::string> lines;
@@ -68,23 +65,6 @@ inline std::string NoMatplotlib() {
 inline std::string NoChromium() {
   return kChromium + " is not installed (Debian package chromium; .ci/install-deps): the " +
          "headless rendering check is skipped";
-}
-
-struct RunResult {
-  int status;
-  std::string out, err;
-};
-
-/// Runs aerofit with `args` in `dir`.
-inline RunResult RunAerofit(const fs::path& dir, const std::string& args) {
-  const fs::path out = dir / "stdout.txt", err = dir / "stderr.txt";
-  const std::string cmd = "cd '" + dir.string() + "' && '" + kAerofit + "' " + args + " >'" +
-                          out.string() + "' 2>'" + err.string() + "'";
-  const int raw = std::system(cmd.c_str());
-  RunResult r{WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, Read(out), Read(err)};
-  fs::remove(out);
-  fs::remove(err);
-  return r;
 }
 
 /// The value of attribute `name` in the tag that starts at `from` in `html`.
