@@ -3,6 +3,8 @@
 #include <cmath>
 #include <cstdlib>
 
+#include "data/input_error.hpp"
+
 namespace aerofit::data {
 
 std::string_view TrimCell(std::string_view s) {
@@ -38,6 +40,21 @@ bool IsNonFiniteNumber(const std::string& cell) {
   char* end = nullptr;
   const double v = std::strtod(cell.c_str(), &end);
   return end == cell.c_str() + cell.size() && !std::isfinite(v);
+}
+
+std::string ColumnKeyAt(const std::vector<std::string>& columns, std::size_t j) {
+  return columns[j] + " (column " + std::to_string(j + 1) + ")";
+}
+
+void CheckCellCount(const std::string& path, int line, std::size_t cells,
+                    const std::vector<std::string>& columns, int header_line) {
+  if (cells == columns.size()) return;
+  const std::string key = cells > columns.size() ? "column " + std::to_string(columns.size() + 1)
+                                                 : ColumnKeyAt(columns, cells);
+  throw InputError(path, line, key,
+                   std::to_string(cells) + " cells, but the header (line " +
+                       std::to_string(header_line) + ") names " + std::to_string(columns.size()) +
+                       " columns");
 }
 
 }  // namespace aerofit::data

@@ -24,4 +24,12 @@ bool SkippableLine(std::string_view line);
 /// "nan", "inf", "-Infinity": text that is a number, but not a finite one.
 bool IsNonFiniteNumber(const std::string& cell);
 
+/// The key an error names for column j: "x_m (column 3)".
+std::string ColumnKeyAt(const std::vector<std::string>& columns, std::size_t j);
+
+/// Throws InputError(path, line, ...) unless a data line has one cell per header
+/// column, naming the first cell too many or the first column without a cell.
+void CheckCellCount(const std::string& path, int line, std::size_t cells,
+                    const std::vector<std::string>& columns, int header_line);
+
 }  // namespace aerofit::data

@@ -74,10 +74,6 @@ bool IsAngular(int channel) {
   return k == Kind::kAngle || k == Kind::kRate;
 }
 
-std::string ColumnKeyAt(const std::vector<std::string>& columns, std::size_t j) {
-  return columns[j] + " (column " + std::to_string(j + 1) + ")";
-}
-
 // What a column holds.
 enum class Role { kTime, kValue, kSigma };
 
@@ -406,16 +402,7 @@ FlightData ReadFlightData(const std::string& path) {
       header = ParseHeader(&f, cells);
       continue;
     }
-    if (cells.size() != f.columns.size()) {
-      // Name the first cell too many, or the first column without a cell.
-      const std::string key = cells.size() > f.columns.size()
-                                  ? "column " + std::to_string(f.columns.size() + 1)
-                                  : ColumnKeyAt(f.columns, cells.size());
-      throw InputError(path, line_number, key,
-                       std::to_string(cells.size()) + " cells, but the header (line " +
-                           std::to_string(f.header_line) + ") names " +
-                           std::to_string(f.columns.size()) + " columns");
-    }
+    CheckCellCount(path, line_number, cells.size(), f.columns, f.header_line);
     FlightDataRow row = ParseRow(f, header, line_number, cells);
     if (!f.rows.empty() && !(row.t_s > f.rows.back().t_s)) {
       const FlightDataRow& prev = f.rows.back();

@@ -73,10 +73,6 @@ std::vector<std::string> KnownColumnNames() {
   return names;
 }
 
-std::string ColumnKeyAt(const std::vector<std::string>& columns, std::size_t j) {
-  return columns[j] + " (column " + std::to_string(j + 1) + ")";
-}
-
 // The two unit variants of one quantity ("phi_deg", "phi_rad") must not both appear.
 void CheckOneUnitEach(const RangeFile& f, const std::vector<Column>& roles) {
   for (std::size_t i = 0; i < roles.size(); ++i)
@@ -331,16 +327,7 @@ RangeFile ReadRangeFile(const std::string& path, const std::string& default_shot
                              "plain name (letters, digits, '_', '-', '.')");
       continue;
     }
-    if (cells.size() != f.columns.size()) {
-      // Name the first cell too many, or the first column without a cell.
-      const std::string key = cells.size() > f.columns.size()
-                                  ? "column " + std::to_string(f.columns.size() + 1)
-                                  : ColumnKeyAt(f.columns, cells.size());
-      throw InputError(path, line_number, key,
-                       std::to_string(cells.size()) + " cells, but the header (line " +
-                           std::to_string(f.header_line) + ") names " +
-                           std::to_string(f.columns.size()) + " columns");
-    }
+    CheckCellCount(path, line_number, cells.size(), f.columns, f.header_line);
     RangeStation s = ParseRow(f, header, line_number, cells, default_shot_id);
     const auto [it, inserted] = shot_index.emplace(s.shot, f.shots.size());
     if (inserted) f.shots.push_back(RangeShotData{s.shot, path, {}});
