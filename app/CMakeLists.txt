@@ -8,6 +8,7 @@ add_executable(aerofit
   flight_data_writer.cpp
   flight_estimates_json.cpp
   range_data_command.cpp
+  reference_json.cpp
   reconstruct_command.cpp
   replay_command.cpp
   report_command.cpp

@@ -11,6 +11,7 @@
 #include <utility>
 
 #include "app/json.hpp"
+#include "app/reference_json.hpp"
 #include "app/report_command.hpp"
 #include "data/numbers.hpp"
 #include "data/settings_names.hpp"
@@ -104,21 +105,7 @@ std::string FitSummaryJson(const data::FitCase& c, const FitInputs& in,
   top.Set("covariance_computed", Json::Bool(r.usable));
 
   // The settings that define the coefficients.
-  Json ref = Json::Object();
-  ref.Set("length_m", Json::Number(db.reference_length_m));
-  ref.Set("area_m2", Json::Number(db.reference_area_m2));
-  ref.Set("roll_length_m", Json::Number(db.roll_length_m));
-  ref.Set("pitch_length_m", Json::Number(db.pitch_length_m));
-  ref.Set("yaw_length_m", Json::Number(db.yaw_length_m));
-  ref.Set("rate_nondim", Json::String(data::NameOf(data::RateNondimNames(), db.rate_nondim)));
-  ref.Set("static_model", Json::String(data::NameOf(data::StaticModelNames(), db.static_model)));
-  const Eigen::Vector3d& cm = c.aero_metadata.centre_of_mass_m;
-  Json cm_json = Json::Object();
-  cm_json.Set("xi_m", Json::Number(cm[0]));
-  cm_json.Set("eta_m", Json::Number(cm[1]));
-  cm_json.Set("zeta_m", Json::Number(cm[2]));
-  ref.Set("centre_of_mass_m", std::move(cm_json));
-  top.Set("reference", std::move(ref));
+  top.Set("reference", ReferenceJson(db, c.aero_metadata.centre_of_mass_m));
   top.Set("tie_yaw_to_pitch", Json::Bool(c.tie_yaw_to_pitch));
 
   Json loss = Json::Object();

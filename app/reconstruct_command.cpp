@@ -9,6 +9,7 @@
 #include "app/fit_summary.hpp"
 #include "app/flight_estimates_json.hpp"
 #include "app/json.hpp"
+#include "app/reference_json.hpp"
 #include "app/report_command.hpp"
 #include "app/simulate_command.hpp"
 #include "data/aero_database_io.hpp"
@@ -114,24 +115,7 @@ std::string SummaryJson(const data::FlightCase& c, const ReconstructInputs& in,
   j.Set("converged", Json::Bool(r.converged));
   j.Set("covariance_computed", Json::Bool(r.usable));
   const auto& db = c.model.aero;
-  Json ref = Json::Object();
-  ref.Set("length_m", Json::Number(db.reference_length_m));
-  ref.Set("area_m2", Json::Number(db.reference_area_m2));
-  ref.Set("roll_length_m", Json::Number(db.roll_length_m));
-  ref.Set("pitch_length_m", Json::Number(db.pitch_length_m));
-  ref.Set("yaw_length_m", Json::Number(db.yaw_length_m));
-  ref.Set(
-      "rate_nondim",
-      Json::String(db.rate_nondim == dynamics::RateNondim::kHalfLengthOverSpeed ? "D/2V" : "D/V"));
-  ref.Set("static_model",
-          Json::String(db.static_model == dynamics::StaticModel::kAxisymmetric ? "axisymmetric"
-                                                                               : "body_axes"));
-  Json cm = Json::Object();
-  cm.Set("xi_m", Json::Number(c.aero_metadata.centre_of_mass_m[0]));
-  cm.Set("eta_m", Json::Number(c.aero_metadata.centre_of_mass_m[1]));
-  cm.Set("zeta_m", Json::Number(c.aero_metadata.centre_of_mass_m[2]));
-  ref.Set("centre_of_mass_m", cm);
-  j.Set("reference", ref);
+  j.Set("reference", ReferenceJson(db, c.aero_metadata.centre_of_mass_m));
   Json settings = Json::Object();
   settings.Set("segments", Json::Integer(o.segments));
   settings.Set("regularisation_weight", Json::Number(o.regularisation_weight));

@@ -11,6 +11,7 @@
 #include "app/fit_inputs.hpp"
 #include "app/fit_summary.hpp"
 #include "app/json.hpp"
+#include "app/reference_json.hpp"
 #include "app/report_command.hpp"
 #include "app/simulate_command.hpp"
 #include "app/validate_flight.hpp"
@@ -297,22 +298,7 @@ std::string SummaryJson(const data::FitCase& c, const FitInputs& in, const Valid
   top.Set("consistent", Json::Bool(v.consistent));
   top.Set("failed", Json::Strings(FailedNames(v)));
 
-  const dynamics::AeroDatabase<double>& d = db.database;
-  Json ref = Json::Object();
-  ref.Set("length_m", Json::Number(d.reference_length_m));
-  ref.Set("area_m2", Json::Number(d.reference_area_m2));
-  ref.Set("roll_length_m", Json::Number(d.roll_length_m));
-  ref.Set("pitch_length_m", Json::Number(d.pitch_length_m));
-  ref.Set("yaw_length_m", Json::Number(d.yaw_length_m));
-  ref.Set("rate_nondim", Json::String(data::NameOf(data::RateNondimNames(), d.rate_nondim)));
-  ref.Set("static_model", Json::String(data::NameOf(data::StaticModelNames(), d.static_model)));
-  const Eigen::Vector3d& cm = db.metadata.centre_of_mass_m;
-  Json cm_json = Json::Object();
-  cm_json.Set("xi_m", Json::Number(cm[0]));
-  cm_json.Set("eta_m", Json::Number(cm[1]));
-  cm_json.Set("zeta_m", Json::Number(cm[2]));
-  ref.Set("centre_of_mass_m", std::move(cm_json));
-  top.Set("reference", std::move(ref));
+  top.Set("reference", ReferenceJson(db.database, db.metadata.centre_of_mass_m));
   top.Set("tie_yaw_to_pitch", Json::Bool(c.tie_yaw_to_pitch));
 
   const estimation::FitOptions& o = in.options;
