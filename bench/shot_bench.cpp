@@ -256,6 +256,31 @@ void BM_ShotCvodes(benchmark::State& state, dynamics::IntegratorKind kind) {
   state.counters["steps"] = static_cast<double>(shot.steps);
 }
 
+// The stepper's own cost (stage sums, error norm, step-size update): DOP853 on a
+// right-hand side of 13 multiply-adds, at the capsule shot's mean step (0.245 s in
+// 571 steps) with a tolerance loose enough that every step is accepted.
+struct TrivialRhs {
+  bool operator()(double, const QuaternionState<double>& x, QuaternionState<double>* xd) const {
+    for (int i = 0; i < 13; ++i) (*xd)[i] = -900.0 * x[(i + 1) % 13] + 1e-3 * x[i];
+    return true;
+  }
+};
+
+void BM_StepperOnly(benchmark::State& state) {
+  dynamics::RungeKuttaSettings s;
+  s.relative_tolerance = s.absolute_tolerance = 1e-2;
+  s.max_step_s = s.initial_step_s = 0.245 / 571;
+  long evaluations = 0;
+  for (auto _ : state) {
+    dynamics::Dop853<double, 13, TrivialRhs> st(TrivialRhs{}, s);
+    st.Start(0.0, QuaternionState<double>::Constant(1.0));
+    while (st.t() < 0.245 - 1e-12) st.Step(0.245);
+    benchmark::DoNotOptimize(st.y());
+    evaluations = st.evaluations();
+  }
+  state.counters["rhs_evals"] = static_cast<double>(evaluations);
+}
+
 }  // namespace
 }  // namespace aerofit
 
@@ -303,6 +328,8 @@ int main(int argc, char** argv) {
   benchmark::RegisterBenchmark("Shot/Dop853/double", BM_ShotRk, Rk::kDop853)
       ->Unit(benchmark::kMillisecond);
   benchmark::RegisterBenchmark("Shot/Dop853/Jet19", BM_ShotRkJet19, Rk::kDop853)
+      ->Unit(benchmark::kMillisecond);
+  benchmark::RegisterBenchmark("Stepper/Dop853/trivial_rhs", BM_StepperOnly)
       ->Unit(benchmark::kMillisecond);
   benchmark::RegisterBenchmark("Shot/DormandPrince/double", BM_ShotRk, Rk::kDormandPrince)
       ->Unit(benchmark::kMillisecond);
