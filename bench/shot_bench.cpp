@@ -23,6 +23,7 @@
 
 #include "dynamics/dop853.hpp"
 #include "dynamics/simulate.hpp"
+#include "dynamics/verner98.hpp"
 #include "tests/test_models.hpp"
 
 namespace aerofit {
@@ -71,7 +72,7 @@ double Value(const T& x) {
   return dynamics::ScalarPart(x);
 }
 
-enum class Rk { kDormandPrince, kDop853 };
+enum class Rk { kDormandPrince, kDop853, kVerner98 };
 
 // Runge-Kutta + Propagate in scalar T; atol = rtol * 1e-3 (absolute scale of 1e-3 in
 // every component, below the size of the Euler parameters and rates).
@@ -101,6 +102,10 @@ Shot RunRk(const VehicleModel<T>& model, const Eigen::Matrix<T, 13, 1>& x0, doub
   testing::RhsOf<T, 13> rhs{&model};
   if (which == Rk::kDop853) {
     dynamics::Dop853<T, 13, testing::RhsOf<T, 13>> st(rhs, s);
+    return RunStepper<T>(st, x0);
+  }
+  if (which == Rk::kVerner98) {
+    dynamics::Verner98<T, 13, testing::RhsOf<T, 13>> st(rhs, s);
     return RunStepper<T>(st, x0);
   }
   dynamics::DormandPrince<T, 13, testing::RhsOf<T, 13>> st(rhs, s);
@@ -179,7 +184,7 @@ void CountCycles(double t_last, int* q_crossings, int* alpha_crossings) {
 }
 
 struct Calibration {
-  double dp_rtol = 0, dop853_rtol = 0, bdf_rtol = 0, adams_rtol = 0;
+  double dp_rtol = 0, dop853_rtol = 0, vern9_rtol = 0, bdf_rtol = 0, adams_rtol = 0;
 };
 
 // The loosest rtol, on a half-decade ladder from 1e-5 to 1e-12, at which
@@ -202,10 +207,22 @@ double Calibrate(const char* name, const std::function<Shot(double)>& run, const
 
 Calibration g_calibration;
 
+double RtolOf(Rk which) {
+  switch (which) {
+    case Rk::kDop853:
+      return g_calibration.dop853_rtol;
+    case Rk::kVerner98:
+      return g_calibration.vern9_rtol;
+    case Rk::kDormandPrince:
+      break;
+  }
+  return g_calibration.dp_rtol;
+}
+
 void BM_ShotRk(benchmark::State& state, Rk which) {
   const VehicleModel<double> model = testing::CapsuleModel();
   const QuaternionState<double> x0 = Launch();
-  const double rtol = which == Rk::kDop853 ? g_calibration.dop853_rtol : g_calibration.dp_rtol;
+  const double rtol = RtolOf(which);
   Shot shot;
   for (auto _ : state) {
     shot = RunRk<double>(model, x0, rtol, which);
@@ -232,8 +249,7 @@ void BM_ShotRkJet19(benchmark::State& state, Rk which) {
   for (int i = 0; i < 13; ++i) x0[i] = J(x0d[i], i);
   Shot shot;
   for (auto _ : state) {
-    shot = RunRk<J>(
-        model, x0, which == Rk::kDop853 ? g_calibration.dop853_rtol : g_calibration.dp_rtol, which);
+    shot = RunRk<J>(model, x0, RtolOf(which), which);
     benchmark::DoNotOptimize(shot.x.back());
   }
   state.counters["rhs_evals"] = static_cast<double>(shot.rhs_evaluations);
@@ -310,6 +326,8 @@ int main(int argc, char** argv) {
       ref);
   g_calibration.dop853_rtol = Calibrate(
       "dop853", [&](double r) { return RunRk<double>(model, Launch(), r, Rk::kDop853); }, ref);
+  g_calibration.vern9_rtol = Calibrate(
+      "vern9", [&](double r) { return RunRk<double>(model, Launch(), r, Rk::kVerner98); }, ref);
   g_calibration.bdf_rtol = Calibrate(
       "cvodes-bdf", [](double r) { return RunSimulate(dynamics::IntegratorKind::kCvodesBdf, r); },
       ref);
@@ -328,6 +346,10 @@ int main(int argc, char** argv) {
   benchmark::RegisterBenchmark("Shot/Dop853/double", BM_ShotRk, Rk::kDop853)
       ->Unit(benchmark::kMillisecond);
   benchmark::RegisterBenchmark("Shot/Dop853/Jet19", BM_ShotRkJet19, Rk::kDop853)
+      ->Unit(benchmark::kMillisecond);
+  benchmark::RegisterBenchmark("Shot/Vern9/double", BM_ShotRk, Rk::kVerner98)
+      ->Unit(benchmark::kMillisecond);
+  benchmark::RegisterBenchmark("Shot/Vern9/Jet19", BM_ShotRkJet19, Rk::kVerner98)
       ->Unit(benchmark::kMillisecond);
   benchmark::RegisterBenchmark("Stepper/Dop853/trivial_rhs", BM_StepperOnly)
       ->Unit(benchmark::kMillisecond);

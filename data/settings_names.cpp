@@ -24,6 +24,7 @@ const NameTable<Formulation>& FormulationNames() {
 const NameTable<IntegratorKind>& IntegratorNames() {
   static const NameTable<IntegratorKind> t = {{"dopri5", IntegratorKind::kDormandPrince},
                                               {"dop853", IntegratorKind::kDop853},
+                                              {"vern9", IntegratorKind::kVerner98},
                                               {"rk4", IntegratorKind::kRk4},
                                               {"cvodes_bdf", IntegratorKind::kCvodesBdf},
                                               {"cvodes_adams", IntegratorKind::kCvodesAdams},

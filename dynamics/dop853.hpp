@@ -11,6 +11,7 @@
 #include <cmath>
 #include <utility>
 
+#include "dynamics/rk_stages.hpp"
 #include "dynamics/runge_kutta.hpp"
 
 namespace aerofit::dynamics {
@@ -231,20 +232,9 @@ class Dop853 {
   bool dense_failed() const { return dense_failed_; }
 
  private:
-  // y0 + h sum_{j<S} a[S][j] k[j]. Unrolled at compile time, so the zeros of the
-  // tableau cost nothing and each sum stays in registers; the last stage, the one
-  // just evaluated, is added last, so the next evaluation waits on one multiply-add
-  // per component and not on the whole sum (the stages are a dependent chain).
   template <int S>
   static void StageInput(const Vec* k, const Vec& y0, double h, Vec* out) {
-    [&]<int... J>(std::integer_sequence<int, J...>) {
-      for (int i = 0; i < N; ++i) {
-        T acc = T(0);
-        ((dop853::kA[S][J] != 0.0 ? (void)(acc += dop853::kA[S][J] * k[J][i]) : (void)0), ...);
-        (*out)[i] = y0[i] + h * acc;
-      }
-    }
-    (std::make_integer_sequence<int, S>{});
+    StageSum<dop853::kA, S>(k, y0, h, out);
   }
 
   // Stages 1-11 of a step of size h from (t_, y_), k_[0] = f(t_, y_) given.
@@ -331,27 +321,8 @@ class Dop853 {
   }
 
   double InitialStep() {
-    double d0 = 0, d1 = 0;
-    for (int i = 0; i < N; ++i) {
-      const double sc = s_.absolute_tolerance + s_.relative_tolerance * std::abs(ScalarPart(y_[i]));
-      d0 += std::pow(ScalarPart(y_[i]) / sc, 2);
-      d1 += std::pow(ScalarPart(k_[0][i]) / sc, 2);
-    }
-    d0 = std::sqrt(d0 / N);
-    d1 = std::sqrt(d1 / N);
-    double h0 = (d0 < 1e-5 || d1 < 1e-5) ? 1e-6 : 0.01 * d0 / d1;
-    h0 = std::min(h0, s_.max_step_s);
-    Vec f1;
-    if (!Eval(t_ + h0, Vec(y_ + h0 * k_[0]), &f1)) return h0 * 1e-3;
-    double d2 = 0;
-    for (int i = 0; i < N; ++i) {
-      const double sc = s_.absolute_tolerance + s_.relative_tolerance * std::abs(ScalarPart(y_[i]));
-      d2 += std::pow(ScalarPart(T(f1[i] - k_[0][i])) / sc, 2);
-    }
-    d2 = std::sqrt(d2 / N) / h0;
-    const double h1 = (std::max(d1, d2) <= 1e-15) ? std::max(1e-6, h0 * 1e-3)
-                                                  : std::pow(0.01 / std::max(d1, d2), 1.0 / 8.0);
-    return std::min({100 * h0, h1, s_.max_step_s});
+    return HairerInitialStep(t_, y_, k_[0], s_, 8,
+                             [&](double t, const Vec& x, Vec* xd) { return Eval(t, x, xd); });
   }
 
   Rhs rhs_;

@@ -10,6 +10,7 @@
 #include "dynamics/pseudo_explicit.hpp"
 #include "dynamics/sundials_cvodes.hpp"
 #include "dynamics/sundials_idas.hpp"
+#include "dynamics/verner98.hpp"
 
 namespace aerofit::dynamics {
 namespace {
@@ -157,6 +158,10 @@ SimulationResult Run(const VehicleModel<double>& model, double t0_s,
       Dop853<double, N, decltype(rhs)> st(rhs, rk);
       return run(st);
     }
+    case IntegratorKind::kVerner98: {
+      Verner98<double, N, decltype(rhs)> st(rhs, rk);
+      return run(st);
+    }
     default: {
       DormandPrince<double, N, decltype(rhs)> st(rhs, rk);
       return run(st);
@@ -176,6 +181,7 @@ bool SimulationSettings::IsValid(std::string* error) const {
   switch (integrator) {
     case IntegratorKind::kDormandPrince:
     case IntegratorKind::kDop853:
+    case IntegratorKind::kVerner98:
     case IntegratorKind::kRk4:
     case IntegratorKind::kCvodesBdf:
     case IntegratorKind::kCvodesAdams:
@@ -252,6 +258,8 @@ const char* ToString(IntegratorKind k) {
       return "dopri5";
     case IntegratorKind::kDop853:
       return "dop853";
+    case IntegratorKind::kVerner98:
+      return "vern9";
     case IntegratorKind::kRk4:
       return "rk4";
     case IntegratorKind::kCvodesBdf:

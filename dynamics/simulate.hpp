@@ -19,9 +19,18 @@ enum class Formulation {
   kPseudoExplicit,  // alpha_dot, beta_dot by backward differences over the last step
 };
 
-/// kDormandPrince: adaptive 5(4) pair; kDop853: adaptive 8(5,3), the fastest at tight
-/// tolerance over many cycles; kRk4: fixed step; CVODES BDF/Adams; IDAS.
-enum class IntegratorKind { kDormandPrince, kRk4, kCvodesBdf, kCvodesAdams, kIdas, kDop853 };
+/// kDormandPrince: adaptive 5(4) pair; kDop853: adaptive 8(5,3); kVerner98: Verner's
+/// 9(8), the fastest at tight tolerance over many cycles; kRk4: fixed step; CVODES
+/// BDF/Adams; IDAS.
+enum class IntegratorKind {
+  kDormandPrince,
+  kRk4,
+  kCvodesBdf,
+  kCvodesAdams,
+  kIdas,
+  kDop853,
+  kVerner98
+};
 
 struct SimulationSettings {
   AttitudeForm attitude = AttitudeForm::kQuaternion;

@@ -129,6 +129,8 @@ TEST(Integrators, AllAgreeWithTightDormandPrince) {
       {"idas (implicit)", Settings(Formulation::kImplicit, IntegratorKind::kIdas, rtol, atol)},
       {"dormand-prince", Settings(Formulation::kExact, IntegratorKind::kDormandPrince, rtol, atol)},
       {"dormand-prince, Euler form", euler},
+      {"dop853", Settings(Formulation::kExact, IntegratorKind::kDop853, rtol, atol)},
+      {"vern9", Settings(Formulation::kExact, IntegratorKind::kVerner98, rtol, atol)},
       {"rk4 h = 1e-5", Settings(Formulation::kExact, IntegratorKind::kRk4, rtol, atol, 1e-5)},
   };
   for (const Case& c : cases) {

@@ -25,8 +25,9 @@ TEST(VacuumFlight, TumblingBodyFliesTheAnalyticParabola) {
   plan.t_end_s = 20.0;
   plan.stop_at_ground = false;
   for (int k = 1; k <= 100; ++k) plan.times_s.push_back(0.2 * k);
-  for (auto kind : {dynamics::IntegratorKind::kDop853, dynamics::IntegratorKind::kDormandPrince,
-                    dynamics::IntegratorKind::kCvodesAdams}) {
+  for (auto kind :
+       {dynamics::IntegratorKind::kDop853, dynamics::IntegratorKind::kVerner98,
+        dynamics::IntegratorKind::kDormandPrince, dynamics::IntegratorKind::kCvodesAdams}) {
     dynamics::SimulationSettings s;
     s.integrator = kind;
     s.relative_tolerance = 1e-12;
