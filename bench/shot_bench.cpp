@@ -187,15 +187,17 @@ struct Calibration {
   double dp_rtol = 0, dop853_rtol = 0, vern9_rtol = 0, bdf_rtol = 0, adams_rtol = 0;
 };
 
-// The loosest rtol, on a half-decade ladder from 1e-5 to 1e-12, at which
-// `run(rtol)` is within kTargetAccuracy of the reference; prints the ladder.
+// The loosest rtol, on a ladder of eighth-decades (factors of 1.33) from 1e-5 to
+// 1e-12, at which `run(rtol)` is within kTargetAccuracy of the reference; prints the
+// ladder. (A half-decade ladder overshot the target by up to 3x in accuracy and 10 %
+// in work.)
 double Calibrate(const char* name, const std::function<Shot(double)>& run, const Shot& ref) {
   double chosen = 0;
-  for (int k = 0; k <= 14; ++k) {
-    const double rtol = 1e-5 * std::pow(10.0, -0.5 * k);
+  for (int k = 0; k <= 56; ++k) {
+    const double rtol = 1e-5 * std::pow(10.0, -0.125 * k);
     const Shot s = run(rtol);
     const double acc = Accuracy(s, ref);
-    std::printf("  %-22s rtol %.1e: accuracy %.2e, %ld steps, %ld rhs evaluations\n", name, rtol,
+    std::printf("  %-22s rtol %.2e: accuracy %.2e, %ld steps, %ld rhs evaluations\n", name, rtol,
                 acc, s.steps, s.rhs_evaluations);
     if (acc <= kTargetAccuracy) {
       chosen = rtol;
@@ -272,9 +274,10 @@ void BM_ShotCvodes(benchmark::State& state, dynamics::IntegratorKind kind) {
   state.counters["steps"] = static_cast<double>(shot.steps);
 }
 
-// The stepper's own cost (stage sums, error norm, step-size update): DOP853 on a
+// The stepper's own cost (stage sums, error norm, step-size update) on a
 // right-hand side of 13 multiply-adds, at the capsule shot's mean step (0.245 s in
-// 571 steps) with a tolerance loose enough that every step is accepted.
+// 571 steps for DOP853, 339 for Vern9) with a tolerance loose enough that every step
+// is accepted.
 struct TrivialRhs {
   bool operator()(double, const QuaternionState<double>& x, QuaternionState<double>* xd) const {
     for (int i = 0; i < 13; ++i) (*xd)[i] = -900.0 * x[(i + 1) % 13] + 1e-3 * x[i];
@@ -282,13 +285,14 @@ struct TrivialRhs {
   }
 };
 
-void BM_StepperOnly(benchmark::State& state) {
+template <template <typename, int, typename> class Stepper>
+void BM_StepperOnly(benchmark::State& state, int steps) {
   dynamics::RungeKuttaSettings s;
   s.relative_tolerance = s.absolute_tolerance = 1e-2;
-  s.max_step_s = s.initial_step_s = 0.245 / 571;
+  s.max_step_s = s.initial_step_s = 0.245 / steps;
   long evaluations = 0;
   for (auto _ : state) {
-    dynamics::Dop853<double, 13, TrivialRhs> st(TrivialRhs{}, s);
+    Stepper<double, 13, TrivialRhs> st(TrivialRhs{}, s);
     st.Start(0.0, QuaternionState<double>::Constant(1.0));
     while (st.t() < 0.245 - 1e-12) st.Step(0.245);
     benchmark::DoNotOptimize(st.y());
@@ -335,9 +339,10 @@ int main(int argc, char** argv) {
       "cvodes-adams",
       [](double r) { return RunSimulate(dynamics::IntegratorKind::kCvodesAdams, r); }, ref);
   std::printf(
-      "Chosen rtol: dormand-prince %.1e, dop853 %.1e, cvodes-bdf %.1e, cvodes-adams %.1e\n\n",
-      g_calibration.dp_rtol, g_calibration.dop853_rtol, g_calibration.bdf_rtol,
-      g_calibration.adams_rtol);
+      "Chosen rtol: dormand-prince %.2e, dop853 %.2e, vern9 %.2e, cvodes-bdf %.2e, cvodes-adams "
+      "%.2e\n\n",
+      g_calibration.dp_rtol, g_calibration.dop853_rtol, g_calibration.vern9_rtol,
+      g_calibration.bdf_rtol, g_calibration.adams_rtol);
   if (g_calibration.dp_rtol == 0) {
     std::fprintf(stderr, "Dormand-Prince never reached the target accuracy\n");
     return 1;
@@ -351,7 +356,9 @@ int main(int argc, char** argv) {
       ->Unit(benchmark::kMillisecond);
   benchmark::RegisterBenchmark("Shot/Vern9/Jet19", BM_ShotRkJet19, Rk::kVerner98)
       ->Unit(benchmark::kMillisecond);
-  benchmark::RegisterBenchmark("Stepper/Dop853/trivial_rhs", BM_StepperOnly)
+  benchmark::RegisterBenchmark("Stepper/Dop853/trivial_rhs", BM_StepperOnly<dynamics::Dop853>, 571)
+      ->Unit(benchmark::kMillisecond);
+  benchmark::RegisterBenchmark("Stepper/Vern9/trivial_rhs", BM_StepperOnly<dynamics::Verner98>, 339)
       ->Unit(benchmark::kMillisecond);
   benchmark::RegisterBenchmark("Shot/DormandPrince/double", BM_ShotRk, Rk::kDormandPrince)
       ->Unit(benchmark::kMillisecond);

@@ -61,19 +61,21 @@ dynamics::RungeKuttaSettings FixedStep(double h) {
 }
 
 TEST(Verner98, NinthOrderConvergenceWithFixedSteps) {
-  // To t = 0.8 (y = 5): errors 1e-11 and 2e-14, above rounding (1e-15 of y).
+  // To t = 0.8 (y = 5) in 8 and 16 steps: errors 8e-9 and 1e-11, far above rounding
+  // (1e-15 of y; at half these steps the error meets it and the ratio scatters).
   auto run = [](double h) {
     dynamics::Verner98<double, 2, Quadratic> st(Quadratic{}, FixedStep(h));
     st.Start(0.0, Vec2(1.0, 0.0));
     while (st.t() < 0.8 - 1e-12) EXPECT_EQ(st.Step(0.8), dynamics::IntegrationStatus::kOk);
     return std::abs(st.y()[0] - QuadraticExact(0.8));
   };
-  const double e1 = run(0.05), e2 = run(0.025);
+  const double e1 = run(0.1), e2 = run(0.05);
   const double order = std::log2(e1 / e2);
   std::printf("Verner 9(8) fixed-step errors %.3g %.3g, observed order %.2f\n", e1, e2, order);
-  // Global error ~ h^9; the measured ratio of two step sizes scatters by a few tenths.
-  EXPECT_GT(order, 8.4);
-  EXPECT_LT(order, 9.8);
+  // Global error ~ h^9 (measured 9.6: the next term of the error still adds to the
+  // larger step's). A wrong coefficient drops the order to 8 or below.
+  EXPECT_GT(order, 8.5);
+  EXPECT_LT(order, 10.0);
 }
 
 TEST(Verner98, InterpolantIsEighthOrder) {
