@@ -9,6 +9,8 @@
 #include <cmath>
 #include <type_traits>
 
+#include "dynamics/atan_kernel.hpp"
+
 /// For the small pieces of the right-hand side (wind angles, coefficients, forces,
 /// moments): inlined whatever the compiler's size heuristics say, so that their
 /// results stay in registers instead of going through memory on the critical path
@@ -45,6 +47,15 @@ T Atan2(const T& y, const T& x) {
   const double xs = ScalarPart(x), ys = ScalarPart(y);
   if (xs > 0.0 && std::abs(ys) <= xs) return atan(y / x);
   return atan2(y, x);
+}
+
+/// The same for double: the inlined kernel where x > 0 and |y| <= 0.66 x (angles
+/// within 33.4 deg of the x axis, where the wind angles of a flight spend their time),
+/// glibc's atan2 elsewhere. Within 2 ulp of atan2 (tests/atan_kernel_test.cpp).
+AEROFIT_ALWAYS_INLINE double Atan2(double y, double x) {
+  // y = +-0 returns y itself, as atan2 does (the kernel's sum would drop the sign).
+  if (x > 0.0 && std::abs(y) <= kAtanKernelMaxArgument * x) return y == 0.0 ? y : AtanKernel(y / x);
+  return std::atan2(y, x);
 }
 
 }  // namespace aerofit::dynamics
