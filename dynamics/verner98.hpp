@@ -90,14 +90,15 @@ class Verner98 {
         dense_ready_ = false;
         t_ = last ? t_limit : t_ + h;
         y_ = y_new;
-        // err^(-1/9) by two cube roots; factor limits as in DOP853.
-        const double fac = err > 0 ? 0.9 / std::cbrt(std::cbrt(err)) : 6.0;
+        // err^(-1/9) by two cube roots; factor limits as in DOP853, safety factor 0.8
+        // (see kSafety).
+        const double fac = err > 0 ? kSafety / std::cbrt(std::cbrt(err)) : 6.0;
         const double grown = h * std::min(6.0, std::max(0.333, fac));
         if (!last || grown > h_) h_ = grown;
         ++accepted_;
         return IntegrationStatus::kOk;
       }
-      h_ = h * std::max(0.2, 0.9 / std::cbrt(std::cbrt(err)));
+      h_ = h * std::max(0.2, kSafety / std::cbrt(std::cbrt(err)));
       ++rejected_;
     }
   }
@@ -121,6 +122,11 @@ class Verner98 {
   bool dense_failed() const { return dense_failed_; }
 
  private:
+  // The step-size controller's safety factor: 0.8, not Hairer's 0.9. On the capsule
+  // shot 0.9 had 28 of 339 steps rejected (15 evaluations lost each); at 0.8 one is,
+  // and 1e-8 accuracy takes 5198 evaluations where it took 5601 (docs/performance.md).
+  static constexpr double kSafety = 0.8;
+
   Vec* k() { return stages_[buffer_]; }
 
   // Stages 2-16 of a step of size h from (t_, y_), stage 1 = f(t_, y_) given.

@@ -45,6 +45,6 @@ output:
 settings:
   attitude: quaternion
   formulation: exact
-  integrator: dop853           # 8th order: the cheapest at this accuracy over ~26 cycles
+  integrator: vern9            # Verner 9(8): the cheapest at this accuracy over ~26 cycles
   relative_tolerance: 1.0e-10
   absolute_tolerance: 1.0e-13
