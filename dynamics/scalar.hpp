@@ -52,6 +52,19 @@ T Atan2(const T& y, const T& x) {
 /// The same for double: the inlined kernel where x > 0 and |y| <= 0.66 x (angles
 /// within 33.4 deg of the x axis, where the wind angles of a flight spend their time),
 /// glibc's atan2 elsewhere. Within 2 ulp of atan2 (tests/atan_kernel_test.cpp).
+/// atan2(y, x) given inv_x = 1 / x, computed beforehand off the critical path: the
+/// kernel's argument is then y * inv_x, a multiply where y / x was a division.
+template <typename T>
+AEROFIT_ALWAYS_INLINE T Atan2WithInverse(const T& y, const T& x, const T& inv_x) {
+  if constexpr (std::is_same_v<T, double>) {
+    if (x > 0.0 && std::abs(y) <= kAtanKernelMaxArgument * x) [[likely]]
+      return y == 0.0 ? y : AtanKernel(y * inv_x);
+    return std::atan2(y, x);
+  } else {
+    return Atan2(y, x);
+  }
+}
+
 AEROFIT_ALWAYS_INLINE double Atan2(double y, double x) {
   // y = +-0 returns y itself, as atan2 does (the kernel's sum would drop the sign).
   if (x > 0.0 && std::abs(y) <= kAtanKernelMaxArgument * x) return y == 0.0 ? y : AtanKernel(y / x);

@@ -58,7 +58,10 @@ AEROFIT_ALWAYS_INLINE WindAngles<T> ComputeWindAngles(const Vec3<T>& v_body_m_s,
   }
   a.airspeed_m_s = sqrt(v2);  // eq (64)
   const T uw2 = u * u + w * w;
-  a.alpha_rad = (ScalarPart(uw2) < tiny2) ? T(0) : Atan2(w, u);  // eq (66)
+  // 1 / u, divided while the squares and roots below are computed: alpha and alpha_T
+  // are then atans of products (the critical path runs through alpha_T).
+  const T inv_u = 1.0 / u;
+  a.alpha_rad = (ScalarPart(uw2) < tiny2) ? T(0) : Atan2WithInverse(w, u, inv_u);  // eq (66)
   // beta = asin(v/V), eq (67), written as atan2(v, sqrt(u^2 + w^2)) (same value):
   // asin has an infinite slope at v/V = +-1, which loses digits near +-90 deg and
   // gives 0 * inf = NaN in Jet derivative parts where u = w = 0. On u = w = 0
@@ -82,7 +85,7 @@ AEROFIT_ALWAYS_INLINE WindAngles<T> ComputeWindAngles(const Vec3<T>& v_body_m_s,
     const T vw = sqrt(vw2);
     // alpha_T = acos(u/V), eq (68), written as atan2 (same value, well conditioned
     // near 0 and pi where acos loses digits and its derivative is infinite).
-    a.alpha_total_rad = Atan2(vw, u);
+    a.alpha_total_rad = Atan2WithInverse(vw, u, inv_u);
     a.phi_alpha_total_rad = with_clock_angle ? atan2(v, w) : T(0);  // eq (69)
     const T inv_vw = 1.0 / vw;                                      // one division for both
     a.cos_phi_alpha_total = w * inv_vw;

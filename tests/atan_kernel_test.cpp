@@ -1,9 +1,11 @@
-// The inlined atan2 of the right-hand side (dynamics/scalar.hpp, atan_kernel.hpp)
-// against glibc's atan2, the independent reference: within 2 ulp where the kernel is
-// used, identical elsewhere, and the special values passed through.
+// The inlined atan2 of the right-hand side (dynamics/scalar.hpp, atan_kernel.hpp),
+// with y / x or with a given 1 / x, against glibc's atan2, the independent reference:
+// within 2 or 3 ulp where the kernel is used, identical elsewhere, and the special
+// values passed through.
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <random>
 
@@ -25,7 +27,7 @@ TEST(AtanKernel, WithinTwoUlpOfAtan2WhereUsed) {
   std::uniform_real_distribution<double> ratio(-dynamics::kAtanKernelMaxArgument,
                                                dynamics::kAtanKernelMaxArgument);
   std::uniform_real_distribution<double> exponent(-300, 300);
-  double worst = 0;
+  double worst = 0, worst_inverse = 0;
   for (int i = 0; i < 2'000'000; ++i) {
     double t = ratio(rng);
     if (i % 4 == 1) t *= 1e-4;
@@ -33,9 +35,14 @@ TEST(AtanKernel, WithinTwoUlpOfAtan2WhereUsed) {
     const double x = std::pow(10.0, exponent(rng) * (i % 2));
     const double y = t * x;
     worst = std::max(worst, UlpsApart(dynamics::Atan2(y, x), std::atan2(y, x)));
+    worst_inverse = std::max(
+        worst_inverse, UlpsApart(dynamics::Atan2WithInverse(y, x, 1.0 / x), std::atan2(y, x)));
   }
   // 1 ulp from the kernel against atan (measured), up to 1 from rounding y / x.
   EXPECT_LE(worst, 2.0);
+  // y * (1 / x) rounds twice: up to one more ulp.
+  EXPECT_LE(worst_inverse, 3.0);
+  std::printf("worst: %.2f ulp (y / x), %.2f ulp (y * (1 / x))\n", worst, worst_inverse);
 }
 
 TEST(AtanKernel, IdenticalToAtan2OutsideItsRange) {
