@@ -11,6 +11,7 @@
 #include <cmath>
 #include <utility>
 
+#include "dynamics/adaptive_stepper.hpp"
 #include "dynamics/rk_stages.hpp"
 #include "dynamics/runge_kutta.hpp"
 
@@ -155,31 +156,31 @@ struct Dop853DenseStep {
 /// Adaptive DOP853. Rhs: bool(double t, const Vec& x, Vec* xdot). Same stepper
 /// concept as DormandPrince (runge_kutta.hpp).
 template <typename T, int N, typename Rhs>
-class Dop853 {
+class Dop853 : public AdaptiveStepper<T, N, Rhs> {
+  using Base = AdaptiveStepper<T, N, Rhs>;
+  using Base::Eval;
+  using Base::h_, Base::s_, Base::t_, Base::y_;
+
  public:
   using Vec = Eigen::Matrix<T, N, 1>;
 
-  Dop853(Rhs rhs, const RungeKuttaSettings& s) : rhs_(rhs), s_(s) {}
+  Dop853(Rhs rhs, const RungeKuttaSettings& s) : Base(rhs, s) {}
 
   IntegrationStatus Start(double t0, const Vec& x0) {
     t_ = t0;
     y_ = x0;
     if (!Eval(t_, y_, &k_[0])) return IntegrationStatus::kRhsFailed;
-    h_ = s_.initial_step_s > 0 ? s_.initial_step_s : InitialStep();
+    h_ = s_.initial_step_s > 0 ? s_.initial_step_s : this->InitialStep(k_[0], 8);
     return IntegrationStatus::kOk;
   }
 
   IntegrationStatus Step(double t_limit) {
     using namespace dop853;
     for (;;) {
-      if (steps_++ >= s_.max_steps) return IntegrationStatus::kTooManySteps;
-      double h = std::min(h_, s_.max_step_s);
+      double h = 0.0;
       bool last = false;
-      if (t_ + h >= t_limit) {
-        h = t_limit - t_;
-        last = true;
-      }
-      if ((h < s_.min_step_s && !last) || h <= 0.0) return IntegrationStatus::kStepTooSmall;
+      if (const auto status = this->TrialStep(t_limit, &h, &last); status != IntegrationStatus::kOk)
+        return status;
       if (!Stages(h)) return IntegrationStatus::kRhsFailed;
       Vec y_new;
       StageInput<12>(k_, y_, h, &y_new);  // row 12 of a: the 8th-order weights
@@ -191,34 +192,22 @@ class Dop853 {
       double err = 0.0;
       if (err5 > 0.0 || err3 > 0.0) err = h * err5 / std::sqrt(N * (err5 + 0.01 * err3));
       if (!std::isfinite(err)) {
-        h_ = 0.25 * h;
-        if (h_ < s_.min_step_s) return IntegrationStatus::kNonFinite;
+        if (!this->RetryAfterNonFinite(h)) return IntegrationStatus::kNonFinite;
         continue;
       }
       if (err <= 1.0) {
         // The dense output's three extra stages are computed only if this step is
         // interpolated (an output time or event inside it): most steps are not.
         PrepareDense(h, y_new);
-        t_ = last ? t_limit : t_ + h;
-        y_ = y_new;
         k_[0] = k_[12];
         const double fac = err > 0 ? 0.9 * InverseEighthRoot(err) : 6.0;
-        const double grown = h * std::min(6.0, std::max(0.333, fac));
-        if (!last || grown > h_) h_ = grown;
-        ++accepted_;
+        this->Accept(h, last, t_limit, y_new, h * std::min(6.0, std::max(0.333, fac)));
         return IntegrationStatus::kOk;
       }
-      h_ = h * std::max(0.2, 0.9 * InverseEighthRoot(err));
-      ++rejected_;
+      this->Reject(h * std::max(0.2, 0.9 * InverseEighthRoot(err)));
     }
   }
 
-  void Project(const Vec& x) { y_ = x; }
-  double t() const { return t_; }
-  const Vec& y() const { return y_; }
-  long evaluations() const { return evaluations_; }
-  long accepted() const { return accepted_; }
-  long rejected() const { return rejected_; }
   /// State at t within the last accepted step (computes the dense output on first
   /// use; a failure of the extra stages falls back to the 5th-order Hermite-free
   /// linear blend and is reported by dense_failed()).
@@ -228,7 +217,6 @@ class Dop853 {
     return dense_.At(t);
   }
   double last_step_start() const { return dense_.t0_s; }
-  bool Derivative(double t, const Vec& x, Vec* xdot) { return Eval(t, x, xdot); }
   bool dense_failed() const { return dense_failed_; }
 
  private:
@@ -289,11 +277,6 @@ class Dop853 {
     }
   }
 
-  bool Eval(double t, const Vec& y, Vec* k) {
-    ++evaluations_;
-    return rhs_(t, y, k);
-  }
-
   // Three extra stages, then the seven coefficient vectors of the interpolant, from
   // the stages saved by PrepareDense.
   bool DenseOutput() {
@@ -320,20 +303,11 @@ class Dop853 {
     return true;
   }
 
-  double InitialStep() {
-    return HairerInitialStep(t_, y_, k_[0], s_, 8,
-                             [&](double t, const Vec& x, Vec* xd) { return Eval(t, x, xd); });
-  }
-
-  Rhs rhs_;
-  RungeKuttaSettings s_;
   Dop853DenseStep<T, N> dense_;
-  double t_ = 0, h_ = 0;
-  Vec y_, y_new_;
+  Vec y_new_;
   Vec k_[13];
   Vec k_step_[16];  // the last accepted step's stages, for its dense output
   bool dense_ready_ = true, dense_failed_ = false;
-  long evaluations_ = 0, accepted_ = 0, rejected_ = 0, steps_ = 0;
 };
 
 }  // namespace aerofit::dynamics

@@ -15,19 +15,11 @@
 #include <cmath>
 #include <limits>
 
+#include "dynamics/adaptive_stepper.hpp"
+#include "dynamics/rk_settings.hpp"
 #include "dynamics/scalar.hpp"
 
 namespace aerofit::dynamics {
-
-struct RungeKuttaSettings {
-  double relative_tolerance = 1e-9;
-  double absolute_tolerance = 1e-12;
-  double initial_step_s = 0.0;  // 0: chosen from the first derivative
-  double max_step_s = std::numeric_limits<double>::infinity();
-  double min_step_s = 1e-14;
-  long max_steps = 10'000'000;
-  double fixed_step_s = 1e-4;  // RK4 only
-};
 
 /// One accepted step with its continuous extension over [t0, t0 + h].
 template <typename T, int N>
@@ -72,40 +64,24 @@ inline constexpr double d1 = -12715105075.0 / 11282082432.0, d3 = 87487479700.0 
                         d6 = -1453857185.0 / 822651844.0, d7 = 69997945.0 / 29380423.0;
 }  // namespace dopri5
 
-/// Status of an integration.
-enum class IntegrationStatus { kOk, kRhsFailed, kStepTooSmall, kTooManySteps, kNonFinite };
-
-inline const char* ToString(IntegrationStatus s) {
-  switch (s) {
-    case IntegrationStatus::kOk:
-      return "ok";
-    case IntegrationStatus::kRhsFailed:
-      return "right-hand side refused to evaluate";
-    case IntegrationStatus::kStepTooSmall:
-      return "step size fell below the minimum";
-    case IntegrationStatus::kTooManySteps:
-      return "too many steps";
-    case IntegrationStatus::kNonFinite:
-      return "state became non-finite";
-  }
-  return "?";
-}
-
 /// Adaptive Dormand-Prince 5(4). Rhs: bool(double t, const Vec& x, Vec* xdot).
 template <typename T, int N, typename Rhs>
-class DormandPrince {
+class DormandPrince : public AdaptiveStepper<T, N, Rhs> {
+  using Base = AdaptiveStepper<T, N, Rhs>;
+  using Base::Eval;
+  using Base::h_, Base::s_, Base::t_, Base::y_;
+
  public:
   using Vec = Eigen::Matrix<T, N, 1>;
 
-  DormandPrince(Rhs rhs, const RungeKuttaSettings& s) : rhs_(rhs), s_(s) {}
+  DormandPrince(Rhs rhs, const RungeKuttaSettings& s) : Base(rhs, s) {}
 
   /// Starts at (t0, x0).
   IntegrationStatus Start(double t0, const Vec& x0) {
     t_ = t0;
     y_ = x0;
-    if (!rhs_(t_, y_, &k1_)) return IntegrationStatus::kRhsFailed;
-    ++evaluations_;
-    h_ = s_.initial_step_s > 0 ? s_.initial_step_s : InitialStep();
+    if (!Eval(t_, y_, &k1_)) return IntegrationStatus::kRhsFailed;
+    h_ = s_.initial_step_s > 0 ? s_.initial_step_s : this->InitialStep(k1_, 5);
     return IntegrationStatus::kOk;
   }
 
@@ -115,17 +91,10 @@ class DormandPrince {
     using namespace dopri5;
     DenseStep<T, N>* dense = &dense_;
     for (;;) {
-      if (steps_++ >= s_.max_steps) return IntegrationStatus::kTooManySteps;
-      double h = std::min(h_, s_.max_step_s);
+      double h = 0.0;
       bool last = false;
-      if (t_ + h >= t_limit) {
-        h = t_limit - t_;
-        last = true;
-      }
-      // A clipped final step may legitimately be tiny; only a controller-chosen step
-      // below the minimum means trouble.
-      if (h < s_.min_step_s && !last) return IntegrationStatus::kStepTooSmall;
-      if (h <= 0.0) return IntegrationStatus::kStepTooSmall;
+      if (const auto status = this->TrialStep(t_limit, &h, &last); status != IntegrationStatus::kOk)
+        return status;
       const double th = h;  // a double step: double x Jet is cheap
       Vec y;
       y = y_ + th * (a21 * k1_);
@@ -153,8 +122,7 @@ class DormandPrince {
       }
       const double err = std::sqrt(err2 / N);
       if (!std::isfinite(err)) {
-        h_ = 0.25 * h;
-        if (h_ < s_.min_step_s) return IntegrationStatus::kNonFinite;
+        if (!this->RetryAfterNonFinite(h)) return IntegrationStatus::kNonFinite;
         continue;
       }
       if (err <= 1.0) {
@@ -168,18 +136,12 @@ class DormandPrince {
           dense->r4 = dense->r2 - th * k7_ - dense->r3;
           dense->r5 = th * (d1 * k1_ + d3 * k3_ + d4 * k4_ + d5 * k5_ + d6 * k6_ + d7 * k7_);
         }
-        t_ = last ? t_limit : t_ + h;
-        y_ = y_new;
         k1_ = k7_;  // first same as last
         const double fac = err > 0 ? 0.9 * std::pow(err, -0.2) : 5.0;
-        const double grown = h * std::min(5.0, std::max(0.2, fac));
-        // Do not let a short final step (clipped to t_limit) shrink the next one.
-        if (!last || grown > h_) h_ = grown;
-        ++accepted_;
+        this->Accept(h, last, t_limit, y_new, h * std::min(5.0, std::max(0.2, fac)));
         return IntegrationStatus::kOk;
       }
-      h_ = h * std::max(0.2, 0.9 * std::pow(err, -0.2));
-      ++rejected_;
+      this->Reject(h * std::max(0.2, 0.9 * std::pow(err, -0.2)));
     }
   }
 
@@ -190,59 +152,17 @@ class DormandPrince {
     if (!Eval(t_, y_, &k1_)) return IntegrationStatus::kRhsFailed;
     return IntegrationStatus::kOk;
   }
-  /// Replaces the state without re-evaluating f (the change must be tiny).
-  void Project(const Vec& x) { y_ = x; }
-
-  double t() const { return t_; }
-  const Vec& y() const { return y_; }
   const Vec& yprime() const { return k1_; }
-  long evaluations() const { return evaluations_; }
-  long accepted() const { return accepted_; }
-  long rejected() const { return rejected_; }
   /// State at t within the last accepted step.
   template <typename S>
   Vec Interpolate(const S& t) const {
     return dense_.At(t);
   }
   double last_step_start() const { return dense_.t0_s; }
-  bool Derivative(double t, const Vec& x, Vec* xdot) { return Eval(t, x, xdot); }
 
  private:
-  bool Eval(double t, const Vec& y, Vec* k) {
-    ++evaluations_;
-    return rhs_(t, y, k);
-  }
-  // Hairer's starting-step heuristic (value parts).
-  double InitialStep() {
-    double d0 = 0, d1 = 0;
-    for (int i = 0; i < N; ++i) {
-      const double sc = s_.absolute_tolerance + s_.relative_tolerance * std::abs(ScalarPart(y_[i]));
-      d0 += std::pow(ScalarPart(y_[i]) / sc, 2);
-      d1 += std::pow(ScalarPart(k1_[i]) / sc, 2);
-    }
-    d0 = std::sqrt(d0 / N);
-    d1 = std::sqrt(d1 / N);
-    double h0 = (d0 < 1e-5 || d1 < 1e-5) ? 1e-6 : 0.01 * d0 / d1;
-    h0 = std::min(h0, s_.max_step_s);
-    Vec y1 = y_ + h0 * k1_, f1;
-    if (!Eval(t_ + h0, y1, &f1)) return h0 * 1e-3;
-    double d2 = 0;
-    for (int i = 0; i < N; ++i) {
-      const double sc = s_.absolute_tolerance + s_.relative_tolerance * std::abs(ScalarPart(y_[i]));
-      d2 += std::pow(ScalarPart(T(f1[i] - k1_[i])) / sc, 2);
-    }
-    d2 = std::sqrt(d2 / N) / h0;
-    const double h1 = (std::max(d1, d2) <= 1e-15) ? std::max(1e-6, h0 * 1e-3)
-                                                  : std::pow(0.01 / std::max(d1, d2), 0.2);
-    return std::min({100 * h0, h1, s_.max_step_s});
-  }
-
-  Rhs rhs_;
-  RungeKuttaSettings s_;
   DenseStep<T, N> dense_;
-  double t_ = 0, h_ = 0;
-  Vec y_, k1_, k2_, k3_, k4_, k5_, k6_, k7_;
-  long evaluations_ = 0, accepted_ = 0, rejected_ = 0, steps_ = 0;
+  Vec k1_, k2_, k3_, k4_, k5_, k6_, k7_;
 };
 
 /// Fixed-step classical RK4; dense output by cubic Hermite interpolation.

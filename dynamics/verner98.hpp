@@ -15,6 +15,7 @@
 #include <cmath>
 #include <utility>
 
+#include "dynamics/adaptive_stepper.hpp"
 #include "dynamics/rk_stages.hpp"
 #include "dynamics/runge_kutta.hpp"
 #include "dynamics/verner98_tableau.hpp"
@@ -40,40 +41,36 @@ struct Verner98DenseStep {
 
 /// Adaptive Verner 9(8). Rhs: bool(double t, const Vec& x, Vec* xdot).
 template <typename T, int N, typename Rhs>
-class Verner98 {
+class Verner98 : public AdaptiveStepper<T, N, Rhs> {
+  using Base = AdaptiveStepper<T, N, Rhs>;
+  using Base::Eval;
+  using Base::h_, Base::s_, Base::t_, Base::y_;
+
  public:
   using Vec = Eigen::Matrix<T, N, 1>;
 
-  Verner98(Rhs rhs, const RungeKuttaSettings& s) : rhs_(rhs), s_(s) {}
+  Verner98(Rhs rhs, const RungeKuttaSettings& s) : Base(rhs, s) {}
 
   IntegrationStatus Start(double t0, const Vec& x0) {
     t_ = t0;
     y_ = x0;
     if (!Eval(t_, y_, &k()[0])) return IntegrationStatus::kRhsFailed;
-    h_ = s_.initial_step_s > 0
-             ? s_.initial_step_s
-             : HairerInitialStep(t_, y_, k()[0], s_, 9,
-                                 [&](double t, const Vec& x, Vec* xd) { return Eval(t, x, xd); });
+    h_ = s_.initial_step_s > 0 ? s_.initial_step_s : this->InitialStep(k()[0], 9);
     return IntegrationStatus::kOk;
   }
 
   IntegrationStatus Step(double t_limit) {
     for (;;) {
-      if (steps_++ >= s_.max_steps) return IntegrationStatus::kTooManySteps;
-      double h = std::min(h_, s_.max_step_s);
+      double h = 0.0;
       bool last = false;
-      if (t_ + h >= t_limit) {
-        h = t_limit - t_;
-        last = true;
-      }
-      if ((h < s_.min_step_s && !last) || h <= 0.0) return IntegrationStatus::kStepTooSmall;
+      if (const auto status = this->TrialStep(t_limit, &h, &last); status != IntegrationStatus::kOk)
+        return status;
       if (!Stages(h)) return IntegrationStatus::kRhsFailed;
       Vec y_new;
       StageSum<verner98::kA, 16>(k(), y_, h, &y_new);  // row 16 of a: the 9th-order weights
       const double err = ErrorNorm(h, y_new);
       if (!std::isfinite(err)) {
-        h_ = 0.25 * h;
-        if (h_ < s_.min_step_s) return IntegrationStatus::kNonFinite;
+        if (!this->RetryAfterNonFinite(h)) return IntegrationStatus::kNonFinite;
         continue;
       }
       if (err <= 1.0) {
@@ -88,27 +85,16 @@ class Verner98 {
         dense_.h_s = h;
         dense_.y0 = y_;
         dense_ready_ = false;
-        t_ = last ? t_limit : t_ + h;
-        y_ = y_new;
         // err^(-1/9) by two cube roots; factor limits as in DOP853, safety factor 0.8
         // (see kSafety).
         const double fac = err > 0 ? kSafety / std::cbrt(std::cbrt(err)) : 6.0;
-        const double grown = h * std::min(6.0, std::max(0.333, fac));
-        if (!last || grown > h_) h_ = grown;
-        ++accepted_;
+        this->Accept(h, last, t_limit, y_new, h * std::min(6.0, std::max(0.333, fac)));
         return IntegrationStatus::kOk;
       }
-      h_ = h * std::max(0.2, kSafety / std::cbrt(std::cbrt(err)));
-      ++rejected_;
+      this->Reject(h * std::max(0.2, kSafety / std::cbrt(std::cbrt(err))));
     }
   }
 
-  void Project(const Vec& x) { y_ = x; }
-  double t() const { return t_; }
-  const Vec& y() const { return y_; }
-  long evaluations() const { return evaluations_; }
-  long accepted() const { return accepted_; }
-  long rejected() const { return rejected_; }
   /// State at t within the last accepted step (the four extra stages are computed on
   /// first use; if they fail, a linear blend of the step's ends is used instead and
   /// dense_failed() says so).
@@ -118,7 +104,6 @@ class Verner98 {
     return dense_.At(t);
   }
   double last_step_start() const { return dense_.t0_s; }
-  bool Derivative(double t, const Vec& x, Vec* xdot) { return Eval(t, x, xdot); }
   bool dense_failed() const { return dense_failed_; }
 
  private:
@@ -193,22 +178,12 @@ class Verner98 {
     return true;
   }
 
-  bool Eval(double t, const Vec& y, Vec* out) {
-    ++evaluations_;
-    return rhs_(t, y, out);
-  }
-
-  Rhs rhs_;
-  RungeKuttaSettings s_;
   Verner98DenseStep<T, N> dense_;
-  double t_ = 0, h_ = 0;
-  Vec y_;
   // Two sets of the 21 stages: the step being taken, and the last accepted one (kept
   // for its interpolant).
   Vec stages_[2][21];
   int buffer_ = 0, dense_buffer_ = 1;
   bool dense_ready_ = true, dense_failed_ = false;
-  long evaluations_ = 0, accepted_ = 0, rejected_ = 0, steps_ = 0;
 };
 
 }  // namespace aerofit::dynamics
