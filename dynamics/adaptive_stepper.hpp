@@ -38,6 +38,16 @@ class AdaptiveStepper {
     return rhs_(t, y, k);
   }
 
+  /// Starts at (t0, x0): f0 = f(t0, x0), and the first step (the settings' initial
+  /// step, or Hairer's for a method of the given order).
+  IntegrationStatus Begin(double t0, const Vec& x0, Vec* f0, int order) {
+    t_ = t0;
+    y_ = x0;
+    if (!Eval(t_, y_, f0)) return IntegrationStatus::kRhsFailed;
+    h_ = s_.initial_step_s > 0 ? s_.initial_step_s : InitialStep(*f0, order);
+    return IntegrationStatus::kOk;
+  }
+
   /// Hairer's starting step (Solving ODEs I, II.4) for a method of the given order,
   /// from (t_, y_) with f0 = f(t_, y_): h0 from |y| / |f|, one explicit Euler trial
   /// for the second derivative, then h1 = (0.01 / max(|f|, |f'|))^(1/order).

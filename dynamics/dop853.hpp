@@ -166,13 +166,7 @@ class Dop853 : public AdaptiveStepper<T, N, Rhs> {
 
   Dop853(Rhs rhs, const RungeKuttaSettings& s) : Base(rhs, s) {}
 
-  IntegrationStatus Start(double t0, const Vec& x0) {
-    t_ = t0;
-    y_ = x0;
-    if (!Eval(t_, y_, &k_[0])) return IntegrationStatus::kRhsFailed;
-    h_ = s_.initial_step_s > 0 ? s_.initial_step_s : this->InitialStep(k_[0], 8);
-    return IntegrationStatus::kOk;
-  }
+  IntegrationStatus Start(double t0, const Vec& x0) { return this->Begin(t0, x0, &k_[0], 8); }
 
   IntegrationStatus Step(double t_limit) {
     using namespace dop853;

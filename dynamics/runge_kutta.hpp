@@ -77,13 +77,7 @@ class DormandPrince : public AdaptiveStepper<T, N, Rhs> {
   DormandPrince(Rhs rhs, const RungeKuttaSettings& s) : Base(rhs, s) {}
 
   /// Starts at (t0, x0).
-  IntegrationStatus Start(double t0, const Vec& x0) {
-    t_ = t0;
-    y_ = x0;
-    if (!Eval(t_, y_, &k1_)) return IntegrationStatus::kRhsFailed;
-    h_ = s_.initial_step_s > 0 ? s_.initial_step_s : this->InitialStep(k1_, 5);
-    return IntegrationStatus::kOk;
-  }
+  IntegrationStatus Start(double t0, const Vec& x0) { return this->Begin(t0, x0, &k1_, 5); }
 
   /// Takes one accepted step, not beyond t_limit; its dense output is kept until the
   /// next step (Interpolate).

@@ -51,13 +51,7 @@ class Verner98 : public AdaptiveStepper<T, N, Rhs> {
 
   Verner98(Rhs rhs, const RungeKuttaSettings& s) : Base(rhs, s) {}
 
-  IntegrationStatus Start(double t0, const Vec& x0) {
-    t_ = t0;
-    y_ = x0;
-    if (!Eval(t_, y_, &k()[0])) return IntegrationStatus::kRhsFailed;
-    h_ = s_.initial_step_s > 0 ? s_.initial_step_s : this->InitialStep(k()[0], 9);
-    return IntegrationStatus::kOk;
-  }
+  IntegrationStatus Start(double t0, const Vec& x0) { return this->Begin(t0, x0, &k()[0], 9); }
 
   IntegrationStatus Step(double t_limit) {
     for (;;) {
