@@ -10,6 +10,9 @@ endfunction()
 
 aerofit_bench(rhs_bench rhs_bench.cpp)
 aerofit_bench(shot_bench shot_bench.cpp)
+# shot_bench also times the default case file itself, read from the source tree.
+target_link_libraries(shot_bench PRIVATE aerofit::data)
+target_compile_definitions(shot_bench PRIVATE AEROFIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # The 5-shot capsule multiple fit (a timed command).
 add_executable(fit_bench fit_bench.cpp)

@@ -1,9 +1,12 @@
 // Cost of one default-case capsule shot: 1000 m/s, alpha_T = 10 deg, from X_P = 0
 // to the last range station at 200 m (stations every 5 m, stop at the last one,
-// t_end 0.35 s as a backstop), integrated with dynamics::Dop853 and DormandPrince +
-// dynamics::Propagate, in double and under ceres::Jet<double, 19> (13 states + 6
-// aero coefficients, the derivatives a fit needs), and with CVODES (BDF and Adams)
-// through dynamics::Simulate.
+// t_end 0.35 s as a backstop), integrated with dynamics::Verner98, Dop853 and
+// DormandPrince + dynamics::Propagate, in double and under ceres::Jet<double, 19>
+// (13 states + 6 aero coefficients, the derivatives a fit needs), and with CVODES
+// (BDF and Adams) through dynamics::Simulate. The launch here rolls and cones harder
+// than the case file's (p, q, r = 30, 5, -8 rad/s against 5.2, 0, 0); the
+// Shot/CaseFile rows integrate cases/capsule/capsule.yaml itself as `aerofit
+// simulate` reads it.
 //
 // Each integrator runs at the tolerance that gives 1e-8 relative accuracy at the
 // stations, found before the timings by Calibrate() against a reference run at
@@ -21,6 +24,7 @@
 #include <string>
 #include <vector>
 
+#include "data/case_file.hpp"
 #include "dynamics/dop853.hpp"
 #include "dynamics/simulate.hpp"
 #include "dynamics/verner98.hpp"
@@ -77,8 +81,8 @@ enum class Rk { kDormandPrince, kDop853, kVerner98 };
 // Runge-Kutta + Propagate in scalar T; atol = rtol * 1e-3 (absolute scale of 1e-3 in
 // every component, below the size of the Euler parameters and rates).
 template <typename T, typename Stepper>
-Shot RunStepper(Stepper& st, const Eigen::Matrix<T, 13, 1>& x0) {
-  const auto traj = dynamics::Propagate<T, 13>(st, 0.0, x0, Plan());
+Shot RunStepper(Stepper& st, const Eigen::Matrix<T, 13, 1>& x0, const OutputPlan& plan) {
+  const auto traj = dynamics::Propagate<T, 13>(st, 0.0, x0, plan);
   Shot shot;
   shot.ok = traj.status == dynamics::IntegrationStatus::kOk && traj.termination == "last station";
   for (const auto& smp : traj.samples) {
@@ -95,21 +99,21 @@ Shot RunStepper(Stepper& st, const Eigen::Matrix<T, 13, 1>& x0) {
 
 template <typename T>
 Shot RunRk(const VehicleModel<T>& model, const Eigen::Matrix<T, 13, 1>& x0, double rtol,
-           Rk which = Rk::kDormandPrince) {
+           Rk which = Rk::kDormandPrince, const OutputPlan& plan = Plan()) {
   dynamics::RungeKuttaSettings s;
   s.relative_tolerance = rtol;
   s.absolute_tolerance = kAtolOverRtol * rtol;
   testing::RhsOf<T, 13> rhs{&model};
   if (which == Rk::kDop853) {
     dynamics::Dop853<T, 13, testing::RhsOf<T, 13>> st(rhs, s);
-    return RunStepper<T>(st, x0);
+    return RunStepper<T>(st, x0, plan);
   }
   if (which == Rk::kVerner98) {
     dynamics::Verner98<T, 13, testing::RhsOf<T, 13>> st(rhs, s);
-    return RunStepper<T>(st, x0);
+    return RunStepper<T>(st, x0, plan);
   }
   dynamics::DormandPrince<T, 13, testing::RhsOf<T, 13>> st(rhs, s);
-  return RunStepper<T>(st, x0);
+  return RunStepper<T>(st, x0, plan);
 }
 
 template <typename T>
@@ -219,6 +223,32 @@ double RtolOf(Rk which) {
       break;
   }
   return g_calibration.dp_rtol;
+}
+
+// The default case exactly as `aerofit simulate` reads it (cases/capsule/capsule.yaml:
+// its model, launch state and 40 stations), integrated by the same steppers, at the
+// tolerance Calibrate finds for it.
+struct CaseShot {
+  VehicleModel<double> model;
+  QuaternionState<double> x0;
+  OutputPlan plan;
+  double vern9_rtol = 0, dop853_rtol = 0;
+};
+CaseShot g_case;
+
+void BM_ShotCaseFile(benchmark::State& state, Rk which) {
+  const double rtol = which == Rk::kVerner98 ? g_case.vern9_rtol : g_case.dop853_rtol;
+  if (rtol == 0) {
+    state.SkipWithError("no tolerance on the ladder reached the target accuracy");
+    return;
+  }
+  Shot shot;
+  for (auto _ : state) {
+    shot = RunRk<double>(g_case.model, g_case.x0, rtol, which, g_case.plan);
+    benchmark::DoNotOptimize(shot.x.back());
+  }
+  state.counters["rhs_evals"] = static_cast<double>(shot.rhs_evaluations);
+  state.counters["steps"] = static_cast<double>(shot.steps);
 }
 
 void BM_ShotRk(benchmark::State& state, Rk which) {
@@ -338,6 +368,25 @@ int main(int argc, char** argv) {
   g_calibration.adams_rtol = Calibrate(
       "cvodes-adams",
       [](double r) { return RunSimulate(dynamics::IntegratorKind::kCvodesAdams, r); }, ref);
+  // The default case file itself.
+  const data::CaseFile c = data::ReadCase(AEROFIT_SOURCE_DIR "/cases/capsule/capsule.yaml");
+  g_case.model = c.model;
+  g_case.x0 = c.initial_state;
+  g_case.plan = c.plan;
+  const Shot case_ref =
+      RunRk<double>(g_case.model, g_case.x0, 1e-13, Rk::kDormandPrince, g_case.plan);
+  std::printf("Default case file (cases/capsule/capsule.yaml): %zu stations to %.5f s\n",
+              case_ref.x.size(), case_ref.t_s.back());
+  g_case.vern9_rtol = Calibrate(
+      "case file, vern9",
+      [&](double r) {
+        return RunRk<double>(g_case.model, g_case.x0, r, Rk::kVerner98, g_case.plan);
+      },
+      case_ref);
+  g_case.dop853_rtol = Calibrate(
+      "case file, dop853",
+      [&](double r) { return RunRk<double>(g_case.model, g_case.x0, r, Rk::kDop853, g_case.plan); },
+      case_ref);
   std::printf(
       "Chosen rtol: dormand-prince %.2e, dop853 %.2e, vern9 %.2e, cvodes-bdf %.2e, cvodes-adams "
       "%.2e\n\n",
@@ -351,6 +400,10 @@ int main(int argc, char** argv) {
   benchmark::RegisterBenchmark("Shot/Dop853/double", BM_ShotRk, Rk::kDop853)
       ->Unit(benchmark::kMillisecond);
   benchmark::RegisterBenchmark("Shot/Dop853/Jet19", BM_ShotRkJet19, Rk::kDop853)
+      ->Unit(benchmark::kMillisecond);
+  benchmark::RegisterBenchmark("Shot/CaseFile/Vern9/double", BM_ShotCaseFile, Rk::kVerner98)
+      ->Unit(benchmark::kMillisecond);
+  benchmark::RegisterBenchmark("Shot/CaseFile/Dop853/double", BM_ShotCaseFile, Rk::kDop853)
       ->Unit(benchmark::kMillisecond);
   benchmark::RegisterBenchmark("Shot/Vern9/double", BM_ShotRk, Rk::kVerner98)
       ->Unit(benchmark::kMillisecond);

@@ -93,10 +93,13 @@ SimulationResult Run(const VehicleModel<double>& model, double t0_s,
   const auto run = [&](auto& stepper) {
     return Finish<N>(Propagate<double, N>(stepper, t0_s, x0, plan), stepper, watch);
   };
-  // Case 2, exact: u', v', w' first, then eqs (74)-(75), then the moments.
-  std::function<bool(double, const Vec&, Vec*)> rhs = [&](double t, const Vec& x, Vec* xdot) {
+  // Case 2, exact: u', v', w' first, then eqs (74)-(75), then the moments. The
+  // Runge-Kutta steppers take the lambda itself (a direct call the compiler sees
+  // through); SUNDIALS' wrappers take it as a std::function.
+  const auto exact_rhs = [&](double t, const Vec& x, Vec* xdot) {
     return !watch.Refuses<N>(t, x) && EvaluateRhs<double, N>(model, x, xdot);
   };
+  std::function<bool(double, const Vec&, Vec*)> rhs = exact_rhs;
 
   RungeKuttaSettings rk;
   rk.relative_tolerance = s.relative_tolerance;
@@ -139,7 +142,7 @@ SimulationResult Run(const VehicleModel<double>& model, double t0_s,
   }
   switch (s.integrator) {
     case IntegratorKind::kRk4: {
-      ClassicalRk4<double, N, decltype(rhs)> st(rhs, rk);
+      ClassicalRk4<double, N, decltype(exact_rhs)> st(exact_rhs, rk);
       return run(st);
     }
     case IntegratorKind::kCvodesBdf:
@@ -155,15 +158,15 @@ SimulationResult Run(const VehicleModel<double>& model, double t0_s,
       return run(st);
     }
     case IntegratorKind::kDop853: {
-      Dop853<double, N, decltype(rhs)> st(rhs, rk);
+      Dop853<double, N, decltype(exact_rhs)> st(exact_rhs, rk);
       return run(st);
     }
     case IntegratorKind::kVerner98: {
-      Verner98<double, N, decltype(rhs)> st(rhs, rk);
+      Verner98<double, N, decltype(exact_rhs)> st(exact_rhs, rk);
       return run(st);
     }
     default: {
-      DormandPrince<double, N, decltype(rhs)> st(rhs, rk);
+      DormandPrince<double, N, decltype(exact_rhs)> st(exact_rhs, rk);
       return run(st);
     }
   }
