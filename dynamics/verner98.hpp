@@ -72,9 +72,8 @@ class Verner98 : public AdaptiveStepper<T, N, Rhs> {
         // of this step's interpolant: the stages of this step stay in their buffer
         // for Interpolate and the next step writes the other one.
         if (!Eval(t_ + h, y_new, &k()[16])) return IntegrationStatus::kRhsFailed;
-        dense_buffer_ = buffer_;
         buffer_ ^= 1;
-        k()[0] = stages_[dense_buffer_][16];
+        k()[0] = dense_stages()[16];
         dense_.t0_s = t_;
         dense_.h_s = h;
         dense_.y0 = y_;
@@ -107,6 +106,8 @@ class Verner98 : public AdaptiveStepper<T, N, Rhs> {
   static constexpr double kSafety = 0.8;
 
   Vec* k() { return stages_[buffer_]; }
+  // The last accepted step's stages: the other buffer.
+  Vec* dense_stages() { return stages_[buffer_ ^ 1]; }
 
   // Stages 2-16 of a step of size h from (t_, y_), stage 1 = f(t_, y_) given.
   bool Stages(double h) {
@@ -144,8 +145,7 @@ class Verner98 : public AdaptiveStepper<T, N, Rhs> {
     dense_ready_ = true;
     if (!DenseOutput()) {
       dense_failed_ = true;
-      const Vec y1 = y_;  // the end of the interpolated step (Project may have touched it)
-      dense_.q[0] = y1 - dense_.y0;
+      dense_.q[0] = y_ - dense_.y0;  // y_: the end of the interpolated step
       for (int r = 1; r < 8; ++r) dense_.q[r].setZero();
     }
   }
@@ -154,7 +154,7 @@ class Verner98 : public AdaptiveStepper<T, N, Rhs> {
   // vectors of the interpolant.
   bool DenseOutput() {
     const double h = dense_.h_s, t0 = dense_.t0_s;
-    Vec* kk = stages_[dense_buffer_];
+    Vec* kk = dense_stages();
     Vec ys;
     bool ok = [&]<int... S>(std::integer_sequence<int, S...>) {
       return ((StageSum<verner98::kA, S + 17>(kk, dense_.y0, h, &ys),
@@ -176,7 +176,7 @@ class Verner98 : public AdaptiveStepper<T, N, Rhs> {
   // Two sets of the 21 stages: the step being taken, and the last accepted one (kept
   // for its interpolant).
   Vec stages_[2][21];
-  int buffer_ = 0, dense_buffer_ = 1;
+  int buffer_ = 0;
   bool dense_ready_ = true, dense_failed_ = false;
 };
 

@@ -59,8 +59,10 @@ AEROFIT_ALWAYS_INLINE WindAngles<T> ComputeWindAngles(const Vec3<T>& v_body_m_s,
   a.airspeed_m_s = sqrt(v2);  // eq (64)
   const T uw2 = u * u + w * w;
   // 1 / u, divided while the squares and roots below are computed: alpha and alpha_T
-  // are then atans of products (the critical path runs through alpha_T).
-  const T inv_u = 1.0 / u;
+  // are then atans of products (the critical path runs through alpha_T). Double only:
+  // a Jet's atan takes y / x itself, and Atan2WithInverse ignores inv_u there.
+  T inv_u{};
+  if constexpr (std::is_same_v<T, double>) inv_u = 1.0 / u;
   a.alpha_rad = (ScalarPart(uw2) < tiny2) ? T(0) : Atan2WithInverse(w, u, inv_u);  // eq (66)
   // beta = asin(v/V), eq (67), written as atan2(v, sqrt(u^2 + w^2)) (same value):
   // asin has an infinite slope at v/V = +-1, which loses digits near +-90 deg and
