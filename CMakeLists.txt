@@ -16,6 +16,14 @@ option(AEROFIT_SANITIZER_SUBSET
        "Leave out the test programs CI's sanitizer pass does not run (tests/CMakeLists.txt)" OFF)
 option(AEROFIT_NATIVE "Compile for this machine's CPU (-march=native)" ON)
 option(AEROFIT_FUZZ "Build only the libFuzzer targets of the readers (fuzz/, clang)" OFF)
+# The test programs precompile the system headers they all include (GoogleTest,
+# Ceres, Eigen, the standard library): parsing them was about 40 % of each test's
+# compile time (docs/performance.md, "Build time"). The libraries and the command do
+# not: with a precompiled header GCC orders and inlines a unit's functions
+# differently, and under -march=native's contracted multiply-adds the fitted numbers
+# moved in their 12th digit (docs/decisions.md, "Precompiled headers: tests only").
+option(AEROFIT_PCH "Precompile the test programs' common system headers" ON)
+option(AEROFIT_BUILD_PYTHON "Build the Python module (pybind11) and its pytest suite" ON)
 
 # The fuzzing build is a separate, clang-only configuration (build-fuzz, .ci/fuzz):
 # the readers and the headers they need, nothing else (docs/fuzzing.md).
@@ -54,6 +62,14 @@ if(AEROFIT_NATIVE)
   endif()
 endif()
 
+if(AEROFIT_BUILD_PYTHON)
+  # The Python module links the static libraries into a shared object. Without
+  # semantic interposition -fPIC inlines as the default -fPIE does, so the command's
+  # numbers are the same either way.
+  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+  add_compile_options(-fno-semantic-interposition)
+endif()
+
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(SUNDIALS 6 REQUIRED)
 find_package(Ceres 2.1 REQUIRED)
@@ -63,7 +79,15 @@ find_package(CLI11 REQUIRED)
 add_subdirectory(dynamics)
 add_subdirectory(data)
 add_subdirectory(estimation)
+add_subdirectory(jobs)
 add_subdirectory(app)
+
+if(AEROFIT_BUILD_TESTS)
+  enable_testing()
+endif()
+if(AEROFIT_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()
 
 if(AEROFIT_BUILD_TESTS)
   enable_testing()

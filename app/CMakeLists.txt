@@ -2,23 +2,14 @@
 add_executable(aerofit
   main.cpp
   fit_command.cpp
-  fit_inputs.cpp
-  fit_summary.cpp
-  fit_trajectories.cpp
   group_fit.cpp
-  group_table.cpp
   lintheory_command.cpp
-  lintheory_table.cpp
   flight_data_writer.cpp
-  flight_estimates_json.cpp
   range_data_command.cpp
-  reference_json.cpp
   reconstruct_command.cpp
   replay_command.cpp
   report_command.cpp
-  report_curves.cpp
   simulate_command.cpp
-  simulate_summary.cpp
   validate_command.cpp
   validate_flight.cpp
 )
@@ -28,5 +19,5 @@ set_target_properties(aerofit PROPERTIES OUTPUT_NAME aerofit)
 set_source_files_properties(report_command.cpp PROPERTIES
   COMPILE_DEFINITIONS AEROFIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_include_directories(aerofit PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(aerofit PRIVATE aerofit::data aerofit::dynamics aerofit::estimation
+target_link_libraries(aerofit PRIVATE aerofit::jobs aerofit::data aerofit::dynamics aerofit::estimation
                       CLI11::CLI11)

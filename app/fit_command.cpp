@@ -6,14 +6,12 @@
 #include <optional>
 #include <stdexcept>
 
-#include "app/fit_inputs.hpp"
-#include "app/fit_summary.hpp"
-#include "app/fit_trajectories.hpp"
 #include "app/group_fit.hpp"
 #include "app/report_command.hpp"
 #include "app/simulate_command.hpp"
 #include "data/aero_database_io.hpp"
 #include "data/atomic_file.hpp"
+#include "data/created_directories.hpp"
 #include "data/fit_case.hpp"
 #include "data/input_error.hpp"
 #include "data/input_record.hpp"
@@ -21,42 +19,26 @@
 #include "data/output_guard.hpp"
 #include "estimation/memory_estimate.hpp"
 #include "estimation/range_fit.hpp"
+#include "jobs/fit_inputs.hpp"
+#include "jobs/fit_job.hpp"
+#include "jobs/fit_summary.hpp"
+#include "jobs/fit_trajectories.hpp"
+#include "jobs/job_error.hpp"
 
 namespace aerofit::app {
+
+// What a library user needs too is in aerofit::jobs (jobs/); this file runs the command.
+using namespace aerofit::jobs;  // NOLINT(google-build-using-namespace)
 namespace {
 
 namespace fs = std::filesystem;
-
-constexpr char kDatabaseFile[] = "fitted.aero.yaml";
-constexpr char kStatesFile[] = "fitted_states.yaml";
-constexpr char kSummaryFile[] = "fit_summary.json";
-constexpr char kResidualsFile[] = "residuals.csv";
-
-// The database files a fit writes into `dir`: fitted.aero.yaml and its tables
-// (fitted.aero.KEY.csv, see data::WriteAeroDatabase).
-std::vector<fs::path> DatabaseFiles(const fs::path& dir) {
-  std::vector<fs::path> files;
-  for (const std::string& f : data::AeroDatabaseFiles((dir / kDatabaseFile).string()))
-    files.emplace_back(f);
-  return files;
-}
 
 // Every file a fit into `dir` may write or remove (the database and states only when
 // it converges, removed as stale when it does not), and with --report the report's.
 void AddFitOutputs(const fs::path& dir, const data::FitCase& c, bool report,
                    data::OutputGuard* guard) {
-  for (const char* name : {kSummaryFile, kResidualsFile, kStatesFile})
-    guard->AddFile(dir / name, "-o");
-  for (const fs::path& p : ShotTrajectoryPaths(dir, "fit", c)) guard->AddFile(p, "-o");
-  for (const fs::path& p : DatabaseFiles(dir)) guard->AddFile(p, "-o");
+  for (const fs::path& p : FitOutputPaths(dir, c)) guard->AddFile(p, "-o");
   if (report) AddReportOutputs(dir, "--report", guard);
-}
-
-// Removes `files`, except any that `guard` says the run read.
-void RemoveFiles(const std::vector<fs::path>& files, const data::OutputGuard& guard) {
-  std::error_code ec;
-  for (const auto& f : files)
-    if (!guard.IsInput(f)) fs::remove(f, ec);
 }
 
 }  // namespace
@@ -77,7 +59,8 @@ CLI::App* AddFitCommand(CLI::App& app, FitCommandOptions* options) {
                 "Then write OUT_DIR/report.html and its figures (as aerofit report OUT_DIR)");
   cmd->add_option("--threads", options->threads,
                   "Threads evaluating the shots (0: every core; default: the case's "
-                  "settings.threads, itself every core); the results do not depend on it")
+                  "settings.threads, itself every core); the results do not depend on it beyond "
+                  "rounding (the 12th digit)")
       ->type_name("N")
       ->check(CLI::Range(0, 1024));
   cmd->footer(
@@ -122,88 +105,28 @@ int RunFit(const FitCommandOptions& options, std::ostream& out, std::ostream& er
         << " free aero terms, 12 state parameters per shot\n";
     out.flush();  // the progress lines come from printf
   }
-  // Refused before anything is built when it would not fit in memory (docs/decisions.md,
-  // "Memory estimate before a fit").
-  const estimation::MemoryEstimate memory =
-      estimation::EstimateRangeFitMemory(in.shots, in.free, in.options);
-  if (const std::string refusal = estimation::MemoryRefusal(memory, "fit"); !refusal.empty()) {
-    err << "aerofit: error: " << c.path << ": " << refusal << "\n";
-    return kExitBadInput;
-  }
-  const std::string time_utc = NowUtc();
-  estimation::FitResult r;
+  FitRun run;
   try {
-    r = estimation::FitRange(in.shots, c.model.aero, in.free, in.options);
-  } catch (const std::exception& e) {
-    err << "aerofit: error: " << c.path << ": the fit failed: " << e.what() << "\n";
-    return kExitFailure;
+    run = Fit(c, std::move(in));
+  } catch (const JobError& e) {
+    err << "aerofit: error: " << e.what() << "\n";
+    return e.kind() == JobError::Kind::kBadInput ? kExitBadInput : kExitFailure;
   }
-
-  // The fitted motion of every shot, flown as replay flies it (for the report).
-  std::vector<ShotTrajectory> trajectories;
-  for (std::size_t s = 0; r.converged && s < c.shots.size(); ++s) {
-    try {
-      trajectories.push_back(FlyShotTrajectory(c.shots[s], r.database, r.t0_s[s],
-                                               r.initial_states[s], ReplaySettings(c)));
-    } catch (const std::exception& e) {
-      err << "aerofit: error: " << c.path << ": shot " << c.shots[s].id
-          << ": flying the fitted state: " << e.what() << "\n";
-      return kExitFailure;
-    }
-  }
-
-  FitRunInfo info;
-  info.time_utc = time_utc;
-  info.memory_estimate_bytes = memory.bytes;
-  if (r.converged) info.fitted_database = kDatabaseFile;
+  const estimation::FitResult& r = run.result;
   try {
-    const std::string json = FitSummaryJson(c, in, r, info);
-    const std::string residuals = ResidualsCsv(r.residuals);
-    CreatedDirectories created(dir);
-    data::AtomicFileSet files;
-    files.Write((dir / kSummaryFile).string(), json);
-    files.Write((dir / kResidualsFile).string(), residuals);
-    if (r.converged) {
-      files.Write((dir / kStatesFile).string(), FittedStatesYaml(c, r));
-      WriteShotTrajectories(dir, "fit", trajectories, &files);
-      data::AeroDatabaseMetadata meta;
-      meta.name = c.name + "-fit";
-      meta.description = "fitted by aerofit fit from case " + c.name + " (" + c.path +
-                         "), starting from " + c.aero_database_path + ", " + time_utc;
-      meta.source = "aerofit fit " + c.path + " (" + std::to_string(c.shots.size()) +
-                    " shots; fit_summary.json beside this file)";
-      meta.centre_of_mass_m = c.aero_metadata.centre_of_mass_m;
-      data::WriteAeroDatabase((dir / kDatabaseFile).string(), r.database, meta);
-      try {
-        files.Commit();
-      } catch (...) {
-        RemoveFiles(DatabaseFiles(dir), *guard);
-        throw;
-      }
-    } else {
-      files.Commit();
-      // A database (and states) left by an earlier run would look like this run's
-      // result beside a summary that says it did not converge.
-      std::vector<fs::path> stale = DatabaseFiles(dir);
-      stale.push_back(dir / kStatesFile);
-      for (const fs::path& p : ShotTrajectoryPaths(dir, "fit", c)) stale.push_back(p);
-      RemoveFiles(stale, *guard);  // never a file this run read
-    }
-    created.Keep();
+    WriteFit(run, dir, *guard);
   } catch (const std::exception& e) {
     err << "aerofit: error: cannot write the output: " << e.what() << "\n";
     return kExitFailure;
   }
 
   if (!options.quiet) {
-    PrintFitReport(c, in, r, out);
-    if (r.converged && !r.usable)
-      out << "  warning: the covariance could not be computed; the sigmas are null\n";
-    out << "  wrote " << (dir / kSummaryFile).string() << "\n"
-        << "        " << (dir / kResidualsFile).string() << "\n";
+    out << run.FullReport();
+    out << "  wrote " << (dir / "fit_summary.json").string() << "\n"
+        << "        " << (dir / "residuals.csv").string() << "\n";
     if (r.converged)
-      out << "        " << (dir / kDatabaseFile).string() << "\n"
-          << "        " << (dir / kStatesFile).string() << "\n"
+      out << "        " << (dir / kFittedDatabaseFile).string() << "\n"
+          << "        " << (dir / "fitted_states.yaml").string() << "\n"
           << "        " << (dir / "fit_trajectory_<shot>.csv").string()
           << ", fit_stations_<shot>.csv (every shot)\n";
   }
@@ -216,7 +139,7 @@ int RunFit(const FitCommandOptions& options, std::ostream& out, std::ostream& er
         << (r.failure.empty() ? "" : "; " + r.failure) << "; last cost "
         << (std::isfinite(r.final_cost) ? data::FormatG(r.final_cost, 6)
                                         : "not computed: " + r.cost_not_computed)
-        << "; no database written (" << (dir / kSummaryFile).string()
+        << "; no database written (" << (dir / "fit_summary.json").string()
         << " says \"converged\": false)\n";
     return kExitFailure;
   }

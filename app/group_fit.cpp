@@ -4,19 +4,24 @@
 #include <filesystem>
 #include <map>
 
-#include "app/fit_inputs.hpp"
-#include "app/fit_summary.hpp"
-#include "app/fit_trajectories.hpp"
-#include "app/group_table.hpp"
 #include "app/report_command.hpp"
 #include "app/simulate_command.hpp"
 #include "data/aero_database_io.hpp"
 #include "data/atomic_file.hpp"
+#include "data/created_directories.hpp"
 #include "data/input_error.hpp"
 #include "data/output_guard.hpp"
 #include "estimation/memory_estimate.hpp"
+#include "jobs/fit_inputs.hpp"
+#include "jobs/fit_job.hpp"
+#include "jobs/fit_summary.hpp"
+#include "jobs/fit_trajectories.hpp"
+#include "jobs/group_table.hpp"
 
 namespace aerofit::app {
+
+// What a library user needs too is in aerofit::jobs (jobs/); this file runs the command.
+using namespace aerofit::jobs;  // NOLINT(google-build-using-namespace)
 namespace fs = std::filesystem;
 
 namespace {
@@ -85,12 +90,6 @@ void GroupFigures(const estimation::FitResult& r, GroupRow* row) {
 
 }  // namespace
 
-bool HasGroups(const data::FitCase& c) {
-  for (const auto& s : c.shots)
-    if (!s.group.empty()) return true;
-  return false;
-}
-
 int RunGroupFits(const data::FitCase& c, const std::string& dir_text,
                  const std::vector<std::string>& inputs, const FitCommandOptions& options,
                  std::ostream& out, std::ostream& err) {
@@ -142,7 +141,7 @@ int RunGroupFits(const data::FitCase& c, const std::string& dir_text,
   std::vector<GroupRow> rows;
   bool all_converged = true;
   try {
-    CreatedDirectories created(dir);
+    data::CreatedDirectories created(dir);
     data::AtomicFileSet files;
     for (const auto& n : names) {
       data::FitCase g = GroupCase(c, n);

@@ -10,9 +10,6 @@
 
 namespace aerofit::app {
 
-/// True when the case's shots are grouped.
-bool HasGroups(const data::FitCase& c);
-
 /// Runs every group's fit and writes the files. `dir` is the output folder and
 /// `inputs` the files the run read (no output replaces one). Exit status: 0 every
 /// group converged; 1 a group did not (its row says so; the others are written), or

@@ -3,17 +3,21 @@
 #include <filesystem>
 #include <optional>
 
-#include "app/fit_inputs.hpp"
-#include "app/fit_summary.hpp"
-#include "app/lintheory_table.hpp"
 #include "app/report_command.hpp"
 #include "app/simulate_command.hpp"
 #include "data/atomic_file.hpp"
+#include "data/created_directories.hpp"
 #include "data/input_error.hpp"
 #include "data/input_record.hpp"
 #include "data/output_guard.hpp"
+#include "jobs/fit_inputs.hpp"
+#include "jobs/fit_summary.hpp"
+#include "jobs/lintheory_table.hpp"
 
 namespace aerofit::app {
+
+// What a library user needs too is in aerofit::jobs (jobs/); this file runs the command.
+using namespace aerofit::jobs;  // NOLINT(google-build-using-namespace)
 namespace fs = std::filesystem;
 
 namespace {
@@ -69,7 +73,7 @@ int RunLintheory(const LintheoryOptions& options, std::ostream& out, std::ostrea
     all_ok = all_ok && shots.back().ok;
   }
   try {
-    CreatedDirectories created(dir);
+    data::CreatedDirectories created(dir);
     data::AtomicFileSet files;
     files.Write((dir / kCsvFile).string(), LintheoryCsv(shots));
     files.Write((dir / kJsonFile).string(), LintheoryJson(c, shots, time_utc));

@@ -7,22 +7,26 @@
 #include <optional>
 #include <sstream>
 
-#include "app/fit_summary.hpp"
-#include "app/flight_estimates_json.hpp"
-#include "app/json.hpp"
-#include "app/reference_json.hpp"
 #include "app/report_command.hpp"
 #include "app/simulate_command.hpp"
 #include "data/aero_database_io.hpp"
 #include "data/atomic_file.hpp"
+#include "data/created_directories.hpp"
 #include "data/input_error.hpp"
 #include "data/input_record.hpp"
 #include "data/numbers.hpp"
 #include "data/output_guard.hpp"
 #include "estimation/free_coefficients.hpp"
 #include "estimation/memory_estimate.hpp"
+#include "jobs/fit_summary.hpp"
+#include "jobs/flight_estimates_json.hpp"
+#include "jobs/json.hpp"
+#include "jobs/reference_json.hpp"
 
 namespace aerofit::app {
+
+// What a library user needs too is in aerofit::jobs (jobs/); this file runs the command.
+using namespace aerofit::jobs;  // NOLINT(google-build-using-namespace)
 namespace {
 
 namespace fs = std::filesystem;
@@ -427,7 +431,7 @@ int RunReconstruct(const ReconstructCommandOptions& options, std::ostream& out, 
     return kExitFailure;
   }
   try {
-    CreatedDirectories created(dir);
+    data::CreatedDirectories created(dir);
     data::AtomicFileSet files;
     files.Write((dir / kResidualsFile).string(), ResidualCsv(r.residuals));
     for (std::size_t f = 0; f < r.trajectories.size(); ++f)

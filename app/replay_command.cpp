@@ -6,13 +6,11 @@
 #include <map>
 #include <stdexcept>
 
-#include "app/fit_inputs.hpp"
-#include "app/fit_summary.hpp"
-#include "app/fit_trajectories.hpp"
 #include "app/report_command.hpp"
 #include "app/simulate_command.hpp"
 #include "data/aero_database_io.hpp"
 #include "data/atomic_file.hpp"
+#include "data/created_directories.hpp"
 #include "data/database_check.hpp"
 #include "data/fit_case.hpp"
 #include "data/fitted_states.hpp"
@@ -26,8 +24,14 @@
 #include "dynamics/simulate.hpp"
 #include "estimation/angle_wrap.hpp"
 #include "estimation/measurements.hpp"
+#include "jobs/fit_inputs.hpp"
+#include "jobs/fit_summary.hpp"
+#include "jobs/fit_trajectories.hpp"
 
 namespace aerofit::app {
+
+// What a library user needs too is in aerofit::jobs (jobs/); this file runs the command.
+using namespace aerofit::jobs;  // NOLINT(google-build-using-namespace)
 namespace {
 
 namespace fs = std::filesystem;
@@ -178,7 +182,7 @@ int RunReplay(const ReplayOptions& options, std::ostream& out, std::ostream& err
 
   std::vector<fs::path> written;
   try {
-    CreatedDirectories created(dir);
+    data::CreatedDirectories created(dir);
     data::AtomicFileSet files;
     for (std::size_t s = 0; s < c.shots.size(); ++s) {
       written.push_back(dir / ("replay_" + c.shots[s].id + ".csv"));

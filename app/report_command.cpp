@@ -18,13 +18,13 @@
 #include <system_error>
 #include <vector>
 
-#include "app/report_curves.hpp"
 #include "app/simulate_command.hpp"
 #include "data/aero_database_io.hpp"
 #include "data/atomic_file.hpp"
 #include "data/input_error.hpp"
 #include "data/text_file.hpp"
 #include "estimation/free_coefficients.hpp"
+#include "jobs/report_curves.hpp"
 
 extern char** environ;
 
@@ -33,6 +33,9 @@ extern char** environ;
 #endif
 
 namespace aerofit::app {
+
+// What a library user needs too is in aerofit::jobs (jobs/); this file runs the command.
+using namespace aerofit::jobs;  // NOLINT(google-build-using-namespace)
 namespace {
 
 namespace fs = std::filesystem;

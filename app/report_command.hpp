@@ -23,8 +23,8 @@
 #include <ostream>
 #include <string>
 
-#include "app/report_curves.hpp"  // CurveArgumentName, CurveFormName
 #include "data/output_guard.hpp"
+#include "jobs/report_curves.hpp"  // CurveArgumentName, CurveFormName
 
 namespace aerofit::app {
 

@@ -6,9 +6,9 @@
 #include <stdexcept>
 #include <vector>
 
-#include "app/simulate_summary.hpp"
 #include "data/atomic_file.hpp"
 #include "data/case_file.hpp"
+#include "data/created_directories.hpp"
 #include "data/flight_data.hpp"
 #include "data/input_error.hpp"
 #include "data/input_record.hpp"
@@ -17,73 +17,15 @@
 #include "data/settings_names.hpp"
 #include "data/trajectory_writer.hpp"
 #include "dynamics/derived.hpp"
+#include "jobs/simulate_job.hpp"
 
 namespace aerofit::app {
+
+// What a library user needs too is in aerofit::jobs (jobs/); this file runs the command.
+using namespace aerofit::jobs;  // NOLINT(google-build-using-namespace)
 namespace {
 
 namespace fs = std::filesystem;
-
-// Creates `dir` and its missing parents, and removes those it created (if still
-// empty) unless Keep() is called: a failed run leaves no empty folders either.
-class CreatedDirectories {
- public:
-  explicit CreatedDirectories(const fs::path& dir) {
-    for (fs::path p = dir; !p.empty() && !fs::exists(p); p = p.parent_path()) {
-      created_.push_back(p);
-      if (p == p.parent_path()) break;
-    }
-    try {
-      fs::create_directories(dir);  // throws fs::filesystem_error with the reason
-    } catch (...) {
-      RemoveCreated();  // the destructor does not run when the constructor throws
-      throw;
-    }
-  }
-  ~CreatedDirectories() {
-    if (!keep_) RemoveCreated();
-  }
-  void Keep() { keep_ = true; }
-
- private:
-  void RemoveCreated() {
-    std::error_code ec;
-    for (const fs::path& p : created_) fs::remove(p, ec);  // deepest first; only if empty
-  }
-
-  std::vector<fs::path> created_;
-  bool keep_ = false;
-};
-
-long CountRows(const std::string& csv) {
-  long lines = 0;
-  for (const char c : csv) lines += (c == '\n');
-  return lines - 1;  // the header
-}
-
-void PrintSummary(const data::CaseFile& c, const dynamics::SimulationResult& r, long rows,
-                  double wall_s, const fs::path& trajectory, const fs::path& summary,
-                  std::ostream& out) {
-  const dynamics::SimulationSettings& s = c.settings;
-  out << "aerofit simulate: " << c.name << "\n"
-      << "  integrator " << data::NameOf(data::IntegratorNames(), s.integrator) << " ("
-      << data::NameOf(data::FormulationNames(), s.formulation) << ", "
-      << data::NameOf(data::AttitudeNames(), s.attitude) << "), rtol "
-      << data::FormatG(s.relative_tolerance, 3) << ", atol "
-      << data::FormatG(s.absolute_tolerance, 3) << "\n"
-      << "  ended: " << r.termination << " at t = " << data::FormatG(r.t_final_s, 6) << " s; "
-      << rows << " samples, " << r.rhs_evaluations << " right-hand-side evaluations, "
-      << data::FormatG(wall_s, 3) << " s\n";
-  if (!r.samples.empty()) {
-    const auto f = dynamics::ComputeFlightQuantities(c.model, r.samples.back().x);
-    out << "  final: h = " << data::FormatG(f.altitude_m, 6)
-        << " m, V = " << data::FormatG(f.airspeed_m_s, 6) << " m/s, Mach "
-        << data::FormatG(f.mach, 4) << "\n";
-  }
-  if (const std::string warning = AtmosphereRangeWarning(c, r); !warning.empty())
-    out << "  warning: " << warning << "\n";
-  out << "  wrote " << trajectory.string() << "\n"
-      << "        " << summary.string() << "\n";
-}
 
 }  // namespace
 
@@ -161,22 +103,14 @@ int RunSimulate(const SimulateOptions& options, std::ostream& out, std::ostream&
     return kExitBadInput;
   }
 
-  const auto start = std::chrono::steady_clock::now();
-  dynamics::SimulationResult result;
+  SimulateRun run;
   try {
-    result = dynamics::Simulate(c.model, c.t0_s, c.initial_state, c.plan, c.settings);
+    run = Simulate(c);
   } catch (const std::exception& e) {
-    err << "aerofit: error: " << c.name << ": integration failed: " << e.what() << "\n";
+    err << "aerofit: error: " << e.what() << "\n";
     return kExitFailure;
   }
-  const double wall_s =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  if (!result.ok()) {
-    err << "aerofit: error: " << c.name
-        << ": integration failed at t = " << data::FormatG(result.t_final_s, 9)
-        << " s: " << result.termination << "\n";
-    return kExitFailure;
-  }
+  const dynamics::SimulationResult& result = run.result;
 
   data::RangeShotData range_shot;
   if (!range.path.empty()) {
@@ -214,12 +148,10 @@ int RunSimulate(const SimulateOptions& options, std::ostream& out, std::ostream&
       return kExitBadInput;
     }
   }
-  long rows = 0;
   try {
-    const std::string csv = data::TrajectoryCsv(c.model, result);
-    rows = CountRows(csv);
-    const std::string json = SimulateSummaryJson(c, result, rows, wall_s);
-    CreatedDirectories created(dir);
+    const std::string csv = run.TrajectoryCsv();
+    const std::string json = run.SummaryJson();
+    data::CreatedDirectories created(dir);
     data::AtomicFileSet files;
     files.Write(trajectory.string(), csv);
     files.Write(summary.string(), json);
@@ -229,7 +161,7 @@ int RunSimulate(const SimulateOptions& options, std::ostream& out, std::ostream&
       const fs::path parent = fs::path(path).parent_path();
       return parent.empty() ? fs::path(".") : parent;
     };
-    std::optional<CreatedDirectories> range_dir, flight_dir;
+    std::optional<data::CreatedDirectories> range_dir, flight_dir;
     std::vector<fs::path> written;
     try {
       if (!range.path.empty()) {
@@ -256,7 +188,8 @@ int RunSimulate(const SimulateOptions& options, std::ostream& out, std::ostream&
     err << "aerofit: error: cannot write the output: " << e.what() << "\n";
     return kExitFailure;
   }
-  PrintSummary(c, result, rows, wall_s, trajectory, summary, out);
+  out << run.FullReport() << "  wrote " << trajectory.string() << "\n"
+      << "        " << summary.string() << "\n";
   if (!range.path.empty())
     out << "        " << range.path << " (range data, " << range_shot.stations.size()
         << " stations, shot " << range_shot.shot << ")\n";

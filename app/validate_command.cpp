@@ -8,15 +8,12 @@
 #include <stdexcept>
 #include <vector>
 
-#include "app/fit_inputs.hpp"
-#include "app/fit_summary.hpp"
-#include "app/json.hpp"
-#include "app/reference_json.hpp"
 #include "app/report_command.hpp"
 #include "app/simulate_command.hpp"
 #include "app/validate_flight.hpp"
 #include "data/aero_database_io.hpp"
 #include "data/atomic_file.hpp"
+#include "data/created_directories.hpp"
 #include "data/database_check.hpp"
 #include "data/fit_case.hpp"
 #include "data/input_error.hpp"
@@ -27,8 +24,15 @@
 #include "data/yaml_map.hpp"
 #include "estimation/free_coefficients.hpp"
 #include "estimation/range_fit.hpp"
+#include "jobs/fit_inputs.hpp"
+#include "jobs/fit_summary.hpp"
+#include "jobs/json.hpp"
+#include "jobs/reference_json.hpp"
 
 namespace aerofit::app {
+
+// What a library user needs too is in aerofit::jobs (jobs/); this file runs the command.
+using namespace aerofit::jobs;  // NOLINT(google-build-using-namespace)
 namespace {
 
 namespace fs = std::filesystem;
@@ -452,7 +456,7 @@ int ValidateRangeCase(const ValidateOptions& options, std::ostream& out, std::os
   try {
     const std::string json = SummaryJson(c, in, options, db, v, time_utc);
     const std::string csv = ResidualsCsv(v.rows);
-    CreatedDirectories created(dir);
+    data::CreatedDirectories created(dir);
     data::AtomicFileSet files;
     files.Write((dir / kResidualsFile).string(), csv);
     files.Write((dir / kSummaryFile).string(), json);

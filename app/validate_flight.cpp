@@ -7,21 +7,25 @@
 #include <map>
 #include <sstream>
 
-#include "app/fit_summary.hpp"
-#include "app/flight_estimates_json.hpp"
-#include "app/json.hpp"
 #include "app/reconstruct_command.hpp"
 #include "app/report_command.hpp"
 #include "app/simulate_command.hpp"
 #include "data/aero_database_io.hpp"
 #include "data/atomic_file.hpp"
+#include "data/created_directories.hpp"
 #include "data/database_check.hpp"
 #include "data/flight_case.hpp"
 #include "data/input_error.hpp"
 #include "data/input_record.hpp"
 #include "data/numbers.hpp"
+#include "jobs/fit_summary.hpp"
+#include "jobs/flight_estimates_json.hpp"
+#include "jobs/json.hpp"
 
 namespace aerofit::app {
+
+// What a library user needs too is in aerofit::jobs (jobs/); this file runs the command.
+using namespace aerofit::jobs;  // NOLINT(google-build-using-namespace)
 namespace {
 
 namespace fs = std::filesystem;
@@ -188,7 +192,7 @@ int ValidateFlightCase(const ValidateOptions& options, std::ostream& out, std::o
         << "\n";
 
   try {
-    CreatedDirectories created(dir);
+    data::CreatedDirectories created(dir);
     data::AtomicFileSet files;
     files.Write((dir / "validate_residuals.csv").string(), csv.str());
     files.Write((dir / "validate_summary.json").string(), top.Text() + "\n");

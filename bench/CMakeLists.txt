@@ -16,7 +16,8 @@ target_compile_definitions(shot_bench PRIVATE AEROFIT_SOURCE_DIR="${PROJECT_SOUR
 
 # The 5-shot capsule multiple fit (a timed command).
 add_executable(fit_bench fit_bench.cpp)
-target_link_libraries(fit_bench PRIVATE aerofit::estimation aerofit::dynamics Ceres::ceres)
+target_link_libraries(fit_bench PRIVATE aerofit::jobs aerofit::estimation aerofit::dynamics Ceres::ceres)
+target_compile_definitions(fit_bench PRIVATE AEROFIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # Flight reconstruction of a synthetic 60 s, 100 Hz entry flight (a timed command).
 add_executable(reconstruct_bench reconstruct_bench.cpp)

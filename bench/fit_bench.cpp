@@ -8,14 +8,39 @@
 // 0.2 deg); free: C_A_T[0], C_N_T[1], C_m0_T[1], C_m_q_plus_alpha_dot[0,2] (yaw tied),
 // started 40 % off. Run: build/bench/fit_bench [--numeric] [--jacobian-rtol R]
 // (--jacobian-rtol 0: the Jacobian's Jet integration at the residuals' tolerance).
+// Then the default case, cases/capsule_range, through the jobs library as `aerofit
+// fit` runs it (jobs::FitCaseAt: reading the case and its data, the fit, each shot
+// flown from its fit), with its wall time from the call to the result.
 #include <algorithm>
+#include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <random>
+#include <string>
 
 #include "estimation/range_fit.hpp"
+#include "jobs/fit_job.hpp"
 #include "tests/range_shots.hpp"
+
+namespace {
+
+void PrintFit(const char* label, const aerofit::estimation::FitResult& r) {
+  std::printf("%s: %s\n", label, r.termination.c_str());
+  std::printf(
+      "  wall %.3f s, %d iterations (%.1f ms each), %d Jacobian evaluations (%.1f ms each)\n",
+      r.wall_time_s, r.iterations, 1e3 * r.wall_time_s / std::max(1, r.iterations),
+      r.jacobian_evaluations, 1e3 * r.jacobian_time_s / std::max(1, r.jacobian_evaluations));
+  std::printf(
+      "  simulation: residuals %.3f s (%d evaluations), Jacobians %.3f s; linear algebra %.3f "
+      "s\n",
+      r.residual_time_s, r.residual_evaluations, r.jacobian_time_s, r.linear_solver_time_s);
+  std::printf("  reduced chi-square %.3f (dof %d)\n", r.reduced_chi_square, r.dof);
+  for (const auto& a : r.aero)
+    std::printf("  %-26s %12.6g +- %.3g\n", a.name.c_str(), a.value, a.sigma);
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   using namespace aerofit;
@@ -67,20 +92,20 @@ int main(int argc, char** argv) {
     o.jacobian_relative_tolerance = jacobian_rtol;
     o.progress = std::getenv("AEROFIT_PROGRESS") != nullptr;
     const auto r = estimation::FitRange(shots, truth.aero, free, o);
-    std::printf("%s Jacobian (Jet integration rtol %.1e): %s\n",
-                pass ? "finite-difference" : "autodiff",
-                std::max(jacobian_rtol, o.integration.relative_tolerance), r.termination.c_str());
-    std::printf(
-        "  wall %.3f s, %d iterations (%.1f ms each), %d Jacobian evaluations (%.1f ms each)\n",
-        r.wall_time_s, r.iterations, 1e3 * r.wall_time_s / std::max(1, r.iterations),
-        r.jacobian_evaluations, 1e3 * r.jacobian_time_s / std::max(1, r.jacobian_evaluations));
-    std::printf(
-        "  simulation: residuals %.3f s (%d evaluations), Jacobians %.3f s; linear algebra %.3f "
-        "s\n",
-        r.residual_time_s, r.residual_evaluations, r.jacobian_time_s, r.linear_solver_time_s);
-    std::printf("  reduced chi-square %.3f (dof %d)\n", r.reduced_chi_square, r.dof);
-    for (const auto& a : r.aero)
-      std::printf("  %-26s %12.6g +- %.3g\n", a.name.c_str(), a.value, a.sigma);
+    char label[120];
+    std::snprintf(label, sizeof label,
+                  "synthetic 5-shot fit, %s Jacobian (Jet integration rtol %.1e)",
+                  pass ? "finite-difference" : "autodiff",
+                  std::max(jacobian_rtol, o.integration.relative_tolerance));
+    PrintFit(label, r);
   }
+
+  const std::string case_path = AEROFIT_SOURCE_DIR "/cases/capsule_range/capsule_range.yaml";
+  const auto start = std::chrono::steady_clock::now();
+  const jobs::FitRun run = jobs::FitCaseAt(case_path);
+  const double wall_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  PrintFit("default case (cases/capsule_range) through jobs::FitCaseAt", run.result);
+  std::printf("  whole job (read, fit, fly every shot): %.3f s\n", wall_s);
   return 0;
 }

@@ -12,6 +12,7 @@ add_library(aerofit_data
   case_initial_state.cpp
   case_run.cpp
   case_vehicle.cpp
+  created_directories.cpp
   csv_cells.cpp
   csv_table.cpp
   curve_io.cpp

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 
 #include "data/atomic_file.hpp"
 #include "data/numbers.hpp"
@@ -67,12 +68,13 @@ const std::vector<std::string>& TrajectoryColumns() {
   return kColumns;
 }
 
-std::string TrajectoryCsv(const dynamics::VehicleModel<double>& model,
-                          const dynamics::SimulationResult& result) {
-  std::string csv;
-  for (const std::string& c : TrajectoryColumns()) csv += (csv.empty() ? "" : ",") + c;
-  csv += "\n";
+TrajectoryTable MakeTrajectoryTable(const dynamics::VehicleModel<double>& model,
+                                    const dynamics::SimulationResult& result) {
+  TrajectoryTable table;
+  table.values.resize(TrajectoryColumns().size() - 1);
   const auto& samples = result.samples;
+  for (auto& column : table.values) column.reserve(samples.size());
+  table.events.reserve(samples.size());
   for (std::size_t i = 0; i < samples.size(); ++i) {
     const auto& s = samples[i];
     if (s.kind == dynamics::SampleKind::kEnd && i > 0 && SameTime(s.t_s, samples[i - 1].t_s))
@@ -107,11 +109,28 @@ std::string TrajectoryCsv(const dynamics::VehicleModel<double>& model,
                              f.mach,
                              f.dynamic_pressure_pa,
                              f.density_kg_m3};
-    for (const double v : values) csv += FormatG(v, kDigits) + ",";
-    csv += EventName(s.kind);
+    static_assert(std::size(values) + 1 == 30, "one value per column but the event");
+    for (std::size_t c = 0; c < std::size(values); ++c) table.values[c].push_back(values[c]);
+    table.events.emplace_back(EventName(s.kind));
+  }
+  return table;
+}
+
+std::string TrajectoryCsv(const TrajectoryTable& table) {
+  std::string csv;
+  for (const std::string& c : TrajectoryColumns()) csv += (csv.empty() ? "" : ",") + c;
+  csv += "\n";
+  for (std::size_t row = 0; row < table.rows(); ++row) {
+    for (const auto& column : table.values) csv += FormatG(column[row], kDigits) + ",";
+    csv += table.events[row];
     csv += "\n";
   }
   return csv;
+}
+
+std::string TrajectoryCsv(const dynamics::VehicleModel<double>& model,
+                          const dynamics::SimulationResult& result) {
+  return TrajectoryCsv(MakeTrajectoryTable(model, result));
 }
 
 void WriteTrajectory(const std::string& path, const dynamics::VehicleModel<double>& model,

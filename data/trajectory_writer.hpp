@@ -14,9 +14,25 @@ namespace aerofit::data {
 /// The header, in column order.
 const std::vector<std::string>& TrajectoryColumns();
 
-/// The CSV text (header line, then one row per sample; 15 significant digits).
-/// An end sample at the time of the sample before it (a requested time that falls
-/// on t_end) is not repeated.
+/// The trajectory as columns, in the units their names carry: what the CSV prints,
+/// and what the Python module gives as numpy arrays.
+struct TrajectoryTable {
+  /// values[c][row] of the numeric column TrajectoryColumns()[c] (every column but
+  /// the last, "event").
+  std::vector<std::vector<double>> values;
+  std::vector<std::string> events;  // the "event" column: time, station, ground, end, start
+  std::size_t rows() const { return events.size(); }
+};
+
+/// One row per sample. An end sample at the time of the sample before it (a
+/// requested time that falls on t_end) is not repeated.
+TrajectoryTable MakeTrajectoryTable(const dynamics::VehicleModel<double>& model,
+                                    const dynamics::SimulationResult& result);
+
+/// The CSV text of a table: header line, then one row per sample, 15 significant digits.
+std::string TrajectoryCsv(const TrajectoryTable& table);
+
+/// TrajectoryCsv(MakeTrajectoryTable(model, result)).
 std::string TrajectoryCsv(const dynamics::VehicleModel<double>& model,
                           const dynamics::SimulationResult& result);
 

@@ -1,14 +1,34 @@
 include(GoogleTest)
 
-# One line per test program: aerofit_test(name source [LABEL label]).
-function(aerofit_test name)
-  cmake_parse_arguments(T "" "LABEL" "" ${ARGN})
-  add_executable(${name} ${T_UNPARSED_ARGUMENTS})
-  target_link_libraries(${name} PRIVATE aerofit::dynamics aerofit::data aerofit::estimation Ceres::ceres
+# Every test program is compiled with the same flags, so that all of them reuse one
+# precompiled header, made once in aerofit_test_pch.
+function(aerofit_test_settings name)
+  target_link_libraries(${name} PRIVATE aerofit::jobs aerofit::dynamics aerofit::data aerofit::estimation Ceres::ceres
                         GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE
     AEROFIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     AEROFIT_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  # One setting for the programs and the object library that holds their header: an
+  # object library would get -fPIC and a program -fPIE (with the Python module's
+  # CMAKE_POSITION_INDEPENDENT_CODE), and GCC refuses a header made with the other.
+  set_target_properties(${name} PROPERTIES POSITION_INDEPENDENT_CODE OFF)
+endfunction()
+if(AEROFIT_PCH)
+  add_library(aerofit_test_pch OBJECT test_pch.cpp)
+  aerofit_test_settings(aerofit_test_pch)
+  target_precompile_headers(aerofit_test_pch PRIVATE
+    <gtest/gtest.h> <ceres/ceres.h> <Eigen/Dense> <algorithm> <cmath> <cstdio> <filesystem>
+    <fstream> <functional> <map> <random> <sstream> <string> <vector>)
+endif()
+
+# One line per test program: aerofit_test(name source [LABEL label]).
+function(aerofit_test name)
+  cmake_parse_arguments(T "" "LABEL" "" ${ARGN})
+  add_executable(${name} ${T_UNPARSED_ARGUMENTS})
+  aerofit_test_settings(${name})
+  if(AEROFIT_PCH)
+    target_precompile_headers(${name} REUSE_FROM aerofit_test_pch)
+  endif()
   if(T_LABEL)
     gtest_discover_tests(${name} PROPERTIES LABELS ${T_LABEL} DISCOVERY_TIMEOUT 60)
   else()
@@ -96,6 +116,9 @@ if(TARGET app_failed_numbers_test)
 endif()
 if(TARGET data_bad_input_catalogue_test)
   add_dependencies(data_bad_input_catalogue_test aerofit)
+endif()
+if(TARGET jobs_test)
+  add_dependencies(jobs_test aerofit)
 endif()
 if(TARGET app_memory_long_test)
   add_dependencies(app_memory_long_test aerofit)

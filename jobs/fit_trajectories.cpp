@@ -1,4 +1,4 @@
-#include "app/fit_trajectories.hpp"
+#include "jobs/fit_trajectories.hpp"
 
 #include <cmath>
 #include <limits>
@@ -10,7 +10,7 @@
 #include "dynamics/rotation.hpp"
 #include "dynamics/wind_angles.hpp"
 
-namespace aerofit::app {
+namespace aerofit::jobs {
 namespace {
 
 namespace fs = std::filesystem;
@@ -190,4 +190,4 @@ std::vector<fs::path> WriteShotTrajectories(const fs::path& dir, const std::stri
   return paths;
 }
 
-}  // namespace aerofit::app
+}  // namespace aerofit::jobs

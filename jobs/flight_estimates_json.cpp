@@ -1,8 +1,8 @@
-#include "app/flight_estimates_json.hpp"
+#include "jobs/flight_estimates_json.hpp"
 
 #include <vector>
 
-namespace aerofit::app {
+namespace aerofit::jobs {
 
 void SetFlightEstimates(const estimation::FlightEstimate& fe,
                         const estimation::ReconstructOptions& o, Json* flight) {
@@ -22,4 +22,4 @@ void SetFlightEstimates(const estimation::FlightEstimate& fe,
               o.density_scale ? Json::Number(fe.density_scale_sigma) : Json::Null());
 }
 
-}  // namespace aerofit::app
+}  // namespace aerofit::jobs

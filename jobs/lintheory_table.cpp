@@ -1,15 +1,15 @@
-#include "app/lintheory_table.hpp"
+#include "jobs/lintheory_table.hpp"
 
 #include <cmath>
 #include <cstdio>
 #include <initializer_list>
 #include <string_view>
 
-#include "app/json.hpp"
-#include "app/reference_json.hpp"
 #include "data/numbers.hpp"
+#include "jobs/json.hpp"
+#include "jobs/reference_json.hpp"
 
-namespace aerofit::app {
+namespace aerofit::jobs {
 namespace {
 
 using estimation::Estimate;
@@ -175,4 +175,4 @@ std::string LintheoryText(const std::vector<LinearReduction>& shots) {
   return out;
 }
 
-}  // namespace aerofit::app
+}  // namespace aerofit::jobs

@@ -12,11 +12,11 @@
 #include <string>
 #include <vector>
 
-#include "app/fit_inputs.hpp"
 #include "data/fit_case.hpp"
 #include "estimation/range_fit.hpp"
+#include "jobs/fit_inputs.hpp"
 
-namespace aerofit::app {
+namespace aerofit::jobs {
 
 /// The channel names of the residual files and summaries, with the unit the values
 /// are written in: x_m, y_m, z_m, phi_deg, theta_deg, psi_deg.
@@ -64,20 +64,4 @@ void PrintShotTable(const std::vector<estimation::ShotStatistics>& shots, std::o
 void PrintFitReport(const data::FitCase& c, const FitInputs& in, const estimation::FitResult& r,
                     std::ostream& out);
 
-/// Creates `dir` and its missing parents, and removes those it created (if still
-/// empty) unless Keep() is called: a failed run leaves no empty folders behind.
-class CreatedDirectories {
- public:
-  explicit CreatedDirectories(const std::filesystem::path& dir);
-  CreatedDirectories(const CreatedDirectories&) = delete;
-  CreatedDirectories& operator=(const CreatedDirectories&) = delete;
-  ~CreatedDirectories();
-  void Keep() { keep_ = true; }
-
- private:
-  void RemoveCreated();
-  std::vector<std::filesystem::path> created_;  // deepest first
-  bool keep_ = false;
-};
-
-}  // namespace aerofit::app
+}  // namespace aerofit::jobs

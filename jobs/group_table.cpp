@@ -1,15 +1,15 @@
-#include "app/group_table.hpp"
+#include "jobs/group_table.hpp"
 
 #include <cmath>
 #include <cstdio>
 #include <initializer_list>
 #include <string_view>
 
-#include "app/json.hpp"
-#include "app/reference_json.hpp"
 #include "data/numbers.hpp"
+#include "jobs/json.hpp"
+#include "jobs/reference_json.hpp"
 
-namespace aerofit::app {
+namespace aerofit::jobs {
 namespace {
 
 constexpr double kDeg = 180.0 / M_PI;
@@ -132,4 +132,4 @@ std::string GroupTableText(const std::vector<GroupRow>& groups) {
   return out;
 }
 
-}  // namespace aerofit::app
+}  // namespace aerofit::jobs

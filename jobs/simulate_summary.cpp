@@ -1,4 +1,4 @@
-#include "app/simulate_summary.hpp"
+#include "jobs/simulate_summary.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -7,7 +7,7 @@
 #include "data/numbers.hpp"
 #include "data/settings_names.hpp"
 
-namespace aerofit::app {
+namespace aerofit::jobs {
 namespace {
 
 std::string JsonString(const std::string& s) {
@@ -133,4 +133,4 @@ std::string SimulateSummaryJson(const data::CaseFile& c, const dynamics::Simulat
   return top.Text() + "\n";
 }
 
-}  // namespace aerofit::app
+}  // namespace aerofit::jobs

@@ -7,7 +7,7 @@
 #include "data/case_file.hpp"
 #include "dynamics/simulate.hpp"
 
-namespace aerofit::app {
+namespace aerofit::jobs {
 
 /// \param[in] rows    trajectory rows written
 /// \param[in] wall_s  wall time of the integration, s
@@ -21,4 +21,4 @@ std::string AtmosphereRangeWarning(const data::CaseFile& c,
 std::string SimulateSummaryJson(const data::CaseFile& c, const dynamics::SimulationResult& result,
                                 long rows, double wall_s);
 
-}  // namespace aerofit::app
+}  // namespace aerofit::jobs

@@ -5,14 +5,14 @@
 
 #include <Eigen/Core>
 
-#include "app/json.hpp"
 #include "dynamics/aero_database.hpp"
+#include "jobs/json.hpp"
 
-namespace aerofit::app {
+namespace aerofit::jobs {
 
 /// length_m, area_m2, roll/pitch/yaw_length_m, rate_nondim, static_model and
 /// centre_of_mass_m {xi_m, eta_m, zeta_m}.
 Json ReferenceJson(const dynamics::AeroDatabase<double>& db,
                    const Eigen::Vector3d& centre_of_mass_m);
 
-}  // namespace aerofit::app
+}  // namespace aerofit::jobs

@@ -1,4 +1,4 @@
-#include "app/report_curves.hpp"
+#include "jobs/report_curves.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -9,7 +9,7 @@
 #include "data/numbers.hpp"
 #include "estimation/free_coefficients.hpp"
 
-namespace aerofit::app {
+namespace aerofit::jobs {
 namespace {
 
 using estimation::CurveId;
@@ -245,4 +245,4 @@ const char* CurveFormName(dynamics::Curve<double>::Form form) {
   return "?";
 }
 
-}  // namespace aerofit::app
+}  // namespace aerofit::jobs

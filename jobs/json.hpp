@@ -11,7 +11,7 @@
 
 #include "data/numbers.hpp"
 
-namespace aerofit::app {
+namespace aerofit::jobs {
 
 class Json {
  public:
@@ -145,4 +145,4 @@ class Json {
   std::vector<std::pair<std::string, Json>> members_;
 };
 
-}  // namespace aerofit::app
+}  // namespace aerofit::jobs

@@ -9,7 +9,7 @@
 #include "data/fit_case.hpp"
 #include "estimation/range_fit.hpp"
 
-namespace aerofit::app {
+namespace aerofit::jobs {
 
 struct GroupRow {
   std::string name;
@@ -27,4 +27,4 @@ std::string GroupTableJson(const data::FitCase& c, const std::vector<GroupRow>& 
                            const std::string& time_utc);
 std::string GroupTableText(const std::vector<GroupRow>& groups);
 
-}  // namespace aerofit::app
+}  // namespace aerofit::jobs

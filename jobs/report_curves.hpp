@@ -13,7 +13,7 @@
 #include "dynamics/aero_database.hpp"
 #include "dynamics/curve.hpp"
 
-namespace aerofit::app {
+namespace aerofit::jobs {
 
 /// The range of one curve argument over the trajectories (deg, or Mach).
 struct ArgumentRange {
@@ -48,4 +48,4 @@ std::string CurvesJson(const dynamics::AeroDatabase<double>& db, const DataRange
 const char* CurveArgumentName(dynamics::CurveArgument argument);
 const char* CurveFormName(dynamics::Curve<double>::Form form);
 
-}  // namespace aerofit::app
+}  // namespace aerofit::jobs

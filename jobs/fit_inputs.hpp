@@ -10,7 +10,7 @@
 #include "dynamics/simulate.hpp"
 #include "estimation/range_fit.hpp"
 
-namespace aerofit::app {
+namespace aerofit::jobs {
 
 struct FitInputs {
   std::vector<estimation::ShotMeasurements> shots;  // in the order of the case
@@ -34,4 +34,4 @@ dynamics::SimulationSettings ReplaySettings(const data::FitCase& c);
 /// The case's loss as written in it and in the summary: none, huber, cauchy.
 estimation::LossKind LossKindOf(const std::string& loss);
 
-}  // namespace aerofit::app
+}  // namespace aerofit::jobs

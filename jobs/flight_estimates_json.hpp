@@ -3,10 +3,10 @@
 // names are in docs/reconstruct.md, "Output files").
 #pragma once
 
-#include "app/json.hpp"
 #include "estimation/flight_fit.hpp"
+#include "jobs/json.hpp"
 
-namespace aerofit::app {
+namespace aerofit::jobs {
 
 /// Sets gyro_bias_rad_s and its sigma (when the case estimates gyro biases),
 /// accelerometer_bias_m_s2 and its sigma (likewise), density_scale, and
@@ -14,4 +14,4 @@ namespace aerofit::app {
 void SetFlightEstimates(const estimation::FlightEstimate& fe,
                         const estimation::ReconstructOptions& o, Json* flight);
 
-}  // namespace aerofit::app
+}  // namespace aerofit::jobs

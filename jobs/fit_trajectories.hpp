@@ -22,7 +22,7 @@
 #include "dynamics/simulate.hpp"
 #include "dynamics/state.hpp"
 
-namespace aerofit::app {
+namespace aerofit::jobs {
 
 /// Samples per station interval of the trajectory file (10x the station density).
 inline constexpr int kTrajectorySubdivisions = 10;
@@ -72,4 +72,4 @@ std::vector<std::filesystem::path> WriteShotTrajectories(const std::filesystem::
                                                          const std::vector<ShotTrajectory>& shots,
                                                          data::AtomicFileSet* files);
 
-}  // namespace aerofit::app
+}  // namespace aerofit::jobs

@@ -1,4 +1,4 @@
-#include "app/fit_summary.hpp"
+#include "jobs/fit_summary.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -10,16 +10,16 @@
 #include <system_error>
 #include <utility>
 
-#include "app/json.hpp"
-#include "app/reference_json.hpp"
-#include "app/report_command.hpp"
 #include "data/fitted_states.hpp"
 #include "data/numbers.hpp"
 #include "data/settings_names.hpp"
 #include "dynamics/rotation.hpp"
 #include "dynamics/state.hpp"
+#include "jobs/json.hpp"
+#include "jobs/reference_json.hpp"
+#include "jobs/report_curves.hpp"
 
-namespace aerofit::app {
+namespace aerofit::jobs {
 namespace {
 
 using estimation::kChannels;
@@ -383,27 +383,4 @@ void PrintFitReport(const data::FitCase& c, const FitInputs& in, const estimatio
   }
 }
 
-CreatedDirectories::CreatedDirectories(const std::filesystem::path& dir) {
-  namespace fs = std::filesystem;
-  for (fs::path p = dir; !p.empty() && !fs::exists(p); p = p.parent_path()) {
-    created_.push_back(p);
-    if (p == p.parent_path()) break;
-  }
-  try {
-    fs::create_directories(dir);  // throws fs::filesystem_error with the reason
-  } catch (...) {
-    RemoveCreated();  // the destructor does not run when the constructor throws
-    throw;
-  }
-}
-
-CreatedDirectories::~CreatedDirectories() {
-  if (!keep_) RemoveCreated();
-}
-
-void CreatedDirectories::RemoveCreated() {
-  std::error_code ec;
-  for (const auto& p : created_) std::filesystem::remove(p, ec);  // only if empty
-}
-
-}  // namespace aerofit::app
+}  // namespace aerofit::jobs

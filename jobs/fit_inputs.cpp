@@ -1,4 +1,4 @@
-#include "app/fit_inputs.hpp"
+#include "jobs/fit_inputs.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -8,7 +8,7 @@
 #include "data/settings_names.hpp"
 #include "data/yaml_map.hpp"
 
-namespace aerofit::app {
+namespace aerofit::jobs {
 namespace {
 
 // The `settings` mapping of the case file, for the line of a key (null when absent).
@@ -109,4 +109,4 @@ dynamics::SimulationSettings ReplaySettings(const data::FitCase& c) {
   return s;
 }
 
-}  // namespace aerofit::app
+}  // namespace aerofit::jobs

@@ -8,7 +8,7 @@
 #include "data/fit_case.hpp"
 #include "estimation/linear_reduction.hpp"
 
-namespace aerofit::app {
+namespace aerofit::jobs {
 
 std::string LintheoryCsv(const std::vector<estimation::LinearReduction>& shots);
 std::string LintheoryJson(const data::FitCase& c,
@@ -16,4 +16,4 @@ std::string LintheoryJson(const data::FitCase& c,
                           const std::string& time_utc);
 std::string LintheoryText(const std::vector<estimation::LinearReduction>& shots);
 
-}  // namespace aerofit::app
+}  // namespace aerofit::jobs

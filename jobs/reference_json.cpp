@@ -1,8 +1,8 @@
-#include "app/reference_json.hpp"
+#include "jobs/reference_json.hpp"
 
 #include "data/settings_names.hpp"
 
-namespace aerofit::app {
+namespace aerofit::jobs {
 
 Json ReferenceJson(const dynamics::AeroDatabase<double>& db,
                    const Eigen::Vector3d& centre_of_mass_m) {
@@ -23,4 +23,4 @@ Json ReferenceJson(const dynamics::AeroDatabase<double>& db,
   return ref;
 }
 
-}  // namespace aerofit::app
+}  // namespace aerofit::jobs

@@ -1,0 +1,19 @@
+# aerofit::jobs — the jobs (simulate, fit and what they write) as a library that the
+# command (app/), the Python module (python/) and a user's own program all call:
+# nothing here prints, exits or parses a command line (docs/library.md).
+add_library(aerofit_jobs
+  fit_inputs.cpp
+  fit_job.cpp
+  fit_summary.cpp
+  fit_trajectories.cpp
+  flight_estimates_json.cpp
+  group_table.cpp
+  lintheory_table.cpp
+  reference_json.cpp
+  report_curves.cpp
+  simulate_job.cpp
+  simulate_summary.cpp
+)
+add_library(aerofit::jobs ALIAS aerofit_jobs)
+target_include_directories(aerofit_jobs PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(aerofit_jobs PUBLIC aerofit::data aerofit::dynamics aerofit::estimation)

@@ -1,0 +1,25 @@
+# The Python module `aerofit` (docs/python.md): pybind11 over aerofit::jobs, built
+# for Debian's /usr/bin/python3, whose numpy (python3-numpy) and pytest
+# (python3-pytest) the tests use. build/python/ is what PYTHONPATH names.
+if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python3_EXECUTABLE /usr/bin/python3)
+endif()
+find_package(Python3 3.9 REQUIRED COMPONENTS Interpreter Development.Module)
+set(PYBIND11_FINDPYTHON ON)
+find_package(pybind11 2.10 CONFIG REQUIRED)
+
+pybind11_add_module(aerofit_python aerofit_module.cpp)
+set_target_properties(aerofit_python PROPERTIES OUTPUT_NAME aerofit
+                      LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+target_link_libraries(aerofit_python PRIVATE aerofit::jobs aerofit::data aerofit::dynamics
+                      aerofit::estimation)
+
+if(AEROFIT_BUILD_TESTS)
+  # The pytest suite, run by ctest like every other test.
+  add_test(NAME python.pytest
+           COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider
+                   ${CMAKE_CURRENT_SOURCE_DIR}/tests)
+  set_tests_properties(python.pytest PROPERTIES
+    LABELS unit
+    ENVIRONMENT "PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR};AEROFIT_SOURCE_DIR=${PROJECT_SOURCE_DIR};AEROFIT_BINARY_DIR=${PROJECT_BINARY_DIR};PYTHONDONTWRITEBYTECODE=1")
+endif()

@@ -1,0 +1,230 @@
+// The Python module `aerofit` (docs/python.md): the jobs of aerofit::jobs for
+// notebooks, with numpy arrays in and out. Every function takes a case file's path,
+// as the command does, and gives the same numbers as the command's files (the same
+// job is called); bad input raises aerofit.InputError with the file, line and key
+// of the command's error line, a failed run aerofit.JobError. The jobs run without
+// the GIL, so other Python threads go on meanwhile.
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <filesystem>
+#include <limits>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "data/case_file.hpp"
+#include "data/fit_case.hpp"
+#include "data/input_error.hpp"
+#include "data/trajectory_writer.hpp"
+#include "jobs/fit_job.hpp"
+#include "jobs/job_error.hpp"
+#include "jobs/simulate_job.hpp"
+
+namespace py = pybind11;
+namespace jobs = aerofit::jobs;
+namespace data = aerofit::data;
+
+namespace {
+
+py::array_t<double> Array(const std::vector<double>& v) {
+  py::array_t<double> a(static_cast<py::ssize_t>(v.size()));
+  std::copy(v.begin(), v.end(), a.mutable_data());
+  return a;
+}
+
+// The trajectory as {column name: numpy array} (the "event" column as a list of str).
+py::dict TrajectoryDict(const data::TrajectoryTable& t) {
+  py::dict d;
+  const std::vector<std::string>& names = data::TrajectoryColumns();
+  for (std::size_t c = 0; c < t.values.size(); ++c) d[py::str(names[c])] = Array(t.values[c]);
+  d[py::str(names.back())] = py::cast(t.events);
+  return d;
+}
+
+py::dict EstimateDict(const aerofit::estimation::ParameterEstimate& p) {
+  py::dict d;
+  d["name"] = p.name;
+  d["value"] = p.value;
+  d["sigma"] = p.sigma;  // NaN when undetermined or without covariance
+  d["determined"] = p.determined;
+  d["poorly_determined"] = p.poorly_determined;
+  d["why_undetermined"] = p.why_undetermined;
+  return d;
+}
+
+// Covariance of the free aero terms from their sigmas and correlations.
+py::array_t<double> Covariance(const aerofit::estimation::FitResult& r) {
+  const py::ssize_t n = static_cast<py::ssize_t>(r.aero.size());
+  py::array_t<double> c({n, n});
+  auto m = c.mutable_unchecked<2>();
+  for (py::ssize_t i = 0; i < n; ++i)
+    for (py::ssize_t j = 0; j < n; ++j) {
+      const bool have = r.aero_correlation.rows() == n && r.aero_correlation.cols() == n;
+      m(i, j) = have ? r.aero_correlation(i, j) * r.aero[i].sigma * r.aero[j].sigma
+                     : std::numeric_limits<double>::quiet_NaN();
+    }
+  return c;
+}
+
+py::array_t<double> Correlation(const aerofit::estimation::FitResult& r) {
+  const py::ssize_t n = static_cast<py::ssize_t>(r.aero.size());
+  py::array_t<double> c({n, n});
+  auto m = c.mutable_unchecked<2>();
+  const bool have = r.aero_correlation.rows() == n && r.aero_correlation.cols() == n;
+  for (py::ssize_t i = 0; i < n; ++i)
+    for (py::ssize_t j = 0; j < n; ++j)
+      m(i, j) = have ? r.aero_correlation(i, j) : std::numeric_limits<double>::quiet_NaN();
+  return c;
+}
+
+// residuals.csv as columns; angles in deg, positions in m, as the file has them.
+py::dict ResidualsDict(const aerofit::estimation::FitResult& r) {
+  std::vector<std::string> shot, channel;
+  std::vector<double> station, line, t_s, measured, simulated, residual, sigma, normalized;
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  for (const auto& row : r.residuals) {
+    shot.push_back(row.shot);
+    channel.emplace_back(jobs::ChannelNameWithUnit(row.channel));
+    station.push_back(row.station);
+    line.push_back(row.line);
+    t_s.push_back(row.t_s);
+    simulated.push_back(jobs::InChannelUnit(row.channel, row.simulated));
+    measured.push_back(row.present ? jobs::InChannelUnit(row.channel, row.measured) : nan);
+    residual.push_back(row.present ? jobs::InChannelUnit(row.channel, row.residual) : nan);
+    sigma.push_back(row.present ? jobs::InChannelUnit(row.channel, row.sigma) : nan);
+    normalized.push_back(row.present ? row.residual / row.sigma : nan);
+  }
+  py::dict d;
+  d["shot"] = py::cast(shot);
+  d["station"] = Array(station);
+  d["line"] = Array(line);
+  d["t_s"] = Array(t_s);
+  d["channel"] = py::cast(channel);
+  d["measured"] = Array(measured);
+  d["simulated"] = Array(simulated);
+  d["residual"] = Array(residual);
+  d["sigma"] = Array(sigma);
+  d["normalized_residual"] = Array(normalized);
+  return d;
+}
+
+py::list InitialStates(const aerofit::estimation::FitResult& r) {
+  py::list shots;
+  for (std::size_t s = 0; s < r.shot_ids.size() && s < r.initial_states.size(); ++s) {
+    py::dict d;
+    d["shot"] = r.shot_ids[s];
+    d["t0_s"] = r.t0_s[s];
+    const auto& x = r.initial_states[s];
+    d["state"] = Array(std::vector<double>(x.data(), x.data() + x.size()));
+    py::list estimates;
+    if (s < r.states.size())
+      for (const auto& p : r.states[s]) estimates.append(EstimateDict(p));
+    d["parameters"] = estimates;
+    shots.append(d);
+  }
+  return shots;
+}
+
+std::string PathOf(const py::object& path) {
+  return py::str(py::module_::import("os").attr("fspath")(path));
+}
+
+}  // namespace
+
+PYBIND11_MODULE(aerofit, m) {
+  m.doc() = "aerofit: 6-DOF flight dynamics and aerodynamic parameter estimation (docs/python.md)";
+
+  // Exceptions: InputError carries file, line (0: unknown), key and message.
+  static py::exception<data::InputError> input_error(m, "InputError", PyExc_ValueError);
+  static py::exception<jobs::JobError> job_error(m, "JobError", PyExc_RuntimeError);
+  py::register_exception_translator([](std::exception_ptr p) {
+    try {
+      if (p) std::rethrow_exception(p);
+    } catch (const data::InputError& e) {
+      py::object err = py::handle(input_error.ptr())(py::str(e.what()));
+      err.attr("file") = e.file();
+      err.attr("line") = e.line();
+      err.attr("key") = e.key();
+      err.attr("message") = e.message();
+      PyErr_SetObject(input_error.ptr(), err.ptr());
+    } catch (const jobs::JobError& e) {
+      py::object err = py::handle(job_error.ptr())(py::str(e.what()));
+      err.attr("bad_input") = e.kind() == jobs::JobError::Kind::kBadInput;
+      PyErr_SetObject(job_error.ptr(), err.ptr());
+    }
+  });
+
+  py::class_<jobs::SimulateRun>(m, "SimulateResult", "One case flown (aerofit.simulate)")
+      .def_property_readonly(
+          "trajectory", [](const jobs::SimulateRun& r) { return TrajectoryDict(r.trajectory); },
+          "the trajectory as {column: numpy array}, the columns of trajectory.csv")
+      .def_property_readonly("termination",
+                             [](const jobs::SimulateRun& r) { return r.result.termination; })
+      .def_property_readonly("t_final_s",
+                             [](const jobs::SimulateRun& r) { return r.result.t_final_s; })
+      .def_property_readonly("name", [](const jobs::SimulateRun& r) { return r.case_file.name; })
+      .def("to_json", &jobs::SimulateRun::SummaryJson, "simulate_summary.json, as text")
+      .def("to_csv", &jobs::SimulateRun::TrajectoryCsv, "trajectory.csv, as text")
+      .def("report", &jobs::SimulateRun::FullReport, "the summary `aerofit simulate` prints");
+
+  m.def(
+      "simulate",
+      [](const py::object& case_path) {
+        const std::string path = PathOf(case_path);
+        py::gil_scoped_release release;
+        return jobs::Simulate(data::ReadCase(path));
+      },
+      py::arg("case"), "Fly the case at path CASE (docs/case-format.md).");
+
+  py::class_<jobs::FitRun>(m, "FitResult", "A multiple fit of range data (aerofit.fit)")
+      .def_property_readonly("converged", [](const jobs::FitRun& r) { return r.result.converged; })
+      .def_property_readonly("termination",
+                             [](const jobs::FitRun& r) { return r.result.termination; })
+      .def_property_readonly("iterations",
+                             [](const jobs::FitRun& r) { return r.result.iterations; })
+      .def_property_readonly("reduced_chi_square",
+                             [](const jobs::FitRun& r) { return r.result.reduced_chi_square; })
+      .def_property_readonly(
+          "parameters",
+          [](const jobs::FitRun& r) {
+            py::list l;
+            for (const auto& p : r.result.aero) l.append(EstimateDict(p));
+            return l;
+          },
+          "the free aero terms: name, value, sigma, determined (in the order of the covariance)")
+      .def_property_readonly(
+          "covariance", [](const jobs::FitRun& r) { return Covariance(r.result); },
+          "covariance of the free aero terms (NaN where a sigma is not computed)")
+      .def_property_readonly("correlation",
+                             [](const jobs::FitRun& r) { return Correlation(r.result); })
+      .def_property_readonly(
+          "initial_states", [](const jobs::FitRun& r) { return InitialStates(r.result); },
+          "per shot: shot, t0_s, state (13 numbers, as fitted_states.yaml) and its 12 "
+          "estimates")
+      .def_property_readonly(
+          "residuals", [](const jobs::FitRun& r) { return ResidualsDict(r.result); },
+          "the columns of residuals.csv as numpy arrays")
+      .def("to_json", &jobs::FitRun::SummaryJson, "fit_summary.json, as text")
+      .def("residuals_csv", &jobs::FitRun::ResidualsCsv, "residuals.csv, as text")
+      .def("report", &jobs::FitRun::FullReport, "the report `aerofit fit` prints")
+      .def(
+          "write",
+          [](const jobs::FitRun& r, const py::object& dir) {
+            const std::string out = PathOf(dir);
+            py::gil_scoped_release release;
+            jobs::WriteFitChecked(r, out);
+          },
+          py::arg("dir"), "write the files `aerofit fit -o DIR` writes");
+
+  m.def(
+      "fit",
+      [](const py::object& case_path, std::optional<int> threads) {
+        const std::string path = PathOf(case_path);
+        py::gil_scoped_release release;
+        return jobs::FitCaseAt(path, threads.value_or(-1));
+      },
+      py::arg("case"), py::arg("threads") = py::none(),
+      "Fit the range-data case at path CASE (docs/fit-case.md).");
+}
