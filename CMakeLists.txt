@@ -25,6 +25,8 @@ option(AEROFIT_FUZZ "Build only the libFuzzer targets of the readers (fuzz/, cla
 option(AEROFIT_PCH "Precompile the test programs' common system headers" ON)
 option(AEROFIT_BUILD_PYTHON "Build the Python module (pybind11) and its pytest suite" ON)
 
+include(GNUInstallDirs)
+
 # The fuzzing build is a separate, clang-only configuration (build-fuzz, .ci/fuzz):
 # the readers and the headers they need, nothing else (docs/fuzzing.md).
 if(AEROFIT_FUZZ)
@@ -81,6 +83,8 @@ add_subdirectory(data)
 add_subdirectory(estimation)
 add_subdirectory(jobs)
 add_subdirectory(app)
+
+include(cmake/install.cmake)
 
 if(AEROFIT_BUILD_TESTS)
   enable_testing()

@@ -12,7 +12,7 @@
 #include "data/output_guard.hpp"
 #include "jobs/fit_inputs.hpp"
 #include "jobs/fit_summary.hpp"
-#include "jobs/lintheory_table.hpp"
+#include "jobs/lintheory_job.hpp"
 
 namespace aerofit::app {
 
@@ -63,20 +63,14 @@ int RunLintheory(const LintheoryOptions& options, std::ostream& out, std::ostrea
     err << "aerofit: error: " << options.case_path << ": " << e.what() << "\n";
     return kExitFailure;
   }
-  const std::string time_utc = NowUtc();
-  std::vector<estimation::LinearReduction> shots;
-  bool all_ok = true;
-  for (auto& shot : in.shots) {
-    // Each shot flies the case's starting database for the values linear theory holds.
-    shot.model.aero = c.model.aero;
-    shots.push_back(estimation::ReduceShot(shot));
-    all_ok = all_ok && shots.back().ok;
-  }
+  const LinearTheoryRun run = LinearTheory(c, std::move(in));
+  const std::vector<estimation::LinearReduction>& shots = run.shots;
+  const bool all_ok = run.AllReduced();
   try {
     data::CreatedDirectories created(dir);
     data::AtomicFileSet files;
-    files.Write((dir / kCsvFile).string(), LintheoryCsv(shots));
-    files.Write((dir / kJsonFile).string(), LintheoryJson(c, shots, time_utc));
+    files.Write((dir / kCsvFile).string(), run.TableCsv());
+    files.Write((dir / kJsonFile).string(), run.SummaryJson());
     files.Commit();
     created.Keep();
   } catch (const std::exception& e) {
@@ -84,9 +78,7 @@ int RunLintheory(const LintheoryOptions& options, std::ostream& out, std::ostrea
     return kExitFailure;
   }
   if (!options.quiet) {
-    out << "aerofit lintheory: " << c.name << ": " << shots.size() << " shot"
-        << (shots.size() == 1 ? "" : "s") << " reduced separately by linear theory\n"
-        << LintheoryText(shots) << "  written: " << (dir / kCsvFile).string() << ", "
+    out << run.FullReport() << "  written: " << (dir / kCsvFile).string() << ", "
         << (dir / kJsonFile).string() << "\n";
   }
   for (const auto& r : shots)

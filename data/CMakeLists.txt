@@ -36,7 +36,8 @@ add_library(aerofit_data
   yaml_text.cpp
 )
 add_library(aerofit::data ALIAS aerofit_data)
-target_include_directories(aerofit_data PUBLIC ${PROJECT_SOURCE_DIR})
+target_include_directories(aerofit_data PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
+                           $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/aerofit>)
 # yaml-cpp is PUBLIC because yaml_map.hpp (used by later readers in estimation/)
 # exposes YAML::Node.
 target_link_libraries(aerofit_data PUBLIC aerofit::dynamics yaml-cpp)

@@ -7,7 +7,8 @@ add_library(aerofit_dynamics
   simulation_settings.cpp
 )
 add_library(aerofit::dynamics ALIAS aerofit_dynamics)
-target_include_directories(aerofit_dynamics PUBLIC ${PROJECT_SOURCE_DIR})
+target_include_directories(aerofit_dynamics PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
+                           $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/aerofit>)
 target_link_libraries(aerofit_dynamics
   PUBLIC Eigen3::Eigen
   PRIVATE SUNDIALS::cvodes_shared SUNDIALS::idas_shared SUNDIALS::nvecserial_shared

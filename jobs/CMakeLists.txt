@@ -8,6 +8,7 @@ add_library(aerofit_jobs
   fit_trajectories.cpp
   flight_estimates_json.cpp
   group_table.cpp
+  lintheory_job.cpp
   lintheory_table.cpp
   reference_json.cpp
   report_curves.cpp
@@ -15,5 +16,6 @@ add_library(aerofit_jobs
   simulate_summary.cpp
 )
 add_library(aerofit::jobs ALIAS aerofit_jobs)
-target_include_directories(aerofit_jobs PUBLIC ${PROJECT_SOURCE_DIR})
+target_include_directories(aerofit_jobs PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
+                           $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/aerofit>)
 target_link_libraries(aerofit_jobs PUBLIC aerofit::data aerofit::dynamics aerofit::estimation)

@@ -14,6 +14,12 @@ set_target_properties(aerofit_python PROPERTIES OUTPUT_NAME aerofit
 target_link_libraries(aerofit_python PRIVATE aerofit::jobs aerofit::data aerofit::dynamics
                       aerofit::estimation)
 
+# Installed where Debian's python3 looks under the prefix (/usr/local/lib/python3.11/
+# dist-packages for the default prefix).
+install(TARGETS aerofit_python
+        LIBRARY DESTINATION
+          ${CMAKE_INSTALL_LIBDIR}/python${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR}/dist-packages)
+
 if(AEROFIT_BUILD_TESTS)
   # The pytest suite, run by ctest like every other test.
   add_test(NAME python.pytest

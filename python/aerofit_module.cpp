@@ -20,6 +20,7 @@
 #include "data/trajectory_writer.hpp"
 #include "jobs/fit_job.hpp"
 #include "jobs/job_error.hpp"
+#include "jobs/lintheory_job.hpp"
 #include "jobs/simulate_job.hpp"
 
 namespace py = pybind11;
@@ -227,4 +228,28 @@ PYBIND11_MODULE(aerofit, m) {
       },
       py::arg("case"), py::arg("threads") = py::none(),
       "Fit the range-data case at path CASE (docs/fit-case.md).");
+
+  py::class_<jobs::LinearTheoryRun>(m, "LinearTheoryResult",
+                                    "Each shot reduced by linear theory (aerofit.lintheory)")
+      .def_property_readonly("all_reduced", &jobs::LinearTheoryRun::AllReduced)
+      .def_property_readonly(
+          "shots",
+          [](const jobs::LinearTheoryRun& r) {
+            const py::object summary = py::module_::import("json").attr("loads")(r.SummaryJson());
+            return py::object(summary["shots"]);  // an object, not an accessor into a temporary
+          },
+          "per shot, lintheory.json's entry: Mach, C_D, C_N_alpha, C_m_alpha, "
+          "C_m_q_plus_alpha_dot, ... each with value, sigma and poorly_determined")
+      .def("to_json", &jobs::LinearTheoryRun::SummaryJson, "lintheory.json, as text")
+      .def("table_csv", &jobs::LinearTheoryRun::TableCsv, "lintheory.csv, as text")
+      .def("report", &jobs::LinearTheoryRun::FullReport, "the table `aerofit lintheory` prints");
+
+  m.def(
+      "lintheory",
+      [](const py::object& case_path) {
+        const std::string path = PathOf(case_path);
+        py::gil_scoped_release release;
+        return jobs::LinearTheoryAt(path);
+      },
+      py::arg("case"), "Reduce each range shot of the fit case at path CASE by linear theory.");
 }

@@ -68,12 +68,15 @@ TEST(Jobs, SimulateGivesTheCommandsTrajectory) {
   EXPECT_EQ(run.trajectory.rows(), run.trajectory.values[0].size());
 }
 
-// A one-shot fit case whose range data file is named residuals.csv, an output of a fit.
+// A one-shot fit case whose range data file is named residuals.csv, an output of a
+// fit; two iterations, on one thread: what is tested is what the job does with the
+// result, not the fit (which stops unconverged).
 fs::path OneShotCaseWithDataNamedResiduals(const fs::path& dir) {
   const fs::path range = kCases / "capsule_range";
   fs::copy_file(range / "start.aero.yaml", dir / "start.aero.yaml");
   fs::copy_file(range / "shot1.csv", dir / "residuals.csv");
-  std::string text = Read(range / "capsule_range.yaml");
+  std::string text = Replace(Read(range / "capsule_range.yaml"), "settings:\n",
+                             "settings:\n  max_iterations: 2\n  threads: 1\n");
   text = text.substr(0, text.find("shots:")) + "shots:\n  - {id: shot1, data: residuals.csv}\n";
   WriteText(dir / "case.yaml", text);
   return dir / "case.yaml";

@@ -17,3 +17,21 @@ def default_fit():
     import aerofit
 
     return aerofit.fit(CASES / "capsule_range" / "capsule_range.yaml")
+
+
+def close_json(a, b, path=""):
+    """Equal JSON, numbers to 1e-9 relative: the fit's sigmas and last digits differ
+    between two processes in the 11th to 14th digit (docs/decisions.md, "Last digits
+    of a fit"); a value of the fit that moved by more is a different result."""
+    if isinstance(a, dict):
+        assert isinstance(b, dict) and set(a) == set(b), path
+        for k in a:
+            close_json(a[k], b[k], path + "." + k)
+    elif isinstance(a, list):
+        assert isinstance(b, list) and len(a) == len(b), path
+        for i, (x, y) in enumerate(zip(a, b)):
+            close_json(x, y, f"{path}[{i}]")
+    elif isinstance(a, float) or isinstance(b, float):
+        assert abs(a - b) <= 1e-9 * max(abs(a), abs(b)) + 1e-12, (path, a, b)
+    else:
+        assert a == b, (path, a, b)

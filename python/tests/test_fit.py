@@ -9,7 +9,7 @@ import time
 import numpy as np
 
 import aerofit
-from conftest import AEROFIT, CASES
+from conftest import AEROFIT, CASES, close_json
 
 # The database the range data were made with (cases/capsule_range/truth/capsule.aero.yaml).
 TRUTH = {
@@ -46,24 +46,6 @@ def test_covariance_is_the_sigmas_and_correlations(default_fit):
     assert np.all(np.linalg.eigvalsh(c) > 0)  # positive definite: every term determined
 
 
-def _close(a, b, path=""):
-    """Equal JSON, numbers to 1e-9 relative: the fit's sigmas and last digits differ
-    between two processes in the 11th to 14th digit (docs/decisions.md, "Last digits
-    of a fit"); a value of the fit that moved by more is a different result."""
-    if isinstance(a, dict):
-        assert isinstance(b, dict) and set(a) == set(b), path
-        for k in a:
-            _close(a[k], b[k], path + "." + k)
-    elif isinstance(a, list):
-        assert isinstance(b, list) and len(a) == len(b), path
-        for i, (x, y) in enumerate(zip(a, b)):
-            _close(x, y, f"{path}[{i}]")
-    elif isinstance(a, float) or isinstance(b, float):
-        assert abs(a - b) <= 1e-9 * max(abs(a), abs(b)) + 1e-12, (path, a, b)
-    else:
-        assert a == b, (path, a, b)
-
-
 def test_results_are_the_commands(tmp_path):
     case = CASES / "capsule_range" / "capsule_range.yaml"
     fit = aerofit.fit(case, threads=1)
@@ -74,7 +56,7 @@ def test_results_are_the_commands(tmp_path):
     for k in ("time_utc", "solver"):  # when it ran, and its timings
         command.pop(k, None)
         mine.pop(k, None)
-    _close(mine, command)
+    close_json(mine, command)
     _same_residuals(fit, out)
 
 
