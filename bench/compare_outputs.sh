@@ -46,6 +46,7 @@ for i in "${!jobs[@]}"; do
     echo $? >"$dir/status.txt"
   done
   bad=0
+  close=0
   files=$(cd "$work/old/$i" && find . -type f | sort)
   if [ "$files" != "$(cd "$work/new/$i" && find . -type f | sort)" ]; then
     echo "job $i (${jobs[$i]}): not the same files"
@@ -67,6 +68,7 @@ sys.exit(0 if ok and ta == tb else 1)
 PY
       then
         echo "job $i (${jobs[$i]}): $f same to 1e-9 relative or 1e-8 absolute (not digit for digit)"
+        close=$((close + 1))
       else
         echo "job $i (${jobs[$i]}): $f differs:"
         diff <(filter "$work/old/$i/$f") <(filter "$work/new/$i/$f") | head -6
@@ -74,7 +76,7 @@ PY
       fi
     fi
   done
-  [ "$bad" = 0 ] && echo "job $i (${jobs[$i]}): the same ($(echo "$files" | wc -l) files, exit $(cat "$work/old/$i/status.txt"))"
+  [ "$bad" = 0 ] && echo "job $i (${jobs[$i]}): the same ($(echo "$files" | wc -l) files, $close of them to 1e-9 only; exit $(cat "$work/old/$i/status.txt"))"
   [ "$bad" = 0 ] || status=1
 done
 exit $status
