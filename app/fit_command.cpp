@@ -122,11 +122,11 @@ int RunFit(const FitCommandOptions& options, std::ostream& out, std::ostream& er
 
   if (!options.quiet) {
     out << run.FullReport();
-    out << "  wrote " << (dir / "fit_summary.json").string() << "\n"
-        << "        " << (dir / "residuals.csv").string() << "\n";
+    out << "  wrote " << (dir / kFitSummaryFile).string() << "\n"
+        << "        " << (dir / kResidualsFile).string() << "\n";
     if (r.converged)
       out << "        " << (dir / kFittedDatabaseFile).string() << "\n"
-          << "        " << (dir / "fitted_states.yaml").string() << "\n"
+          << "        " << (dir / kFittedStatesFile).string() << "\n"
           << "        " << (dir / "fit_trajectory_<shot>.csv").string()
           << ", fit_stations_<shot>.csv (every shot)\n";
   }
@@ -139,7 +139,7 @@ int RunFit(const FitCommandOptions& options, std::ostream& out, std::ostream& er
         << (r.failure.empty() ? "" : "; " + r.failure) << "; last cost "
         << (std::isfinite(r.final_cost) ? data::FormatG(r.final_cost, 6)
                                         : "not computed: " + r.cost_not_computed)
-        << "; no database written (" << (dir / "fit_summary.json").string()
+        << "; no database written (" << (dir / kFitSummaryFile).string()
         << " says \"converged\": false)\n";
     return kExitFailure;
   }

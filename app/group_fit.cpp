@@ -103,12 +103,7 @@ int RunGroupFits(const data::FitCase& c, const std::string& dir_text,
     guard.AddFile(dir / kGroupJson, "-o");
     for (const auto& n : names) {
       const fs::path g = dir / ("group_" + n);
-      for (const char* f : {"fit_summary.json", "residuals.csv", "fitted_states.yaml"})
-        guard.AddFile(g / f, "-o");
-      for (const std::string& f : data::AeroDatabaseFiles((g / "fitted.aero.yaml").string()))
-        guard.AddFile(f, "-o");
-      for (const fs::path& f : ShotTrajectoryPaths(g, "fit", GroupCase(c, n)))
-        guard.AddFile(f, "-o");
+      for (const fs::path& f : FitOutputPaths(g, GroupCase(c, n))) guard.AddFile(f, "-o");
       if (options.report) AddReportOutputs(g, "--report", &guard);
     }
     if (options.report) AddReportOutputs(dir, "--report", &guard);
@@ -169,9 +164,9 @@ int RunGroupFits(const data::FitCase& c, const std::string& dir_text,
       FitRunInfo info;
       info.memory_estimate_bytes = memory[rows.size()].bytes;
       info.time_utc = time_utc;
-      if (row.fit.converged) info.fitted_database = "fitted.aero.yaml";
-      files.Write((gdir / "fit_summary.json").string(), FitSummaryJson(g, in, row.fit, info));
-      files.Write((gdir / "residuals.csv").string(), ResidualsCsv(row.fit.residuals));
+      if (row.fit.converged) info.fitted_database = kFittedDatabaseFile;
+      files.Write((gdir / kFitSummaryFile).string(), FitSummaryJson(g, in, row.fit, info));
+      files.Write((gdir / kResidualsFile).string(), ResidualsCsv(row.fit.residuals));
       if (row.fit.converged) {
         // The fitted motion of every shot, flown as replay flies it (for the report).
         std::vector<ShotTrajectory> trajectories;
@@ -179,13 +174,13 @@ int RunGroupFits(const data::FitCase& c, const std::string& dir_text,
           trajectories.push_back(FlyShotTrajectory(g.shots[s], row.fit.database, row.fit.t0_s[s],
                                                    row.fit.initial_states[s], ReplaySettings(g)));
         WriteShotTrajectories(gdir, "fit", trajectories, &files);
-        files.Write((gdir / "fitted_states.yaml").string(), FittedStatesYaml(g, row.fit));
+        files.Write((gdir / kFittedStatesFile).string(), FittedStatesYaml(g, row.fit));
         data::AeroDatabaseMetadata meta;
         meta.name = g.name + "-fit";
         meta.description = "fitted by aerofit fit, group " + n + " of case " + c.name;
         meta.source = "aerofit fit " + c.path + " (group " + n + ")";
         meta.centre_of_mass_m = c.aero_metadata.centre_of_mass_m;
-        data::WriteAeroDatabase((gdir / "fitted.aero.yaml").string(), row.fit.database, meta);
+        data::WriteAeroDatabase((gdir / kFittedDatabaseFile).string(), row.fit.database, meta);
       }
       if (!options.quiet) {
         for (const auto& note : row.fit.start_notes) out << "  " << note << "\n";

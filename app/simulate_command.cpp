@@ -1,6 +1,5 @@
 #include "app/simulate_command.hpp"
 
-#include <chrono>
 #include <filesystem>
 #include <optional>
 #include <stdexcept>
@@ -14,9 +13,6 @@
 #include "data/input_record.hpp"
 #include "data/numbers.hpp"
 #include "data/output_guard.hpp"
-#include "data/settings_names.hpp"
-#include "data/trajectory_writer.hpp"
-#include "dynamics/derived.hpp"
 #include "jobs/simulate_job.hpp"
 
 namespace aerofit::app {

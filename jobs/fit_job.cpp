@@ -16,10 +16,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-constexpr char kStatesFile[] = "fitted_states.yaml";
-constexpr char kSummaryFile[] = "fit_summary.json";
-constexpr char kResidualsFile[] = "residuals.csv";
-
 // The database files a fit writes into `dir`: fitted.aero.yaml and its tables
 // (fitted.aero.KEY.csv, see data::WriteAeroDatabase).
 std::vector<fs::path> DatabaseFiles(const fs::path& dir) {
@@ -53,7 +49,8 @@ std::string FitRun::FullReport() const {
 }
 
 std::vector<fs::path> FitOutputPaths(const fs::path& dir, const data::FitCase& c) {
-  std::vector<fs::path> paths = {dir / kSummaryFile, dir / kResidualsFile, dir / kStatesFile};
+  std::vector<fs::path> paths = {dir / kFitSummaryFile, dir / kResidualsFile,
+                                 dir / kFittedStatesFile};
   for (const fs::path& p : ShotTrajectoryPaths(dir, "fit", c)) paths.push_back(p);
   for (const fs::path& p : DatabaseFiles(dir)) paths.push_back(p);
   return paths;
@@ -98,23 +95,17 @@ bool HasGroups(const data::FitCase& c) {
 }
 
 FitRun FitCaseAt(const std::string& case_path, int threads) {
-  data::FitCase c;
-  FitInputs in;
-  std::vector<std::string> read;
-  {
-    data::InputRecord inputs;  // the case, its database and tables, the range data
-    c = data::ReadFitCase(case_path);
-    read = inputs.files();
-  }
+  data::InputRecord inputs;  // the case, its database and tables, the range data
+  const data::FitCase c = data::ReadFitCase(case_path);
   if (HasGroups(c))
     throw JobError(JobError::Kind::kBadInput,
                    c.path +
                        ": the shots carry groups, a campaign of one fit per group: "
                        "fit it with `aerofit fit` (docs/fit-case.md, \"Groups\")");
-  in = MakeFitInputs(c, false);
+  FitInputs in = MakeFitInputs(c, false);
   if (threads >= 0) in.options.threads = threads;
   FitRun run = Fit(c, std::move(in));
-  run.input_files = std::move(read);
+  run.input_files = inputs.files();
   return run;
 }
 
@@ -132,10 +123,10 @@ void WriteFit(const FitRun& run, const fs::path& dir, const data::OutputGuard& g
   const std::string residuals = run.ResidualsCsv();
   data::CreatedDirectories created(dir);
   data::AtomicFileSet files;
-  files.Write((dir / kSummaryFile).string(), json);
+  files.Write((dir / kFitSummaryFile).string(), json);
   files.Write((dir / kResidualsFile).string(), residuals);
   if (r.converged) {
-    files.Write((dir / kStatesFile).string(), run.FittedStatesYaml());
+    files.Write((dir / kFittedStatesFile).string(), run.FittedStatesYaml());
     WriteShotTrajectories(dir, "fit", run.trajectories, &files);
     data::AeroDatabaseMetadata meta;
     meta.name = c.name + "-fit";
@@ -156,7 +147,7 @@ void WriteFit(const FitRun& run, const fs::path& dir, const data::OutputGuard& g
     // A database (and states) left by an earlier run would look like this run's
     // result beside a summary that says it did not converge.
     std::vector<fs::path> stale = DatabaseFiles(dir);
-    stale.push_back(dir / kStatesFile);
+    stale.push_back(dir / kFittedStatesFile);
     for (const fs::path& p : ShotTrajectoryPaths(dir, "fit", c)) stale.push_back(p);
     RemoveFiles(stale, guard);  // never a file this run read
   }

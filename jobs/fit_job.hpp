@@ -70,7 +70,10 @@ void WriteFitChecked(const FitRun& run, const std::filesystem::path& dir);
 /// std::runtime_error when an output cannot be written.
 void WriteFit(const FitRun& run, const std::filesystem::path& dir, const data::OutputGuard& guard);
 
-/// fitted.aero.yaml, the name of the fitted database in its folder.
+/// The names of a fit's files in its folder (docs/fit-case.md, "Output files").
 inline constexpr char kFittedDatabaseFile[] = "fitted.aero.yaml";
+inline constexpr char kFittedStatesFile[] = "fitted_states.yaml";
+inline constexpr char kFitSummaryFile[] = "fit_summary.json";
+inline constexpr char kResidualsFile[] = "residuals.csv";
 
 }  // namespace aerofit::jobs

@@ -55,20 +55,7 @@ py::dict EstimateDict(const aerofit::estimation::ParameterEstimate& p) {
   return d;
 }
 
-// Covariance of the free aero terms from their sigmas and correlations.
-py::array_t<double> Covariance(const aerofit::estimation::FitResult& r) {
-  const py::ssize_t n = static_cast<py::ssize_t>(r.aero.size());
-  py::array_t<double> c({n, n});
-  auto m = c.mutable_unchecked<2>();
-  for (py::ssize_t i = 0; i < n; ++i)
-    for (py::ssize_t j = 0; j < n; ++j) {
-      const bool have = r.aero_correlation.rows() == n && r.aero_correlation.cols() == n;
-      m(i, j) = have ? r.aero_correlation(i, j) * r.aero[i].sigma * r.aero[j].sigma
-                     : std::numeric_limits<double>::quiet_NaN();
-    }
-  return c;
-}
-
+// The correlation of the free aero terms (NaN everywhere when not computed).
 py::array_t<double> Correlation(const aerofit::estimation::FitResult& r) {
   const py::ssize_t n = static_cast<py::ssize_t>(r.aero.size());
   py::array_t<double> c({n, n});
@@ -77,6 +64,15 @@ py::array_t<double> Correlation(const aerofit::estimation::FitResult& r) {
   for (py::ssize_t i = 0; i < n; ++i)
     for (py::ssize_t j = 0; j < n; ++j)
       m(i, j) = have ? r.aero_correlation(i, j) : std::numeric_limits<double>::quiet_NaN();
+  return c;
+}
+
+// Covariance of the free aero terms: C_ij = rho_ij sigma_i sigma_j.
+py::array_t<double> Covariance(const aerofit::estimation::FitResult& r) {
+  py::array_t<double> c = Correlation(r);
+  auto m = c.mutable_unchecked<2>();
+  for (py::ssize_t i = 0; i < m.shape(0); ++i)
+    for (py::ssize_t j = 0; j < m.shape(1); ++j) m(i, j) *= r.aero[i].sigma * r.aero[j].sigma;
   return c;
 }
 
