@@ -14,7 +14,7 @@ option(AEROFIT_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(AEROFIT_BUILD_LONG_TESTS "Build the tests labelled long (CI's sanitizer pass skips them)" ON)
 option(AEROFIT_SANITIZER_SUBSET
        "Leave out the test programs CI's sanitizer pass does not run (tests/CMakeLists.txt)" OFF)
-option(AEROFIT_NATIVE "Compile for this machine's CPU (-march=native)" ON)
+option(AEROFIT_NATIVE "Compile for this machine's CPU (-march=native): a local opt-in; the installed package is baseline x86-64" OFF)
 option(AEROFIT_FUZZ "Build only the libFuzzer targets of the readers (fuzz/, clang)" OFF)
 # The test programs precompile the system headers they all include (GoogleTest,
 # Ceres, Eigen, the standard library): parsing them was about 40 % of each test's
@@ -46,7 +46,7 @@ if(AEROFIT_SANITIZE)
   # free on address which was not malloc()-ed", BDCSVD; CI of e10cfd6, the 5-shot
   # fits). glibc's and ASan's malloc both return 16-byte-aligned blocks on x86-64,
   # what Eigen needs at baseline ISA: so our side uses plain malloc too.
-  add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)
+  # (Every build now defines it, below, with EIGEN_MAX_ALIGN_BYTES=16.)
 endif()
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 # Each expression rounds as written: GCC contracts a * b + c into one fused
@@ -55,11 +55,21 @@ add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 # function between files moved a fit's 9th-16th digits (docs/decisions.md,
 # "Multiply-adds as written").
 add_compile_options(-ffp-contract=off)
-# aerofit is built from source where it runs. -march=native lets the compiler use
-# AVX2/AVX-512 for the Jet arithmetic of the fit's Jacobians (1.3-2x faster,
-# docs/decisions.md). Eigen's alignment stays at the 16 bytes that Debian's Ceres
-# (built for baseline x86-64) was compiled with, so Eigen objects keep one layout
-# on both sides of the library boundary.
+# One Eigen memory contract for our libraries, Debian's static Ceres and every program
+# that links them (docs/decisions.md, "Baseline x86-64 and one Eigen contract"):
+# 16-byte alignment for fixed-size objects and heap blocks alike, and plain malloc/free
+# (glibc's blocks are 16-byte aligned on x86-64). Eigen otherwise derives its heap
+# alignment from the instruction set: a library built with -march=native allocated
+# through Eigen's own aligned malloc and a consumer at baseline freed those blocks with
+# plain free ("double free or corruption" in ~FitResult, issue 25). aerofit_dynamics
+# carries both definitions as INTERFACE definitions, so find_package(aerofit) gives
+# them to every consumer whatever its flags.
+set(AEROFIT_EIGEN_DEFINITIONS EIGEN_MAX_ALIGN_BYTES=16 EIGEN_MALLOC_ALREADY_ALIGNED=1)
+add_compile_definitions(${AEROFIT_EIGEN_DEFINITIONS})
+# The default build is baseline x86-64, as Debian's Ceres is. -DAEROFIT_NATIVE=ON
+# (-march=native) is an opt-in for a local build: AVX2/AVX-512 make the fit's Jet
+# arithmetic faster (docs/decisions.md, docs/performance.md); the memory contract
+# above is the same either way.
 if(AEROFIT_NATIVE)
   include(CheckCXXCompilerFlag)
   check_cxx_compiler_flag(-march=native AEROFIT_HAS_MARCH_NATIVE)
@@ -67,7 +77,6 @@ if(AEROFIT_NATIVE)
     # GCC 12 warns "may be used uninitialized" inside its own avx512fintrin.h
     # when Eigen uses AVX-512 (a false positive in the compiler's header).
     add_compile_options(-march=native -Wno-maybe-uninitialized)
-    add_compile_definitions(EIGEN_MAX_ALIGN_BYTES=16)
   endif()
 endif()
 

@@ -9,6 +9,9 @@ add_library(aerofit_dynamics
 add_library(aerofit::dynamics ALIAS aerofit_dynamics)
 target_include_directories(aerofit_dynamics PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
                            $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/aerofit>)
+# Every consumer compiles Eigen with the same memory contract as the libraries
+# (CMakeLists.txt, AEROFIT_EIGEN_DEFINITIONS).
+target_compile_definitions(aerofit_dynamics INTERFACE ${AEROFIT_EIGEN_DEFINITIONS})
 target_link_libraries(aerofit_dynamics
   PUBLIC Eigen3::Eigen
   PRIVATE SUNDIALS::cvodes_shared SUNDIALS::idas_shared SUNDIALS::nvecserial_shared
