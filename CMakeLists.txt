@@ -93,6 +93,7 @@ find_package(SUNDIALS 6 REQUIRED)
 find_package(Ceres 2.1 REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(CLI11 REQUIRED)
+find_package(netCDF REQUIRED)  # reanalysis files (data/reanalysis.cpp)
 
 add_subdirectory(dynamics)
 add_subdirectory(data)

@@ -3,6 +3,7 @@
 #   P/include/aerofit/{dynamics,data,estimation,jobs}/: the public headers only
 #   P/lib/cmake/aerofit/aerofitConfig.cmake (targets aerofit::jobs, ::data, ...)
 #   P/bin/aerofit
+#   P/share/aerofit/report/*.py (the report's scripts)
 #   P/lib/python3.X/dist-packages/aerofit*.so (python/CMakeLists.txt)
 include(CMakePackageConfigHelpers)
 
@@ -32,3 +33,7 @@ install(FILES ${PROJECT_BINARY_DIR}/aerofitConfig.cmake
               ${PROJECT_BINARY_DIR}/aerofitConfigVersion.cmake
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/aerofit)
 install(TARGETS aerofit RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+# The report's scripts (aerofit report, jobs::Report): P/share/aerofit/report, found
+# beside the installed command (BIN/../share/aerofit/report) or at the prefix.
+file(GLOB AEROFIT_REPORT_SCRIPTS ${PROJECT_SOURCE_DIR}/app/report/*.py)
+install(FILES ${AEROFIT_REPORT_SCRIPTS} DESTINATION ${CMAKE_INSTALL_DATADIR}/aerofit/report)

@@ -18,6 +18,8 @@ set(AEROFIT_PUBLIC_HEADERS
   data/numbers.hpp
   data/output_guard.hpp
   data/range_data.hpp
+  data/reanalysis.hpp
+  data/sensor_log.hpp
   data/trajectory_writer.hpp
   dynamics/adaptive_stepper.hpp
   dynamics/aero_curves.hpp

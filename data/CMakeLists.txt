@@ -30,6 +30,8 @@ add_library(aerofit_data
   numbers.cpp
   output_guard.cpp
   range_data.cpp
+  reanalysis.cpp
+  sensor_log.cpp
   settings_names.cpp
   text_file.cpp
   trajectory_writer.cpp
@@ -42,3 +44,6 @@ target_include_directories(aerofit_data PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURC
 # yaml-cpp is PUBLIC because yaml_map.hpp (used by later readers in estimation/)
 # exposes YAML::Node.
 target_link_libraries(aerofit_data PUBLIC aerofit::dynamics yaml-cpp)
+# Reanalysis files (ERA5 on pressure levels, data/reanalysis.cpp) are netCDF, read
+# with Debian's libnetcdf-dev (found by the top level, and by fuzz/).
+target_link_libraries(aerofit_data PRIVATE netCDF::netcdf)

@@ -5,6 +5,7 @@
 #include "data/csv_table.hpp"
 #include "data/input_error.hpp"
 #include "data/numbers.hpp"
+#include "data/reanalysis.hpp"
 #include "data/text_file.hpp"
 
 namespace aerofit::data::case_sections {
@@ -79,11 +80,42 @@ dynamics::Wind<double> ReadWindTable(const std::string& csv_path) {
   return w;
 }
 
-enum class WindModel { kSteady, kTable };
+/// The keys of a `model: reanalysis` atmosphere or wind (docs/case-format.md).
+const std::vector<std::string> kReanalysisKeys = {
+    "model", "file", "latitude_deg", "longitude_deg", "time_utc", "origin_elevation_m"};
+
+/// The reanalysis profile a `model: reanalysis` block names, at its site and time.
+ReanalysisProfile ReadReanalysisBlock(const YamlMap& m) {
+  m.CheckKeys(kReanalysisKeys);
+  ReanalysisSite site;
+  site.latitude_deg = m.Number("latitude_deg");
+  if (!(std::abs(site.latitude_deg) <= 90.0)) m.Fail("latitude_deg", "must be in [-90, 90]");
+  site.longitude_deg = m.Number("longitude_deg");
+  if (!(std::abs(site.longitude_deg) <= 360.0)) m.Fail("longitude_deg", "must be in [-360, 360]");
+  if (!ParseUtcTime(m.String("time_utc"), &site.time_utc_s))
+    m.Fail("time_utc", "must be an ISO 8601 UTC time such as 2025-10-12T16:00:00Z");
+  site.origin_elevation_m = m.Number("origin_elevation_m");
+  return ReadReanalysisProfile(ResolveRelativeTo(m.file(), m.String("file")), site,
+                               m.path() + ".file");
+}
+
+enum class WindModel { kSteady, kTable, kReanalysis };
 
 dynamics::Wind<double> ReadWind(const YamlMap& m) {
   const WindModel model =
-      m.Choice<WindModel>("model", {{"steady", WindModel::kSteady}, {"table", WindModel::kTable}});
+      m.Choice<WindModel>("model", {{"steady", WindModel::kSteady},
+                                    {"table", WindModel::kTable},
+                                    {"reanalysis", WindModel::kReanalysis}});
+  if (model == WindModel::kReanalysis) {
+    // The analysis' horizontal wind (u east, v north) at its levels; no vertical wind.
+    const ReanalysisProfile p = ReadReanalysisBlock(m);
+    dynamics::Wind<double> w;
+    w.altitude_m = p.altitude_m;
+    w.north_m_s = p.north_m_s;
+    w.east_m_s = p.east_m_s;
+    w.down_m_s.assign(p.altitude_m.size(), 0.0);
+    return w;
+  }
   if (model == WindModel::kTable) {
     m.CheckKeys({"model", "file"});
     return ReadWindTable(ResolveRelativeTo(m.file(), m.String("file")));
@@ -99,14 +131,15 @@ double Positive(const YamlMap& m, const std::string& key) {
   return v;
 }
 
-enum class AtmosphereModel { kConstant, kExponential, kUs1976, kTable };
+enum class AtmosphereModel { kConstant, kExponential, kUs1976, kTable, kReanalysis };
 
 Atmosphere ReadAtmosphere(const YamlMap& m) {
   const AtmosphereModel model =
       m.Choice<AtmosphereModel>("model", {{"constant", AtmosphereModel::kConstant},
                                           {"exponential", AtmosphereModel::kExponential},
                                           {"us1976", AtmosphereModel::kUs1976},
-                                          {"table", AtmosphereModel::kTable}});
+                                          {"table", AtmosphereModel::kTable},
+                                          {"reanalysis", AtmosphereModel::kReanalysis}});
   switch (model) {
     case AtmosphereModel::kConstant:
       m.CheckKeys({"model", "rho_kg_m3", "speed_of_sound_m_s"});
@@ -123,6 +156,11 @@ Atmosphere ReadAtmosphere(const YamlMap& m) {
     case AtmosphereModel::kTable:
       m.CheckKeys({"model", "file"});
       return ReadAtmosphereTable(ResolveRelativeTo(m.file(), m.String("file")));
+    case AtmosphereModel::kReanalysis: {
+      // A table on the analysis' pressure levels (dry air: rho = p / (R_d T)).
+      const ReanalysisProfile p = ReadReanalysisBlock(m);
+      return Atmosphere::Table(p.altitude_m, p.density_kg_m3, p.speed_of_sound_m_s);
+    }
   }
   return Atmosphere();
 }

@@ -36,6 +36,7 @@ CsvTable ReadCsvTable(const std::string& path, const CsvOptions& options) {
   std::istringstream lines(text);
   std::string line;
   int line_number = 0;
+  std::vector<bool> numeric;  // per column: read as a number
   while (std::getline(lines, line)) {
     ++line_number;
     if (SkippableLine(line)) continue;
@@ -54,6 +55,11 @@ CsvTable ReadCsvTable(const std::string& path, const CsvOptions& options) {
                            "column name repeated in the header");
         table.columns.emplace_back(c);
       }
+      for (const std::string& name : options.numeric_columns)
+        if (table.Find(name) < 0)
+          throw InputError(path, line_number, name, "missing column");
+      numeric.assign(table.columns.size(), options.numeric_columns.empty());
+      for (const std::string& name : options.numeric_columns) numeric[table.Find(name)] = true;
       continue;
     }
     CheckCellCount(path, line_number, cells.size(), table.columns, table.header_line);
@@ -61,6 +67,10 @@ CsvTable ReadCsvTable(const std::string& path, const CsvOptions& options) {
     row.cells.reserve(cells.size());
     for (std::size_t j = 0; j < cells.size(); ++j) {
       const int col = static_cast<int>(j);
+      if (!numeric[j]) {
+        row.cells.push_back(std::numeric_limits<double>::quiet_NaN());
+        continue;
+      }
       if (cells[j].empty()) {
         if (!options.allow_empty_cells)
           throw InputError(path, line_number, table.ColumnKey(col), "empty cell");

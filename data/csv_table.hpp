@@ -30,6 +30,10 @@ struct CsvTable {
 struct CsvOptions {
   /// An empty cell reads as NaN ("not measured") instead of being an error.
   bool allow_empty_cells = false;
+  /// When not empty, only these columns are read as numbers (and must be there: a
+  /// missing one is an error at the header); the cells of the others are not looked
+  /// at and read as NaN, so a log's text columns (a sensor id) may stand beside them.
+  std::vector<std::string> numeric_columns;
 };
 
 /// Reads a numeric CSV file. Throws InputError naming the file, line and column for:

@@ -8,6 +8,7 @@
 #include "data/echo_value.hpp"
 #include "data/fit_case_sections.hpp"
 #include "data/input_error.hpp"
+#include "data/sensor_log.hpp"
 #include "data/numbers.hpp"
 #include "data/range_data.hpp"
 #include "data/text_file.hpp"
@@ -224,7 +225,7 @@ void ReadFlights(const YamlMap& root, FlightCase* c) {
   for (std::size_t i = 0; i < list.size(); ++i) {
     const YamlMap item(root.file(), list[i], "flights[" + std::to_string(i) + "]",
                        root.LineOf("flights"));
-    item.CheckKeys({"id", "data", "initial_state"});
+    item.CheckKeys({"id", "data", "sensors", "window_s", "initial_state"});
     FlightCaseFlight flight;
     flight.line = item.line();
     flight.id = item.String("id");
@@ -232,8 +233,35 @@ void ReadFlights(const YamlMap& root, FlightCase* c) {
       item.Fail("id", "use letters, digits, '_', '-' and '.' only (it names output files)");
     const auto [it, inserted] = id_lines.emplace(flight.id, item.KeyLine("id"));
     if (!inserted) item.Fail("id", "repeated (first at line " + std::to_string(it->second) + ")");
-    flight.data_path = ResolveRelativeTo(root.file(), item.String("data"));
-    flight.data = ReadFlightData(flight.data_path);
+    if (item.Has("data") == item.Has("sensors"))
+      item.Fail("data", "give either data (a flight-data CSV) or sensors (the log's files)");
+    double from_s = -INFINITY, to_s = INFINITY;
+    if (item.Has("window_s")) {
+      const YamlMap w = item.Map("window_s");
+      w.CheckKeys({"from", "to"});
+      from_s = w.NumberOr("from", -INFINITY);
+      to_s = w.NumberOr("to", INFINITY);
+      if (!(to_s > from_s)) w.Fail("to", "must be later than from");
+      flight.window_from_s = from_s;
+      flight.window_to_s = to_s;
+    }
+    if (item.Has("sensors")) {
+      // A log as recorded (data/sensor_log.hpp): its files merged into one table.
+      flight.data = ReadSensorLog(item, "sensors", from_s, to_s, &flight.log_files);
+      for (const SensorLogStats& st : flight.log_files)
+        flight.data_path += (flight.data_path.empty() ? "" : ", ") + st.path;
+    } else {
+      flight.data_path = ResolveRelativeTo(root.file(), item.String("data"));
+      flight.data = ReadFlightData(flight.data_path);
+      if (item.Has("window_s")) {
+        std::erase_if(flight.data.rows, [&](const FlightDataRow& r) {
+          return r.t_s < from_s || r.t_s > to_s;
+        });
+        if (flight.data.rows.empty())
+          item.Fail("window_s", "flight " + flight.id + ": no row of " + flight.data_path +
+                                    " in the window");
+      }
+    }
 
     for (int ch = 0; ch < kFlightChannels; ++ch) {
       if (!c->fitted[ch] || flight.data.Count(ch) > 0) continue;

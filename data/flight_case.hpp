@@ -10,6 +10,7 @@
 #pragma once
 
 #include <array>
+#include <cmath>
 #include <optional>
 #include <string>
 #include <vector>
@@ -18,6 +19,7 @@
 #include "data/dispersions.hpp"
 #include "data/fit_case.hpp"
 #include "data/flight_data.hpp"
+#include "data/sensor_log.hpp"
 #include "dynamics/state.hpp"
 #include "dynamics/vehicle_model.hpp"
 
@@ -27,7 +29,11 @@ namespace aerofit::data {
 struct FlightCaseFlight {
   std::string id;         // a plain name, unique in the case
   int line = 0;           // line of the flight's entry in the case
-  std::string data_path;  // resolved against the case file's directory
+  std::string data_path;  // resolved against the case file's directory (a log: its files, ", ")
+  /// A log read through `sensors:` (data/sensor_log.hpp): per file, its rows and steps.
+  std::vector<SensorLogStats> log_files;
+  /// The flight's `window_s` (rows outside it are not read); +-inf when none.
+  double window_from_s = -INFINITY, window_to_s = INFINITY;
   /// The flight data as read (all its channels, fitted or not), except that every
   /// present value of a fitted channel has its sigma (SI, > 0): the row's own, or
   /// the case's default. Channels not fitted keep what the file gave (their sigma

@@ -9,6 +9,7 @@ endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
+find_package(netCDF REQUIRED)
 
 # Every object, aerofit::data included, is instrumented for coverage and checked by
 # ASan and UBSan; assertions stay on (an internal assertion is a finding too).

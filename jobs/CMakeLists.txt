@@ -34,10 +34,11 @@ add_library(aerofit::jobs ALIAS aerofit_jobs)
 target_include_directories(aerofit_jobs PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
                            $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/aerofit>)
 target_link_libraries(aerofit_jobs PUBLIC aerofit::data aerofit::dynamics aerofit::estimation)
-# The report job runs app/report/aerofit_report.py of this source tree
-# (AEROFIT_REPORT_SCRIPT overrides it at run time).
+# The report job runs app/report/aerofit_report.py: the installed copy beside the
+# running program, else this source tree's, else the one at the install prefix
+# (jobs/report_job.cpp, ReportScript; AEROFIT_REPORT_SCRIPT overrides them all).
 set_source_files_properties(report_job.cpp PROPERTIES
-  COMPILE_DEFINITIONS AEROFIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  COMPILE_DEFINITIONS "AEROFIT_SOURCE_DIR=\"${PROJECT_SOURCE_DIR}\";AEROFIT_INSTALL_REPORT_DIR=\"${CMAKE_INSTALL_FULL_DATADIR}/aerofit/report\"")
 
 # Disperse across the ranks of an MPI launch (jobs/disperse_mpi.hpp): built only when
 # CMake finds MPI (Debian's libopenmpi-dev), linked by the command alone, so that the

@@ -147,7 +147,7 @@ YAML::Node ReadSummary(const std::string& path, const std::string& format,
 // Per flight its 13-state at its first sample: the first row of the
 // reconstruction's trajectory_<flight>.csv (docs/reconstruct.md, "Output files").
 data::FittedShotState FirstState(const std::string& path, const std::string& id) {
-  const data::CsvTable t = data::ReadCsvTable(path, {true});
+  const data::CsvTable t = data::ReadCsvTable(path, {.allow_empty_cells = true});
   static const char* const kColumns[] = {"x_m",   "y_m",     "z_m",     "u_m_s",   "v_m_s",
                                          "w_m_s", "p_rad_s", "q_rad_s", "r_rad_s", "e1",
                                          "e2",    "e3",      "e4"};

@@ -31,6 +31,9 @@ extern char** environ;
 #ifndef AEROFIT_SOURCE_DIR
 #define AEROFIT_SOURCE_DIR "."
 #endif
+#ifndef AEROFIT_INSTALL_REPORT_DIR
+#define AEROFIT_INSTALL_REPORT_DIR "/usr/local/share/aerofit/report"
+#endif
 
 namespace aerofit::jobs {
 namespace {
@@ -41,6 +44,7 @@ using Form = dynamics::Curve<double>::Form;
 
 constexpr char kDefaultPython[] = "/usr/bin/python3";
 constexpr char kScriptInSource[] = "/app/report/aerofit_report.py";
+constexpr char kScriptName[] = "aerofit_report.py";
 constexpr char kSummaryFile[] = "fit_summary.json";
 constexpr char kReplayResidualsFile[] = "replay_residuals.csv";
 constexpr char kDatabaseFile[] = "fitted.aero.yaml";
@@ -206,6 +210,34 @@ std::string EnvOr(const char* name, const std::string& fallback) {
   return (v && *v) ? std::string(v) : fallback;
 }
 
+/// The report script, the first of: $AEROFIT_REPORT_SCRIPT; the installed scripts
+/// beside the running program (BIN/../share/aerofit/report, so an installed or moved
+/// tree uses its own, with the source deleted); this source tree's app/report (a
+/// build tree); the installed scripts at the install prefix (a user's program or the
+/// Python module linked against the installed libraries). docs/report.md, "Where the
+/// script is found".
+std::string ReportScript() {
+  std::error_code ec;
+  if (const char* env = std::getenv("AEROFIT_REPORT_SCRIPT")) {
+    if (!fs::is_regular_file(env, ec))
+      throw Failed(std::string(env) + ": no such file: the report script (AEROFIT_REPORT_SCRIPT)");
+    return env;
+  }
+  std::vector<fs::path> places;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  if (!ec) places.push_back(exe.parent_path().parent_path() / "share" / "aerofit" / "report");
+  places.push_back(fs::path(std::string(AEROFIT_SOURCE_DIR) + "/app/report"));
+  places.push_back(fs::path(AEROFIT_INSTALL_REPORT_DIR));
+  std::string tried;
+  for (const fs::path& dir : places) {
+    const fs::path script = dir / kScriptName;
+    if (fs::is_regular_file(script, ec)) return script.string();
+    tried += (tried.empty() ? "" : ", ") + script.string();
+  }
+  throw Failed("the report script " + std::string(kScriptName) + " is in none of " + tried +
+               " (set AEROFIT_REPORT_SCRIPT to its path)");
+}
+
 // Where the report is made, and where the previous figures wait until it is in place.
 fs::path StagingPath(const fs::path& dir) {
   return dir / (".report.tmp-" + std::to_string(getpid()));
@@ -309,11 +341,7 @@ ReportRun Report(const std::string& run_dir, const std::string& kind_given, bool
     throw Failed(python +
                  ": not found: aerofit report draws its figures with python3 and "
                  "python3-matplotlib (Debian packages; .ci/install-deps installs them)");
-  const std::string script =
-      EnvOr("AEROFIT_REPORT_SCRIPT", std::string(AEROFIT_SOURCE_DIR) + kScriptInSource);
-  if (!fs::is_regular_file(script, ec))
-    throw Failed(script +
-                 ": no such file: the report script (set AEROFIT_REPORT_SCRIPT to its path)");
+  const std::string script = ReportScript();
 
   // The coefficient curves, evaluated here with the program's own curve code.
   std::string curves;

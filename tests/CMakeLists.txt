@@ -68,6 +68,10 @@ foreach(src ${AEROFIT_TEST_SOURCES})
     aerofit_test(${name} ${src})
   endif()
 endforeach()
+# The reanalysis reader's tests write small netCDF files of their own.
+if(TARGET atmosphere_test)
+  target_link_libraries(atmosphere_test PRIVATE netCDF::netcdf)
+endif()
 # The app tests run the built command.
 if(TARGET app_simulate_test)
   add_dependencies(app_simulate_test aerofit)

@@ -5,11 +5,19 @@
 
 #include <ceres/jet.h>
 #include <gtest/gtest.h>
+#include <netcdf.h>
 
 #include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
 #include <functional>
 #include <string>
 #include <vector>
+
+#include "data/case_file.hpp"
+#include "data/input_error.hpp"
+#include "data/reanalysis.hpp"
 
 namespace aerofit {
 namespace {
@@ -235,6 +243,219 @@ TEST(Atmosphere, TableIsValidRejectsBadTables) {
   EXPECT_TRUE(Atmosphere::Table({0, 1000, 2000}, {1.2, 1.1, 1.0}, {340, 339, 338}).IsValid(&error))
       << error;
 }
+
+
+// ---------------------------------------------------------------------------------
+// The atmosphere and wind of a reanalysis (data/reanalysis.hpp): a small netCDF file
+// of ERA5's layout written here with fields linear in time, latitude and longitude
+// (so the reader's linear-in-time, bilinear-in-space interpolation must return them
+// exactly), and ERA5's own file of the Hedy flight (../shared) against the
+// hypsometric equation.
+namespace reanalysis {
+
+namespace fs = std::filesystem;
+
+constexpr double kT0 = 1760281200.0;  // 2025-10-12T15:00:00Z
+const double kLevelsHpa[3] = {1000.0, 900.0, 800.0};
+const double kLat[2] = {40.0, 39.0};  // decreasing, as ERA5 stores it
+const double kLon[2] = {-9.0, -8.0};
+
+double Geopotential(int level, double t_s, double lat, double lon) {
+  return data::kStandardGravity * (100.0 + 1000.0 * level + 10.0 * lat + 5.0 * lon +
+                                   1e-3 * (t_s - kT0));
+}
+double Temperature(int level, double t_s, double lat, double lon) {
+  return 290.0 - 6.0 * level + 0.5 * lat - 0.2 * lon + 1e-4 * (t_s - kT0);
+}
+double East(int level, double t_s, double lat, double lon) { return level + lat + 2.0 * lon; }
+double North(int level, double t_s, double lat, double lon) { return (t_s - kT0) / 3600.0 - lon; }
+
+void Check(int status) { ASSERT_EQ(status, NC_NOERR) << nc_strerror(status); }
+
+/// Writes ERA5's layout: valid_time (int64 seconds since 1970), pressure_level (hPa),
+/// latitude, longitude and float z, t, u, v (valid_time, pressure_level, latitude,
+/// longitude).
+void WriteFile(const std::string& path) {
+  int nc = 0, dt = 0, dl = 0, dlat = 0, dlon = 0;
+  Check(nc_create(path.c_str(), NC_CLOBBER | NC_NETCDF4, &nc));
+  Check(nc_def_dim(nc, "valid_time", 2, &dt));
+  Check(nc_def_dim(nc, "pressure_level", 3, &dl));
+  Check(nc_def_dim(nc, "latitude", 2, &dlat));
+  Check(nc_def_dim(nc, "longitude", 2, &dlon));
+  int vt = 0, vl = 0, vlat = 0, vlon = 0;
+  Check(nc_def_var(nc, "valid_time", NC_INT64, 1, &dt, &vt));
+  Check(nc_put_att_text(nc, vt, "units", 25, "seconds since 1970-01-01"));
+  Check(nc_def_var(nc, "pressure_level", NC_DOUBLE, 1, &dl, &vl));
+  Check(nc_put_att_text(nc, vl, "units", 3, "hPa"));
+  Check(nc_def_var(nc, "latitude", NC_DOUBLE, 1, &dlat, &vlat));
+  Check(nc_def_var(nc, "longitude", NC_DOUBLE, 1, &dlon, &vlon));
+  const int dims[4] = {dt, dl, dlat, dlon};
+  int vars[4];
+  const char* names[4] = {"z", "t", "u", "v"};
+  for (int k = 0; k < 4; ++k) Check(nc_def_var(nc, names[k], NC_DOUBLE, 4, dims, &vars[k]));
+  Check(nc_enddef(nc));
+  const long long times[2] = {static_cast<long long>(kT0), static_cast<long long>(kT0) + 3600};
+  Check(nc_put_var_longlong(nc, vt, times));
+  Check(nc_put_var_double(nc, vl, kLevelsHpa));
+  Check(nc_put_var_double(nc, vlat, kLat));
+  Check(nc_put_var_double(nc, vlon, kLon));
+  double (*fields[4])(int, double, double, double) = {Geopotential, Temperature, East, North};
+  for (int k = 0; k < 4; ++k) {
+    std::vector<double> v;
+    for (int a = 0; a < 2; ++a)
+      for (int l = 0; l < 3; ++l)
+        for (int b = 0; b < 2; ++b)
+          for (int c = 0; c < 2; ++c) v.push_back(fields[k](l, times[a], kLat[b], kLon[c]));
+    Check(nc_put_var_double(nc, vars[k], v.data()));
+  }
+  Check(nc_close(nc));
+}
+
+struct TempDir {
+  fs::path path;
+  TempDir() {
+    path = fs::temp_directory_path() /
+           ("aerofit_reanalysis_" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()) +
+            "_" + ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(path);
+    fs::create_directories(path);
+  }
+  ~TempDir() { fs::remove_all(path); }
+};
+
+TEST(Reanalysis, InterpolatesLinearFieldsExactlyAndConvertsTheirUnits) {
+  TempDir dir;
+  const std::string file = (dir.path / "era5.nc").string();
+  WriteFile(file);
+  data::ReanalysisSite site;
+  site.latitude_deg = 39.25;
+  site.longitude_deg = -8.75;
+  ASSERT_TRUE(data::ParseUtcTime("2025-10-12T15:40:00Z", &site.time_utc_s));
+  EXPECT_DOUBLE_EQ(site.time_utc_s, kT0 + 2400.0);
+  site.origin_elevation_m = 150.0;
+  const data::ReanalysisProfile p = data::ReadReanalysisProfile(file, site);
+  ASSERT_EQ(p.altitude_m.size(), 3u);
+  EXPECT_EQ(p.time_before_utc_s, kT0);
+  EXPECT_EQ(p.time_after_utc_s, kT0 + 3600.0);
+  // Bilinear and linear interpolation of a linear field is the field itself (to the
+  // rounding of a few operations on numbers of order 1e4: 1e-12 relative).
+  for (int l = 0; l < 3; ++l) {
+    const double t = site.time_utc_s, la = site.latitude_deg, lo = site.longitude_deg;
+    const double h_geopotential = Geopotential(l, t, la, lo) / data::kStandardGravity;
+    // Geometric height from geopotential height, US 1976's r0 (eq of its section 1.2).
+    const double r0 = 6356766.0;
+    EXPECT_NEAR(p.geopotential_height_m[l], h_geopotential, 1e-9);
+    EXPECT_NEAR(p.altitude_m[l], r0 * h_geopotential / (r0 - h_geopotential) - 150.0, 1e-8);
+    EXPECT_NEAR(p.temperature_k[l], Temperature(l, t, la, lo), 1e-10);
+    EXPECT_NEAR(p.east_m_s[l], East(l, t, la, lo), 1e-12);
+    EXPECT_NEAR(p.north_m_s[l], North(l, t, la, lo), 1e-12);
+    EXPECT_DOUBLE_EQ(p.pressure_level_pa[l], 100.0 * kLevelsHpa[l]);
+    // Dry air: rho = p / (R T), a = sqrt(gamma R T), R = R*/M0 of US 1976.
+    EXPECT_NEAR(p.density_kg_m3[l], 100.0 * kLevelsHpa[l] / (287.05287 * p.temperature_k[l]),
+                1e-12);
+    EXPECT_NEAR(p.speed_of_sound_m_s[l], std::sqrt(1.4 * 287.05287 * p.temperature_k[l]), 1e-10);
+  }
+}
+
+TEST(Reanalysis, CaseTakesItsAtmosphereAndWindFromTheFile) {
+  TempDir dir;
+  WriteFile((dir.path / "era5.nc").string());
+  const fs::path capsule = fs::path(AEROFIT_SOURCE_DIR) / "cases" / "capsule";
+  fs::copy_file(capsule / "capsule.aero.yaml", dir.path / "capsule.aero.yaml");
+  std::ifstream in(capsule / "capsule.yaml");
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string old_air =
+      "atmosphere: {model: constant, rho_kg_m3: 0.5, speed_of_sound_m_s: 343.0}";
+  ASSERT_NE(text.find(old_air), std::string::npos);
+  const std::string site =
+      "file: era5.nc, latitude_deg: 39.5, longitude_deg: -8.5, "
+      "time_utc: \"2025-10-12T15:00:00Z\", origin_elevation_m: 0";
+  text.replace(text.find(old_air), old_air.size(),
+               "atmosphere: {model: reanalysis, " + site + "}\n  wind: {model: reanalysis, " +
+                   site + "}");
+  std::ofstream(dir.path / "case.yaml") << text;
+  const data::CaseFile c = data::ReadCase((dir.path / "case.yaml").string());
+  const data::ReanalysisProfile p = data::ReadReanalysisProfile(
+      (dir.path / "era5.nc").string(), {39.5, -8.5, kT0, 0.0});
+  // The atmosphere table's nodes are the levels: its density there is the profile's.
+  ASSERT_EQ(c.model.atmosphere.table_altitude_m, p.altitude_m);
+  for (std::size_t l = 0; l < p.altitude_m.size(); ++l) {
+    EXPECT_NEAR(c.model.atmosphere.Evaluate(p.altitude_m[l]).density_kg_m3, p.density_kg_m3[l],
+                1e-12 * p.density_kg_m3[l]);
+    EXPECT_DOUBLE_EQ(c.model.wind.east_m_s[l], p.east_m_s[l]);
+    EXPECT_DOUBLE_EQ(c.model.wind.north_m_s[l], p.north_m_s[l]);
+    EXPECT_EQ(c.model.wind.down_m_s[l], 0.0);
+  }
+}
+
+TEST(Reanalysis, BadInputNamesTheVariableAndWhatIsWrong) {
+  TempDir dir;
+  const std::string file = (dir.path / "era5.nc").string();
+  WriteFile(file);
+  auto message = [&](const data::ReanalysisSite& site, const std::string& path) {
+    try {
+      data::ReadReanalysisProfile(path, site, "environment.atmosphere.file");
+    } catch (const data::InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_NE(message({39.5, -8.5, kT0 + 7200.0, 0.0}, file)
+                .find("environment.atmosphere.file: valid_time: the time 2025-10-12T17:00:00Z is "
+                      "outside the file's analyses (2025-10-12T15:00:00Z to 2025-10-12T16:00:00Z)"),
+            std::string::npos);
+  EXPECT_NE(message({41.0, -8.5, kT0, 0.0}, file).find("latitude: the site's latitude"),
+            std::string::npos);
+  EXPECT_NE(message({39.5, -7.0, kT0, 0.0}, file).find("longitude: the site's longitude"),
+            std::string::npos);
+  const std::string not_netcdf = (dir.path / "era5.csv").string();
+  std::ofstream(not_netcdf) << "h_m,rho_kg_m3\n0,1.2\n";
+  EXPECT_NE(message({39.5, -8.5, kT0, 0.0}, not_netcdf).find("not a readable netCDF file"),
+            std::string::npos);
+  double s = 0.0;
+  EXPECT_FALSE(data::ParseUtcTime("2025-10-12T16:00:00", &s));  // no zone: refused
+  EXPECT_FALSE(data::ParseUtcTime("2025-13-12T16:00:00Z", &s));
+  EXPECT_TRUE(data::ParseUtcTime("1970-01-02T00:00:01.5Z", &s));
+  EXPECT_DOUBLE_EQ(s, 86401.5);
+}
+
+// ERA5 of the Hedy flight's afternoon (../shared/reference/hedy-euroc-2025, RocketPy's
+// data, MIT licence). Its geopotential comes from the model's own hydrostatic
+// integration of the virtual temperature; the hypsometric equation with the file's
+// (dry) temperature must give each layer's thickness to within the virtual-temperature
+// correction (0.61 q T: under 1 % for any specific humidity q below 16 g/kg).
+TEST(Reanalysis, HedyEra5ProfileIsHydrostaticAndBracketsThePadPressure) {
+  const char* env = std::getenv("AEROFIT_HEDY_DIR");
+  const fs::path dir = env ? fs::path(env)
+                           : fs::path(AEROFIT_SOURCE_DIR) / ".." / "shared" / "reference" /
+                                 "hedy-euroc-2025";
+  const fs::path file = dir / "hedy_euroc_2025_weather_data.nc";
+  if (!fs::exists(file))
+    GTEST_SKIP() << "no " << file << " (set AEROFIT_HEDY_DIR to the hedy-euroc-2025 folder)";
+  data::ReanalysisSite site;
+  site.latitude_deg = 39.390461;  // the launch site, the data's README
+  site.longitude_deg = -8.288534;
+  ASSERT_TRUE(data::ParseUtcTime("2025-10-12T16:00:00Z", &site.time_utc_s));
+  const data::ReanalysisProfile p = data::ReadReanalysisProfile(file.string(), site);
+  ASSERT_EQ(p.altitude_m.size(), 17u);  // 1000 to 450 hPa
+  for (std::size_t l = 0; l + 1 < p.altitude_m.size(); ++l) {
+    const double t_mean = 0.5 * (p.temperature_k[l] + p.temperature_k[l + 1]);
+    const double thickness = data::kDryAirGasConstant * t_mean / data::kStandardGravity *
+                             std::log(p.pressure_level_pa[l] / p.pressure_level_pa[l + 1]);
+    const double dz = p.geopotential_height_m[l + 1] - p.geopotential_height_m[l];
+    EXPECT_NEAR(dz, thickness, 0.01 * thickness) << "layer " << l;
+    EXPECT_GE(dz, thickness) << "layer " << l << ": virtual temperature exceeds T";
+  }
+  // The flight computer's first barometer sample on the pad, 99,619 Pa (baro.csv),
+  // lies between the 1000 and 975 hPa levels: the pad is 130-352 m above sea level.
+  EXPECT_GT(99619.0, p.pressure_level_pa[1]);
+  EXPECT_LT(99619.0, p.pressure_level_pa[0]);
+  // A calm afternoon: the wind within 10 m/s at every level up to 450 hPa.
+  for (std::size_t l = 0; l < p.altitude_m.size(); ++l)
+    EXPECT_LT(std::hypot(p.north_m_s[l], p.east_m_s[l]), 10.0) << "level " << l;
+}
+
+}  // namespace reanalysis
 
 }  // namespace
 }  // namespace aerofit

@@ -606,5 +606,98 @@ TEST_F(FlightCaseTest, FewerSamplesThanParameters) {
   Expect(ReadError(), 12, "free", "the reconstruction has 39 parameters");
 }
 
+
+// A log as recorded (`sensors:`, data/sensor_log.hpp): two files with their own clocks
+// and units, a text column, a sign; merged at their common times, cut to the window,
+// converted to SI by the factors of the units' definitions (1 ft = 0.3048 m, 1 g =
+// 9.80665 m/s^2, exact; deg to rad).
+class SensorLogTest : public FlightCaseTest {
+ protected:
+  void SetUp() override {
+    FlightCaseTest::SetUp();
+    for (int n = 49; n >= 37; --n) case_.Erase(n);
+    const std::vector<std::string> flight = {
+        "  - id: one",                                          // 37
+        "    window_s: {from: 2.0, to: 7.95}",                  // 38
+        "    sensors:",                                         // 39
+        "      - file: imu.csv",                                // 40
+        "        time: {column: ts_ms, unit: ms}",              // 41
+        "        columns:",                                     // 42
+        "          Gy: {channel: q, unit: deg/s, sign: -1}",    // 43
+        "          Ax: {channel: ax, unit: g}",                 // 44
+        "      - file: pos.csv",                                // 45
+        "        time: {column: time, unit: s}",                // 46
+        "        columns:",                                     // 47
+        "          north_ft: {channel: x, unit: ft}",           // 48
+        "          down_ft: {channel: z, unit: ft}",            // 49
+    };
+    for (std::size_t k = 0; k < flight.size(); ++k) case_.Insert(37 + k, flight[k]);
+    std::string imu = "ts_ms,id,Gx,Gy,Gz,Ax,Ay,Az\n";
+    for (int k = 0; k < 100; ++k)
+      imu += std::to_string(100 * k) + ",IMU0,0.5," + data::FormatExact(Gy(k)) + ",0," +
+             data::FormatExact(Ax(k)) + ",0,-1\n";
+    Write("imu.csv", imu);
+    std::string pos = "time,north_ft,east_ft,down_ft\n";
+    for (int k = 0; k < 10; ++k)
+      pos += std::to_string(k) + "," + data::FormatExact(North(k)) + ",0," +
+             data::FormatExact(-90000.0 + 10.0 * k) + "\n";
+    Write("pos.csv", pos);
+  }
+  static double Gy(int k) { return 0.25 * k - 3.0; }
+  static double Ax(int k) { return -1.0 - 0.01 * k; }
+  static double North(int k) { return 1000.0 * k; }
+};
+
+TEST_F(SensorLogTest, MergesTheFilesInTheWindowInSiUnits) {
+  const data::FlightCase c = Read();
+  ASSERT_EQ(c.flights.size(), 1u);
+  const data::FlightData& d = c.flights[0].data;
+  // IMU rows at 0.1 s, 2.0 to 7.9 s: 60; the 1 Hz fixes at 2..7 s fall on IMU rows.
+  ASSERT_EQ(d.rows.size(), 60u);
+  for (std::size_t i = 0; i < d.rows.size(); ++i) {
+    const int k = 20 + static_cast<int>(i);
+    const data::FlightDataRow& r = d.rows[i];
+    EXPECT_NEAR(r.t_s, 0.1 * k, 1e-12);
+    EXPECT_EQ(r.line, k + 2);  // the IMU file's line (header at 1)
+    ASSERT_TRUE(r.present[data::kFlightQ] && r.present[data::kFlightAx]);
+    EXPECT_NEAR(r.value[data::kFlightQ], -Gy(k) * kDeg, 1e-15);
+    EXPECT_NEAR(r.value[data::kFlightAx], 9.80665 * Ax(k), 1e-13);
+    EXPECT_FALSE(r.present[data::kFlightP]);  // Gx is not named
+    const bool fix = k % 10 == 0;
+    EXPECT_EQ(r.present[data::kFlightX], fix) << k;
+    if (fix) {
+      EXPECT_NEAR(r.value[data::kFlightX], 0.3048 * North(k / 10), 1e-9);
+      EXPECT_NEAR(r.value[data::kFlightZ], 0.3048 * (-90000.0 + 10.0 * (k / 10)), 1e-9);
+    }
+  }
+  ASSERT_EQ(c.flights[0].log_files.size(), 2u);
+  EXPECT_EQ(c.flights[0].log_files[0].rows_read, 100);
+  EXPECT_EQ(c.flights[0].log_files[0].rows_in_window, 60);
+  EXPECT_EQ(c.flights[0].log_files[1].rows_in_window, 6);
+  EXPECT_NEAR(c.flights[0].log_files[1].median_step_s, 1.0, 1e-12);
+}
+
+TEST_F(SensorLogTest, BadInputIsOneLineAtItsFileLineAndKey) {
+  case_.Set(43, "          Gy: {channel: q, unit: deg/sec}");
+  Expect(ReadError(), 43, "flights[0].sensors[0].columns.Gy.unit",
+         "unit 'deg/sec' not known for q: use deg/s, rad/s");
+  case_.Set(43, "          Gy: {channel: roll_rate, unit: deg/s}");
+  Expect(ReadError(), 43, "flights[0].sensors[0].columns.Gy.channel", "unknown channel");
+  case_.Set(43, "          Gy: {channel: q, unit: deg/s, sign: 2}");
+  Expect(ReadError(), 43, "flights[0].sensors[0].columns.Gy.sign", "must be 1 or -1");
+  case_.Set(43, "          Gy: {channel: ax, unit: m/s^2}");
+  Expect(ReadError(), 44, "flights[0].sensors[0].columns.Ax.channel", "already given by");
+  case_.Set(43, "          Gq: {channel: q, unit: deg/s}");
+  Expect(ReadError(), 1, "Gq", "missing column", "imu.csv");
+  case_.Set(43, "          Gy: {channel: q, unit: deg/s}");
+  Write("pos.csv", "time,north_ft,east_ft,down_ft\n0,0,0,-9\n2,0,0,-9\n1,0,0,-9\n");
+  Expect(ReadError(), 4, "time (column 1)", "time does not increase", "pos.csv");
+  case_.Set(38, "    window_s: {from: 20, to: 30}");
+  Write("pos.csv", "time,north_ft,east_ft,down_ft\n0,0,0,-9\n");
+  Expect(ReadError(), 40, "flights[0].sensors", "has no row in the flight's window");
+  case_.Set(38, "    data: one.csv");
+  Expect(ReadError(), 38, "flights[0].data", "give either data");
+}
+
 }  // namespace
 }  // namespace aerofit
