@@ -23,6 +23,7 @@ add_library(aerofit_data
   fit_case_shots.cpp
   file_identity.cpp
   flight_case.cpp
+  flight_case_priors.cpp
   flight_data.cpp
   input_error.cpp
   input_record.cpp

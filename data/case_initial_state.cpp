@@ -1,4 +1,5 @@
-// The initial_state block of a case file: position, airspeed and wind angles,
+// The initial_state block of a case file: position, speed (over the ground, or the
+// airspeed) and its angles,
 // Euler angles and body rates, converted to the 13-state quaternion form.
 #include <vector>
 
@@ -26,10 +27,20 @@ Eigen::Vector3d ReadPosition(const YamlMap& m) {
   return {m.Number("x_m"), m.Number("y_m"), z_m};
 }
 
-/// Body-axis velocity from speed and either (alpha, beta) or (alpha_T, phi_alphaT).
-Eigen::Vector3d ReadVelocity(const YamlMap& m) {
-  const double speed_m_s = m.Number("speed_m_s");
-  if (speed_m_s < 0.0) m.Fail("speed_m_s", "must not be negative");
+/// Body-axis velocity from a speed and either (alpha, beta) or (alpha_T, phi_alphaT):
+/// `speed_m_s` is the speed over the ground (the angles those of the velocity over
+/// the ground), `airspeed_m_s` the airspeed (the angles the air-relative ones), the
+/// wind at the start added back: V_B = V_air,B + T_BP^T W_P (eq 63).
+Eigen::Vector3d ReadVelocity(const YamlMap& m, const dynamics::Wind<double>& wind,
+                             const Eigen::Vector3d& r_planet_m, const dynamics::Mat3<double>& t_bp) {
+  if (m.Has("speed_m_s") == m.Has("airspeed_m_s"))
+    m.Fail(m.Has("speed_m_s") ? "airspeed_m_s" : "speed_m_s",
+           "give speed_m_s (the speed over the ground) or airspeed_m_s (the airspeed, the "
+           "wind at the start subtracted), one of them");
+  const bool air = m.Has("airspeed_m_s");
+  const char* const key = air ? "airspeed_m_s" : "speed_m_s";
+  const double speed_m_s = m.Number(key);
+  if (speed_m_s < 0.0) m.Fail(key, "must not be negative");
   const std::optional<double> alpha = m.OptionalAngleRad("alpha");
   const std::optional<double> beta = m.OptionalAngleRad("beta");
   const std::optional<double> alpha_t = m.OptionalAngleRad("alpha_t");
@@ -46,13 +57,16 @@ Eigen::Vector3d ReadVelocity(const YamlMap& m) {
     dynamics::AlphaBetaFromTotal(alpha_t.value_or(0.0), phi_alpha_t.value_or(0.0), &alpha_rad,
                                  &beta_rad);  // eqs (70)-(71)
   }
-  return dynamics::VelocityFromAlphaBeta(speed_m_s, alpha_rad, beta_rad);
+  const Eigen::Vector3d v = dynamics::VelocityFromAlphaBeta(speed_m_s, alpha_rad, beta_rad);
+  if (!air || wind.IsZero()) return v;
+  const Eigen::Vector3d w_planet = wind.Evaluate(-r_planet_m[2]).velocity_planet_m_s;  // h = -Z_P
+  return v + t_bp.transpose() * w_planet;
 }
 
 }  // namespace
 
 void ReadInitialState(const YamlMap& m, CaseFile* c) {
-  m.CheckKeys(Concat({{"t0_s", "position_m", "speed_m_s"},
+  m.CheckKeys(Concat({{"t0_s", "position_m", "speed_m_s", "airspeed_m_s"},
                       AngleKeys("alpha"),
                       AngleKeys("beta"),
                       AngleKeys("alpha_t"),
@@ -66,13 +80,15 @@ void ReadInitialState(const YamlMap& m, CaseFile* c) {
   c->t0_s = m.NumberOr("t0_s", 0.0);
   dynamics::QuaternionState<double>& x = c->initial_state;
   x.segment<3>(dynamics::kPositionIndex) = ReadPosition(m.Map("position_m"));
-  x.segment<3>(dynamics::kVelocityIndex) = ReadVelocity(m);
   x[dynamics::kRateIndex] = m.RateRadS("p");
   x[dynamics::kRateIndex + 1] = m.RateRadS("q");
   x[dynamics::kRateIndex + 2] = m.RateRadS("r");
   const double psi = m.AngleRad("psi"), theta = m.AngleRad("theta"), phi = m.AngleRad("phi");
-  x.segment<4>(dynamics::kAttitudeIndex) = dynamics::QuaternionFromBodyToPlanet<double>(
-      dynamics::BodyToPlanetFromEuler<double>(psi, theta, phi));  // eqs (23), (32)-(36)
+  const dynamics::Mat3<double> t_bp = dynamics::BodyToPlanetFromEuler<double>(psi, theta, phi);
+  x.segment<4>(dynamics::kAttitudeIndex) =
+      dynamics::QuaternionFromBodyToPlanet<double>(t_bp);  // eqs (23), (32)-(36)
+  x.segment<3>(dynamics::kVelocityIndex) =
+      ReadVelocity(m, c->model.wind, x.segment<3>(dynamics::kPositionIndex), t_bp);
 }
 
 void CheckStartInsideAtmosphere(const YamlMap& initial, const dynamics::Atmosphere& atmosphere,

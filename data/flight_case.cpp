@@ -7,6 +7,7 @@
 #include "data/dispersions.hpp"
 #include "data/echo_value.hpp"
 #include "data/fit_case_sections.hpp"
+#include "data/flight_case_priors.hpp"
 #include "data/input_error.hpp"
 #include "data/numbers.hpp"
 #include "data/range_data.hpp"
@@ -179,8 +180,10 @@ void CheckBiasesFitted(const YamlMap& root, const FlightCase& c) {
 
 /// An `initial_state:` block (of the case or of a flight), as a simulate case's.
 /// Returns its t0_s if it gives one.
-dynamics::QuaternionState<double> ReadInitialGuess(const YamlMap& m, std::optional<double>* t0_s) {
+dynamics::QuaternionState<double> ReadInitialGuess(const YamlMap& m, const FlightCase& c,
+                                                   std::optional<double>* t0_s) {
   CaseFile holder;  // ReadInitialState fills a simulate case's fields
+  holder.model.wind = c.model.wind;  // an airspeed_m_s is the speed against it
   case_sections::ReadInitialState(m, &holder);
   *t0_s = m.Has("t0_s") ? std::optional<double>(holder.t0_s) : std::nullopt;
   return holder.initial_state;
@@ -264,13 +267,13 @@ void ReadFlights(const YamlMap& root, FlightCase* c) {
     if (item.Has("initial_state")) {
       const YamlMap m = item.Map("initial_state");
       std::optional<double> t0_s;
-      flight.initial_state = ReadInitialGuess(m, &t0_s);
+      flight.initial_state = ReadInitialGuess(m, *c, &t0_s);
       case_sections::CheckStartInsideAtmosphere(m, c->model.atmosphere, *flight.initial_state);
       CheckInitialTime(m, t0_s, flight);
     } else if (c->initial_state) {
       const YamlMap m = root.Map("initial_state");
       std::optional<double> t0_s;
-      ReadInitialGuess(m, &t0_s);
+      ReadInitialGuess(m, *c, &t0_s);
       CheckInitialTime(m, t0_s, flight);
       flight.initial_state = c->initial_state;
     }
@@ -308,6 +311,7 @@ long FlightCaseParameterCount(const FlightCase& c) {
   }
   n += static_cast<long>(kStateParametersPerSegment) * c.segment_count *
        static_cast<long>(c.flights.size());
+  for (const ParameterPriorSpec& p : c.priors) n -= p.held ? 1 : 0;  // fixed, not fitted
   return n;
 }
 
@@ -316,7 +320,7 @@ FlightCase ReadFlightCase(const std::string& path) {
   root.CheckKeys({"name", "description", "vehicle", "environment", "aero", "free",
                   "tie_yaw_to_pitch", "regularisation", "biases", "density_scale", "segments",
                   "wind_estimate", "sigmas", "initial_state", "settings", "flights",
-                  "dispersions"});
+                  "priors", "dispersions"});
   FlightCase c;
   c.path = path;
   case_sections::ReadNameAndDescription(root, &c.name, &c.description);
@@ -337,9 +341,10 @@ FlightCase ReadFlightCase(const std::string& path) {
   ReadWindEstimate(root, &c);
   ReadSigmas(root, &c);
   CheckBiasesFitted(root, c);
+  ReadFlightCasePriors(root, &c);
   if (root.Has("initial_state")) {
     std::optional<double> t0_s;
-    c.initial_state = ReadInitialGuess(root.Map("initial_state"), &t0_s);
+    c.initial_state = ReadInitialGuess(root.Map("initial_state"), c, &t0_s);
     case_sections::CheckStartInsideAtmosphere(root.Map("initial_state"), c.model.atmosphere,
                                               *c.initial_state);
   }

@@ -49,6 +49,18 @@ struct WindEstimate {
   double smoothness_m_s = 0.0;     // 1-sigma of a node's second difference; 0: no smoothing
 };
 
+/// One item of `priors:` (docs/flight-case.md, "priors"): a named scalar of the
+/// reconstruction held at a value, or given a Gaussian prior, converted to SI.
+struct ParameterPriorSpec {
+  int line = 0;            // of the item
+  std::string name;        // as the reconstruction names it, SI ("descent gyro bias q_rad_s")
+  std::string given_name;  // as written ("descent gyro bias q_deg_s")
+  double to_si = 1.0;      // given unit -> SI (pi/180 for a _deg or _deg_s name)
+  bool held = false;
+  double value = 0.0;  // SI: the held value, or the prior's mean
+  double sigma = 0.0;  // SI: the prior's 1-sigma (> 0, finite); 0 when held
+};
+
 struct FlightCase {
   std::string path;  // as given to ReadFlightCase
   std::string name;  // a file-name-safe identifier: [A-Za-z0-9_.-]+
@@ -90,6 +102,9 @@ struct FlightCase {
   std::optional<dynamics::QuaternionState<double>> initial_state;
   FitSettings settings;
   std::vector<FlightCaseFlight> flights;  // in the order of the case
+  /// The optional `priors:` list, in its order: the names are checked against the
+  /// reconstruction's parameters by jobs::MakeReconstructInputs.
+  std::vector<ParameterPriorSpec> priors;
   /// The optional `dispersions:` block (docs/fit-case.md, "dispersions"), for
   /// `aerofit disperse`; the reconstruction ignores it.
   Dispersions dispersions;
@@ -98,7 +113,7 @@ struct FlightCase {
 /// The free parameters of the reconstruction, for the "more samples than
 /// parameters" check: free terms, 3 per estimated bias, 1 for a free density scale,
 /// the free wind components' nodes per flight, 12 (position, velocity, attitude on
-/// the manifold, rates) per segment per flight.
+/// the manifold, rates) per segment per flight, less one per `held` prior.
 long FlightCaseParameterCount(const FlightCase& c);
 
 /// Reads, converts and validates a flight case, its aero database and its flight-data

@@ -10,6 +10,8 @@ add_library(aerofit_estimation
   free_coefficients.cpp
   initial_state.cpp
   identifiability.cpp
+  held_columns.cpp
+  named_scalars.cpp
   range_continuation.cpp
   range_estimates.cpp
   range_evaluation.cpp

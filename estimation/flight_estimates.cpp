@@ -2,17 +2,65 @@
 // space (the free terms, then per flight its biases, density scale, wind nodes and
 // segment states), which ones the data alone or only the smoothing determine, and the
 // reported values, sigmas and correlations.
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <limits>
 #include <string>
 
 #include "estimation/flight_stages.hpp"
+#include "estimation/held_columns.hpp"
 #include "estimation/identifiability.hpp"
+#include "estimation/named_scalars.hpp"
 #include "estimation/parallel_for.hpp"
 #include "estimation/parameter_estimates.hpp"
 
 namespace aerofit::estimation {
+
+namespace {
+
+/// Each prior's estimate and posterior 1-sigma: the residual row r = (g - value)/sigma
+/// has the gradient J_r in its block's tangent space, so var(g) = sigma^2 J_r C J_r^T.
+/// `cov` is the full-layout covariance (scaled by `scale` = the reduced chi-square when
+/// the sigmas are), null without one.
+std::vector<PriorOutcome> PriorOutcomes(const ReconstructOptions& o, FlightProblem& p,
+                                        const HeldLayout& layout, const Eigen::MatrixXd* cov,
+                                        double scale) {
+  std::vector<PriorOutcome> out;
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  for (const FlightProblem::PriorBlock& pb : p.prior_blocks) {
+    const ParameterPrior& pr = o.priors[pb.prior];
+    PriorOutcome po;
+    po.name = pr.name;
+    po.prior_value = pr.value;
+    po.prior_sigma = pr.sigma;
+    po.sigma = po.sigma_ratio = nan;
+    const auto cols = layout.block_columns.find(pb.block);
+    const int t = cols == layout.block_columns.end() ? 0 : static_cast<int>(cols->second.size());
+    std::vector<double> row(std::max(1, t), 0.0);
+    double* jacobians[1] = {row.data()};
+    double r = 0.0;
+    const bool ok = p.problem->EvaluateResidualBlock(pb.id, false, nullptr, &r,
+                                                     t > 0 ? jacobians : nullptr);
+    po.value = pr.value + pr.sigma * r;  // g itself (an angle: the prior's value + the wrap)
+    if (ok && cov != nullptr && t > 0) {
+      double var = 0.0;
+      for (int a = 0; a < t; ++a)
+        for (int b = 0; b < t; ++b)
+          var += row[a] * (*cov)(cols->second[a], cols->second[b]) * row[b];
+      var = std::max(0.0, var);
+      po.sigma = pr.sigma * std::sqrt(var);
+      po.sigma_ratio = std::sqrt(var / scale);
+      po.determined_by = po.sigma_ratio < kDataDeterminedRatio    ? "data"
+                         : po.sigma_ratio > kPriorDeterminedRatio ? "prior"
+                                                                  : "data and prior";
+    }
+    out.push_back(po);
+  }
+  return out;
+}
+
+}  // namespace
 
 FlightCovariance FlightEstimates(FlightStart& s, const std::vector<FreeCoefficient>& free,
                                  const ReconstructOptions& o, FlightProblem& p,
@@ -59,10 +107,17 @@ FlightCovariance FlightEstimates(FlightStart& s, const std::vector<FreeCoefficie
         names.push_back(id + " segment " + std::to_string(k + 1) + " state " + std::to_string(i));
     }
   }
-  // With the smoothing (all residual blocks) and from the data alone: a term only
-  // the smoothing determines is "held by the regularisation".
+  // The held components have no column in the problem's tangent space: the analysis
+  // is of the others, and its result put back in the full layout, a held component
+  // determined with no variance (held_columns.hpp).
+  const HeldLayout layout = LayoutWithoutHeld(*p.problem, order, s.held);
+  // With the smoothing and the priors (all residual blocks) and from the data alone:
+  // a term only the smoothing determines is "held by the regularisation", one only
+  // its prior determines "held by its prior".
   WithAndWithoutSmoothing analyses = AnalyseJacobianWithAndWithoutSmoothing(
-      *p.problem, order, p.data_blocks, ThreadCount(o.threads));
+      *p.problem, layout.free_blocks, p.data_blocks, ThreadCount(o.threads));
+  analyses.with_smoothing = ExpandToFullLayout(analyses.with_smoothing, layout);
+  analyses.data_alone = ExpandToFullLayout(analyses.data_alone, layout);
   Identifiability& with_smoothing = analyses.with_smoothing;
   const Identifiability& data_alone = analyses.data_alone;
   const bool have_j = with_smoothing.ok && data_alone.ok;
@@ -80,6 +135,29 @@ FlightCovariance FlightEstimates(FlightStart& s, const std::vector<FreeCoefficie
     res.covariance_not_computed = "the Jacobian at the end point could not be evaluated";
   res.covariance_time_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - cov0).count();
+  // The columns of the priors on a component (an Euler angle's is no column), and a
+  // held component's name is listed as held, not as an estimate.
+  std::vector<std::string> ids;
+  for (const auto& fl : flights) ids.push_back(fl.id);
+  const std::vector<NamedScalar> named = NamedScalars(ids, free, o, &s);
+  std::vector<bool> prior_column(layout.full_size, false);
+  for (const ParameterPrior& pr : o.priors) {
+    const NamedScalar* n = FindNamedScalar(named, pr.name);
+    if (n == nullptr || pr.held || n->euler) continue;
+    const auto it = layout.first_column.find(n->block);
+    if (it != layout.first_column.end()) prior_column[it->second + n->index] = true;
+  }
+  for (const ParameterPrior& pr : o.priors)
+    if (pr.held) res.held.push_back(pr.name);
+  // Determined from the data alone, or only with the rows that are not data: a prior's
+  // own parameter is held by its prior, any other by the regularisation.
+  auto label_held = [&](int col, const std::string& name) {
+    if (!have_j || !data_alone.null[col] || layout.held[col]) return;
+    if (prior_column[col])
+      res.held_by_prior.push_back(name);
+    else
+      res.held_by_regularisation.push_back(name);
+  };
   auto undetermined = [&](int col) { return have_j && with_smoothing.null[col]; };
   auto sigma_of = [&](int col) {
     return cov_ok ? std::sqrt(std::max(0.0, cov(col, col)))
@@ -93,8 +171,8 @@ FlightCovariance FlightEstimates(FlightStart& s, const std::vector<FreeCoefficie
                                            have_j && !undetermined(col), cov_ok);
       if (!e.determined)
         res.undetermined.push_back(e.name);
-      else if (data_alone.null[col])
-        res.held_by_regularisation.push_back(e.name);
+      else
+        label_held(col, e.name);
       determined.push_back(e.determined);
       res.aero.push_back(e);
     }
@@ -105,8 +183,8 @@ FlightCovariance FlightEstimates(FlightStart& s, const std::vector<FreeCoefficie
   auto bias_sigma = [&](int c) {
     if (undetermined(c))
       res.undetermined.push_back(names[c]);
-    else if (have_j && data_alone.null[c])
-      res.held_by_regularisation.push_back(names[c]);  // only a wind node can be
+    else
+      label_held(c, names[c]);  // by its prior, or (only a wind node) the smoothing
     return undetermined(c) ? std::numeric_limits<double>::quiet_NaN() : sigma_of(c);
   };
   for (std::size_t f = 0; f < flights.size(); ++f) {
@@ -154,6 +232,15 @@ FlightCovariance FlightEstimates(FlightStart& s, const std::vector<FreeCoefficie
     col += 12 * static_cast<int>(fb[f].states.size());
     res.flights.push_back(e);
   }
+  res.priors = PriorOutcomes(o, p, layout, cov_ok ? &cov : nullptr,
+                             res.sigmas_scaled ? res.reduced_chi_square : 1.0);
+  // A prior's parameter that the data hardly see is held by its prior too (an Euler
+  // angle has no column for the test above).
+  for (const PriorOutcome& po : res.priors)
+    if (po.determined_by == "prior" &&
+        std::find(res.held_by_prior.begin(), res.held_by_prior.end(), po.name) ==
+            res.held_by_prior.end())
+      res.held_by_prior.push_back(po.name);
   res.usable = res.converged && have_j;
   out.ok = cov_ok;
   if (cov_ok) out.matrix = std::move(cov);

@@ -52,6 +52,7 @@ void EvaluateFlightsAtFit(const FlightStart& s, const std::vector<FreeCoefficien
   for (std::size_t f = 0; f < flights.size(); ++f)
     res.parameters += 12 + (o.gyro_bias ? 3 : 0) + (o.accel_bias ? 3 : 0) +
                       (o.density_scale ? 1 : 0) + WindParameters(o);
+  res.parameters -= p.held_count;  // held: fixed, not estimated (a prior is no data)
   res.dof = res.measurements - res.parameters;
   res.reduced_chi_square =
       res.dof > 0 ? res.chi_square / res.dof : std::numeric_limits<double>::quiet_NaN();

@@ -17,6 +17,7 @@
 #include "dynamics/state.hpp"
 #include "estimation/flight_measurements.hpp"
 #include "estimation/free_coefficients.hpp"
+#include "estimation/parameter_priors.hpp"
 #include "estimation/range_fit.hpp"
 
 namespace aerofit::estimation {
@@ -68,6 +69,9 @@ struct ReconstructOptions {
   /// which Levenberg-Marquardt reconstructs in 16 (docs/decisions.md, "Dogleg for a
   /// long flight").
   TrustRegion trust_region = TrustRegion::kLevenbergMarquardt;
+  /// Holds and Gaussian priors on named parameters (PriorTargets names them; each
+  /// name at most once; docs/reconstruct.md, "Priors and holds").
+  std::vector<ParameterPrior> priors;
 };
 
 /// Per flight: sensor biases, density scale, segment states.
@@ -124,6 +128,9 @@ struct ReconstructResult {
   Eigen::MatrixXd aero_correlation;
   std::vector<std::string> undetermined;            // the data cannot see them at all
   std::vector<std::string> held_by_regularisation;  // the data alone cannot; the smoothing does
+  std::vector<std::string> held_by_prior;  // the data alone cannot (or hardly); its prior does
+  std::vector<std::string> held;           // fixed at their value (ReconstructOptions::priors)
+  std::vector<PriorOutcome> priors;        // one per prior that is not a hold, in their order
   std::vector<FlightEstimate> flights;
   std::vector<std::array<ResidualStatistics, kFlightChannels>> statistics;  // per flight
   std::vector<FlightResidualRow> residuals;
@@ -141,6 +148,12 @@ dynamics::QuaternionState<double> InitialFlightGuess(const FlightMeasurements& f
 std::vector<dynamics::QuaternionState<double>> SegmentGuessesFromData(
     const FlightMeasurements& flight, const dynamics::QuaternionState<double>& x0,
     const std::vector<double>& t_s);
+
+/// The parameters a prior or hold may name in a reconstruction of `flights` with
+/// `free` and `o` (its priors aside), in the covariance's order.
+std::vector<PriorTarget> PriorTargets(const std::vector<FlightMeasurements>& flights,
+                                      const std::vector<FreeCoefficient>& free,
+                                      const ReconstructOptions& o);
 
 ReconstructResult Reconstruct(const std::vector<FlightMeasurements>& flights,
                               const dynamics::AeroDatabase<double>& start,

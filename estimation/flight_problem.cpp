@@ -6,7 +6,9 @@
 
 #include "dynamics/simulate.hpp"
 #include "estimation/flight_stages.hpp"
+#include "estimation/named_scalars.hpp"
 #include "estimation/parallel_for.hpp"
+#include "estimation/prior_residual.hpp"
 #include "estimation/progress_printer.hpp"
 #include "estimation/smoothness_residual.hpp"
 #include "estimation/solver_totals.hpp"
@@ -34,8 +36,14 @@ FlightProblem Build(const std::vector<FlightMeasurements>& flights,
                     const std::vector<FreeCoefficient>& free, const ReconstructOptions& o,
                     const std::vector<std::array<bool, kFlightChannels>>& fitted,
                     std::vector<FlightBlocks>* fb, std::vector<std::vector<double>>* aero,
-                    const dynamics::AeroDatabase<double>& start, bool aero_free) {
+                    const dynamics::AeroDatabase<double>& start, bool aero_free,
+                    FlightStart* s) {
   FlightProblem p;
+  const auto& held = s->held;
+  auto held_of = [&](const double* block) {
+    const auto it = held.find(block);
+    return it == held.end() ? std::vector<int>{} : it->second;
+  };
   p.problem = std::make_unique<ceres::Problem>();
   for (std::size_t f = 0; f < flights.size(); ++f) {
     const FlightMeasurements& fl = flights[f];
@@ -81,11 +89,21 @@ FlightProblem Build(const std::vector<FlightMeasurements>& flights,
       p.data_blocks.push_back(p.problem->AddResidualBlock(cost, nullptr, blocks));
       p.segments.push_back(cost);
     }
-    for (int k = 0; k < n_seg; ++k)
-      p.problem->SetManifold(
-          b.states[k].data(),
-          new ceres::ProductManifold<ceres::EuclideanManifold<9>, ceres::EigenQuaternionManifold>(
-              ceres::EuclideanManifold<9>(), ceres::EigenQuaternionManifold()));
+    for (int k = 0; k < n_seg; ++k) {
+      // Held components of the first state: a subset of position, velocity and rates
+      // (an attitude angle is held by a prior only; named_scalars.hpp).
+      const std::vector<int> h = held_of(b.states[k].data());
+      if (!h.empty())
+        p.problem->SetManifold(
+            b.states[k].data(),
+            new ceres::ProductManifold<ceres::SubsetManifold, ceres::EigenQuaternionManifold>(
+                ceres::SubsetManifold(9, h), ceres::EigenQuaternionManifold()));
+      else
+        p.problem->SetManifold(
+            b.states[k].data(),
+            new ceres::ProductManifold<ceres::EuclideanManifold<9>, ceres::EigenQuaternionManifold>(
+                ceres::EuclideanManifold<9>(), ceres::EigenQuaternionManifold()));
+    }
     // The wind's smoothness: as a Mach table's, over the nodes in altitude. Held
     // with the aero in a first stage (the states alone meet the data first).
     for (int c = 0; c < 3 && FreeWindComponents(o) > 0; ++c) {
@@ -125,6 +143,35 @@ FlightProblem Build(const std::vector<FlightMeasurements>& flights,
       if (std::isfinite(free[f].upper[k]))
         p.problem->SetParameterUpperBound(a, k, free[f].upper[k]);
     }
+  }
+  // Holds of the other blocks: a whole block constant, a part of one on a
+  // SubsetManifold (the states' are in their product manifolds above).
+  for (const auto& [block, h] : held) {
+    p.held_count += static_cast<int>(h.size());
+    double* b = const_cast<double*>(block);
+    if (!p.problem->HasParameterBlock(b) || p.problem->HasManifold(b)) continue;
+    const int size = p.problem->ParameterBlockSize(b);
+    if (static_cast<int>(h.size()) == size)
+      p.problem->SetParameterBlockConstant(b);
+    else
+      p.problem->SetManifold(b, new ceres::SubsetManifold(size, h));
+  }
+  // Priors: one residual row each, in its own block (prior_residual.hpp).
+  std::vector<std::string> ids;
+  for (const auto& fl : flights) ids.push_back(fl.id);
+  const std::vector<NamedScalar> named = NamedScalars(ids, free, o, s);
+  for (std::size_t i = 0; i < o.priors.size(); ++i) {
+    const ParameterPrior& pr = o.priors[i];
+    if (pr.held) continue;
+    const NamedScalar* n = FindNamedScalar(named, pr.name);
+    if (n == nullptr)
+      throw std::invalid_argument("a prior on '" + pr.name +
+                                  "', which is no parameter of the reconstruction");
+    ceres::CostFunction* cost =
+        n->euler ? EulerAnglePrior::Create(n->index, pr.value, pr.sigma)
+                 : new ComponentPrior(n->block_size, n->index, n->sign, pr.value, pr.sigma);
+    p.prior_blocks.push_back(
+        {static_cast<int>(i), p.problem->AddResidualBlock(cost, nullptr, n->block), n->block});
   }
   return p;
 }
@@ -201,6 +248,7 @@ FlightStart StartFlights(const std::vector<FlightMeasurements>& flights_in,
   st.fitted = std::move(fitted);
   st.blocks = std::move(fb);
   for (const auto& f : free) st.aero.push_back(f.initial);
+  st.held = ApplyHolds(free, o, &st);
   return st;
 }
 
@@ -214,7 +262,7 @@ FlightProblem SolveFlights(const std::vector<FreeCoefficient>& free,
   FlightProblem p;
   for (int stage = o.states_first ? 0 : 1; stage < 2; ++stage) {
     const bool aero_free = stage == 1;
-    p = Build(s->flights, free, o, s->fitted, &s->blocks, &s->aero, start, aero_free);
+    p = Build(s->flights, free, o, s->fitted, &s->blocks, &s->aero, start, aero_free, s);
     ceres::Solver::Options so;
     // The Jacobian is block-sparse (each segment sees its own state, the next one,
     // and the shared terms): sparse Cholesky of J^T J when a sparse library is

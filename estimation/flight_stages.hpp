@@ -9,6 +9,7 @@
 #include <Eigen/Core>
 #include <array>
 #include <cstdio>
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -56,6 +57,9 @@ struct FlightStart {
   std::vector<std::array<bool, kFlightChannels>> fitted;
   std::vector<FlightBlocks> blocks;
   std::vector<std::vector<double>> aero;
+  /// The held components of each block (ReconstructOptions::priors), already at their
+  /// held values: a whole block held is constant, a part of one on a SubsetManifold.
+  std::map<const double*, std::vector<int>> held;
 };
 
 /// Segment starts (evenly spaced) and their initial states (docs/reconstruct.md).
@@ -69,6 +73,15 @@ struct FlightProblem {
   std::unique_ptr<ceres::Problem> problem;
   std::vector<ceres::ResidualBlockId> data_blocks;
   std::vector<const SegmentCost*> segments;
+  /// Each prior's residual block (ReconstructOptions::priors[prior], not a hold) and
+  /// the parameter block it is on.
+  struct PriorBlock {
+    int prior;
+    ceres::ResidualBlockId id;
+    double* block;
+  };
+  std::vector<PriorBlock> prior_blocks;
+  int held_count = 0;  // components held
 };
 
 /// One stage, everything free at once; optionally first the states and biases with
