@@ -1,10 +1,55 @@
 #include "jobs/reconstruct_inputs.hpp"
 
+#include <algorithm>
+
+#include "data/input_error.hpp"
+#include "data/key_suggestion.hpp"
 #include "jobs/fit_inputs.hpp"
 
 namespace aerofit::jobs {
 
 using estimation::kFlightChannels;
+
+namespace {
+
+/// The case's priors and holds checked against the parameters of the whole
+/// reconstruction (`all`: every coefficient free, as the case says), and kept for
+/// those of this one (`used`; validate holds the aero and the density scale).
+std::vector<estimation::ParameterPrior> PriorsOf(const data::FlightCase& c,
+                                                 const std::vector<estimation::PriorTarget>& all,
+                                                 const std::vector<estimation::PriorTarget>& used) {
+  std::vector<std::string> names;
+  for (const auto& t : all) names.push_back(t.name);
+  std::vector<estimation::ParameterPrior> out;
+  for (std::size_t i = 0; i < c.priors.size(); ++i) {
+    const data::ParameterPriorSpec& p = c.priors[i];
+    const std::string key = "priors[" + std::to_string(i) + "].parameter";
+    const auto it = std::find_if(all.begin(), all.end(), [&](const auto& t) { return t.name == p.name; });
+    if (it == all.end()) {
+      std::string hint = data::UnknownKeyMessage(p.name, names);
+      if (hint.starts_with("unknown key; allowed here")) {
+        // The whole list is hundreds of names: a few, and where they are described.
+        hint = "name it as the summary does (docs/flight-case.md, \"priors\"), e.g. ";
+        for (std::size_t k = 0; k < std::min<std::size_t>(3, names.size()); ++k)
+          hint += (k ? ", '" : "'") + names[k] + "'";
+      } else if (hint.starts_with("unknown key, ")) {
+        hint = hint.substr(13);
+      }
+      throw data::InputError(c.path, p.line, key,
+                             "'" + p.given_name + "' is no parameter of this reconstruction: " + hint);
+    }
+    if (p.held && !it->holdable)
+      throw data::InputError(c.path, p.line, key,
+                             "'" + p.given_name + "' cannot be held (an attitude angle is no "
+                             "component of the state): give it a prior with a small sigma");
+    const bool in_use = std::any_of(used.begin(), used.end(),
+                                    [&](const auto& t) { return t.name == p.name; });
+    if (in_use) out.push_back({p.name, p.held, p.value, p.sigma});
+  }
+  return out;
+}
+
+}  // namespace
 
 ReconstructInputs MakeReconstructInputs(const data::FlightCase& c, bool progress,
                                         bool free_database) {
@@ -50,6 +95,17 @@ ReconstructInputs MakeReconstructInputs(const data::FlightCase& c, bool progress
   } else if (!c.flights.empty() && c.flights[0].initial_state) {
     o.has_initial_guess = true;
     o.initial_guess = *c.flights[0].initial_state;
+  }
+  {
+    // The names checked against every parameter the case frees, whether or not this
+    // run frees the aero (validate does not).
+    std::vector<estimation::FreeCoefficient> all_free;
+    for (const data::FreeCoefficientSpec& f : c.free)
+      all_free.push_back(FreeCoefficientOf(f, c.model.aero, c.path));
+    estimation::ReconstructOptions all = o;
+    all.density_scale = c.density_scale_free;
+    o.priors = PriorsOf(c, estimation::PriorTargets(in.flights, all_free, all),
+                        estimation::PriorTargets(in.flights, in.free, o));
   }
   const auto& sim = c.settings.simulation;
   o.integration.relative_tolerance = sim.relative_tolerance;

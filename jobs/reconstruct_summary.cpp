@@ -39,6 +39,25 @@ Json Parameter(const estimation::ParameterEstimate& e, const estimation::FreeCoe
   return j;
 }
 
+bool Contains(const std::vector<std::string>& list, const std::string& name) {
+  return std::find(list.begin(), list.end(), name) != list.end();
+}
+
+// A prior's outcome (docs/reconstruct.md, "Priors and holds"), SI.
+Json PriorJson(const estimation::PriorOutcome& po) {
+  auto number = [](double v) { return std::isfinite(v) ? Json::Number(v) : Json::Null(); };
+  Json j = Json::Object();
+  j.Set("parameter", Json::String(po.name));
+  j.Set("prior_value", Json::Number(po.prior_value));
+  j.Set("prior_sigma", Json::Number(po.prior_sigma));
+  j.Set("value", Json::Number(po.value));
+  j.Set("sigma", number(po.sigma));
+  j.Set("sigma_ratio", number(po.sigma_ratio));
+  j.Set("determined_by",
+        po.determined_by.empty() ? Json::Null() : Json::String(po.determined_by));
+  return j;
+}
+
 // The 1-sigma of the dynamic pressure q = k rho(h) V^2 / 2 from those of the speed,
 // the altitude and the density scale k, taken as independent (the reconstruction
 // gives their variances, not their covariances): (sigma_q / q)^2 = (2 sigma_V / V)^2
@@ -138,7 +157,10 @@ std::string ReconstructSummaryJson(const data::FlightCase& c, const ReconstructI
       const auto& e = r.aero[p];
       const bool held = std::find(r.held_by_regularisation.begin(), r.held_by_regularisation.end(),
                                   e.name) != r.held_by_regularisation.end();
-      params.Push(Parameter(e, f, k, c.model.aero, held));
+      Json pj = Parameter(e, f, k, c.model.aero, held);
+      pj.Set("held_by_prior", Json::Bool(Contains(r.held_by_prior, e.name)));
+      pj.Set("held", Json::Bool(Contains(r.held, e.name)));
+      params.Push(pj);
     }
   j.Set("parameters", params);
   Json corr = Json::Object();
@@ -155,6 +177,11 @@ std::string ReconstructSummaryJson(const data::FlightCase& c, const ReconstructI
   j.Set("correlation", corr);
   j.Set("undetermined", Json::Strings(r.undetermined));
   j.Set("held_by_regularisation", Json::Strings(r.held_by_regularisation));
+  j.Set("held_by_prior", Json::Strings(r.held_by_prior));
+  j.Set("held", Json::Strings(r.held));
+  Json priors = Json::Array();
+  for (const auto& po : r.priors) priors.Push(PriorJson(po));
+  j.Set("priors", priors);
   Json flights = Json::Array();
   for (std::size_t f = 0; f < r.flights.size(); ++f) {
     const auto& fe = r.flights[f];
@@ -212,7 +239,13 @@ std::string ReconstructReport(const data::FlightCase& c, const ReconstructInputs
       const auto& e = r.aero[p];
       const bool held = std::find(r.held_by_regularisation.begin(), r.held_by_regularisation.end(),
                                   e.name) != r.held_by_regularisation.end();
-      if (e.determined && !std::isfinite(e.sigma))
+      if (Contains(r.held, e.name))
+        std::snprintf(line, sizeof line, "  %-28s %10.4g %19.10g   held\n", e.name.c_str(),
+                      f.initial[k], e.value);
+      else if (Contains(r.held_by_prior, e.name))
+        std::snprintf(line, sizeof line, "  %-28s %10.4g %19.10g   held by its prior\n",
+                      e.name.c_str(), f.initial[k], e.value);
+      else if (e.determined && !std::isfinite(e.sigma))
         std::snprintf(line, sizeof line, "  %-28s %10.4g %19.10g   1-sigma not computed\n",
                       e.name.c_str(), f.initial[k], e.value);
       else if (e.determined)
@@ -228,6 +261,7 @@ std::string ReconstructReport(const data::FlightCase& c, const ReconstructInputs
     char buf[96];
     std::snprintf(buf, sizeof buf, value_format, value);
     std::string t = buf;
+    if (sigma == 0.0) return t + " (held)";
     if (std::isfinite(sigma)) {
       std::snprintf(buf, sizeof buf, " ± %.2g", sigma);
       return t + buf;
@@ -293,6 +327,34 @@ std::string ReconstructReport(const data::FlightCase& c, const ReconstructInputs
       r.chi_square, r.dof, r.reduced_chi_square, r.iterations, r.wall_time_s, r.jacobian_time_s,
       r.residual_time_s, r.linear_solver_time_s, r.covariance_time_s);
   out << line << "  termination: " << r.termination << "\n";
+  if (!r.priors.empty()) {
+    // In the unit the case gave each prior in.
+    out << "  prior                              prior                 posterior      by\n";
+    for (const auto& po : r.priors) {
+      std::string name = po.name;
+      double to_si = 1.0;
+      for (const auto& spec : c.priors)
+        if (spec.name == po.name) {
+          name = spec.given_name;
+          to_si = spec.to_si;
+        }
+      std::snprintf(line, sizeof line, "  %-30s %10.4g ± %-9.3g %10.4g ± %-9.3g %s\n",
+                    name.c_str(), po.prior_value / to_si, po.prior_sigma / to_si,
+                    po.value / to_si, po.sigma / to_si,
+                    po.determined_by.empty() ? "(no covariance)" : po.determined_by.c_str());
+      out << line;
+    }
+  }
+  if (!r.held.empty()) {
+    out << "  held (fixed, not estimated):";
+    for (const auto& n : r.held) out << " " << n;
+    out << "\n";
+  }
+  if (!r.held_by_prior.empty()) {
+    out << "  held by their priors (the data alone do not determine them):";
+    for (const auto& n : r.held_by_prior) out << " " << n;
+    out << "\n";
+  }
   if (!r.undetermined.empty()) {
     out << "  undetermined (the data cannot see them):";
     for (const auto& n : r.undetermined) out << " " << n;

@@ -20,6 +20,7 @@
 #include "data/input_error.hpp"
 #include "data/numbers.hpp"
 #include "dynamics/rotation.hpp"
+#include "jobs/reconstruct_inputs.hpp"
 #include "tests/test_lines.hpp"
 
 namespace aerofit {
@@ -604,6 +605,112 @@ TEST_F(FlightCaseTest, FewerSamplesThanParameters) {
   Write("two.csv", ImuData(1.0, 7));
   case_.Set(19, "segments: {count: 1}");
   Expect(ReadError(), 12, "free", "the reconstruction has 39 parameters");
+}
+
+
+// MakeReconstructInputs' error (the names are checked against the reconstruction's
+// parameters there), or a failure when there is none.
+data::InputError InputsError(const data::FlightCase& c) {
+  try {
+    jobs::MakeReconstructInputs(c, false);
+  } catch (const data::InputError& e) {
+    return e;
+  }
+  ADD_FAILURE() << "no InputError thrown";
+  return data::InputError("", -1, "", "");
+}
+
+// `priors:` holds and priors, in the unit each name carries, converted to SI; a hold
+// leaves the parameter count; the names reach the reconstruction's options.
+TEST_F(FlightCaseTest, PriorsReadConverted) {
+  case_.lines.push_back("priors:");                                                     // 50
+  case_.lines.push_back("  - {parameter: one gyro bias q_deg_s, value: 0.1, sigma: 0.05}");  // 51
+  case_.lines.push_back("  - {parameter: two density scale, held: 1.1}");               // 52
+  case_.lines.push_back("  - {parameter: one initial altitude_m, value: 30000, sigma: 10}");  // 53
+  case_.lines.push_back("  - {parameter: 'C_A_T[0]', value: 1.0, sigma: 0.2}");   // 54
+  case_.lines.push_back("  - {parameter: two initial theta_deg, value: -40, sigma: 2}");  // 55
+  const data::FlightCase c = Read();
+  ASSERT_EQ(c.priors.size(), 5u);
+  EXPECT_EQ(c.priors[0].line, 51);
+  EXPECT_EQ(c.priors[0].given_name, "one gyro bias q_deg_s");
+  EXPECT_EQ(c.priors[0].name, "one gyro bias q_rad_s");
+  EXPECT_FALSE(c.priors[0].held);
+  EXPECT_DOUBLE_EQ(c.priors[0].value, 0.1 * kDeg);
+  EXPECT_DOUBLE_EQ(c.priors[0].sigma, 0.05 * kDeg);
+  EXPECT_TRUE(c.priors[1].held);
+  EXPECT_EQ(c.priors[1].value, 1.1);
+  EXPECT_EQ(c.priors[2].name, "one initial altitude_m");
+  EXPECT_EQ(c.priors[4].name, "two initial theta_rad");
+  // The case's count (ReadsEverythingConverted) less the one hold.
+  EXPECT_EQ(data::FlightCaseParameterCount(c), 11 + 3 + 1 + 48 - 1);
+  const jobs::ReconstructInputs in = jobs::MakeReconstructInputs(c, false);
+  ASSERT_EQ(in.options.priors.size(), 5u);
+  EXPECT_EQ(in.options.priors[3].name, "C_A_T[0]");
+  EXPECT_TRUE(in.options.priors[1].held);
+  // validate holds the aero and the density scale: their priors drop out there.
+  EXPECT_EQ(jobs::MakeReconstructInputs(c, false, false).options.priors.size(), 3u);
+}
+
+// Each bad prior is its one line: a sigma not positive or not finite, held with a
+// prior, a parameter named twice, a name that is none (with the name meant), an
+// attitude angle held.
+TEST_F(FlightCaseTest, PriorsBadInput) {
+  case_.lines.push_back("priors:");                                                   // 50
+  case_.lines.push_back("  - {parameter: one gyro bias q_deg_s, value: 0, sigma: -1}");  // 51
+  Expect(ReadError(), 51, "priors[0].sigma", "must be positive");
+  case_.Set(51, "  - {parameter: one gyro bias q_deg_s, value: 0, sigma: 0}");
+  Expect(ReadError(), 51, "priors[0].sigma", "must be positive");
+  case_.Set(51, "  - {parameter: one gyro bias q_deg_s, value: 0, sigma: .inf}");
+  Expect(ReadError(), 51, "priors[0].sigma", "finite");
+  case_.Set(51, "  - {parameter: one gyro bias q_deg_s, value: 0}");
+  Expect(ReadError(), 51, "priors[0].sigma", "missing");
+  case_.Set(51, "  - {parameter: one gyro bias q_deg_s, held: 0, sigma: 1}");
+  Expect(ReadError(), 51, "priors[0].sigma", "not both");
+  case_.Set(51, "  - {parameter: one gyro bias q_deg_s, value: 0, sigma: 1, mean: 2}");
+  Expect(ReadError(), 51, "priors[0].mean", "");
+  case_.Set(51, "  - {parameter: one gyro bias q_deg_s, value: 0, sigma: 1}");
+  case_.lines.push_back("  - {parameter: one gyro bias q_rad_s, held: 0}");  // 52
+  Expect(ReadError(), 52, "priors[1].parameter", "given twice (first at line 51)");
+  case_.Set(52, "  - {parameter: one gyro bais q_deg_s, held: 0}");
+  data::FlightCase c = Read();  // the names are the reconstruction's: checked there
+  Expect(InputsError(c), 52, "priors[1].parameter", "did you mean one gyro bias q_rad_s?");
+  case_.Set(52, "  - {parameter: three density scale, value: 1, sigma: 0.1}");
+  c = Read();
+  Expect(InputsError(c), 52, "priors[1].parameter", "is no parameter of this reconstruction");
+  case_.Set(52, "  - {parameter: one initial theta_deg, held: -30}");
+  c = Read();
+  Expect(InputsError(c), 52, "priors[1].parameter", "cannot be held");
+  case_.Set(52, "  - {parameter: one accel bias x_m_s2, held: 0}");  // accelerometer: false
+  c = Read();
+  Expect(InputsError(c), 52, "priors[1].parameter", "is no parameter of this reconstruction");
+}
+
+// `initial_state.speed_m_s` is the speed over the ground, `airspeed_m_s` the airspeed
+// (issue 22, item 8): in a steady wind W the same speed and angles give velocities
+// over the ground that differ by exactly W (planet axes), whatever the attitude; one
+// of the two keys, not both. Independent truth: the wind as written in the case.
+TEST_F(FlightCaseTest, InitialSpeedOverTheGroundOrAirspeed) {
+  case_.Set(8, "environment: {gravity: {preset: earth}, atmosphere: {model: us1976}, wind: "
+               "{model: steady, north_m_s: 3, east_m_s: -7.5, down_m_s: 0.5}}");
+  case_.Set(9, "#").Set(10, "#");  // the line numbers stay
+  const data::FlightCase ground = Read();
+  case_.Set(27, "  airspeed_m_s: 500");
+  const data::FlightCase air = Read();
+  ASSERT_TRUE(ground.initial_state && air.initial_state);
+  auto v_planet = [](const dynamics::QuaternionState<double>& x) {
+    return Eigen::Vector3d(dynamics::BodyToPlanet<double, 13>(x) * x.segment<3>(3));
+  };
+  const Eigen::Vector3d dv = v_planet(*air.initial_state) - v_planet(*ground.initial_state);
+  // Rounding of a 500 m/s vector through two rotations: 1e-12 m/s.
+  EXPECT_NEAR(dv[0], 3.0, 1e-12);
+  EXPECT_NEAR(dv[1], -7.5, 1e-12);
+  EXPECT_NEAR(dv[2], 0.5, 1e-12);
+  // The airspeed is the one given: |V_B - T_BP^T W| = 500.
+  const Eigen::Vector3d w(3.0, -7.5, 0.5);
+  EXPECT_NEAR((v_planet(*air.initial_state) - w).norm(), 500.0, 1e-9);
+  EXPECT_NEAR(v_planet(*ground.initial_state).norm(), 500.0, 1e-9);
+  case_.Set(27, "  speed_m_s: 500").Insert(28, "  airspeed_m_s: 500");
+  Expect(ReadError(), 28, "initial_state.airspeed_m_s", "one of them");
 }
 
 }  // namespace
