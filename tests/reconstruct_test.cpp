@@ -228,5 +228,153 @@ TEST(Reconstruct, MachNodesBeyondTheFlightAreUndeterminedOrHeldByRegularisation)
   }
 }
 
+// --- priors and holds (docs/reconstruct.md, "Priors and holds") ---------------------
+
+namespace prior_tests {
+
+// A 10 s flight, biases and states only (the truth's aero held): every case below is
+// a few seconds. The stated sigmas are used as they are (sigmas_nominal false), so
+// that a posterior 1-sigma compares with the prior's without the reduced chi-square.
+estimation::ReconstructOptions BiasOptions() {
+  estimation::ReconstructOptions o = Options();
+  o.segments = 2;
+  o.sigmas_nominal = false;
+  return o;
+}
+
+estimation::FlightMeasurements TenSecondFlight(unsigned seed) {
+  std::mt19937 rng(seed);
+  testing::FlightSpec spec;
+  spec.duration_s = 10.0;
+  return testing::MakeFlight(testing::EntryCapsule(), spec, &rng);
+}
+
+const estimation::PriorOutcome* Outcome(const estimation::ReconstructResult& r,
+                                        const std::string& name) {
+  for (const auto& po : r.priors)
+    if (po.name == name) return &po;
+  return nullptr;
+}
+
+bool Lists(const std::vector<std::string>& list, const std::string& name) {
+  return std::find(list.begin(), list.end(), name) != list.end();
+}
+
+}  // namespace prior_tests
+
+// A prior 100 times wider than what the data give barely moves the estimate: the
+// shift is (s_data/s_prior)^2 ~ 1e-4 of the prior's offset from the data's estimate
+// (here ~1 data sigma), so 1e-2 data sigmas is a wide margin for the nonlinearity;
+// the posterior sigma is the data's (ratio ~ 0.01) and labelled "data".
+TEST(ReconstructPriors, WidePriorOnAWellDeterminedBiasBarelyMovesIt) {
+  using namespace prior_tests;
+  const auto truth = testing::EntryCapsule();
+  const auto flight = TenSecondFlight(11);
+  const auto base = estimation::Reconstruct({flight}, truth.aero, {}, BiasOptions());
+  ASSERT_TRUE(base.converged) << base.termination;
+  const double b_d = base.flights[0].gyro_bias_rad_s[1], s_d = base.flights[0].gyro_bias_sigma[1];
+  auto o = BiasOptions();
+  const double s_p = 100 * s_d;
+  o.priors.push_back({"flight gyro bias q_rad_s", false, -1.5e-4, s_p});
+  const auto r = estimation::Reconstruct({flight}, truth.aero, {}, o);
+  ASSERT_TRUE(r.converged) << r.termination;
+  const auto* po = Outcome(r, "flight gyro bias q_rad_s");
+  ASSERT_NE(po, nullptr);
+  std::printf("gyro q: data %.4g +- %.3g, with the prior %.4g +- %.3g (ratio %.4f, %s)\n", b_d,
+              s_d, po->value, po->sigma, po->sigma_ratio, po->determined_by.c_str());
+  EXPECT_NEAR(po->value, b_d, 1e-2 * s_d);
+  EXPECT_EQ(po->value, r.flights[0].gyro_bias_rad_s[1]);
+  EXPECT_NEAR(po->sigma, s_d, 1e-3 * s_d);  // 1/sqrt(1 + 1e-4): 5e-5 relative
+  EXPECT_LT(po->sigma_ratio, 0.02);
+  EXPECT_EQ(po->determined_by, "data");
+  EXPECT_FALSE(Lists(r.held_by_prior, po->name));
+  EXPECT_EQ(r.parameters, base.parameters);  // a prior is no parameter...
+  EXPECT_EQ(r.dof, base.dof);                // ...and no data degree of freedom
+}
+
+// Linear-Gaussian: the data alone give an accelerometer bias b_d +- s_d; a prior
+// b_p +- s_p on it combines as two Gaussians, 1/s^2 = 1/s_d^2 + 1/s_p^2 and
+// b = s^2 (b_d/s_d^2 + b_p/s_p^2). With b_p = b_d + 2 s_d and s_p = s_d: b = b_d + s_d,
+// s = s_d/sqrt(2). The bias enters the accelerometer residuals linearly and the
+// trajectory only through the states' small shift (a 2-sigma move of one bias), so
+// the combination holds to a few per cent of s_d.
+TEST(ReconstructPriors, PosteriorIsTheGaussianCombinationOfDataAndPrior) {
+  using namespace prior_tests;
+  const auto truth = testing::EntryCapsule();
+  const auto flight = TenSecondFlight(12);
+  const auto base = estimation::Reconstruct({flight}, truth.aero, {}, BiasOptions());
+  ASSERT_TRUE(base.converged) << base.termination;
+  const double b_d = base.flights[0].accel_bias_m_s2[0], s_d = base.flights[0].accel_bias_sigma[0];
+  const double b_p = b_d + 2 * s_d, s_p = s_d;
+  auto o = BiasOptions();
+  o.priors.push_back({"flight accel bias x_m_s2", false, b_p, s_p});
+  const auto r = estimation::Reconstruct({flight}, truth.aero, {}, o);
+  ASSERT_TRUE(r.converged) << r.termination;
+  const auto* po = Outcome(r, "flight accel bias x_m_s2");
+  ASSERT_NE(po, nullptr);
+  const double s = 1 / std::sqrt(1 / (s_d * s_d) + 1 / (s_p * s_p));
+  const double b = s * s * (b_d / (s_d * s_d) + b_p / (s_p * s_p));
+  std::printf("accel x: data %.6g +- %.3g, prior %.6g +- %.3g, posterior %.6g +- %.3g "
+              "(analytic %.6g +- %.3g)\n",
+              b_d, s_d, b_p, s_p, po->value, po->sigma, b, s);
+  EXPECT_NEAR(po->value, b, 0.05 * s_d);
+  EXPECT_NEAR(po->sigma, s, 0.02 * s);
+  EXPECT_NEAR(po->sigma_ratio, 1 / std::sqrt(2.0), 0.02);
+  EXPECT_EQ(po->determined_by, "data and prior");
+}
+
+// Without gyro channels the gyro biases enter no residual: the data alone cannot see
+// them, so each is "held by its prior", at its prior's value with its prior's sigma
+// (exactly: no data row depends on it). A held accelerometer bias and a held initial
+// position stay at their values to the bit and leave the parameter count; a wide
+// prior on the initial pitch angle (an Euler angle, no component of the state) is
+// determined by the data.
+TEST(ReconstructPriors, PriorsHoldWhatTheDataCannotSeeAndHoldsStayExactly) {
+  using namespace prior_tests;
+  const auto truth = testing::EntryCapsule();
+  auto flight = TenSecondFlight(13);
+  for (auto& smp : flight.samples)
+    for (int c : {estimation::kFlightP, estimation::kFlightQ, estimation::kFlightR})
+      smp.present[c] = false;
+  auto o = BiasOptions();
+  const double held_ax = 0.0123, held_x = 3.25;
+  const char* const gyro[3] = {"flight gyro bias p_rad_s", "flight gyro bias q_rad_s",
+                               "flight gyro bias r_rad_s"};
+  for (int a = 0; a < 3; ++a) o.priors.push_back({gyro[a], false, 1e-3 * (a + 1), 2e-3});
+  o.priors.push_back({"flight accel bias x_m_s2", true, held_ax, 0.0});
+  o.priors.push_back({"flight initial x_m", true, held_x, 0.0});
+  const double theta0 = (-25.0 + 4.0 * std::sqrt(0.75)) * M_PI / 180;  // EntryState's pitch
+  o.priors.push_back({"flight initial theta_rad", false, theta0, 10 * M_PI / 180});
+  const auto r = estimation::Reconstruct({flight}, truth.aero, {}, o);
+  ASSERT_TRUE(r.converged) << r.termination;
+  ASSERT_TRUE(r.usable) << r.covariance_not_computed;
+  for (int a = 0; a < 3; ++a) {
+    const auto* po = Outcome(r, gyro[a]);
+    ASSERT_NE(po, nullptr);
+    EXPECT_NEAR(po->value, 1e-3 * (a + 1), 1e-12);
+    EXPECT_NEAR(po->sigma, 2e-3, 1e-6 * 2e-3);
+    EXPECT_NEAR(po->sigma_ratio, 1.0, 1e-6);
+    EXPECT_EQ(po->determined_by, "prior");
+    EXPECT_TRUE(Lists(r.held_by_prior, gyro[a]));
+    EXPECT_FALSE(Lists(r.undetermined, gyro[a]));
+    EXPECT_NEAR(r.flights[0].gyro_bias_sigma[a], 2e-3, 1e-6 * 2e-3);
+  }
+  EXPECT_EQ(r.flights[0].accel_bias_m_s2[0], held_ax);
+  EXPECT_EQ(r.flights[0].accel_bias_sigma[0], 0.0);
+  EXPECT_EQ(r.flights[0].segment_states[0][0], held_x);
+  EXPECT_TRUE(Lists(r.held, "flight accel bias x_m_s2"));
+  EXPECT_TRUE(Lists(r.held, "flight initial x_m"));
+  EXPECT_FALSE(Lists(r.undetermined, "flight accel bias x_m_s2"));
+  // 12 initial-state + 3 gyro + 3 accelerometer parameters, less the 2 held.
+  EXPECT_EQ(r.parameters, 12 + 3 + 3 - 2);
+  const auto* theta = Outcome(r, "flight initial theta_rad");
+  ASSERT_NE(theta, nullptr);
+  std::printf("theta0: %.5f +- %.3g deg (prior %.5f +- 10), ratio %.4f\n",
+              theta->value * 180 / M_PI, theta->sigma * 180 / M_PI, theta0 * 180 / M_PI,
+              theta->sigma_ratio);
+  EXPECT_EQ(theta->determined_by, "data");
+  EXPECT_LT(theta->sigma_ratio, 0.1);
+}
+
 }  // namespace
 }  // namespace aerofit
