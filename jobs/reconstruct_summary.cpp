@@ -329,7 +329,9 @@ std::string ReconstructReport(const data::FlightCase& c, const ReconstructInputs
   out << line << "  termination: " << r.termination << "\n";
   if (!r.priors.empty()) {
     // In the unit the case gave each prior in.
-    out << "  prior                              prior                 posterior      by\n";
+    std::snprintf(line, sizeof line, "  %-30s %12s   %-9s %12s   %-9s %s\n", "prior on", "value",
+                  "1-sigma", "posterior", "1-sigma", "determined by");
+    out << line;
     for (const auto& po : r.priors) {
       std::string name = po.name;
       double to_si = 1.0;
@@ -338,7 +340,7 @@ std::string ReconstructReport(const data::FlightCase& c, const ReconstructInputs
           name = spec.given_name;
           to_si = spec.to_si;
         }
-      std::snprintf(line, sizeof line, "  %-30s %10.4g ± %-9.3g %10.4g ± %-9.3g %s\n",
+      std::snprintf(line, sizeof line, "  %-30s %12.7g ± %-9.3g %12.7g ± %-9.3g %s\n",
                     name.c_str(), po.prior_value / to_si, po.prior_sigma / to_si,
                     po.value / to_si, po.sigma / to_si,
                     po.determined_by.empty() ? "(no covariance)" : po.determined_by.c_str());
