@@ -521,6 +521,12 @@ PYBIND11_MODULE(aerofit, m) {
           "held_by_regularisation",
           [](const jobs::ReconstructRun& r) { return r.result.held_by_regularisation; })
       .def_property_readonly(
+          "held_by_prior", [](const jobs::ReconstructRun& r) { return r.result.held_by_prior; },
+          "the names the data alone do not determine but their priors hold")
+      .def_property_readonly(
+          "held", [](const jobs::ReconstructRun& r) { return r.result.held; },
+          "the names held at their value by the case's priors: list")
+      .def_property_readonly(
           "residuals",
           [](const jobs::ReconstructRun& r) { return FlightResidualsDict(r.result.residuals); },
           "the columns of residuals.csv as numpy arrays")

@@ -376,5 +376,30 @@ TEST(ReconstructPriors, PriorsHoldWhatTheDataCannotSeeAndHoldsStayExactly) {
   EXPECT_LT(theta->sigma_ratio, 0.1);
 }
 
+// A held free term (one component of its coefficient's block, on a SubsetManifold)
+// stays at its value to the bit, is listed as held, not undetermined, and leaves the
+// parameter count; its neighbour in the same block is still fitted, within 3 sigma
+// of the truth.
+TEST(ReconstructPriors, HeldTableNodeStaysWhileItsNeighbourIsFitted) {
+  using namespace prior_tests;
+  const auto truth = testing::EntryCapsule();
+  const auto flight = TenSecondFlight(14);
+  const auto free = Free(truth.aero, {6, 7}, 1.1);  // Mach 2.8 and 3.2: inside the flight
+  auto o = BiasOptions();
+  const double held = estimation::CurveOf(truth.aero, CurveId::kCAT).values[7] * 1.01;
+  o.priors.push_back({free[0].Name(1), true, held, 0.0});
+  const auto r = estimation::Reconstruct({flight}, truth.aero, free, o);
+  ASSERT_TRUE(r.converged) << r.termination;
+  EXPECT_EQ(r.aero[1].name, free[0].Name(1));
+  EXPECT_EQ(r.aero[1].value, held);
+  EXPECT_TRUE(Lists(r.held, free[0].Name(1)));
+  EXPECT_FALSE(Lists(r.undetermined, free[0].Name(1)));
+  const double t6 = estimation::CurveOf(truth.aero, CurveId::kCAT).values[6];
+  EXPECT_NE(r.aero[0].value, free[0].initial[0]);
+  EXPECT_LT(std::abs(r.aero[0].value - t6), 3 * r.aero[0].sigma + 0.01 * t6)
+      << r.aero[0].value << " +- " << r.aero[0].sigma;  // + the held node's 1 % offset
+  EXPECT_EQ(r.parameters, 4 + 12 + 3 + 3 - 1);
+}
+
 }  // namespace
 }  // namespace aerofit
