@@ -32,7 +32,8 @@ Eigen::Vector3d ReadPosition(const YamlMap& m) {
 /// the ground), `airspeed_m_s` the airspeed (the angles the air-relative ones), the
 /// wind at the start added back: V_B = V_air,B + T_BP^T W_P (eq 63).
 Eigen::Vector3d ReadVelocity(const YamlMap& m, const dynamics::Wind<double>& wind,
-                             const Eigen::Vector3d& r_planet_m, const dynamics::Mat3<double>& t_bp) {
+                             const Eigen::Vector3d& r_planet_m,
+                             const dynamics::Mat3<double>& t_bp) {
   if (m.Has("speed_m_s") == m.Has("airspeed_m_s"))
     m.Fail(m.Has("speed_m_s") ? "airspeed_m_s" : "speed_m_s",
            "give speed_m_s (the speed over the ground) or airspeed_m_s (the airspeed, the "

@@ -319,8 +319,8 @@ FlightCase ReadFlightCase(const std::string& path) {
   const YamlMap root(path, LoadYamlFile(path), "", 1);
   root.CheckKeys({"name", "description", "vehicle", "environment", "aero", "free",
                   "tie_yaw_to_pitch", "regularisation", "biases", "density_scale", "segments",
-                  "wind_estimate", "sigmas", "initial_state", "settings", "flights",
-                  "priors", "dispersions"});
+                  "wind_estimate", "sigmas", "initial_state", "settings", "flights", "priors",
+                  "dispersions"});
   FlightCase c;
   c.path = path;
   case_sections::ReadNameAndDescription(root, &c.name, &c.description);

@@ -40,8 +40,9 @@ void ReadFlightCasePriors(const YamlMap& root, FlightCase* c) {
     if (item.Has("held")) {
       for (const char* k : {"value", "sigma"})
         if (item.Has(k))
-          item.Fail(k, "give held: V (the parameter fixed at V) or value and sigma (a prior), "
-                       "not both");
+          item.Fail(k,
+                    "give held: V (the parameter fixed at V) or value and sigma (a prior), "
+                    "not both");
       p.held = true;
       p.value = item.Number("held") * p.to_si;
     } else {
@@ -52,8 +53,9 @@ void ReadFlightCasePriors(const YamlMap& root, FlightCase* c) {
       p.value = item.Number("value") * p.to_si;
       const double s = item.Number("sigma");
       if (!(std::isfinite(s) && s > 0.0))
-        item.Fail("sigma", "must be positive (the prior's 1-sigma, in the unit the parameter's "
-                           "name carries); to fix the parameter give held: V");
+        item.Fail("sigma",
+                  "must be positive (the prior's 1-sigma, in the unit the parameter's "
+                  "name carries); to fix the parameter give held: V");
       p.sigma = s * p.to_si;
     }
     const auto [it, inserted] = first_line.emplace(p.name, item.KeyLine("parameter"));

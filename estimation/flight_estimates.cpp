@@ -40,8 +40,8 @@ std::vector<PriorOutcome> PriorOutcomes(const ReconstructOptions& o, FlightProbl
     std::vector<double> row(std::max(1, t), 0.0);
     double* jacobians[1] = {row.data()};
     double r = 0.0;
-    const bool ok = p.problem->EvaluateResidualBlock(pb.id, false, nullptr, &r,
-                                                     t > 0 ? jacobians : nullptr);
+    const bool ok =
+        p.problem->EvaluateResidualBlock(pb.id, false, nullptr, &r, t > 0 ? jacobians : nullptr);
     po.value = pr.value + pr.sigma * r;  // g itself (an angle: the prior's value + the wrap)
     if (ok && cov != nullptr && t > 0) {
       double var = 0.0;
@@ -237,9 +237,8 @@ FlightCovariance FlightEstimates(FlightStart& s, const std::vector<FreeCoefficie
   // A prior's parameter that the data hardly see is held by its prior too (an Euler
   // angle has no column for the test above).
   for (const PriorOutcome& po : res.priors)
-    if (po.determined_by == "prior" &&
-        std::find(res.held_by_prior.begin(), res.held_by_prior.end(), po.name) ==
-            res.held_by_prior.end())
+    if (po.determined_by == "prior" && std::find(res.held_by_prior.begin(), res.held_by_prior.end(),
+                                                 po.name) == res.held_by_prior.end())
       res.held_by_prior.push_back(po.name);
   res.usable = res.converged && have_j;
   out.ok = cov_ok;

@@ -36,8 +36,7 @@ FlightProblem Build(const std::vector<FlightMeasurements>& flights,
                     const std::vector<FreeCoefficient>& free, const ReconstructOptions& o,
                     const std::vector<std::array<bool, kFlightChannels>>& fitted,
                     std::vector<FlightBlocks>* fb, std::vector<std::vector<double>>* aero,
-                    const dynamics::AeroDatabase<double>& start, bool aero_free,
-                    FlightStart* s) {
+                    const dynamics::AeroDatabase<double>& start, bool aero_free, FlightStart* s) {
   FlightProblem p;
   const auto& held = s->held;
   auto held_of = [&](const double* block) {

@@ -32,8 +32,7 @@ std::vector<NamedScalar> NamedScalars(const std::vector<std::string>& ids,
     for (int c = 0; c < 3 && FreeWindComponents(o) > 0; ++c)
       if (o.wind_free[c])
         for (int k = 0; k < nodes; ++k)
-          add(WindNodeName(id, c, o.wind_altitude_m[k]), b ? b->wind[c].data() : nullptr, nodes,
-              k);
+          add(WindNodeName(id, c, o.wind_altitude_m[k]), b ? b->wind[c].data() : nullptr, nodes, k);
     // The first segment's state at the first sample: position (planet axes, and the
     // altitude h = -z), velocity (body axes u, v, w), rates, Euler angles of T_BP.
     double* x0 = b ? b->states[0].data() : nullptr;
@@ -61,8 +60,7 @@ const NamedScalar* FindNamedScalar(const std::vector<NamedScalar>& all, const st
 }
 
 std::map<const double*, std::vector<int>> ApplyHolds(const std::vector<FreeCoefficient>& free,
-                                                     const ReconstructOptions& o,
-                                                     FlightStart* s) {
+                                                     const ReconstructOptions& o, FlightStart* s) {
   std::map<const double*, std::vector<int>> held;
   std::vector<std::string> ids;
   for (const auto& f : s->flights) ids.push_back(f.id);

@@ -17,10 +17,10 @@ struct NamedScalar {
   std::string name;
   double* block = nullptr;  // null when only the names were asked for
   int block_size = 0;
-  int index = 0;        // the component; for an Euler angle 0 phi, 1 theta, 2 psi
-  double sign = 1.0;    // the scalar is sign * block[index] (the altitude is -z)
-  bool euler = false;   // an Euler angle of a 13-state's attitude (not holdable)
-  bool state = false;   // in a segment's state (its manifold is a product)
+  int index = 0;       // the component; for an Euler angle 0 phi, 1 theta, 2 psi
+  double sign = 1.0;   // the scalar is sign * block[index] (the altitude is -z)
+  bool euler = false;  // an Euler angle of a 13-state's attitude (not holdable)
+  bool state = false;  // in a segment's state (its manifold is a product)
 };
 
 /// Every named scalar of the reconstruction, in the covariance's order: the free

@@ -33,7 +33,7 @@ struct PriorOutcome {
   double prior_value = 0.0, prior_sigma = 0.0;
   double value = 0.0;  // the estimate
   double sigma = 0.0;  // its 1-sigma as the other sigmas (scaled or not); NaN without covariance
-  double sigma_ratio = 0.0;  // posterior/prior 1-sigma, unscaled; NaN without covariance
+  double sigma_ratio = 0.0;   // posterior/prior 1-sigma, unscaled; NaN without covariance
   std::string determined_by;  // "data", "prior", "data and prior"; empty without covariance
 };
 

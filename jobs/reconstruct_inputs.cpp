@@ -24,7 +24,8 @@ std::vector<estimation::ParameterPrior> PriorsOf(const data::FlightCase& c,
   for (std::size_t i = 0; i < c.priors.size(); ++i) {
     const data::ParameterPriorSpec& p = c.priors[i];
     const std::string key = "priors[" + std::to_string(i) + "].parameter";
-    const auto it = std::find_if(all.begin(), all.end(), [&](const auto& t) { return t.name == p.name; });
+    const auto it =
+        std::find_if(all.begin(), all.end(), [&](const auto& t) { return t.name == p.name; });
     if (it == all.end()) {
       std::string hint = data::UnknownKeyMessage(p.name, names);
       if (hint.starts_with("unknown key; allowed here")) {
@@ -35,15 +36,27 @@ std::vector<estimation::ParameterPrior> PriorsOf(const data::FlightCase& c,
       } else if (hint.starts_with("unknown key, ")) {
         hint = hint.substr(13);
       }
-      throw data::InputError(c.path, p.line, key,
-                             "'" + p.given_name + "' is no parameter of this reconstruction: " + hint);
+      throw data::InputError(
+          c.path, p.line, key,
+          "'" + p.given_name + "' is no parameter of this reconstruction: " + hint);
     }
     if (p.held && !it->holdable)
       throw data::InputError(c.path, p.line, key,
-                             "'" + p.given_name + "' cannot be held (an attitude angle is no "
-                             "component of the state): give it a prior with a small sigma");
-    const bool in_use = std::any_of(used.begin(), used.end(),
-                                    [&](const auto& t) { return t.name == p.name; });
+                             "'" + p.given_name +
+                                 "' cannot be held (an attitude angle is no "
+                                 "component of the state): give it a prior with a small sigma");
+    // The altitude is -z: one component under two names.
+    if (p.name.ends_with(" initial altitude_m")) {
+      const std::string z = p.name.substr(0, p.name.size() - 10) + "z_m";
+      for (const data::ParameterPriorSpec& q : c.priors)
+        if (q.name == z)
+          throw data::InputError(c.path, p.line, key,
+                                 "'" + p.given_name + "' is -'" + q.given_name +
+                                     "' (line " + std::to_string(q.line) +
+                                     "): one hold or prior each");
+    }
+    const bool in_use =
+        std::any_of(used.begin(), used.end(), [&](const auto& t) { return t.name == p.name; });
     if (in_use) out.push_back({p.name, p.held, p.value, p.sigma});
   }
   return out;

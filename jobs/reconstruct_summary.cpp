@@ -53,8 +53,7 @@ Json PriorJson(const estimation::PriorOutcome& po) {
   j.Set("value", Json::Number(po.value));
   j.Set("sigma", number(po.sigma));
   j.Set("sigma_ratio", number(po.sigma_ratio));
-  j.Set("determined_by",
-        po.determined_by.empty() ? Json::Null() : Json::String(po.determined_by));
+  j.Set("determined_by", po.determined_by.empty() ? Json::Null() : Json::String(po.determined_by));
   return j;
 }
 
@@ -340,9 +339,9 @@ std::string ReconstructReport(const data::FlightCase& c, const ReconstructInputs
           name = spec.given_name;
           to_si = spec.to_si;
         }
-      std::snprintf(line, sizeof line, "  %-30s %12.7g ± %-9.3g %12.7g ± %-9.3g %s\n",
-                    name.c_str(), po.prior_value / to_si, po.prior_sigma / to_si,
-                    po.value / to_si, po.sigma / to_si,
+      std::snprintf(line, sizeof line, "  %-30s %12.7g ± %-9.3g %12.7g ± %-9.3g %s\n", name.c_str(),
+                    po.prior_value / to_si, po.prior_sigma / to_si, po.value / to_si,
+                    po.sigma / to_si,
                     po.determined_by.empty() ? "(no covariance)" : po.determined_by.c_str());
       out << line;
     }

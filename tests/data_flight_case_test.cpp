@@ -607,7 +607,6 @@ TEST_F(FlightCaseTest, FewerSamplesThanParameters) {
   Expect(ReadError(), 12, "free", "the reconstruction has 39 parameters");
 }
 
-
 // MakeReconstructInputs' error (the names are checked against the reconstruction's
 // parameters there), or a failure when there is none.
 data::InputError InputsError(const data::FlightCase& c) {
@@ -623,12 +622,12 @@ data::InputError InputsError(const data::FlightCase& c) {
 // `priors:` holds and priors, in the unit each name carries, converted to SI; a hold
 // leaves the parameter count; the names reach the reconstruction's options.
 TEST_F(FlightCaseTest, PriorsReadConverted) {
-  case_.lines.push_back("priors:");                                                     // 50
-  case_.lines.push_back("  - {parameter: one gyro bias q_deg_s, value: 0.1, sigma: 0.05}");  // 51
-  case_.lines.push_back("  - {parameter: two density scale, held: 1.1}");               // 52
+  case_.lines.push_back("priors:");                                                           // 50
+  case_.lines.push_back("  - {parameter: one gyro bias q_deg_s, value: 0.1, sigma: 0.05}");   // 51
+  case_.lines.push_back("  - {parameter: two density scale, held: 1.1}");                     // 52
   case_.lines.push_back("  - {parameter: one initial altitude_m, value: 30000, sigma: 10}");  // 53
-  case_.lines.push_back("  - {parameter: 'C_A_T[0]', value: 1.0, sigma: 0.2}");   // 54
-  case_.lines.push_back("  - {parameter: two initial theta_deg, value: -40, sigma: 2}");  // 55
+  case_.lines.push_back("  - {parameter: 'C_A_T[0]', value: 1.0, sigma: 0.2}");               // 54
+  case_.lines.push_back("  - {parameter: two initial theta_deg, value: -40, sigma: 2}");      // 55
   const data::FlightCase c = Read();
   ASSERT_EQ(c.priors.size(), 5u);
   EXPECT_EQ(c.priors[0].line, 51);
@@ -655,7 +654,7 @@ TEST_F(FlightCaseTest, PriorsReadConverted) {
 // prior, a parameter named twice, a name that is none (with the name meant), an
 // attitude angle held.
 TEST_F(FlightCaseTest, PriorsBadInput) {
-  case_.lines.push_back("priors:");                                                   // 50
+  case_.lines.push_back("priors:");                                                      // 50
   case_.lines.push_back("  - {parameter: one gyro bias q_deg_s, value: 0, sigma: -1}");  // 51
   Expect(ReadError(), 51, "priors[0].sigma", "must be positive");
   case_.Set(51, "  - {parameter: one gyro bias q_deg_s, value: 0, sigma: 0}");
@@ -683,6 +682,10 @@ TEST_F(FlightCaseTest, PriorsBadInput) {
   case_.Set(52, "  - {parameter: one accel bias x_m_s2, held: 0}");  // accelerometer: false
   c = Read();
   Expect(InputsError(c), 52, "priors[1].parameter", "is no parameter of this reconstruction");
+  case_.Set(52, "  - {parameter: one initial altitude_m, value: 30000, sigma: 10}");
+  case_.Set(51, "  - {parameter: one initial z_m, held: -30000}");
+  c = Read();
+  Expect(InputsError(c), 52, "priors[1].parameter", "is -'one initial z_m' (line 51)");
 }
 
 // `initial_state.speed_m_s` is the speed over the ground, `airspeed_m_s` the airspeed
@@ -690,8 +693,9 @@ TEST_F(FlightCaseTest, PriorsBadInput) {
 // over the ground that differ by exactly W (planet axes), whatever the attitude; one
 // of the two keys, not both. Independent truth: the wind as written in the case.
 TEST_F(FlightCaseTest, InitialSpeedOverTheGroundOrAirspeed) {
-  case_.Set(8, "environment: {gravity: {preset: earth}, atmosphere: {model: us1976}, wind: "
-               "{model: steady, north_m_s: 3, east_m_s: -7.5, down_m_s: 0.5}}");
+  case_.Set(8,
+            "environment: {gravity: {preset: earth}, atmosphere: {model: us1976}, wind: "
+            "{model: steady, north_m_s: 3, east_m_s: -7.5, down_m_s: 0.5}}");
   case_.Set(9, "#").Set(10, "#");  // the line numbers stay
   const data::FlightCase ground = Read();
   case_.Set(27, "  airspeed_m_s: 500");

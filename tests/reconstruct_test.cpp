@@ -280,8 +280,8 @@ TEST(ReconstructPriors, WidePriorOnAWellDeterminedBiasBarelyMovesIt) {
   ASSERT_TRUE(r.converged) << r.termination;
   const auto* po = Outcome(r, "flight gyro bias q_rad_s");
   ASSERT_NE(po, nullptr);
-  std::printf("gyro q: data %.4g +- %.3g, with the prior %.4g +- %.3g (ratio %.4f, %s)\n", b_d,
-              s_d, po->value, po->sigma, po->sigma_ratio, po->determined_by.c_str());
+  std::printf("gyro q: data %.4g +- %.3g, with the prior %.4g +- %.3g (ratio %.4f, %s)\n", b_d, s_d,
+              po->value, po->sigma, po->sigma_ratio, po->determined_by.c_str());
   EXPECT_NEAR(po->value, b_d, 1e-2 * s_d);
   EXPECT_EQ(po->value, r.flights[0].gyro_bias_rad_s[1]);
   EXPECT_NEAR(po->sigma, s_d, 1e-3 * s_d);  // 1/sqrt(1 + 1e-4): 5e-5 relative
@@ -314,9 +314,10 @@ TEST(ReconstructPriors, PosteriorIsTheGaussianCombinationOfDataAndPrior) {
   ASSERT_NE(po, nullptr);
   const double s = 1 / std::sqrt(1 / (s_d * s_d) + 1 / (s_p * s_p));
   const double b = s * s * (b_d / (s_d * s_d) + b_p / (s_p * s_p));
-  std::printf("accel x: data %.6g +- %.3g, prior %.6g +- %.3g, posterior %.6g +- %.3g "
-              "(analytic %.6g +- %.3g)\n",
-              b_d, s_d, b_p, s_p, po->value, po->sigma, b, s);
+  std::printf(
+      "accel x: data %.6g +- %.3g, prior %.6g +- %.3g, posterior %.6g +- %.3g "
+      "(analytic %.6g +- %.3g)\n",
+      b_d, s_d, b_p, s_p, po->value, po->sigma, b, s);
   EXPECT_NEAR(po->value, b, 0.05 * s_d);
   EXPECT_NEAR(po->sigma, s, 0.02 * s);
   EXPECT_NEAR(po->sigma_ratio, 1 / std::sqrt(2.0), 0.02);
