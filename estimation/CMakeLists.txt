@@ -7,6 +7,7 @@ add_library(aerofit_estimation
   flight_problem.cpp
   flight_trajectory.cpp
   flight_guess.cpp
+  strapdown.cpp
   free_coefficients.cpp
   initial_state.cpp
   identifiability.cpp

@@ -9,6 +9,7 @@
 
 #include <Eigen/Core>
 #include <array>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -18,6 +19,7 @@
 #include "estimation/flight_measurements.hpp"
 #include "estimation/free_coefficients.hpp"
 #include "estimation/range_fit.hpp"
+#include "estimation/strapdown.hpp"
 
 namespace aerofit::estimation {
 
@@ -45,6 +47,12 @@ struct ReconstructOptions {
   /// the gyros). Off: from one integration of the starting model from the first
   /// state (what single shooting would fly).
   bool segment_states_from_data = true;
+  /// A strapdown start from the launch rail (estimation/strapdown.hpp): each
+  /// flight's first state and every segment start are the strapdown trajectory's
+  /// (of FlightMeasurements::start_samples, or `samples`), and estimated gyro and
+  /// accelerometer biases start at its rest estimates. Overrides `initial_guess` and
+  /// `segment_states_from_data`.
+  std::optional<StrapdownOptions> strapdown;
   dynamics::RungeKuttaSettings integration = [] {
     dynamics::RungeKuttaSettings s;
     s.relative_tolerance = 1e-8;

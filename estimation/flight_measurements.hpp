@@ -34,6 +34,11 @@ struct FlightMeasurements {
   std::string file;  // the data file, for reports
   dynamics::VehicleModel<double> model;
   std::vector<FlightSample> samples;
+  /// What a strapdown start (ReconstructOptions::strapdown) reads: every row of the
+  /// flight's file with all its channels, fitted or not, from the rail on, so also
+  /// the rows before the fitted window (`samples`), which may begin at burnout.
+  /// Empty: the strapdown reads `samples`.
+  std::vector<FlightSample> start_samples;
 };
 
 }  // namespace aerofit::estimation

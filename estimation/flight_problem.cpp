@@ -3,6 +3,7 @@
 #include <ceres/product_manifold.h>
 
 #include <cmath>
+#include <stdexcept>
 
 #include "dynamics/simulate.hpp"
 #include "estimation/flight_stages.hpp"
@@ -154,10 +155,29 @@ FlightStart StartFlights(const std::vector<FlightMeasurements>& flights_in,
     const double t0 = fl.samples.front().t_s, t1 = fl.samples.back().t_s;
     const int n_seg = std::max(1, o.segments);
     for (int k = 0; k < n_seg; ++k) fb[f].segment_start_s.push_back(t0 + (t1 - t0) * k / n_seg);
-    const dynamics::QuaternionState<double> x0 =
-        (o.has_initial_guess && f == 0) ? o.initial_guess : InitialFlightGuess(fl);
     std::vector<dynamics::QuaternionState<double>> guesses;
-    if (o.segment_states_from_data) {
+    if (o.strapdown) {
+      // From the rail, over the rows before the fitted window too.
+      const StrapdownResult sd = StrapdownFromRail(
+          fl.start_samples.empty() ? fl.samples : fl.start_samples, fl.model.gravity.g_m_s2,
+          *o.strapdown);
+      if (sd.points.empty())
+        throw std::invalid_argument("flight " + fl.id +
+                                    ": the strapdown start needs samples with all six IMU "
+                                    "channels (p, q, r, ax, ay, az)");
+      for (double t : fb[f].segment_start_s) guesses.push_back(sd.StateAt(t));
+      for (int a = 0; a < 3; ++a) {
+        if (o.gyro_bias) fb[f].gyro[a] = sd.gyro_bias_rad_s[a];
+        if (o.accel_bias) fb[f].accel[a] = sd.accel_bias_m_s2[a];
+      }
+    }
+    const dynamics::QuaternionState<double> x0 =
+        o.strapdown                      ? guesses.front()
+        : (o.has_initial_guess && f == 0) ? o.initial_guess
+                                          : InitialFlightGuess(fl);
+    if (o.strapdown) {
+      // The segment starts are the strapdown's (above).
+    } else if (o.segment_states_from_data) {
       guesses = SegmentGuessesFromData(fl, x0, fb[f].segment_start_s);
     } else {
       // One integration of the starting model from x0: the segments start on the

@@ -7,6 +7,7 @@
 // into body axes (f = T_BP^T (dV_P/dt - g)).
 #pragma once
 
+#include <optional>
 #include <random>
 #include <stdexcept>
 #include <string>
@@ -58,6 +59,12 @@ struct FlightSpec {
   double gyro_noise_rad_s = 3e-4, accel_noise_m_s2 = 0.01, position_noise_m = 5.0;
   /// The entry's start (EntryState): altitude and flight path angle.
   double altitude_m = 35000.0, flight_path_deg = -25.0;
+  /// Another start (at t0_s) instead of the entry's; the samples at t0_s + i / rate.
+  std::optional<dynamics::QuaternionState<double>> start;
+  double t0_s = 0.0;
+  /// An accelerometer reading at the first sample too, by a forward difference
+  /// (error h/2 |V''| ~ 1e-3 m/s^2 for a jerk of 20 m/s^3): off, none there.
+  bool accel_at_start = false;
 };
 
 /// Entry at 35 km, 1000 m/s (Mach 3.3), flight path -25 deg, alpha_T 4 deg, coning
@@ -93,8 +100,11 @@ inline estimation::FlightMeasurements MakeFlight(const dynamics::VehicleModel<do
   s.relative_tolerance = 1e-12;
   s.absolute_tolerance = 1e-12;
   s.max_steps = 10000000;
-  const auto r =
-      dynamics::Simulate(truth, 0.0, EntryState(spec.altitude_m, spec.flight_path_deg), plan, s);
+  for (double& t : plan.times_s) t += spec.t0_s;
+  plan.t_end_s = plan.times_s.back();
+  const auto r = dynamics::Simulate(
+      truth, spec.t0_s,
+      spec.start ? *spec.start : EntryState(spec.altitude_m, spec.flight_path_deg), plan, s);
   std::vector<const dynamics::QuaternionState<double>*> x;
   for (const auto& smp : r.samples)
     if (smp.kind == dynamics::SampleKind::kTime) x.push_back(&smp.x);
@@ -118,7 +128,7 @@ inline estimation::FlightMeasurements MakeFlight(const dynamics::VehicleModel<do
     const auto& xi = *x[k];
     estimation::FlightSample m;
     m.line = i + 2;
-    m.t_s = i * dt;
+    m.t_s = spec.t0_s + i * dt;
     using enum dynamics::FlightChannel;
     for (int a = 0; a < 3; ++a) {
       const int c = kFlightP + a;
@@ -129,11 +139,11 @@ inline estimation::FlightMeasurements MakeFlight(const dynamics::VehicleModel<do
     // Specific force by central differences (error h^2/6 |V'''| ~ 1e-4 m/s^2, a
     // hundredth of the noise); none at t_0, where only t_0 + h exists.
     const Eigen::Vector3d dv =
-        i == 0 ? Eigen::Vector3d::Zero()
+        i == 0 ? Eigen::Vector3d((v_planet(*x[1]) - v_planet(*x[0])) / h)
                : Eigen::Vector3d((v_planet(*x[k + 1]) - v_planet(*x[k - 1])) / (2 * h));
     const Eigen::Vector3d f_body = dynamics::BodyToPlanet<double, 13>(xi).transpose() *
                                    (dv - Eigen::Vector3d(0, 0, truth.gravity.g_m_s2));
-    for (int a = 0; a < 3 && i > 0; ++a) {
+    for (int a = 0; a < 3 && (i > 0 || spec.accel_at_start); ++a) {
       const int c = kFlightAx + a;
       m.present[c] = true;
       m.sigma[c] = spec.accel_noise_m_s2;
