@@ -1,7 +1,10 @@
 #include "data/flight_case.hpp"
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <map>
+#include <utility>
 
 #include "data/case_sections.hpp"
 #include "data/dispersions.hpp"
@@ -125,6 +128,41 @@ void ReadWindEstimate(const YamlMap& root, FlightCase* c) {
   }
 }
 
+/// `start:` a strapdown start from the launch rail and the fitted window's start.
+void ReadStart(const YamlMap& root, FlightCase* c) {
+  const std::optional<YamlMap> m = root.OptionalMap("start");
+  if (!m) return;
+  m->CheckKeys({"strapdown", "fit_from_s"});
+  c->fit_from_s = m->OptionalNumber("fit_from_s");
+  const std::optional<YamlMap> sd = m->OptionalMap("strapdown");
+  if (!sd) return;
+  sd->CheckKeys({"rail", "rest_until_s", "liftoff_threshold_m_s2", "position_aiding"});
+  StrapdownStart& s = c->strapdown;
+  s.given = true;
+  s.line = sd->line();
+  if (!sd->Has("rail")) sd->Fail("rail", "missing (required: elevation_deg, heading_deg, length_m)");
+  const YamlMap rail = sd->Map("rail");
+  rail.CheckKeys({"elevation_deg", "elevation_rad", "heading_deg", "heading_rad", "length_m"});
+  s.rail_elevation_rad = rail.AngleRad("elevation");
+  if (!(s.rail_elevation_rad > 0.0 && s.rail_elevation_rad <= M_PI / 2 + 1e-12))
+    rail.Fail(rail.Has("elevation_deg") ? "elevation_deg" : "elevation_rad",
+              "must be above 0 and at most 90 deg (the rail's angle above the horizon)");
+  s.rail_elevation_rad = std::min(s.rail_elevation_rad, M_PI / 2);
+  s.rail_heading_rad = rail.AngleRad("heading");
+  if (!rail.Has("length_m")) rail.Fail("length_m", "missing (required: the rail's length, m)");
+  s.rail_length_m = rail.Number("length_m");
+  if (!(s.rail_length_m >= 0.0)) rail.Fail("length_m", "must not be negative");
+  s.rest_until_s = sd->OptionalNumber("rest_until_s");
+  s.liftoff_threshold_m_s2 = sd->NumberOr("liftoff_threshold_m_s2", 2.0);
+  if (!(s.liftoff_threshold_m_s2 > 0.0))
+    sd->Fail("liftoff_threshold_m_s2",
+             "must be positive (the axial specific force above g sin(elevation) at lift-off)");
+  s.position_aiding = sd->Bool("position_aiding", true);
+  if (root.Has("initial_state"))
+    sd->Fail("rail", "give initial_state (line " + std::to_string(root.KeyLine("initial_state")) +
+                         ") or start.strapdown, not both");
+}
+
 /// `sigmas:` the fitted channels, each with its default sigma in the unit its key
 /// names.
 void ReadSigmas(const YamlMap& root, FlightCase* c) {
@@ -177,6 +215,39 @@ void CheckBiasesFitted(const YamlMap& root, const FlightCase& c) {
                             "(ax_m_s2, ay_m_s2 or az_m_s2 in sigmas)");
 }
 
+/// Whether a row is in the flight's fitted window (FlightCaseFlight::fit_from_s).
+bool InWindow(const FlightCaseFlight& f, const FlightDataRow& row) {
+  return !f.fit_from_s || row.t_s >= *f.fit_from_s;
+}
+
+long FittedValues(const FlightCase& c, const FlightCaseFlight& f) {
+  long n = 0;
+  for (const FlightDataRow& row : f.data.rows)
+    for (int ch = 0; ch < kFlightChannels; ++ch)
+      n += InWindow(f, row) && c.fitted[ch] && row.present[ch];
+  return n;
+}
+
+/// The first row of the fitted window (it has one: checked when read).
+const FlightDataRow& FirstFittedRow(const FlightCaseFlight& f) {
+  for (const FlightDataRow& row : f.data.rows)
+    if (InWindow(f, row)) return row;
+  return f.data.rows.front();
+}
+
+/// A strapdown start integrates the gyros and accelerometers: the flight's file
+/// must have all six, fitted or not.
+void CheckStrapdownChannels(const YamlMap& item, const FlightCaseFlight& f) {
+  static const std::array<std::pair<int, const char*>, 6> kImu = {
+      {{kFlightP, "p"}, {kFlightQ, "q"}, {kFlightR, "r"}, {kFlightAx, "ax"}, {kFlightAy, "ay"},
+       {kFlightAz, "az"}}};
+  for (const auto& [ch, name] : kImu)
+    if (f.data.Count(ch) == 0)
+      item.Fail("data", "flight " + f.id + ": the strapdown start (start.strapdown) needs the " +
+                            "gyros and accelerometers, but " + f.data_path + " has " +
+                            (f.data.column[ch] < 0 ? "no column" : "no value") + " of " + name);
+}
+
 /// An `initial_state:` block (of the case or of a flight), as a simulate case's.
 /// Returns its t0_s if it gives one.
 dynamics::QuaternionState<double> ReadInitialGuess(const YamlMap& m, std::optional<double>* t0_s) {
@@ -190,11 +261,12 @@ dynamics::QuaternionState<double> ReadInitialGuess(const YamlMap& m, std::option
 void CheckInitialTime(const YamlMap& m, const std::optional<double>& t0_s,
                       const FlightCaseFlight& flight) {
   if (!t0_s) return;
-  const double first = flight.data.rows.front().t_s;
+  const FlightDataRow& row = FirstFittedRow(flight);
+  const double first = row.t_s;
   if (std::fabs(*t0_s - first) > kTimeTolerance * std::max(1.0, std::fabs(first)))
-    m.Fail("t0_s", "the initial state is at the first sample of flight " + flight.id +
+    m.Fail("t0_s", "the initial state is at the first fitted sample of flight " + flight.id +
                        ", t = " + FormatExact(first) + " s (" + flight.data_path + " line " +
-                       std::to_string(flight.data.rows.front().line) + "); give " +
+                       std::to_string(row.line) + "); give " +
                        FormatExact(first) + " or leave t0_s out");
 }
 
@@ -207,13 +279,6 @@ void ResolveSigmas(const FlightCase& c, FlightData* data) {
         row.sigma[ch] = c.default_sigma[ch];
 }
 
-long FittedValues(const FlightCase& c, const FlightData& data) {
-  long n = 0;
-  for (const FlightDataRow& row : data.rows)
-    for (int ch = 0; ch < kFlightChannels; ++ch) n += c.fitted[ch] && row.present[ch];
-  return n;
-}
-
 void ReadFlights(const YamlMap& root, FlightCase* c) {
   if (!root.Has("flights")) root.Fail("flights", "missing (required)");
   const YAML::Node list = root.node()["flights"];
@@ -224,7 +289,7 @@ void ReadFlights(const YamlMap& root, FlightCase* c) {
   for (std::size_t i = 0; i < list.size(); ++i) {
     const YamlMap item(root.file(), list[i], "flights[" + std::to_string(i) + "]",
                        root.LineOf("flights"));
-    item.CheckKeys({"id", "data", "initial_state"});
+    item.CheckKeys({"id", "data", "initial_state", "fit_from_s"});
     FlightCaseFlight flight;
     flight.line = item.line();
     flight.id = item.String("id");
@@ -250,8 +315,16 @@ void ReadFlights(const YamlMap& root, FlightCase* c) {
                             flight.data_path + "; fit only the channels the flight measures");
     }
     ResolveSigmas(*c, &flight.data);
+    if (c->strapdown.given) CheckStrapdownChannels(item, flight);
+    flight.fit_from_s = item.Has("fit_from_s") ? item.OptionalNumber("fit_from_s") : c->fit_from_s;
+    if (flight.fit_from_s && !(flight.data.rows.back().t_s >= *flight.fit_from_s))
+      (item.Has("fit_from_s") ? item : root.Map("start"))
+          .Fail("fit_from_s", "flight " + flight.id + ": " + FormatExact(*flight.fit_from_s) +
+                                  " s is after its last row (t = " +
+                                  FormatExact(flight.data.rows.back().t_s) + " s, " +
+                                  flight.data_path + "): nothing would be fitted");
 
-    const long values = FittedValues(*c, flight.data);
+    const long values = FittedValues(*c, flight);
     const long state_parameters = static_cast<long>(kStateParametersPerSegment) * c->segment_count;
     if (values <= state_parameters)
       item.Fail("id", "flight " + flight.id + " has " + std::to_string(values) +
@@ -261,6 +334,9 @@ void ReadFlights(const YamlMap& root, FlightCase* c) {
                           std::to_string(state_parameters) +
                           " free state parameters (12 each); it needs more values than that");
 
+    if (item.Has("initial_state") && c->strapdown.given)
+      item.Fail("initial_state", "give initial_state or start.strapdown (line " +
+                                     std::to_string(c->strapdown.line) + "), not both");
     if (item.Has("initial_state")) {
       const YamlMap m = item.Map("initial_state");
       std::optional<double> t0_s;
@@ -281,7 +357,7 @@ void ReadFlights(const YamlMap& root, FlightCase* c) {
 // More fitted values than parameters, over the whole reconstruction.
 void CheckDegreesOfFreedom(const YamlMap& root, const FlightCase& c) {
   long values = 0;
-  for (const FlightCaseFlight& f : c.flights) values += FittedValues(c, f.data);
+  for (const FlightCaseFlight& f : c.flights) values += FittedValues(c, f);
   const long parameters = FlightCaseParameterCount(c);
   if (values <= parameters)
     root.Fail(root.Has("free") ? "free" : "flights",
@@ -315,7 +391,7 @@ FlightCase ReadFlightCase(const std::string& path) {
   const YamlMap root(path, LoadYamlFile(path), "", 1);
   root.CheckKeys({"name", "description", "vehicle", "environment", "aero", "free",
                   "tie_yaw_to_pitch", "regularisation", "biases", "density_scale", "segments",
-                  "wind_estimate", "sigmas", "initial_state", "settings", "flights",
+                  "wind_estimate", "sigmas", "initial_state", "start", "settings", "flights",
                   "dispersions"});
   FlightCase c;
   c.path = path;
@@ -335,6 +411,7 @@ FlightCase ReadFlightCase(const std::string& path) {
   ReadDensityScale(root, &c);
   ReadSegments(root, &c);
   ReadWindEstimate(root, &c);
+  ReadStart(root, &c);
   ReadSigmas(root, &c);
   CheckBiasesFitted(root, c);
   if (root.Has("initial_state")) {

@@ -37,6 +37,21 @@ struct FlightCaseFlight {
   /// `initial_state`, else the case's, else none (the estimator guesses from the
   /// data).
   std::optional<dynamics::QuaternionState<double>> initial_state;
+  /// The fitted window begins at this time (s; the flight's own `fit_from_s`, else
+  /// the case's `start.fit_from_s`): earlier rows are not fitted, but a strapdown
+  /// start reads them. Absent: every row is fitted.
+  std::optional<double> fit_from_s;
+};
+
+/// The strapdown start from the launch rail (docs/flight-case.md, "start"): the
+/// rail, SI, and when the vehicle rests on it (estimation/strapdown.hpp).
+struct StrapdownStart {
+  bool given = false;
+  int line = 0;  // of the strapdown block
+  double rail_elevation_rad = 0.0, rail_heading_rad = 0.0, rail_length_m = 0.0;
+  std::optional<double> rest_until_s;  // absent: lift-off detected
+  double liftoff_threshold_m_s2 = 2.0;
+  bool position_aiding = true;
 };
 
 /// The wind profile a reconstruction estimates (docs/flight-case.md, "wind_estimate"):
@@ -88,6 +103,10 @@ struct FlightCase {
   std::array<double, kFlightChannels> default_sigma{};
   /// The case's `initial_state` (at each flight's first sample), if given.
   std::optional<dynamics::QuaternionState<double>> initial_state;
+  /// The optional `start:` block: a strapdown start (given = false: the guesses
+  /// from the data) and the case's `fit_from_s`.
+  StrapdownStart strapdown;
+  std::optional<double> fit_from_s;
   FitSettings settings;
   std::vector<FlightCaseFlight> flights;  // in the order of the case
   /// The optional `dispersions:` block (docs/fit-case.md, "dispersions"), for

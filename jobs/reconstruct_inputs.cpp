@@ -18,11 +18,22 @@ ReconstructInputs MakeReconstructInputs(const data::FlightCase& c, bool progress
       estimation::FlightSample s;
       s.line = row.line;
       s.t_s = row.t_s;
+      if (c.strapdown.given) {
+        // Every channel, from every row, for the strapdown start.
+        for (int ch = 0; ch < kFlightChannels; ++ch) {
+          s.present[ch] = row.present[ch];
+          s.value[ch] = row.value[ch];
+          s.sigma[ch] = row.sigma[ch] > 0 ? row.sigma[ch] : c.default_sigma[ch];
+        }
+        m.start_samples.push_back(s);
+      }
+      if (fl.fit_from_s && row.t_s < *fl.fit_from_s) continue;  // before the window
       for (int ch = 0; ch < kFlightChannels; ++ch) {
         s.present[ch] = c.fitted[ch] && row.present[ch];
-        if (!s.present[ch]) continue;
-        s.value[ch] = row.value[ch];
-        s.sigma[ch] = row.sigma[ch] > 0 ? row.sigma[ch] : c.default_sigma[ch];
+        s.value[ch] = s.present[ch] ? row.value[ch] : 0.0;
+        s.sigma[ch] = !s.present[ch]    ? 0.0
+                      : row.sigma[ch] > 0 ? row.sigma[ch]
+                                          : c.default_sigma[ch];
       }
       m.samples.push_back(s);
     }
@@ -50,6 +61,16 @@ ReconstructInputs MakeReconstructInputs(const data::FlightCase& c, bool progress
   } else if (!c.flights.empty() && c.flights[0].initial_state) {
     o.has_initial_guess = true;
     o.initial_guess = *c.flights[0].initial_state;
+  }
+  if (c.strapdown.given) {
+    estimation::StrapdownOptions sd;
+    sd.rail.elevation_rad = c.strapdown.rail_elevation_rad;
+    sd.rail.heading_rad = c.strapdown.rail_heading_rad;
+    sd.rail.length_m = c.strapdown.rail_length_m;
+    if (c.strapdown.rest_until_s) sd.rest_until_s = *c.strapdown.rest_until_s;
+    sd.liftoff_excess_m_s2 = c.strapdown.liftoff_threshold_m_s2;
+    sd.position_aiding = c.strapdown.position_aiding;
+    o.strapdown = sd;
   }
   const auto& sim = c.settings.simulation;
   o.integration.relative_tolerance = sim.relative_tolerance;
