@@ -264,7 +264,8 @@ void CheckInitialTime(const YamlMap& m, const std::optional<double>& t0_s,
   const FlightDataRow& row = FirstFittedRow(flight);
   const double first = row.t_s;
   if (std::fabs(*t0_s - first) > kTimeTolerance * std::max(1.0, std::fabs(first)))
-    m.Fail("t0_s", "the initial state is at the first fitted sample of flight " + flight.id +
+    m.Fail("t0_s", "the initial state is at the first sample of flight " + flight.id +
+                       (flight.fit_from_s ? " in its fitted window (fit_from_s)" : "") +
                        ", t = " + FormatExact(first) + " s (" + flight.data_path + " line " +
                        std::to_string(row.line) + "); give " +
                        FormatExact(first) + " or leave t0_s out");

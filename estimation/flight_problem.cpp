@@ -158,9 +158,12 @@ FlightStart StartFlights(const std::vector<FlightMeasurements>& flights_in,
     std::vector<dynamics::QuaternionState<double>> guesses;
     if (o.strapdown) {
       // From the rail, over the rows before the fitted window too.
+      StrapdownOptions sd_options = *o.strapdown;
+      sd_options.until_s = t1;  // up to the window's end, aided over the window
+      sd_options.aiding_from_s = t0;
       const StrapdownResult sd = StrapdownFromRail(
           fl.start_samples.empty() ? fl.samples : fl.start_samples, fl.model.gravity.g_m_s2,
-          *o.strapdown);
+          sd_options);
       if (sd.points.empty())
         throw std::invalid_argument("flight " + fl.id +
                                     ": the strapdown start needs samples with all six IMU "

@@ -57,9 +57,11 @@ Eigen::Vector3d PositionAt(const std::vector<StrapdownPoint>& pts, double t) {
 
 /// Position aiding after the rail exit (StrapdownResult::aiding_*).
 void AidWithFixes(const std::vector<FlightSample>& samples, const std::array<bool, 3>& base_fixed,
-                  StrapdownResult* res) {
+                  double from_s, StrapdownResult* res) {
   auto& pts = res->points;
-  const double t_exit = res->rail_exit_s;
+  const bool later = from_s > res->rail_exit_s;
+  const double t_exit = later ? from_s : res->rail_exit_s;
+  res->aiding_from_s = t_exit;
   for (int axis = 0; axis < 3; ++axis) {
     std::vector<double> tau, delta, weight;
     for (const FlightSample& s : samples) {
@@ -69,7 +71,7 @@ void AidWithFixes(const std::vector<FlightSample>& samples, const std::array<boo
       delta.push_back(v - PositionAt(pts, s.t_s)[axis]);
       weight.push_back(sigma > 0 ? 1.0 / sigma : 1.0);
     }
-    const bool offset = !base_fixed[axis];
+    const bool offset = later || !base_fixed[axis];
     const int cols = offset ? 3 : 2;
     const int n = static_cast<int>(tau.size());
     if (n < cols + 1) continue;  // no redundancy: leave the axis unaided
@@ -91,6 +93,9 @@ void AidWithFixes(const std::vector<FlightSample>& samples, const std::array<boo
     res->aiding_velocity_m_s[axis] = c1;
     res->aiding_acceleration_m_s2[axis] = c2;
     for (StrapdownPoint& p : pts) {
+      // Before the aiding's start: the offset alone where it is the foot's, nothing
+      // after a later start (those points are not the reconstruction's).
+      if (p.t_s < t_exit && later) continue;
       const double t = std::max(0.0, p.t_s - t_exit);
       p.r_planet_m[axis] += c0 + c1 * t + 0.5 * c2 * t * t;
       if (p.t_s >= t_exit) p.v_planet_m_s[axis] += c1 + c2 * t;
@@ -117,6 +122,7 @@ bool StrapdownOptions::IsValid(std::string* error) const {
     return fail("rail length must be finite and not negative");
   if (!(liftoff_excess_m_s2 > 0.0)) return fail("lift-off threshold must be positive");
   if (!(liftoff_margin_s >= 0.0)) return fail("lift-off margin must not be negative");
+  if (!(liftoff_window_s >= 0.0)) return fail("lift-off window must not be negative");
   if (std::isinf(rest_until_s)) return fail("rest_until_s must be finite (NaN: detect)");
   return true;
 }
@@ -187,6 +193,14 @@ std::vector<StrapdownPoint> IntegrateStrapdown(const std::vector<ImuReading>& im
 StrapdownResult StrapdownFromRail(const std::vector<FlightSample>& samples, double g_m_s2,
                                   const StrapdownOptions& o) {
   StrapdownResult res;
+  if (!std::isnan(o.until_s)) {
+    std::vector<FlightSample> until;
+    for (const FlightSample& s : samples)
+      if (s.t_s <= o.until_s) until.push_back(s);
+    StrapdownOptions all = o;
+    all.until_s = std::numeric_limits<double>::quiet_NaN();
+    return StrapdownFromRail(until, g_m_s2, all);
+  }
   const std::vector<ImuReading> imu = ImuReadings(samples);
   if (imu.empty()) return res;
   const double sin_el = std::sin(o.rail.elevation_rad), cos_el = std::cos(o.rail.elevation_rad);
@@ -196,11 +210,19 @@ StrapdownResult StrapdownFromRail(const std::vector<FlightSample>& samples, doub
   double rest_until = o.rest_until_s;
   if (std::isnan(rest_until)) {
     rest_until = imu.back().t_s;  // no lift-off: all at rest
-    for (const ImuReading& m : imu)
-      if (m.f_body_m_s2[0] > g_m_s2 * sin_el + o.liftoff_excess_m_s2) {
-        rest_until = m.t_s - o.liftoff_margin_s;
+    const double threshold = g_m_s2 * sin_el + o.liftoff_excess_m_s2;
+    for (std::size_t k = 0; k < imu.size(); ++k) {
+      if (imu[k].f_body_m_s2[0] <= threshold) continue;  // the mean needs this one too
+      double sum = 0.0;
+      int count = 0;
+      for (std::size_t j = k; j < imu.size() && imu[j].t_s <= imu[k].t_s + o.liftoff_window_s;
+           ++j, ++count)
+        sum += imu[j].f_body_m_s2[0];
+      if (sum / count > threshold) {
+        rest_until = imu[k].t_s - o.liftoff_margin_s;
         break;
       }
+    }
   }
   std::size_t n = 0;
   while (n < imu.size() && imu[n].t_s <= rest_until) ++n;
@@ -319,7 +341,7 @@ StrapdownResult StrapdownFromRail(const std::vector<FlightSample>& samples, doub
   res.points.back() = start;
   const std::vector<StrapdownPoint> free = IntegrateStrapdown(imu, exit, start, bg, ba, g_m_s2);
   res.points.insert(res.points.end(), free.begin() + 1, free.end());
-  if (o.position_aiding) AidWithFixes(samples, foot_fixed, &res);
+  if (o.position_aiding) AidWithFixes(samples, foot_fixed, o.aiding_from_s, &res);
   return res;
 }
 

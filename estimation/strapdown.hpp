@@ -42,17 +42,31 @@ struct StrapdownRail {
 struct StrapdownOptions {
   StrapdownRail rail;
   /// The samples at or before this time are at rest on the rail. NaN: lift-off is
-  /// detected as the first sample whose axial specific force exceeds g sin(elevation)
-  /// by `liftoff_excess_m_s2`, and the rest ends `liftoff_margin_s` before it (thrust
-  /// builds up before it crosses the threshold).
+  /// detected as the first sample from which the mean axial specific force over
+  /// `liftoff_window_s` exceeds g sin(elevation) by `liftoff_excess_m_s2` (a mean, so
+  /// that a shock on the pad does not count: Hedy's log has one of 18.8 m/s^2 0.6 s
+  /// before ignition), and the rest ends `liftoff_margin_s` before it (thrust builds
+  /// up before it crosses the threshold).
   double rest_until_s = std::numeric_limits<double>::quiet_NaN();
   double liftoff_excess_m_s2 = 2.0;
+  double liftoff_window_s = 0.05;
   double liftoff_margin_s = 0.05;
   bool estimate_gyro_bias = true;
   bool estimate_accel_bias = true;
   /// Correct the integrated position after the rail with the position fixes
   /// (h_m, or X_P, Y_P, Z_P); see StrapdownResult::aiding_*.
   bool position_aiding = true;
+  /// The samples after this time are not read (NaN: all): the reconstruction stops
+  /// the strapdown at its fitted window's end, so that the aiding fits the flight it
+  /// starts, not a descent under a parachute the coast's drift says nothing of.
+  double until_s = std::numeric_limits<double>::quiet_NaN();
+  /// The aiding fits the fixes from this time on (NaN, or before the rail exit: from
+  /// the rail exit) and corrects the points from then on, with an offset free when it
+  /// is after the rail exit. The reconstruction sets it to its window's start: in a
+  /// coast the specific force is small and the strapdown's error is what it had
+  /// there plus a velocity error and an accelerometer bias's drift, the correction's
+  /// own form; through a boost it is not (an attitude error times the thrust).
+  double aiding_from_s = std::numeric_limits<double>::quiet_NaN();
   bool IsValid(std::string* error) const;
 };
 
@@ -93,10 +107,12 @@ struct StrapdownResult {
   Eigen::Vector3d gyro_bias_sigma_rad_s = Eigen::Vector3d::Constant(std::nan(""));
   Eigen::Vector3d accel_bias_m_s2 = Eigen::Vector3d::Zero();
   Eigen::Vector3d accel_bias_sigma_m_s2 = Eigen::Vector3d::Constant(std::nan(""));
-  /// Position aiding after the rail, per planet axis: the fixes used and the fitted
-  /// correction delta(tau) = c0 + c1 tau + c2 tau^2 / 2, tau = t - rail_exit_s (c0
-  /// only where the rest gave no fix of that axis), added to the position (and its
-  /// derivative to the velocity).
+  /// Position aiding, per planet axis: the fixes used and the fitted correction
+  /// delta(tau) = c0 + c1 tau + c2 tau^2 / 2, tau = t - aiding_from_s (the rail exit
+  /// or StrapdownOptions::aiding_from_s; c0 only where the rest gave no fix of that
+  /// axis, or from a time after the rail exit), added to the position (and its
+  /// derivative to the velocity) from aiding_from_s on.
+  double aiding_from_s = std::numeric_limits<double>::quiet_NaN();
   std::array<int, 3> aiding_fixes{};
   Eigen::Vector3d aiding_offset_m = Eigen::Vector3d::Zero();
   Eigen::Vector3d aiding_velocity_m_s = Eigen::Vector3d::Zero();

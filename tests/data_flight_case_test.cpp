@@ -606,5 +606,69 @@ TEST_F(FlightCaseTest, FewerSamplesThanParameters) {
   Expect(ReadError(), 12, "free", "the reconstruction has 39 parameters");
 }
 
+/// A 10 Hz IMU with all six channels (resting on an 84 deg rail: ax = g sin(84),
+/// az = -g cos(84)) and position every 10th row, `rows` rows from t0.
+std::string SixChannelImuData(double t0, int rows) {
+  std::string s = "t_s,x_m,z_m,p_deg_s,q_deg_s,r_deg_s,ax_m_s2,ay_m_s2,az_m_s2\n";
+  for (int k = 0; k < rows; ++k) {
+    s += data::FormatExact(t0 + k / 10.0) + (k % 10 == 0 ? ",0,0" : ",,");
+    s += ",0.1,0.2,-0.1,9.753,0.0,-1.025\n";
+  }
+  return s;
+}
+
+// `start:` the strapdown start's rail (degrees to radians), its rest, and the fitted
+// window; fit_from_s per flight overrides the case's.
+TEST_F(FlightCaseTest, StartBlock) {
+  for (int line = 49; line >= 40; --line) case_.Erase(line);  // flight two's initial_state
+  for (int line = 34; line >= 25; --line) case_.Erase(line);  // the case's
+  case_.Set(24, "  ax_m_s2: 0.01");
+  Write("one.csv", SixChannelImuData(-0.5, 40));
+  Write("two.csv", SixChannelImuData(-0.5, 40));
+  case_.Set(28, "  - {id: two, data: two.csv, fit_from_s: 1.0}");  // 28
+  case_.Erase(29);
+  case_.lines.push_back("start:");                                                 // 29
+  case_.lines.push_back("  strapdown:");                                           // 30
+  case_.lines.push_back("    rail: {elevation_deg: 84, heading_deg: 184, length_m: 11}");  // 31
+  case_.lines.push_back("    rest_until_s: -0.05");                                // 32
+  case_.lines.push_back("  fit_from_s: 1.5");                                      // 33
+  const data::FlightCase c = Read();
+  ASSERT_TRUE(c.strapdown.given);
+  EXPECT_EQ(c.strapdown.line, 30);
+  EXPECT_NEAR(c.strapdown.rail_elevation_rad, 84 * kDeg, 1e-15);
+  EXPECT_NEAR(c.strapdown.rail_heading_rad, 184 * kDeg, 1e-15);
+  EXPECT_EQ(c.strapdown.rail_length_m, 11.0);
+  ASSERT_TRUE(c.strapdown.rest_until_s.has_value());
+  EXPECT_EQ(*c.strapdown.rest_until_s, -0.05);
+  EXPECT_EQ(c.strapdown.liftoff_threshold_m_s2, 2.0);
+  EXPECT_TRUE(c.strapdown.position_aiding);
+  ASSERT_TRUE(c.flights[0].fit_from_s.has_value());
+  EXPECT_EQ(*c.flights[0].fit_from_s, 1.5);   // the case's
+  EXPECT_EQ(*c.flights[1].fit_from_s, 1.0);   // its own
+  EXPECT_EQ(c.flights[0].data.rows.size(), 40u);  // every row is kept for the strapdown
+
+  const Lines good = case_;
+  case_.Set(31, "    rail: {elevation_deg: 0, heading_deg: 184, length_m: 11}");
+  Expect(ReadError(), 31, "start.strapdown.rail.elevation_deg", "above 0 and at most 90");
+  case_.Set(31, "    rail: {elevation_deg: 84, heading_deg: 184, length_m: -1}");
+  Expect(ReadError(), 31, "start.strapdown.rail.length_m", "must not be negative");
+  case_.Set(31, "    rail: {elevation_deg: 84, heading_deg: 184}");
+  Expect(ReadError(), 31, "start.strapdown.rail.length_m", "missing");
+  case_ = good;
+  case_.Set(33, "  fit_from_s: 10");
+  Expect(ReadError(), 33, "start.fit_from_s", "after its last row");
+  case_ = good;
+  Write("one.csv", ImuData(0.0, 40));  // q and ax only
+  Expect(ReadError(), 27, "flights[0].data", "needs the gyros and accelerometers");
+}
+
+// A strapdown start and an initial_state: one or the other.
+TEST_F(FlightCaseTest, StartStrapdownAndInitialStateRefused) {
+  case_.lines.push_back("start:");                                                 // 50
+  case_.lines.push_back("  strapdown:");                                           // 51
+  case_.lines.push_back("    rail: {elevation_deg: 84, heading_deg: 184, length_m: 11}");  // 52
+  Expect(ReadError(), 52, "start.strapdown.rail", "give initial_state (line 25) or");
+}
+
 }  // namespace
 }  // namespace aerofit

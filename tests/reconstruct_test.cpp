@@ -2,7 +2,10 @@
 // capsule (tests/flight_data.hpp: a separate integrator, accelerometer from finite
 // differences of the velocity): truth recovery within 3 sigma, multiple shooting
 // against single shooting from the same far-off start, and Mach-table nodes the
-// flight never reaches reported as undetermined, or as held by the regularisation.
+// flight never reaches reported as undetermined, or as held by the regularisation;
+// and the strapdown start's pieces (estimation/strapdown.hpp: the roll from the rest
+// specific force, biases from rest samples, the rail phase, the integration's order
+// on noise-free data; its use in a reconstruction: reconstruct_strapdown_long_test).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -10,6 +13,7 @@
 #include <random>
 
 #include "estimation/flight_fit.hpp"
+#include "estimation/strapdown.hpp"
 #include "tests/flight_data.hpp"
 
 namespace aerofit {
@@ -225,6 +229,231 @@ TEST(Reconstruct, MachNodesBeyondTheFlightAreUndeterminedOrHeldByRegularisation)
   for (const char* n : {"C_A_T[0]", "C_m_q_plus_alpha_dot[0]"}) {
     EXPECT_FALSE(named(smooth.undetermined, n)) << n;
     EXPECT_TRUE(named(smooth.held_by_regularisation, n)) << n;
+  }
+}
+
+// ---- The strapdown start (estimation/strapdown.hpp) ----
+
+// Attitude error angle between two Euler-parameter sets (rad).
+double AngleBetween(const Eigen::Vector4d& a, const Eigen::Vector4d& b) {
+  const double c = std::min(1.0, std::abs(a.dot(b)));
+  return 2.0 * std::acos(c);
+}
+
+// The roll from the rest specific force against hand-computed readings: at rest
+// f_B = (g sin(theta), -g cos(theta) sin(phi), -g cos(theta) cos(phi)).
+TEST(Strapdown, RollFromRestSpecificForceAgainstHandValues) {
+  const double g = 9.80665, d = M_PI / 180;
+  // theta 60 deg, phi 90 deg (right wing down): f_y = -g/2, f_z = 0.
+  EXPECT_NEAR(estimation::RollFromRestSpecificForce(-g / 2, 0.0), 90 * d, 1e-15);
+  // Wings level: all lateral gravity on -z.
+  EXPECT_NEAR(estimation::RollFromRestSpecificForce(0.0, -g * 0.5), 0.0, 1e-15);
+  // Upside down.
+  EXPECT_NEAR(std::abs(estimation::RollFromRestSpecificForce(0.0, g * 0.5)), M_PI, 1e-15);
+  // Hedy's rail (84 deg) rolled -30 deg: f_y = +g cos84 sin30 = 0.51254, f_z = -g cos84
+  // cos30 = -0.88774 (hand values).
+  EXPECT_NEAR(estimation::RollFromRestSpecificForce(0.512536, -0.887739), -30 * d, 1e-5);
+  // And against the attitude itself: -g (third row of [T_BP]) of a rail attitude.
+  estimation::StrapdownRail rail{84 * d, 184 * d, 11.0};
+  const Eigen::Vector4d eps = estimation::RailAttitude(rail, 37 * d);
+  const Eigen::Vector3d f_body = -dynamics::BodyToPlanetFromQuaternion<double>(eps).transpose() *
+                                 Eigen::Vector3d(0, 0, g);
+  EXPECT_NEAR(f_body[0], g * std::sin(84 * d), 1e-12);  // body x along the rail
+  EXPECT_NEAR(estimation::RollFromRestSpecificForce(f_body[1], f_body[2]), 37 * d, 1e-12);
+}
+
+// Rest readings of a rail attitude with known biases and noise.
+std::vector<estimation::FlightSample> RestSamples(const estimation::StrapdownRail& rail,
+                                                  double roll_rad, const Eigen::Vector3d& bg,
+                                                  const Eigen::Vector3d& ba, double gyro_noise,
+                                                  double accel_noise, int n, double dt,
+                                                  std::mt19937* rng) {
+  std::normal_distribution<double> n01(0.0, 1.0);
+  const double g = 9.80665;
+  const Eigen::Vector3d f = -dynamics::BodyToPlanetFromQuaternion<double>(
+                                 estimation::RailAttitude(rail, roll_rad))
+                                 .transpose() *
+                            Eigen::Vector3d(0, 0, g);
+  std::vector<estimation::FlightSample> out;
+  for (int i = 0; i < n; ++i) {
+    estimation::FlightSample s;
+    s.t_s = -n * dt + i * dt;
+    for (int a = 0; a < 3; ++a) {
+      s.present[estimation::kFlightP + a] = s.present[estimation::kFlightAx + a] = true;
+      s.value[estimation::kFlightP + a] = bg[a] + gyro_noise * n01(*rng);
+      s.value[estimation::kFlightAx + a] = f[a] + ba[a] + accel_noise * n01(*rng);
+      s.sigma[estimation::kFlightP + a] = gyro_noise;
+      s.sigma[estimation::kFlightAx + a] = accel_noise;
+    }
+    out.push_back(s);
+  }
+  return out;
+}
+
+// Biases and roll from rest samples (1 s and 0.1 s at 100 Hz): each within 3.5
+// of its own 1-sigma (the scatter over sqrt(n)); the accelerometer's lateral bias
+// across the rest reading is not determined (its sigma NaN) and shifts the roll by
+// exactly atan(b_t / (g cos(elevation))).
+TEST(Strapdown, BiasesAndRollFromRestSamples) {
+  const double d = M_PI / 180, g = 9.80665;
+  const estimation::StrapdownRail rail{84 * d, 184 * d, 11.0};
+  const double roll = 30 * d;
+  const Eigen::Vector3d bg(0.022, -0.019, -0.006);  // Hedy's ~1 deg/s
+  // Axial 0.15; laterally along the rest reading, -(sin(phi), cos(phi)) per unit.
+  const double radial = 0.04;
+  const Eigen::Vector3d ba(0.15, -radial * std::sin(roll), -radial * std::cos(roll));
+  for (int n : {100, 10}) {
+    std::mt19937 rng(7 + n);
+    const auto rest = RestSamples(rail, roll, bg, ba, 0.003, 0.05, n, 0.01, &rng);
+    estimation::StrapdownOptions o;
+    o.rail = rail;
+    const auto r = estimation::StrapdownFromRail(rest, g, o);
+    ASSERT_EQ(r.rest_samples, n);  // no lift-off detected: all at rest
+    for (int a = 0; a < 3; ++a)
+      EXPECT_LT(std::abs(r.gyro_bias_rad_s[a] - bg[a]), 3.5 * r.gyro_bias_sigma_rad_s[a]) << n;
+    EXPECT_LT(std::abs(r.accel_bias_m_s2[0] - ba[0]), 3.5 * r.accel_bias_sigma_m_s2[0]) << n;
+    EXPECT_TRUE(std::isnan(r.accel_bias_sigma_m_s2[1]) && std::isnan(r.accel_bias_sigma_m_s2[2]));
+    // The roll's 1-sigma: the lateral noise over sqrt(n), over g cos(elevation).
+    const double roll_sigma = 0.05 / std::sqrt(n) / (g * std::cos(84 * d));
+    ASSERT_TRUE(r.roll_determined);
+    EXPECT_LT(std::abs(r.roll_rad - roll), 3.5 * roll_sigma) << n;
+    // The radial bias: along the reading, to the same noise.
+    const double est_radial =
+        -(r.accel_bias_m_s2[1] * std::sin(r.roll_rad) + r.accel_bias_m_s2[2] * std::cos(r.roll_rad));
+    EXPECT_LT(std::abs(est_radial - radial), 3.5 * 0.05 / std::sqrt(n)) << n;
+  }
+  // A tangential bias b_t (across the reading) is the roll's: noise-free, the roll
+  // moves by atan(b_t / (g cos(elevation))) and nothing shows it.
+  std::mt19937 rng(1);
+  const double b_t = 0.05;
+  const Eigen::Vector3d tangential(0.0, b_t * std::cos(roll), -b_t * std::sin(roll));
+  const auto rest = RestSamples(rail, roll, bg, tangential, 0.0, 0.0, 20, 0.01, &rng);
+  estimation::StrapdownOptions o;
+  o.rail = rail;
+  const auto r = estimation::StrapdownFromRail(rest, g, o);
+  const double lateral_g = g * std::cos(84 * d);
+  EXPECT_NEAR(r.roll_rad, roll - std::atan(b_t / lateral_g), 1e-12);
+  // What remains is the reading's magnitude excess, taken as a radial bias.
+  EXPECT_NEAR(r.accel_bias_m_s2.norm(), std::hypot(lateral_g, b_t) - lateral_g, 1e-12);
+}
+
+// The rail phase: rest, then a constant thrust acceleration A along an L-long rail
+// from t = 0 (lift-off detected): the vehicle leaves at t = sqrt(2 L / A) with
+// sqrt(2 A L), moving along the rail, on the rail's attitude. Bounds: one step's
+// velocity increment A dt (the trapezoid spreads the thrust's onset over the step
+// before it, and the exit is seen at the first sample past the rail's end) and its
+// time dt.
+TEST(Strapdown, RailPhaseLeavesAtTheRailsEndAlongTheRail) {
+  const double d = M_PI / 180, g = 9.80665, dt = 0.01, A = 60.0, L = 11.0;
+  const estimation::StrapdownRail rail{84 * d, 184 * d, L};
+  std::mt19937 rng(2);
+  auto s = RestSamples(rail, 10 * d, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), 0, 0, 50,
+                       dt, &rng);
+  const auto rest = s.back();
+  for (int i = 0; i < 150; ++i) {
+    auto m = rest;
+    m.t_s = i * dt;
+    m.value[estimation::kFlightAx] += A;  // the lateral reading stays: the rail holds it
+    s.push_back(m);
+  }
+  estimation::StrapdownOptions o;
+  o.rail = rail;
+  const auto r = estimation::StrapdownFromRail(s, g, o);
+  EXPECT_EQ(r.rest_samples, 45);  // up to 0.05 s before the first thrust sample
+  EXPECT_NEAR(r.rail_exit_s, std::sqrt(2 * L / A), dt);
+  const auto x = r.StateAt(r.rail_exit_s);
+  EXPECT_NEAR(x[3], std::sqrt(2 * A * L), A * dt);  // u: all along body x
+  EXPECT_NEAR(std::hypot(x[4], x[5]), 0.0, 1e-9);
+  // Along the rail, as far as the thrust took it by then (1/2 A t^2; the onset's
+  // A dt / 2 over t, and A dt^2 / 4 of its own step).
+  const Eigen::Vector3d u = rail.DirectionPlanet();
+  const double t = r.rail_exit_s;
+  EXPECT_NEAR((x.segment<3>(0) - x.segment<3>(0).dot(u) * u).norm(), 0.0, 1e-9);
+  EXPECT_NEAR(x.segment<3>(0).dot(u), 0.5 * A * t * t, A * dt * t / 2 + A * dt * dt / 4 + 1e-9);
+  EXPECT_LT(AngleBetween(x.segment<4>(9), estimation::RailAttitude(rail, 10 * d)), 1e-12);
+}
+
+// Noise-free synthetic IMU data (tests/flight_data.hpp: a separate integrator, the
+// specific force from central differences) integrated from the true state at t = 0
+// reproduce the simulated attitude, velocity and position. The scheme is second
+// order (rates and specific force linear between the samples), so the errors fall
+// 4-fold when the rate doubles (asserted 3 to 5) and stay under the trapezoid's
+// bound T dt^2 / 12 max|y''| (y the rates for the attitude, the planet acceleration
+// for the velocity; their second derivatives from the samples), with a factor 2 for
+// the coupling of attitude error into velocity, and the velocity bound times T for
+// the position.
+TEST(Strapdown, NoiseFreeImuReproducesTheSimulatedFlight) {
+  const auto truth = testing::EntryCapsule();
+  std::array<double, 3> e_att{}, e_vel{}, e_pos{};
+  const double duration = 10.0;
+  int run = 0;
+  for (double rate : {50.0, 100.0, 200.0}) {
+    testing::FlightSpec spec;
+    spec.duration_s = duration;
+    spec.imu_rate_hz = rate;
+    spec.position_rate_hz = rate;
+    for (int a = 0; a < 3; ++a) spec.gyro_bias_rad_s[a] = spec.accel_bias_m_s2[a] = 0;
+    spec.gyro_noise_rad_s = spec.accel_noise_m_s2 = spec.position_noise_m = 0;
+    spec.accel_at_start = true;
+    std::mt19937 rng(1);
+    const auto flight = testing::MakeFlight(truth, spec, &rng);
+    // The truth at the sample times.
+    dynamics::OutputPlan plan;
+    plan.stop_at_ground = false;
+    for (const auto& s : flight.samples) plan.times_s.push_back(s.t_s);
+    plan.t_end_s = plan.times_s.back();
+    dynamics::SimulationSettings ss;
+    ss.integrator = dynamics::IntegratorKind::kDormandPrince;
+    ss.relative_tolerance = ss.absolute_tolerance = 1e-12;
+    ss.max_steps = 10000000;
+    const auto sim = dynamics::Simulate(truth, 0.0, testing::EntryState(), plan, ss);
+    std::vector<dynamics::QuaternionState<double>> x;
+    for (const auto& smp : sim.samples)
+      if (smp.kind == dynamics::SampleKind::kTime) x.push_back(smp.x);
+    ASSERT_EQ(x.size(), flight.samples.size());
+    auto v_planet = [](const dynamics::QuaternionState<double>& s) {
+      return Eigen::Vector3d(dynamics::BodyToPlanet<double, 13>(s) * s.segment<3>(3));
+    };
+    estimation::StrapdownPoint start;
+    start.r_planet_m = x[0].segment<3>(0);
+    start.v_planet_m_s = v_planet(x[0]);
+    start.omega_body_rad_s = x[0].segment<3>(6);
+    start.eps = x[0].segment<4>(9);
+    const auto pts = estimation::IntegrateStrapdown(estimation::ImuReadings(flight.samples), 0,
+                                                    start, Eigen::Vector3d::Zero(),
+                                                    Eigen::Vector3d::Zero(), truth.gravity.g_m_s2);
+    ASSERT_EQ(pts.size(), x.size());
+    double max_w2 = 0, max_a2 = 0, max_f = 0;
+    const double dt = 1.0 / rate;
+    for (std::size_t i = 0; i < x.size(); ++i) {
+      e_att[run] = std::max(e_att[run], AngleBetween(pts[i].eps, x[i].segment<4>(9)));
+      e_vel[run] = std::max(e_vel[run], (pts[i].v_planet_m_s - v_planet(x[i])).norm());
+      e_pos[run] = std::max(e_pos[run], (pts[i].r_planet_m - x[i].segment<3>(0)).norm());
+      max_f = std::max(max_f, estimation::ImuReadings({flight.samples[i]})[0].f_body_m_s2.norm());
+      if (i == 0 || i + 1 == x.size()) continue;
+      max_w2 = std::max(max_w2, (x[i + 1].segment<3>(6) - 2 * x[i].segment<3>(6) +
+                                 x[i - 1].segment<3>(6)).norm() / (dt * dt));
+      if (i >= 2)  // a'' = d3V/dt3 by the third difference
+        max_a2 = std::max(max_a2, (v_planet(x[i + 1]) - 3 * v_planet(x[i]) +
+                                   3 * v_planet(x[i - 1]) - v_planet(x[i - 2]))
+                                          .norm() /
+                                      (dt * dt * dt));
+    }
+    const double b_att = duration * dt * dt / 12 * max_w2;
+    const double b_vel = 2 * (duration * dt * dt / 12 * max_a2 + duration * max_f * b_att);
+    std::printf("%.0f Hz: attitude %.3g rad (bound %.3g), velocity %.3g m/s (bound %.3g), "
+                "position %.3g m (bound %.3g)\n",
+                rate, e_att[run], b_att, e_vel[run], b_vel, e_pos[run], duration * b_vel);
+    EXPECT_LT(e_att[run], b_att);
+    EXPECT_LT(e_vel[run], b_vel);
+    EXPECT_LT(e_pos[run], duration * b_vel);
+    ++run;
+  }
+  for (int k = 0; k + 1 < run; ++k) {
+    EXPECT_GT(e_att[k] / e_att[k + 1], 3.0);
+    EXPECT_LT(e_att[k] / e_att[k + 1], 5.0);
+    EXPECT_GT(e_vel[k] / e_vel[k + 1], 3.0);
+    EXPECT_LT(e_vel[k] / e_vel[k + 1], 5.0);
   }
 }
 
