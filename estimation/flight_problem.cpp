@@ -158,6 +158,8 @@ FlightStart StartFlights(const std::vector<FlightMeasurements>& flights_in,
     std::vector<dynamics::QuaternionState<double>> guesses;
     if (o.strapdown) {
       // From the rail, over the rows before the fitted window too.
+      if (std::string why; !o.strapdown->IsValid(&why))
+        throw std::invalid_argument("the strapdown start: " + why);
       StrapdownOptions sd_options = *o.strapdown;
       sd_options.until_s = t1;  // up to the window's end, aided over the window
       sd_options.aiding_from_s = t0;

@@ -20,6 +20,7 @@
 #include "data/input_error.hpp"
 #include "data/numbers.hpp"
 #include "dynamics/rotation.hpp"
+#include "jobs/reconstruct_inputs.hpp"
 #include "tests/test_lines.hpp"
 
 namespace aerofit {
@@ -646,6 +647,26 @@ TEST_F(FlightCaseTest, StartBlock) {
   EXPECT_EQ(*c.flights[0].fit_from_s, 1.5);   // the case's
   EXPECT_EQ(*c.flights[1].fit_from_s, 1.0);   // its own
   EXPECT_EQ(c.flights[0].data.rows.size(), 40u);  // every row is kept for the strapdown
+  // What the reconstruction gets: the window's rows, fitted channels only, to fit;
+  // every row with every channel for the strapdown.
+  const jobs::ReconstructInputs in = jobs::MakeReconstructInputs(c, false);
+  ASSERT_EQ(in.flights.size(), 2u);
+  const auto& f = in.flights[0];
+  ASSERT_EQ(f.samples.size(), 20u);  // t = 1.5 .. 3.4
+  EXPECT_EQ(f.samples.front().t_s, 1.5);
+  EXPECT_FALSE(f.samples.front().present[data::kFlightP]);  // not fitted
+  EXPECT_TRUE(f.samples.front().present[data::kFlightQ]);
+  ASSERT_EQ(f.start_samples.size(), 40u);
+  EXPECT_EQ(f.start_samples.front().t_s, -0.5);
+  EXPECT_TRUE(f.start_samples.front().present[data::kFlightP]);
+  EXPECT_TRUE(f.start_samples.front().present[data::kFlightAz]);
+  EXPECT_NEAR(f.start_samples.front().value[data::kFlightP], 0.1 * kDeg, 1e-15);
+  EXPECT_EQ(in.flights[1].samples.size(), 25u);  // its own window, from 1.0 s
+  ASSERT_TRUE(in.options.strapdown.has_value());
+  EXPECT_NEAR(in.options.strapdown->rail.elevation_rad, 84 * kDeg, 1e-15);
+  EXPECT_EQ(in.options.strapdown->rail.length_m, 11.0);
+  EXPECT_EQ(in.options.strapdown->rest_until_s, -0.05);
+  EXPECT_TRUE(in.options.strapdown->position_aiding);
 
   const Lines good = case_;
   case_.Set(31, "    rail: {elevation_deg: 0, heading_deg: 184, length_m: 11}");

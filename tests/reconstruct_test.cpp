@@ -11,7 +11,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <fstream>
 #include <random>
+#include <sstream>
 
 #include "estimation/flight_fit.hpp"
 #include "estimation/strapdown.hpp"
@@ -456,6 +458,53 @@ TEST(Strapdown, NoiseFreeImuReproducesTheSimulatedFlight) {
     EXPECT_GT(e_vel[k] / e_vel[k + 1], 3.0);
     EXPECT_LT(e_vel[k] / e_vel[k + 1], 5.0);
   }
+}
+
+
+// Hedy's log (../shared/reference/hedy-euroc-2025, or $AEROFIT_REFERENCE_DIR; skipped
+// without it): the lift-off is found at the thrust's onset (the axial specific force
+// 14.1 m/s^2 at -0.116 s, 57 at -0.106 s), not at the shock on the pad 0.6 s earlier
+// (one sample of 18.8 m/s^2 among ones of 7 and 10), and the rail exit comes when the on-board
+// filter's height (flightInfo.csv, a separate estimate) reaches L sin(elevation) =
+// 10.94 m, at 0.594 s: within 0.05 s (that filter's own lag and the rail's 1-D
+// model; a 30 m/s exit speed makes 0.05 s 1.5 m of rail).
+TEST(Strapdown, HedyLiftOffAndRailExit) {
+  const char* env = std::getenv("AEROFIT_REFERENCE_DIR");
+  const std::string dir =
+      (env ? std::string(env) : std::string(AEROFIT_SOURCE_DIR) + "/../shared/reference") +
+      "/hedy-euroc-2025/imu.csv";
+  std::ifstream in(dir);
+  if (!in) GTEST_SKIP() << "no " << dir;
+  std::string line;
+  std::getline(in, line);  // ts,id,Ax,Ay,Az,Gx,Gy,Gz
+  std::vector<estimation::FlightSample> samples;
+  const double d = M_PI / 180;
+  while (std::getline(in, line)) {
+    std::vector<double> v;
+    std::stringstream ss(line);
+    std::string cell;
+    for (int k = 0; std::getline(ss, cell, ','); ++k)
+      if (k != 1) v.push_back(std::stod(cell));
+    estimation::FlightSample s;
+    s.t_s = v[0];
+    // The log's -Y points to the nose (its README): body (x, y, z) = (-Y, X, Z).
+    const double f[3] = {-v[2], v[1], v[3]}, w[3] = {-v[5] * d, v[4] * d, v[6] * d};
+    for (int a = 0; a < 3; ++a) {
+      s.present[estimation::kFlightP + a] = s.present[estimation::kFlightAx + a] = true;
+      s.value[estimation::kFlightP + a] = w[a];
+      s.value[estimation::kFlightAx + a] = f[a];
+    }
+    samples.push_back(s);
+    if (s.t_s > 2.0) break;
+  }
+  estimation::StrapdownOptions o;
+  o.rail = {84 * d, 184 * d, 11.0};
+  const auto r = estimation::StrapdownFromRail(samples, 9.80665, o);
+  std::printf("Hedy: %d rest samples to %.3f s, moving from %.3f s, rail exit %.3f s, roll %.1f "
+              "deg\n",
+              r.rest_samples, r.rest_end_s, r.liftoff_s, r.rail_exit_s, r.roll_rad / d);
+  EXPECT_NEAR(r.rest_end_s, -0.116 - o.liftoff_margin_s, 0.0105);  // a sample either side
+  EXPECT_NEAR(r.rail_exit_s, 0.594, 0.05);
 }
 
 // ---- The strapdown start in a reconstruction: a synthetic rail launch ----
