@@ -140,7 +140,8 @@ void ReadStart(const YamlMap& root, FlightCase* c) {
   StrapdownStart& s = c->strapdown;
   s.given = true;
   s.line = sd->line();
-  if (!sd->Has("rail")) sd->Fail("rail", "missing (required: elevation_deg, heading_deg, length_m)");
+  if (!sd->Has("rail"))
+    sd->Fail("rail", "missing (required: elevation_deg, heading_deg, length_m)");
   const YamlMap rail = sd->Map("rail");
   rail.CheckKeys({"elevation_deg", "elevation_rad", "heading_deg", "heading_rad", "length_m"});
   s.rail_elevation_rad = rail.AngleRad("elevation");
@@ -238,9 +239,12 @@ const FlightDataRow& FirstFittedRow(const FlightCaseFlight& f) {
 /// A strapdown start integrates the gyros and accelerometers: the flight's file
 /// must have all six, fitted or not.
 void CheckStrapdownChannels(const YamlMap& item, const FlightCaseFlight& f) {
-  static const std::array<std::pair<int, const char*>, 6> kImu = {
-      {{kFlightP, "p"}, {kFlightQ, "q"}, {kFlightR, "r"}, {kFlightAx, "ax"}, {kFlightAy, "ay"},
-       {kFlightAz, "az"}}};
+  static const std::array<std::pair<int, const char*>, 6> kImu = {{{kFlightP, "p"},
+                                                                   {kFlightQ, "q"},
+                                                                   {kFlightR, "r"},
+                                                                   {kFlightAx, "ax"},
+                                                                   {kFlightAy, "ay"},
+                                                                   {kFlightAz, "az"}}};
   for (const auto& [ch, name] : kImu)
     if (f.data.Count(ch) == 0)
       item.Fail("data", "flight " + f.id + ": the strapdown start (start.strapdown) needs the " +
@@ -267,8 +271,8 @@ void CheckInitialTime(const YamlMap& m, const std::optional<double>& t0_s,
     m.Fail("t0_s", "the initial state is at the first sample of flight " + flight.id +
                        (flight.fit_from_s ? " in its fitted window (fit_from_s)" : "") +
                        ", t = " + FormatExact(first) + " s (" + flight.data_path + " line " +
-                       std::to_string(row.line) + "); give " +
-                       FormatExact(first) + " or leave t0_s out");
+                       std::to_string(row.line) + "); give " + FormatExact(first) +
+                       " or leave t0_s out");
 }
 
 /// Every present value of a fitted channel gets its sigma: the row's, or the case's
@@ -320,10 +324,10 @@ void ReadFlights(const YamlMap& root, FlightCase* c) {
     flight.fit_from_s = item.Has("fit_from_s") ? item.OptionalNumber("fit_from_s") : c->fit_from_s;
     if (flight.fit_from_s && !(flight.data.rows.back().t_s >= *flight.fit_from_s))
       (item.Has("fit_from_s") ? item : root.Map("start"))
-          .Fail("fit_from_s", "flight " + flight.id + ": " + FormatExact(*flight.fit_from_s) +
-                                  " s is after its last row (t = " +
-                                  FormatExact(flight.data.rows.back().t_s) + " s, " +
-                                  flight.data_path + "): nothing would be fitted");
+          .Fail("fit_from_s",
+                "flight " + flight.id + ": " + FormatExact(*flight.fit_from_s) +
+                    " s is after its last row (t = " + FormatExact(flight.data.rows.back().t_s) +
+                    " s, " + flight.data_path + "): nothing would be fitted");
 
     const long values = FittedValues(*c, flight);
     const long state_parameters = static_cast<long>(kStateParametersPerSegment) * c->segment_count;

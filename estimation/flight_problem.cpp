@@ -163,9 +163,9 @@ FlightStart StartFlights(const std::vector<FlightMeasurements>& flights_in,
       StrapdownOptions sd_options = *o.strapdown;
       sd_options.until_s = t1;  // up to the window's end, aided over the window
       sd_options.aiding_from_s = t0;
-      const StrapdownResult sd = StrapdownFromRail(
-          fl.start_samples.empty() ? fl.samples : fl.start_samples, fl.model.gravity.g_m_s2,
-          sd_options);
+      const StrapdownResult sd =
+          StrapdownFromRail(fl.start_samples.empty() ? fl.samples : fl.start_samples,
+                            fl.model.gravity.g_m_s2, sd_options);
       if (sd.points.empty())
         throw std::invalid_argument("flight " + fl.id +
                                     ": the strapdown start needs samples with all six IMU "
@@ -176,10 +176,10 @@ FlightStart StartFlights(const std::vector<FlightMeasurements>& flights_in,
         if (o.accel_bias) fb[f].accel[a] = sd.accel_bias_m_s2[a];
       }
     }
-    const dynamics::QuaternionState<double> x0 =
-        o.strapdown                      ? guesses.front()
-        : (o.has_initial_guess && f == 0) ? o.initial_guess
-                                          : InitialFlightGuess(fl);
+    const dynamics::QuaternionState<double> x0 = o.strapdown ? guesses.front()
+                                                 : (o.has_initial_guess && f == 0)
+                                                     ? o.initial_guess
+                                                     : InitialFlightGuess(fl);
     if (o.strapdown) {
       // The segment starts are the strapdown's (above).
     } else if (o.segment_states_from_data) {

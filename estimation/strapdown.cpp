@@ -176,8 +176,8 @@ std::vector<StrapdownPoint> IntegrateStrapdown(const std::vector<ImuReading>& im
     // dV_P/dt = [T_BP] f_B + g_P (eq 22 differentiated; the accelerometer senses all
     // but gravity). Velocity by the trapezoid, position exact for an acceleration
     // linear over the step.
-    const Eigen::Vector3d a0 = BodyToPlanet(x.eps) * (imu[k - 1].f_body_m_s2 - accel_bias_m_s2) +
-                               g_planet;
+    const Eigen::Vector3d a0 =
+        BodyToPlanet(x.eps) * (imu[k - 1].f_body_m_s2 - accel_bias_m_s2) + g_planet;
     const Eigen::Vector3d a1 =
         BodyToPlanet(eps1) * (imu[k].f_body_m_s2 - accel_bias_m_s2) + g_planet;
     x.r_planet_m += dt * x.v_planet_m_s + dt * dt / 6.0 * (2.0 * a0 + a1);

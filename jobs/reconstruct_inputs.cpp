@@ -31,7 +31,7 @@ ReconstructInputs MakeReconstructInputs(const data::FlightCase& c, bool progress
       for (int ch = 0; ch < kFlightChannels; ++ch) {
         s.present[ch] = c.fitted[ch] && row.present[ch];
         s.value[ch] = s.present[ch] ? row.value[ch] : 0.0;
-        s.sigma[ch] = !s.present[ch]    ? 0.0
+        s.sigma[ch] = !s.present[ch]      ? 0.0
                       : row.sigma[ch] > 0 ? row.sigma[ch]
                                           : c.default_sigma[ch];
       }

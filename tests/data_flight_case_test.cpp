@@ -628,11 +628,11 @@ TEST_F(FlightCaseTest, StartBlock) {
   Write("two.csv", SixChannelImuData(-0.5, 40));
   case_.Set(28, "  - {id: two, data: two.csv, fit_from_s: 1.0}");  // 28
   case_.Erase(29);
-  case_.lines.push_back("start:");                                                 // 29
-  case_.lines.push_back("  strapdown:");                                           // 30
+  case_.lines.push_back("start:");                                                         // 29
+  case_.lines.push_back("  strapdown:");                                                   // 30
   case_.lines.push_back("    rail: {elevation_deg: 84, heading_deg: 184, length_m: 11}");  // 31
-  case_.lines.push_back("    rest_until_s: -0.05");                                // 32
-  case_.lines.push_back("  fit_from_s: 1.5");                                      // 33
+  case_.lines.push_back("    rest_until_s: -0.05");                                        // 32
+  case_.lines.push_back("  fit_from_s: 1.5");                                              // 33
   const data::FlightCase c = Read();
   ASSERT_TRUE(c.strapdown.given);
   EXPECT_EQ(c.strapdown.line, 30);
@@ -644,8 +644,8 @@ TEST_F(FlightCaseTest, StartBlock) {
   EXPECT_EQ(c.strapdown.liftoff_threshold_m_s2, 2.0);
   EXPECT_TRUE(c.strapdown.position_aiding);
   ASSERT_TRUE(c.flights[0].fit_from_s.has_value());
-  EXPECT_EQ(*c.flights[0].fit_from_s, 1.5);   // the case's
-  EXPECT_EQ(*c.flights[1].fit_from_s, 1.0);   // its own
+  EXPECT_EQ(*c.flights[0].fit_from_s, 1.5);       // the case's
+  EXPECT_EQ(*c.flights[1].fit_from_s, 1.0);       // its own
   EXPECT_EQ(c.flights[0].data.rows.size(), 40u);  // every row is kept for the strapdown
   // What the reconstruction gets: the window's rows, fitted channels only, to fit;
   // every row with every channel for the strapdown.
@@ -685,8 +685,8 @@ TEST_F(FlightCaseTest, StartBlock) {
 
 // A strapdown start and an initial_state: one or the other.
 TEST_F(FlightCaseTest, StartStrapdownAndInitialStateRefused) {
-  case_.lines.push_back("start:");                                                 // 50
-  case_.lines.push_back("  strapdown:");                                           // 51
+  case_.lines.push_back("start:");                                                         // 50
+  case_.lines.push_back("  strapdown:");                                                   // 51
   case_.lines.push_back("    rail: {elevation_deg: 84, heading_deg: 184, length_m: 11}");  // 52
   Expect(ReadError(), 52, "start.strapdown.rail", "give initial_state (line 25) or");
 }

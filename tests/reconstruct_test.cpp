@@ -259,8 +259,8 @@ TEST(Strapdown, RollFromRestSpecificForceAgainstHandValues) {
   // And against the attitude itself: -g (third row of [T_BP]) of a rail attitude.
   estimation::StrapdownRail rail{84 * d, 184 * d, 11.0};
   const Eigen::Vector4d eps = estimation::RailAttitude(rail, 37 * d);
-  const Eigen::Vector3d f_body = -dynamics::BodyToPlanetFromQuaternion<double>(eps).transpose() *
-                                 Eigen::Vector3d(0, 0, g);
+  const Eigen::Vector3d f_body =
+      -dynamics::BodyToPlanetFromQuaternion<double>(eps).transpose() * Eigen::Vector3d(0, 0, g);
   EXPECT_NEAR(f_body[0], g * std::sin(84 * d), 1e-12);  // body x along the rail
   EXPECT_NEAR(estimation::RollFromRestSpecificForce(f_body[1], f_body[2]), 37 * d, 1e-12);
 }
@@ -273,10 +273,10 @@ std::vector<estimation::FlightSample> RestSamples(const estimation::StrapdownRai
                                                   std::mt19937* rng) {
   std::normal_distribution<double> n01(0.0, 1.0);
   const double g = 9.80665;
-  const Eigen::Vector3d f = -dynamics::BodyToPlanetFromQuaternion<double>(
-                                 estimation::RailAttitude(rail, roll_rad))
-                                 .transpose() *
-                            Eigen::Vector3d(0, 0, g);
+  const Eigen::Vector3d f =
+      -dynamics::BodyToPlanetFromQuaternion<double>(estimation::RailAttitude(rail, roll_rad))
+           .transpose() *
+      Eigen::Vector3d(0, 0, g);
   std::vector<estimation::FlightSample> out;
   for (int i = 0; i < n; ++i) {
     estimation::FlightSample s;
@@ -321,8 +321,8 @@ TEST(Strapdown, BiasesAndRollFromRestSamples) {
     ASSERT_TRUE(r.roll_determined);
     EXPECT_LT(std::abs(r.roll_rad - roll), 3.5 * roll_sigma) << n;
     // The radial bias: along the reading, to the same noise.
-    const double est_radial =
-        -(r.accel_bias_m_s2[1] * std::sin(r.roll_rad) + r.accel_bias_m_s2[2] * std::cos(r.roll_rad));
+    const double est_radial = -(r.accel_bias_m_s2[1] * std::sin(r.roll_rad) +
+                                r.accel_bias_m_s2[2] * std::cos(r.roll_rad));
     EXPECT_LT(std::abs(est_radial - radial), 3.5 * 0.05 / std::sqrt(n)) << n;
   }
   // A tangential bias b_t (across the reading) is the roll's: noise-free, the roll
@@ -350,8 +350,8 @@ TEST(Strapdown, RailPhaseLeavesAtTheRailsEndAlongTheRail) {
   const double d = M_PI / 180, g = 9.80665, dt = 0.01, A = 60.0, L = 11.0;
   const estimation::StrapdownRail rail{84 * d, 184 * d, L};
   std::mt19937 rng(2);
-  auto s = RestSamples(rail, 10 * d, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), 0, 0, 50,
-                       dt, &rng);
+  auto s = RestSamples(rail, 10 * d, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), 0, 0, 50, dt,
+                       &rng);
   const auto rest = s.back();
   for (int i = 0; i < 150; ++i) {
     auto m = rest;
@@ -434,8 +434,10 @@ TEST(Strapdown, NoiseFreeImuReproducesTheSimulatedFlight) {
       e_pos[run] = std::max(e_pos[run], (pts[i].r_planet_m - x[i].segment<3>(0)).norm());
       max_f = std::max(max_f, estimation::ImuReadings({flight.samples[i]})[0].f_body_m_s2.norm());
       if (i == 0 || i + 1 == x.size()) continue;
-      max_w2 = std::max(max_w2, (x[i + 1].segment<3>(6) - 2 * x[i].segment<3>(6) +
-                                 x[i - 1].segment<3>(6)).norm() / (dt * dt));
+      max_w2 = std::max(
+          max_w2,
+          (x[i + 1].segment<3>(6) - 2 * x[i].segment<3>(6) + x[i - 1].segment<3>(6)).norm() /
+              (dt * dt));
       if (i >= 2)  // a'' = d3V/dt3 by the third difference
         max_a2 = std::max(max_a2, (v_planet(x[i + 1]) - 3 * v_planet(x[i]) +
                                    3 * v_planet(x[i - 1]) - v_planet(x[i - 2]))
@@ -444,9 +446,10 @@ TEST(Strapdown, NoiseFreeImuReproducesTheSimulatedFlight) {
     }
     const double b_att = duration * dt * dt / 12 * max_w2;
     const double b_vel = 2 * (duration * dt * dt / 12 * max_a2 + duration * max_f * b_att);
-    std::printf("%.0f Hz: attitude %.3g rad (bound %.3g), velocity %.3g m/s (bound %.3g), "
-                "position %.3g m (bound %.3g)\n",
-                rate, e_att[run], b_att, e_vel[run], b_vel, e_pos[run], duration * b_vel);
+    std::printf(
+        "%.0f Hz: attitude %.3g rad (bound %.3g), velocity %.3g m/s (bound %.3g), "
+        "position %.3g m (bound %.3g)\n",
+        rate, e_att[run], b_att, e_vel[run], b_vel, e_pos[run], duration * b_vel);
     EXPECT_LT(e_att[run], b_att);
     EXPECT_LT(e_vel[run], b_vel);
     EXPECT_LT(e_pos[run], duration * b_vel);
@@ -459,7 +462,6 @@ TEST(Strapdown, NoiseFreeImuReproducesTheSimulatedFlight) {
     EXPECT_LT(e_vel[k] / e_vel[k + 1], 5.0);
   }
 }
-
 
 // Hedy's log (../shared/reference/hedy-euroc-2025, or $AEROFIT_REFERENCE_DIR; skipped
 // without it): the lift-off is found at the thrust's onset (the axial specific force
@@ -500,9 +502,10 @@ TEST(Strapdown, HedyLiftOffAndRailExit) {
   estimation::StrapdownOptions o;
   o.rail = {84 * d, 184 * d, 11.0};
   const auto r = estimation::StrapdownFromRail(samples, 9.80665, o);
-  std::printf("Hedy: %d rest samples to %.3f s, moving from %.3f s, rail exit %.3f s, roll %.1f "
-              "deg\n",
-              r.rest_samples, r.rest_end_s, r.liftoff_s, r.rail_exit_s, r.roll_rad / d);
+  std::printf(
+      "Hedy: %d rest samples to %.3f s, moving from %.3f s, rail exit %.3f s, roll %.1f "
+      "deg\n",
+      r.rest_samples, r.rest_end_s, r.liftoff_s, r.rail_exit_s, r.roll_rad / d);
   EXPECT_NEAR(r.rest_end_s, -0.116 - o.liftoff_margin_s, 0.0105);  // a sample either side
   EXPECT_NEAR(r.rail_exit_s, 0.594, 0.05);
 }
@@ -533,8 +536,8 @@ dynamics::VehicleModel<double> RailRocket() {
   a.reference_length_m = a.roll_length_m = a.pitch_length_m = a.yaw_length_m = 0.133;
   a.reference_area_m2 = M_PI / 4.0 * 0.133 * 0.133;
   a.static_model = dynamics::StaticModel::kAxisymmetric;
-  a.c_a_t = Curve<double>::Table(CurveArgument::kMach, {0.2, 0.4, 0.6, 0.8},
-                                 {0.45, 0.45, 0.48, 0.55});
+  a.c_a_t =
+      Curve<double>::Table(CurveArgument::kMach, {0.2, 0.4, 0.6, 0.8}, {0.45, 0.45, 0.48, 0.55});
   a.c_n_t = Curve<double>::Polynomial(CurveArgument::kAlphaTotal, {0.0, 10.0});
   a.c_m0_t = Curve<double>::Polynomial(CurveArgument::kAlphaTotal, {0.0, -15.0});
   a.c_lp = Curve<double>::Constant(-0.01);
@@ -561,8 +564,8 @@ std::vector<FlightSample> MakeRailLaunch(const dynamics::VehicleModel<double>& t
   std::normal_distribution<double> n01(0.0, 1.0);
   const double dt = 1.0 / l.rate_hz, g = truth.gravity.g_m_s2, t_exit = l.t_exit_s();
   const Eigen::Vector4d eps = estimation::RailAttitude(l.rail, l.roll_rad);
-  const Eigen::Vector3d f_rest = -dynamics::BodyToPlanetFromQuaternion<double>(eps).transpose() *
-                                 Eigen::Vector3d(0, 0, g);
+  const Eigen::Vector3d f_rest =
+      -dynamics::BodyToPlanetFromQuaternion<double>(eps).transpose() * Eigen::Vector3d(0, 0, g);
   const Eigen::Vector3d u = l.rail.DirectionPlanet();
   const int every = static_cast<int>(std::round(l.rate_hz / l.fix_rate_hz));
   std::vector<FlightSample> out;
@@ -688,15 +691,17 @@ TEST(StrapdownStart, ReconstructionOfTheCoastConvergesOnTwentyNoiseSeeds) {
       const auto p = estimation::Reconstruct({f}, truth.aero, free, plain);
       ++plain_runs;
       plain_converged += p.converged && std::abs(p.reduced_chi_square - 1.0) < 0.15;
-      std::printf("seed %d: strapdown start %s in %d iterations (chi2/dof %.3f); data guesses %s "
-                  "in %d (chi2/dof %.3g)\n",
-                  seed, r.termination.c_str(), r.iterations, r.reduced_chi_square,
-                  p.termination.c_str(), p.iterations, p.reduced_chi_square);
+      std::printf(
+          "seed %d: strapdown start %s in %d iterations (chi2/dof %.3f); data guesses %s "
+          "in %d (chi2/dof %.3g)\n",
+          seed, r.termination.c_str(), r.iterations, r.reduced_chi_square, p.termination.c_str(),
+          p.iterations, p.reduced_chi_square);
     }
   }
-  std::printf("strapdown start: %d of %d converged; truth outside 3 sigma in %d of %d checks; "
-              "data guesses: %d of %d\n",
-              converged, seeds, outside, checks, plain_converged, plain_runs);
+  std::printf(
+      "strapdown start: %d of %d converged; truth outside 3 sigma in %d of %d checks; "
+      "data guesses: %d of %d\n",
+      converged, seeds, outside, checks, plain_converged, plain_runs);
   EXPECT_EQ(converged, seeds);
   // 9 checks a seed at 3 sigma: 0.0027 x 180 = 0.49 expected outside by chance;
   // three or more has a probability of 1.3 % (Poisson).
