@@ -51,6 +51,7 @@ set(AEROFIT_PUBLIC_HEADERS
   estimation/measurements.hpp
   estimation/range_fit.hpp
   estimation/residual_statistics.hpp
+  estimation/strapdown.hpp
   estimation/tricyclic_fit.hpp
   jobs/campaign_job.hpp
   jobs/fit_inputs.hpp
