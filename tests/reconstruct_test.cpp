@@ -2,14 +2,21 @@
 // capsule (tests/flight_data.hpp: a separate integrator, accelerometer from finite
 // differences of the velocity): truth recovery within 3 sigma, multiple shooting
 // against single shooting from the same far-off start, and Mach-table nodes the
-// flight never reaches reported as undetermined, or as held by the regularisation.
+// flight never reaches reported as undetermined, or as held by the regularisation;
+// and the strapdown start's pieces (estimation/strapdown.hpp: the roll from the rest
+// specific force, biases from rest samples, the rail phase, the integration's order
+// on noise-free data) and its use: a rail launch's coast reconstructed from it on 20
+// noise seeds.
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
+#include <fstream>
 #include <random>
+#include <sstream>
 
 #include "estimation/flight_fit.hpp"
+#include "estimation/strapdown.hpp"
 #include "tests/flight_data.hpp"
 
 namespace aerofit {
@@ -400,6 +407,479 @@ TEST(ReconstructPriors, HeldTableNodeStaysWhileItsNeighbourIsFitted) {
   EXPECT_LT(std::abs(r.aero[0].value - t6), 3 * r.aero[0].sigma + 0.01 * t6)
       << r.aero[0].value << " +- " << r.aero[0].sigma;  // + the held node's 1 % offset
   EXPECT_EQ(r.parameters, 4 + 12 + 3 + 3 - 1);
+}
+
+// ---- The strapdown start (estimation/strapdown.hpp) ----
+
+// Attitude error angle between two Euler-parameter sets (rad).
+double AngleBetween(const Eigen::Vector4d& a, const Eigen::Vector4d& b) {
+  const double c = std::min(1.0, std::abs(a.dot(b)));
+  return 2.0 * std::acos(c);
+}
+
+// The roll from the rest specific force against hand-computed readings: at rest
+// f_B = (g sin(theta), -g cos(theta) sin(phi), -g cos(theta) cos(phi)).
+TEST(Strapdown, RollFromRestSpecificForceAgainstHandValues) {
+  const double g = 9.80665, d = M_PI / 180;
+  // theta 60 deg, phi 90 deg (right wing down): f_y = -g/2, f_z = 0.
+  EXPECT_NEAR(estimation::RollFromRestSpecificForce(-g / 2, 0.0), 90 * d, 1e-15);
+  // Wings level: all lateral gravity on -z.
+  EXPECT_NEAR(estimation::RollFromRestSpecificForce(0.0, -g * 0.5), 0.0, 1e-15);
+  // Upside down.
+  EXPECT_NEAR(std::abs(estimation::RollFromRestSpecificForce(0.0, g * 0.5)), M_PI, 1e-15);
+  // Hedy's rail (84 deg) rolled -30 deg: f_y = +g cos84 sin30 = 0.51254, f_z = -g cos84
+  // cos30 = -0.88774 (hand values).
+  EXPECT_NEAR(estimation::RollFromRestSpecificForce(0.512536, -0.887739), -30 * d, 1e-5);
+  // And against the attitude itself: -g (third row of [T_BP]) of a rail attitude.
+  estimation::StrapdownRail rail{84 * d, 184 * d, 11.0};
+  const Eigen::Vector4d eps = estimation::RailAttitude(rail, 37 * d);
+  const Eigen::Vector3d f_body =
+      -dynamics::BodyToPlanetFromQuaternion<double>(eps).transpose() * Eigen::Vector3d(0, 0, g);
+  EXPECT_NEAR(f_body[0], g * std::sin(84 * d), 1e-12);  // body x along the rail
+  EXPECT_NEAR(estimation::RollFromRestSpecificForce(f_body[1], f_body[2]), 37 * d, 1e-12);
+}
+
+// Rest readings of a rail attitude with known biases and noise.
+std::vector<estimation::FlightSample> RestSamples(const estimation::StrapdownRail& rail,
+                                                  double roll_rad, const Eigen::Vector3d& bg,
+                                                  const Eigen::Vector3d& ba, double gyro_noise,
+                                                  double accel_noise, int n, double dt,
+                                                  std::mt19937* rng) {
+  std::normal_distribution<double> n01(0.0, 1.0);
+  const double g = 9.80665;
+  const Eigen::Vector3d f =
+      -dynamics::BodyToPlanetFromQuaternion<double>(estimation::RailAttitude(rail, roll_rad))
+           .transpose() *
+      Eigen::Vector3d(0, 0, g);
+  std::vector<estimation::FlightSample> out;
+  for (int i = 0; i < n; ++i) {
+    estimation::FlightSample s;
+    s.t_s = -n * dt + i * dt;
+    for (int a = 0; a < 3; ++a) {
+      s.present[estimation::kFlightP + a] = s.present[estimation::kFlightAx + a] = true;
+      s.value[estimation::kFlightP + a] = bg[a] + gyro_noise * n01(*rng);
+      s.value[estimation::kFlightAx + a] = f[a] + ba[a] + accel_noise * n01(*rng);
+      s.sigma[estimation::kFlightP + a] = gyro_noise;
+      s.sigma[estimation::kFlightAx + a] = accel_noise;
+    }
+    out.push_back(s);
+  }
+  return out;
+}
+
+// Biases and roll from rest samples (1 s and 0.1 s at 100 Hz): each within 3.5
+// of its own 1-sigma (the scatter over sqrt(n)); the accelerometer's lateral bias
+// across the rest reading is not determined (its sigma NaN) and shifts the roll by
+// exactly atan(b_t / (g cos(elevation))).
+TEST(Strapdown, BiasesAndRollFromRestSamples) {
+  const double d = M_PI / 180, g = 9.80665;
+  const estimation::StrapdownRail rail{84 * d, 184 * d, 11.0};
+  const double roll = 30 * d;
+  const Eigen::Vector3d bg(0.022, -0.019, -0.006);  // Hedy's ~1 deg/s
+  // Axial 0.15; laterally along the rest reading, -(sin(phi), cos(phi)) per unit.
+  const double radial = 0.04;
+  const Eigen::Vector3d ba(0.15, -radial * std::sin(roll), -radial * std::cos(roll));
+  for (int n : {100, 10}) {
+    std::mt19937 rng(7 + n);
+    const auto rest = RestSamples(rail, roll, bg, ba, 0.003, 0.05, n, 0.01, &rng);
+    estimation::StrapdownOptions o;
+    o.rail = rail;
+    const auto r = estimation::StrapdownFromRail(rest, g, o);
+    ASSERT_EQ(r.rest_samples, n);  // no lift-off detected: all at rest
+    for (int a = 0; a < 3; ++a)
+      EXPECT_LT(std::abs(r.gyro_bias_rad_s[a] - bg[a]), 3.5 * r.gyro_bias_sigma_rad_s[a]) << n;
+    EXPECT_LT(std::abs(r.accel_bias_m_s2[0] - ba[0]), 3.5 * r.accel_bias_sigma_m_s2[0]) << n;
+    EXPECT_TRUE(std::isnan(r.accel_bias_sigma_m_s2[1]) && std::isnan(r.accel_bias_sigma_m_s2[2]));
+    // The roll's 1-sigma: the lateral noise over sqrt(n), over g cos(elevation).
+    const double roll_sigma = 0.05 / std::sqrt(n) / (g * std::cos(84 * d));
+    ASSERT_TRUE(r.roll_determined);
+    EXPECT_LT(std::abs(r.roll_rad - roll), 3.5 * roll_sigma) << n;
+    // The radial bias: along the reading, to the same noise.
+    const double est_radial = -(r.accel_bias_m_s2[1] * std::sin(r.roll_rad) +
+                                r.accel_bias_m_s2[2] * std::cos(r.roll_rad));
+    EXPECT_LT(std::abs(est_radial - radial), 3.5 * 0.05 / std::sqrt(n)) << n;
+  }
+  // A tangential bias b_t (across the reading) is the roll's: noise-free, the roll
+  // moves by atan(b_t / (g cos(elevation))) and nothing shows it.
+  std::mt19937 rng(1);
+  const double b_t = 0.05;
+  const Eigen::Vector3d tangential(0.0, b_t * std::cos(roll), -b_t * std::sin(roll));
+  const auto rest = RestSamples(rail, roll, bg, tangential, 0.0, 0.0, 20, 0.01, &rng);
+  estimation::StrapdownOptions o;
+  o.rail = rail;
+  const auto r = estimation::StrapdownFromRail(rest, g, o);
+  const double lateral_g = g * std::cos(84 * d);
+  EXPECT_NEAR(r.roll_rad, roll - std::atan(b_t / lateral_g), 1e-12);
+  // What remains is the reading's magnitude excess, taken as a radial bias.
+  EXPECT_NEAR(r.accel_bias_m_s2.norm(), std::hypot(lateral_g, b_t) - lateral_g, 1e-12);
+}
+
+// The rail phase: rest, then a constant thrust acceleration A along an L-long rail
+// from t = 0 (lift-off detected): the vehicle leaves at t = sqrt(2 L / A) with
+// sqrt(2 A L), moving along the rail, on the rail's attitude. Bounds: one step's
+// velocity increment A dt (the trapezoid spreads the thrust's onset over the step
+// before it, and the exit is seen at the first sample past the rail's end) and its
+// time dt.
+TEST(Strapdown, RailPhaseLeavesAtTheRailsEndAlongTheRail) {
+  const double d = M_PI / 180, g = 9.80665, dt = 0.01, A = 60.0, L = 11.0;
+  const estimation::StrapdownRail rail{84 * d, 184 * d, L};
+  std::mt19937 rng(2);
+  auto s = RestSamples(rail, 10 * d, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), 0, 0, 50, dt,
+                       &rng);
+  const auto rest = s.back();
+  for (int i = 0; i < 150; ++i) {
+    auto m = rest;
+    m.t_s = i * dt;
+    m.value[estimation::kFlightAx] += A;  // the lateral reading stays: the rail holds it
+    s.push_back(m);
+  }
+  estimation::StrapdownOptions o;
+  o.rail = rail;
+  const auto r = estimation::StrapdownFromRail(s, g, o);
+  EXPECT_EQ(r.rest_samples, 45);  // up to 0.05 s before the first thrust sample
+  EXPECT_NEAR(r.rail_exit_s, std::sqrt(2 * L / A), dt);
+  const auto x = r.StateAt(r.rail_exit_s);
+  EXPECT_NEAR(x[3], std::sqrt(2 * A * L), A * dt);  // u: all along body x
+  EXPECT_NEAR(std::hypot(x[4], x[5]), 0.0, 1e-9);
+  // Along the rail, as far as the thrust took it by then (1/2 A t^2; the onset's
+  // A dt / 2 over t, and A dt^2 / 4 of its own step).
+  const Eigen::Vector3d u = rail.DirectionPlanet();
+  const double t = r.rail_exit_s;
+  EXPECT_NEAR((x.segment<3>(0) - x.segment<3>(0).dot(u) * u).norm(), 0.0, 1e-9);
+  EXPECT_NEAR(x.segment<3>(0).dot(u), 0.5 * A * t * t, A * dt * t / 2 + A * dt * dt / 4 + 1e-9);
+  EXPECT_LT(AngleBetween(x.segment<4>(9), estimation::RailAttitude(rail, 10 * d)), 1e-12);
+}
+
+// Noise-free synthetic IMU data (tests/flight_data.hpp: a separate integrator, the
+// specific force from central differences) integrated from the true state at t = 0
+// reproduce the simulated attitude, velocity and position. The scheme is second
+// order (rates and specific force linear between the samples), so the errors fall
+// 4-fold when the rate doubles (asserted 3 to 5) and stay under the trapezoid's
+// bound T dt^2 / 12 max|y''| (y the rates for the attitude, the planet acceleration
+// for the velocity; their second derivatives from the samples), with a factor 2 for
+// the coupling of attitude error into velocity, and the velocity bound times T for
+// the position.
+TEST(Strapdown, NoiseFreeImuReproducesTheSimulatedFlight) {
+  const auto truth = testing::EntryCapsule();
+  std::array<double, 3> e_att{}, e_vel{}, e_pos{};
+  const double duration = 10.0;
+  int run = 0;
+  for (double rate : {50.0, 100.0, 200.0}) {
+    testing::FlightSpec spec;
+    spec.duration_s = duration;
+    spec.imu_rate_hz = rate;
+    spec.position_rate_hz = rate;
+    for (int a = 0; a < 3; ++a) spec.gyro_bias_rad_s[a] = spec.accel_bias_m_s2[a] = 0;
+    spec.gyro_noise_rad_s = spec.accel_noise_m_s2 = spec.position_noise_m = 0;
+    spec.accel_at_start = true;
+    std::mt19937 rng(1);
+    const auto flight = testing::MakeFlight(truth, spec, &rng);
+    // The truth at the sample times.
+    dynamics::OutputPlan plan;
+    plan.stop_at_ground = false;
+    for (const auto& s : flight.samples) plan.times_s.push_back(s.t_s);
+    plan.t_end_s = plan.times_s.back();
+    dynamics::SimulationSettings ss;
+    ss.integrator = dynamics::IntegratorKind::kDormandPrince;
+    ss.relative_tolerance = ss.absolute_tolerance = 1e-12;
+    ss.max_steps = 10000000;
+    const auto sim = dynamics::Simulate(truth, 0.0, testing::EntryState(), plan, ss);
+    std::vector<dynamics::QuaternionState<double>> x;
+    for (const auto& smp : sim.samples)
+      if (smp.kind == dynamics::SampleKind::kTime) x.push_back(smp.x);
+    ASSERT_EQ(x.size(), flight.samples.size());
+    auto v_planet = [](const dynamics::QuaternionState<double>& s) {
+      return Eigen::Vector3d(dynamics::BodyToPlanet<double, 13>(s) * s.segment<3>(3));
+    };
+    estimation::StrapdownPoint start;
+    start.r_planet_m = x[0].segment<3>(0);
+    start.v_planet_m_s = v_planet(x[0]);
+    start.omega_body_rad_s = x[0].segment<3>(6);
+    start.eps = x[0].segment<4>(9);
+    const auto pts = estimation::IntegrateStrapdown(estimation::ImuReadings(flight.samples), 0,
+                                                    start, Eigen::Vector3d::Zero(),
+                                                    Eigen::Vector3d::Zero(), truth.gravity.g_m_s2);
+    ASSERT_EQ(pts.size(), x.size());
+    double max_w2 = 0, max_a2 = 0, max_f = 0;
+    const double dt = 1.0 / rate;
+    for (std::size_t i = 0; i < x.size(); ++i) {
+      e_att[run] = std::max(e_att[run], AngleBetween(pts[i].eps, x[i].segment<4>(9)));
+      e_vel[run] = std::max(e_vel[run], (pts[i].v_planet_m_s - v_planet(x[i])).norm());
+      e_pos[run] = std::max(e_pos[run], (pts[i].r_planet_m - x[i].segment<3>(0)).norm());
+      max_f = std::max(max_f, estimation::ImuReadings({flight.samples[i]})[0].f_body_m_s2.norm());
+      if (i == 0 || i + 1 == x.size()) continue;
+      max_w2 = std::max(
+          max_w2,
+          (x[i + 1].segment<3>(6) - 2 * x[i].segment<3>(6) + x[i - 1].segment<3>(6)).norm() /
+              (dt * dt));
+      if (i >= 2)  // a'' = d3V/dt3 by the third difference
+        max_a2 = std::max(max_a2, (v_planet(x[i + 1]) - 3 * v_planet(x[i]) +
+                                   3 * v_planet(x[i - 1]) - v_planet(x[i - 2]))
+                                          .norm() /
+                                      (dt * dt * dt));
+    }
+    const double b_att = duration * dt * dt / 12 * max_w2;
+    const double b_vel = 2 * (duration * dt * dt / 12 * max_a2 + duration * max_f * b_att);
+    std::printf(
+        "%.0f Hz: attitude %.3g rad (bound %.3g), velocity %.3g m/s (bound %.3g), "
+        "position %.3g m (bound %.3g)\n",
+        rate, e_att[run], b_att, e_vel[run], b_vel, e_pos[run], duration * b_vel);
+    EXPECT_LT(e_att[run], b_att);
+    EXPECT_LT(e_vel[run], b_vel);
+    EXPECT_LT(e_pos[run], duration * b_vel);
+    ++run;
+  }
+  for (int k = 0; k + 1 < run; ++k) {
+    EXPECT_GT(e_att[k] / e_att[k + 1], 3.0);
+    EXPECT_LT(e_att[k] / e_att[k + 1], 5.0);
+    EXPECT_GT(e_vel[k] / e_vel[k + 1], 3.0);
+    EXPECT_LT(e_vel[k] / e_vel[k + 1], 5.0);
+  }
+}
+
+// Hedy's log (../shared/reference/hedy-euroc-2025, or $AEROFIT_REFERENCE_DIR; skipped
+// without it): the lift-off is found at the thrust's onset (the axial specific force
+// 14.1 m/s^2 at -0.116 s, 57 at -0.106 s), not at the shock on the pad 0.6 s earlier
+// (one sample of 18.8 m/s^2 among ones of 7 and 10), and the rail exit comes when the on-board
+// filter's height (flightInfo.csv, a separate estimate) reaches L sin(elevation) =
+// 10.94 m, at 0.594 s: within 0.05 s (that filter's own lag and the rail's 1-D
+// model; a 30 m/s exit speed makes 0.05 s 1.5 m of rail).
+TEST(Strapdown, HedyLiftOffAndRailExit) {
+  const char* env = std::getenv("AEROFIT_REFERENCE_DIR");
+  const std::string dir =
+      (env ? std::string(env) : std::string(AEROFIT_SOURCE_DIR) + "/../shared/reference") +
+      "/hedy-euroc-2025/imu.csv";
+  std::ifstream in(dir);
+  if (!in) GTEST_SKIP() << "no " << dir;
+  std::string line;
+  std::getline(in, line);  // ts,id,Ax,Ay,Az,Gx,Gy,Gz
+  std::vector<estimation::FlightSample> samples;
+  const double d = M_PI / 180;
+  while (std::getline(in, line)) {
+    std::vector<double> v;
+    std::stringstream ss(line);
+    std::string cell;
+    for (int k = 0; std::getline(ss, cell, ','); ++k)
+      if (k != 1) v.push_back(std::stod(cell));
+    estimation::FlightSample s;
+    s.t_s = v[0];
+    // The log's -Y points to the nose (its README): body (x, y, z) = (-Y, X, Z).
+    const double f[3] = {-v[2], v[1], v[3]}, w[3] = {-v[5] * d, v[4] * d, v[6] * d};
+    for (int a = 0; a < 3; ++a) {
+      s.present[estimation::kFlightP + a] = s.present[estimation::kFlightAx + a] = true;
+      s.value[estimation::kFlightP + a] = w[a];
+      s.value[estimation::kFlightAx + a] = f[a];
+    }
+    samples.push_back(s);
+    if (s.t_s > 2.0) break;
+  }
+  estimation::StrapdownOptions o;
+  o.rail = {84 * d, 184 * d, 11.0};
+  const auto r = estimation::StrapdownFromRail(samples, 9.80665, o);
+  std::printf(
+      "Hedy: %d rest samples to %.3f s, moving from %.3f s, rail exit %.3f s, roll %.1f "
+      "deg\n",
+      r.rest_samples, r.rest_end_s, r.liftoff_s, r.rail_exit_s, r.roll_rad / d);
+  EXPECT_NEAR(r.rest_end_s, -0.116 - o.liftoff_margin_s, 0.0105);  // a sample either side
+  EXPECT_NEAR(r.rail_exit_s, 0.594, 0.05);
+}
+
+// ---- The strapdown start in a reconstruction: a synthetic rail launch ----
+// A reconstruction of the coast, started from the strapdown of the IMU from the
+// rail on (rest, rail, coast up to the window), converges with the truth within
+// 3 sigma on 20 noise seeds (about 8 s of CPU: 20 short reconstructions).
+
+using estimation::FlightSample;
+constexpr double kDeg = M_PI / 180;
+
+/// A 20 kg, 133 mm sounding rocket (Hedy's size): C_A_T a table in Mach, C_N_T
+/// 10/rad, a static margin of 1.5 calibres, pitch damping.
+dynamics::VehicleModel<double> RailRocket() {
+  using dynamics::Curve;
+  using dynamics::CurveArgument;
+  dynamics::VehicleModel<double> m;
+  dynamics::MassProperties p;
+  p.mass_kg = 20.0;
+  p.ixx_kg_m2 = 0.05;
+  p.iyy_kg_m2 = p.izz_kg_m2 = 15.0;
+  m.body = dynamics::RigidBody(p);
+  m.r_cm_m = Eigen::Vector3d::Zero();
+  m.gravity = dynamics::Gravity::Earth();
+  m.atmosphere = dynamics::Atmosphere::Us1976();
+  auto& a = m.aero;
+  a.reference_length_m = a.roll_length_m = a.pitch_length_m = a.yaw_length_m = 0.133;
+  a.reference_area_m2 = M_PI / 4.0 * 0.133 * 0.133;
+  a.static_model = dynamics::StaticModel::kAxisymmetric;
+  a.c_a_t =
+      Curve<double>::Table(CurveArgument::kMach, {0.2, 0.4, 0.6, 0.8}, {0.45, 0.45, 0.48, 0.55});
+  a.c_n_t = Curve<double>::Polynomial(CurveArgument::kAlphaTotal, {0.0, 10.0});
+  a.c_m0_t = Curve<double>::Polynomial(CurveArgument::kAlphaTotal, {0.0, -15.0});
+  a.c_lp = Curve<double>::Constant(-0.01);
+  a.c_m_q_plus_alpha_dot = Curve<double>::Constant(-80.0);
+  a.c_n_r_minus_beta_dot = a.c_m_q_plus_alpha_dot;
+  return m;
+}
+
+struct RailLaunch {
+  estimation::StrapdownRail rail{84 * kDeg, 184 * kDeg, 40.0};
+  double roll_rad = 20 * kDeg;
+  double thrust_m_s2 = 500.0;  // along the rail: leaves at 0.4 s with 200 m/s
+  double rest_s = 0.5, rate_hz = 100.0, fix_rate_hz = 10.0, coast_s = 4.2;
+  Eigen::Vector3d tip_off_rad_s{0.0, 0.2, -0.1};  // the rates on leaving the rail
+  double t_exit_s() const { return std::sqrt(2 * rail.length_m / thrust_m_s2); }
+};
+
+/// Rest, rail (constant thrust, the lateral reading held by the rail) and coast
+/// (tests/flight_data.hpp from the rail's end, no thrust): gyros, accelerometers,
+/// position fixes x, y and the altitude h (a barometer) at fix_rate_hz.
+std::vector<FlightSample> MakeRailLaunch(const dynamics::VehicleModel<double>& truth,
+                                         const RailLaunch& l, const testing::FlightSpec& noise,
+                                         std::mt19937* rng) {
+  std::normal_distribution<double> n01(0.0, 1.0);
+  const double dt = 1.0 / l.rate_hz, g = truth.gravity.g_m_s2, t_exit = l.t_exit_s();
+  const Eigen::Vector4d eps = estimation::RailAttitude(l.rail, l.roll_rad);
+  const Eigen::Vector3d f_rest =
+      -dynamics::BodyToPlanetFromQuaternion<double>(eps).transpose() * Eigen::Vector3d(0, 0, g);
+  const Eigen::Vector3d u = l.rail.DirectionPlanet();
+  const int every = static_cast<int>(std::round(l.rate_hz / l.fix_rate_hz));
+  std::vector<FlightSample> out;
+  const int first = -static_cast<int>(std::round(l.rest_s * l.rate_hz));
+  const int exit_index = static_cast<int>(std::round(t_exit * l.rate_hz));
+  for (int i = first; i < exit_index; ++i) {
+    FlightSample s;
+    s.t_s = i * dt;
+    const double t = std::max(0.0, s.t_s);
+    Eigen::Vector3d f = f_rest;
+    if (s.t_s >= 0) f[0] += l.thrust_m_s2;
+    const Eigen::Vector3d r = 0.5 * l.thrust_m_s2 * t * t * u;
+    for (int a = 0; a < 3; ++a) {
+      s.present[estimation::kFlightP + a] = s.present[estimation::kFlightAx + a] = true;
+      s.value[estimation::kFlightP + a] =
+          noise.gyro_bias_rad_s[a] + noise.gyro_noise_rad_s * n01(*rng);
+      s.value[estimation::kFlightAx + a] =
+          f[a] + noise.accel_bias_m_s2[a] + noise.accel_noise_m_s2 * n01(*rng);
+      s.sigma[estimation::kFlightP + a] = noise.gyro_noise_rad_s;
+      s.sigma[estimation::kFlightAx + a] = noise.accel_noise_m_s2;
+    }
+    if ((i - first) % every == 0)
+      for (int a = 0; a < 3; ++a) {
+        s.present[estimation::kFlightX + a] = true;
+        s.value[estimation::kFlightX + a] = r[a] + noise.position_noise_m * n01(*rng);
+        s.sigma[estimation::kFlightX + a] = noise.position_noise_m;
+      }
+    out.push_back(s);
+  }
+  testing::FlightSpec spec = noise;
+  spec.duration_s = l.coast_s;
+  spec.imu_rate_hz = l.rate_hz;
+  spec.position_rate_hz = l.fix_rate_hz;
+  spec.t0_s = exit_index * dt;
+  spec.accel_at_start = true;
+  dynamics::QuaternionState<double> x;
+  x.setZero();
+  x.segment<3>(0) = l.rail.length_m * u;
+  x[3] = l.thrust_m_s2 * t_exit;
+  x.segment<3>(6) = l.tip_off_rad_s;
+  x.segment<4>(9) = eps;
+  spec.start = x;
+  const auto coast = testing::MakeFlight(truth, spec, rng);
+  out.insert(out.end(), coast.samples.begin(), coast.samples.end());
+  // The vertical fix is a barometer's altitude (10 Hz); x and y a GNSS's, at 1 Hz.
+  int fix = 0;
+  for (FlightSample& s : out)
+    if (s.present[estimation::kFlightZ]) {
+      s.present[estimation::kFlightX] = s.present[estimation::kFlightY] = fix++ % 10 == 0;
+      s.present[estimation::kFlightZ] = false;
+      s.present[estimation::kFlightAltitude] = true;
+      s.value[estimation::kFlightAltitude] = -s.value[estimation::kFlightZ];
+      s.sigma[estimation::kFlightAltitude] = s.sigma[estimation::kFlightZ];
+    }
+  return out;
+}
+
+TEST(StrapdownStart, ReconstructionOfTheCoastConvergesOnTwentyNoiseSeeds) {
+  const auto truth = RailRocket();
+  const RailLaunch launch;
+  testing::FlightSpec noise;
+  noise.gyro_bias_rad_s[0] = 2e-3;  // 0.1 deg/s
+  noise.gyro_bias_rad_s[1] = -1.5e-3;
+  noise.gyro_bias_rad_s[2] = 1e-3;
+  noise.accel_bias_m_s2[0] = 0.05;
+  noise.accel_bias_m_s2[1] = -0.03;
+  noise.accel_bias_m_s2[2] = 0.04;
+  noise.gyro_noise_rad_s = 2e-3;
+  noise.accel_noise_m_s2 = 0.05;
+  noise.position_noise_m = 2.0;
+  const double window_s = 0.6;  // fit the coast from here (0.2 s after the rail)
+  // Free: C_A_T at the flown Mach nodes (0.4, 0.6) and the static moment's slope,
+  // started 20 % off.
+  std::vector<FreeCoefficient> free;
+  FreeCoefficient ca{CurveId::kCAT, {1, 2}, {0.45 * 1.2, 0.48 * 1.2}, {-kInf, -kInf}, {kInf, kInf}};
+  FreeCoefficient cm{CurveId::kCm0T, {1}, {-15.0 * 1.2}, {-kInf}, {kInf}};
+  free = {ca, cm};
+  const std::vector<double> truth_terms = {0.45, 0.48, -15.0};
+
+  estimation::ReconstructOptions o;
+  o.segments = 2;
+  o.gyro_bias = o.accel_bias = true;
+  o.tie_yaw_to_pitch = true;
+  o.progress = std::getenv("AEROFIT_PROGRESS") != nullptr;
+  estimation::StrapdownOptions sd;
+  sd.rail = launch.rail;
+  o.strapdown = sd;
+
+  const int seeds = 20;
+  int converged = 0, outside = 0, checks = 0, plain_converged = 0, plain_runs = 0;
+  for (int seed = 0; seed < seeds; ++seed) {
+    std::mt19937 rng(100 + seed);
+    estimation::FlightMeasurements f;
+    f.id = "rail";
+    f.file = "synthetic";
+    f.model = truth;
+    f.start_samples = MakeRailLaunch(truth, launch, noise, &rng);
+    for (const FlightSample& s : f.start_samples)
+      if (s.t_s >= window_s) f.samples.push_back(s);
+    const auto r = estimation::Reconstruct({f}, truth.aero, free, o);
+    converged += r.converged;
+    EXPECT_TRUE(r.converged) << seed << ": " << r.termination;
+    EXPECT_NEAR(r.reduced_chi_square, 1.0, 0.15) << seed;
+    if (!r.converged) continue;
+    auto count = [&](double value, double sigma, double t, const char* what) {
+      ++checks;
+      const bool out = !(std::abs(value - t) < 3 * sigma);
+      outside += out;
+      if (out) std::printf("seed %d: %s %.6g +- %.3g, truth %.6g\n", seed, what, value, sigma, t);
+    };
+    for (std::size_t k = 0; k < r.aero.size(); ++k)
+      count(r.aero[k].value, r.aero[k].sigma, truth_terms[k], r.aero[k].name.c_str());
+    const auto& fe = r.flights[0];
+    for (int a = 0; a < 3; ++a) {
+      count(fe.gyro_bias_rad_s[a], fe.gyro_bias_sigma[a], noise.gyro_bias_rad_s[a], "gyro bias");
+      count(fe.accel_bias_m_s2[a], fe.accel_bias_sigma[a], noise.accel_bias_m_s2[a],
+            "accelerometer bias");
+    }
+    if (seed < 3) {
+      // The same data from the data-only guesses (no rail, zero roll), for the record.
+      estimation::ReconstructOptions plain = o;
+      plain.strapdown.reset();
+      const auto p = estimation::Reconstruct({f}, truth.aero, free, plain);
+      ++plain_runs;
+      plain_converged += p.converged && std::abs(p.reduced_chi_square - 1.0) < 0.15;
+      std::printf(
+          "seed %d: strapdown start %s in %d iterations (chi2/dof %.3f); data guesses %s "
+          "in %d (chi2/dof %.3g)\n",
+          seed, r.termination.c_str(), r.iterations, r.reduced_chi_square, p.termination.c_str(),
+          p.iterations, p.reduced_chi_square);
+    }
+  }
+  std::printf(
+      "strapdown start: %d of %d converged; truth outside 3 sigma in %d of %d checks; "
+      "data guesses: %d of %d\n",
+      converged, seeds, outside, checks, plain_converged, plain_runs);
+  EXPECT_EQ(converged, seeds);
+  // 9 checks a seed at 3 sigma: 0.0027 x 180 = 0.49 expected outside by chance;
+  // three or more has a probability of 1.3 % (Poisson).
+  EXPECT_LE(outside, 2);
 }
 
 }  // namespace
