@@ -53,6 +53,7 @@ set(AEROFIT_PUBLIC_HEADERS
   estimation/measurements.hpp
   estimation/range_fit.hpp
   estimation/residual_statistics.hpp
+  estimation/parameter_priors.hpp
   estimation/strapdown.hpp
   estimation/tricyclic_fit.hpp
   jobs/campaign_job.hpp
