@@ -1,6 +1,8 @@
 # aerofit::estimation — Ceres problems built on the forward model.
 add_library(aerofit_estimation
+  coloured_residuals.cpp
   flight_estimates.cpp
+  flight_verdict.cpp
   gaussian_draws.cpp
   flight_evaluation.cpp
   flight_fit.cpp

@@ -61,8 +61,11 @@ FlightCovariance FlightEstimates(FlightStart& s, const std::vector<FreeCoefficie
   }
   // With the smoothing (all residual blocks) and from the data alone: a term only
   // the smoothing determines is "held by the regularisation".
+  // The Jacobian is kept for the coloured-residual correction (flight_verdict.cpp).
+  const ResidualSeriesSet series = ResidualSeriesOf(s, p, &res);
+  ceres::CRSMatrix jacobian;
   WithAndWithoutSmoothing analyses = AnalyseJacobianWithAndWithoutSmoothing(
-      *p.problem, order, p.data_blocks, ThreadCount(o.threads));
+      *p.problem, order, p.data_blocks, ThreadCount(o.threads), &jacobian);
   Identifiability& with_smoothing = analyses.with_smoothing;
   const Identifiability& data_alone = analyses.data_alone;
   const bool have_j = with_smoothing.ok && data_alone.ok;
@@ -153,6 +156,26 @@ FlightCovariance FlightEstimates(FlightStart& s, const std::vector<FreeCoefficie
     }
     col += 12 * static_cast<int>(fb[f].states.size());
     res.flights.push_back(e);
+  }
+  if (cov_ok) {
+    // Every reported parameter (not the segment states): its white-noise 1-sigma and
+    // the one corrected for coloured residuals (Morelli and Klein).
+    std::vector<bool> state(names.size(), false);
+    for (const auto& firsts : out.state_first_column)
+      for (int first : firsts)
+        for (int i = 0; i < 12; ++i) state[first + i] = true;
+    std::vector<int> columns;
+    std::vector<std::string> reported;
+    std::vector<double> white;
+    for (int c = 0; c < static_cast<int>(names.size()); ++c) {
+      if (state[c]) continue;
+      columns.push_back(c);
+      reported.push_back(names[c]);
+      white.push_back(undetermined(c) ? std::numeric_limits<double>::quiet_NaN() : sigma_of(c));
+    }
+    const double scale = res.sigmas_scaled ? res.reduced_chi_square : 1.0;
+    CorrectForColouredResiduals(s, jacobian, cov, scale, columns, reported, white, series,
+                                ThreadCount(o.threads), &res);
   }
   res.usable = res.converged && have_j;
   out.ok = cov_ok;

@@ -32,6 +32,7 @@ ReconstructResult Reconstruct(const std::vector<FlightMeasurements>& flights,
   EvaluateFlightsAtFit(s, free, o, end, &res);
   const FlightCovariance covariance = FlightEstimates(s, free, o, end, &res);
   BestEstimateTrajectories(s, free, o, covariance, &res);
+  FlightVerdict(s, free, o, &res);
   res.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   return res;
 }

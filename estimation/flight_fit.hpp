@@ -16,6 +16,7 @@
 #include "dynamics/runge_kutta.hpp"
 #include "dynamics/state.hpp"
 #include "estimation/flight_measurements.hpp"
+#include "estimation/flight_verdict.hpp"
 #include "estimation/free_coefficients.hpp"
 #include "estimation/range_fit.hpp"
 
@@ -81,6 +82,20 @@ struct FlightEstimate {
   /// component held, or a node undetermined or without covariance).
   std::vector<double> wind_altitude_m;
   std::array<std::vector<double>, 3> wind_m_s, wind_sigma_m_s;
+  /// Per free component and node: 1-sigma > 50 % of |value| (as ParameterEstimate);
+  /// per node: outside the flown altitude range, whose free components' values and
+  /// sigmas are then NaN (never written as numbers: docs/reconstruct.md, "Verdict
+  /// per channel").
+  std::array<std::vector<bool>, 3> wind_poorly_determined;
+  std::vector<bool> wind_outside_flown_range;
+  /// Why the profile's node spacing looks too coarse for the data (coloured
+  /// residuals with the wind free); empty when it does not.
+  std::string wind_spacing_note;
+  /// The 1-sigma corrected for coloured residuals (ReconstructResult::coloured_sigmas;
+  /// NaN where there is none): biases, density scale, wind nodes per component.
+  std::array<double, 3> gyro_bias_sigma_coloured{}, accel_bias_sigma_coloured{};
+  double density_scale_sigma_coloured = 0.0;
+  std::array<std::vector<double>, 3> wind_sigma_coloured_m_s;
   std::vector<double> segment_start_s;
   std::vector<dynamics::QuaternionState<double>> segment_states;
 };
@@ -128,7 +143,24 @@ struct ReconstructResult {
   std::vector<std::array<ResidualStatistics, kFlightChannels>> statistics;  // per flight
   std::vector<FlightResidualRow> residuals;
   std::vector<std::vector<TrajectoryPoint>> trajectories;  // per flight
+
+  /// The verdict (docs/reconstruct.md, "Verdict per channel"). `converged` stays what
+  /// the solver said; `suspect` is a converged result with a warning: a misfit
+  /// channel, or residuals coloured enough that the white-noise sigmas mean little.
+  bool suspect = false;
+  std::vector<std::string> warnings;
+  std::vector<std::array<ChannelVerdict, kFlightChannels>> channel_verdicts;  // per flight
+  std::vector<ColouredSigma> coloured_sigmas;  // every reported parameter, as the covariance
+  std::vector<FlownRange> flown_ranges;        // per flight
+  std::vector<OutsideFlownRange> outside_flown_range;
+  /// The coloured-residual correction's own time (within covariance_time_s).
+  double coloured_sigma_time_s = 0;
 };
+
+/// The parameter's coloured-residual 1-sigma entry, null when there is none.
+const ColouredSigma* FindColouredSigma(const ReconstructResult& r, const std::string& name);
+/// The reason a parameter is at a node outside the flown range; empty when it is not.
+std::string OutsideFlownRangeReason(const ReconstructResult& r, const std::string& name);
 
 /// The initial state at a flight's first sample from its data alone: position and
 /// velocity from a quadratic fit of the first position samples (or the velocity

@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "estimation/coloured_residuals.hpp"
 #include "estimation/flight_fit.hpp"
 #include "estimation/segment_cost.hpp"
 
@@ -102,6 +103,34 @@ struct FlightCovariance {
 FlightCovariance FlightEstimates(FlightStart& s, const std::vector<FreeCoefficient>& free,
                                  const ReconstructOptions& o, FlightProblem& p,
                                  ReconstructResult* res);
+
+/// Every fitted channel's residual series of every flight (its Jacobian rows, in time
+/// order, the data blocks' rows leading as AnalyseJacobianWithAndWithoutSmoothing
+/// keeps them), and its colour; sets `res`'s channel_verdicts' lag-1 autocorrelation
+/// and colour ratio (estimation/flight_verdict.cpp).
+struct ResidualSeriesSet {
+  std::vector<ResidualSeries> series;
+  std::vector<int> flight, channel;  // per series
+};
+ResidualSeriesSet ResidualSeriesOf(const FlightStart& s, const FlightProblem& p,
+                                   ReconstructResult* res);
+
+/// The coloured-residual 1-sigma of the covariance's `columns` (named `names`, with
+/// the white-noise 1-sigma `white_sigma`, NaN where none): `covariance` is the
+/// white-noise one, `scale` times the unscaled pseudo-inverse. Appends to
+/// res->coloured_sigmas.
+void CorrectForColouredResiduals(const FlightStart& s, const ceres::CRSMatrix& jacobian,
+                                 const Eigen::MatrixXd& covariance, double scale,
+                                 const std::vector<int>& columns,
+                                 const std::vector<std::string>& names,
+                                 const std::vector<double>& white_sigma,
+                                 const ResidualSeriesSet& series, int threads,
+                                 ReconstructResult* res);
+
+/// After the trajectories: the flown ranges, the nodes outside them (wind nodes there
+/// lose their numbers), the channels' verdicts, the warnings and `suspect`.
+void FlightVerdict(const FlightStart& s, const std::vector<FreeCoefficient>& free,
+                   const ReconstructOptions& o, ReconstructResult* res);
 
 /// The best-estimate trajectory at every sample time, segment by segment, with the
 /// 1-sigma of altitude, speed, Mach and alpha_T from the covariance.

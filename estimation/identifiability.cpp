@@ -8,6 +8,7 @@
 #include <cmath>
 #include <limits>
 #include <set>
+#include <utility>
 
 namespace aerofit::estimation {
 
@@ -87,7 +88,8 @@ Identifiability AnalyseJacobian(ceres::Problem& problem, const std::vector<doubl
 
 WithAndWithoutSmoothing AnalyseJacobianWithAndWithoutSmoothing(
     ceres::Problem& problem, const std::vector<double*>& order,
-    const std::vector<ceres::ResidualBlockId>& data_blocks, int threads) {
+    const std::vector<ceres::ResidualBlockId>& data_blocks, int threads,
+    ceres::CRSMatrix* jacobian) {
   // One evaluation: the data blocks' rows first, then every other block's (the
   // smoothing), so that the data alone are the Jacobian's leading rows.
   std::vector<ceres::ResidualBlockId> all;
@@ -106,6 +108,7 @@ WithAndWithoutSmoothing AnalyseJacobianWithAndWithoutSmoothing(
   if (!ScaledNormalFromCrs(crs, &with) || !ScaledNormalFromCrs(crs, &alone, data_rows)) return out;
   out.with_smoothing = AnalyseIdentifiability(with, true);
   out.data_alone = AnalyseIdentifiability(alone, false);
+  if (jacobian) *jacobian = std::move(crs);
   return out;
 }
 

@@ -4,6 +4,7 @@
 // marginal 1-sigma, and the pseudo-inverse without the null space.
 #pragma once
 
+#include <ceres/crs_matrix.h>
 #include <ceres/problem.h>
 
 #include <Eigen/Core>
@@ -50,8 +51,11 @@ struct WithAndWithoutSmoothing {
   Identifiability with_smoothing;
   Identifiability data_alone;
 };
+/// `jacobian`, when given, keeps the evaluated Jacobian (the data blocks' rows
+/// first, in their order, then every other block's).
 WithAndWithoutSmoothing AnalyseJacobianWithAndWithoutSmoothing(
     ceres::Problem& problem, const std::vector<double*>& order,
-    const std::vector<ceres::ResidualBlockId>& data_blocks, int threads);
+    const std::vector<ceres::ResidualBlockId>& data_blocks, int threads,
+    ceres::CRSMatrix* jacobian = nullptr);
 
 }  // namespace aerofit::estimation

@@ -33,9 +33,14 @@ std::string WindTableCsv(const estimation::FlightEstimate& fe) {
   // The format of environment.wind's table (docs/case-format.md), so that a later
   // case can fly the estimated wind; the sigmas are in reconstruct_summary.json.
   std::string text = "h_m,north_m_s,east_m_s,down_m_s\n";
-  for (std::size_t k = 0; k < fe.wind_altitude_m.size(); ++k)
+  // A node outside the flown altitude range has no estimate: its row is left out
+  // (the table holds its end rows beyond them), never written as a number
+  // (reconstruct_summary.json says which and why).
+  for (std::size_t k = 0; k < fe.wind_altitude_m.size(); ++k) {
+    if (k < fe.wind_outside_flown_range.size() && fe.wind_outside_flown_range[k]) continue;
     text += data::CsvCell(fe.wind_altitude_m[k]) + "," + data::CsvCell(fe.wind_m_s[0][k]) + "," +
             data::CsvCell(fe.wind_m_s[1][k]) + "," + data::CsvCell(fe.wind_m_s[2][k]) + "\n";
+  }
   return text;
 }
 

@@ -3,10 +3,12 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <sstream>
 
 #include "data/numbers.hpp"
 #include "dynamics/rotation.hpp"
+#include "estimation/coloured_residuals.hpp"
 #include "estimation/free_coefficients.hpp"
 #include "jobs/flight_estimates_json.hpp"
 #include "jobs/json.hpp"
@@ -37,6 +39,23 @@ Json Parameter(const estimation::ParameterEstimate& e, const estimation::FreeCoe
   j.Set("poorly_determined", Json::Bool(e.poorly_determined));
   j.Set("held_by_regularisation", Json::Bool(held));
   return j;
+}
+
+// The verdict's keys of a parameter (docs/reconstruct.md, "Verdict per channel"):
+// its 1-sigma corrected for coloured residuals and the channel most behind it, and
+// whether its node is outside the flown range.
+void SetVerdictKeys(const estimation::ReconstructResult& r, const std::string& name, Json* j) {
+  const estimation::ColouredSigma* c = estimation::FindColouredSigma(r, name);
+  j->Set("sigma_coloured", c ? Json::Number(c->coloured) : Json::Null());
+  j->Set("sigma_coloured_from",
+         c && std::isfinite(c->coloured) ? Json::String(c->dominant_channel) : Json::Null());
+  const std::string why = estimation::OutsideFlownRangeReason(r, name);
+  j->Set("outside_flown_range", Json::Bool(!why.empty()));
+  j->Set("outside_flown_range_reason", why.empty() ? Json::Null() : Json::String(why));
+}
+
+const char* Verdict(const estimation::ReconstructResult& r) {
+  return !r.converged ? "not converged" : r.suspect ? "suspect" : "converged";
 }
 
 // The 1-sigma of the dynamic pressure q = k rho(h) V^2 / 2 from those of the speed,
@@ -107,6 +126,16 @@ std::string ReconstructSummaryJson(const data::FlightCase& c, const ReconstructI
   j.Set("starting_database", Json::String(c.aero_database_path));
   j.Set("fitted_database", r.converged ? Json::String(fitted_database) : Json::Null());
   j.Set("converged", Json::Bool(r.converged));
+  // "converged" only without a warning: a converged end point with a misfit or
+  // strongly coloured channel is "suspect" (docs/reconstruct.md, "Verdict per channel").
+  j.Set("verdict", Json::String(Verdict(r)));
+  j.Set("suspect", Json::Bool(r.suspect));
+  j.Set("warnings", Json::Strings(r.warnings));
+  Json limits = Json::Object();
+  limits.Set("rms_normalised", Json::Number(estimation::kVerdictRmsLimit));
+  limits.Set("sigma_coloured_ratio", Json::Number(estimation::kVerdictColourLimit));
+  limits.Set("autocorrelation_max_lag", Json::Integer(estimation::kColouredMaxLag));
+  j.Set("verdict_limits", limits);
   j.Set("covariance_computed", Json::Bool(r.usable));
   j.Set("covariance_not_computed",
         r.covariance_not_computed.empty() ? Json::Null() : Json::String(r.covariance_not_computed));
@@ -138,7 +167,9 @@ std::string ReconstructSummaryJson(const data::FlightCase& c, const ReconstructI
       const auto& e = r.aero[p];
       const bool held = std::find(r.held_by_regularisation.begin(), r.held_by_regularisation.end(),
                                   e.name) != r.held_by_regularisation.end();
-      params.Push(Parameter(e, f, k, c.model.aero, held));
+      Json pj = Parameter(e, f, k, c.model.aero, held);
+      SetVerdictKeys(r, e.name, &pj);
+      params.Push(std::move(pj));
     }
   j.Set("parameters", params);
   Json corr = Json::Object();
@@ -161,6 +192,15 @@ std::string ReconstructSummaryJson(const data::FlightCase& c, const ReconstructI
     Json fj = Json::Object();
     fj.Set("id", Json::String(fe.id));
     SetFlightEstimates(fe, o, &fj);
+    if (f < r.flown_ranges.size()) {
+      const auto& fr = r.flown_ranges[f];
+      Json range = Json::Object();
+      range.Set("mach_min", Json::Number(fr.mach_min));
+      range.Set("mach_max", Json::Number(fr.mach_max));
+      range.Set("altitude_min_m", Json::Number(fr.altitude_min_m));
+      range.Set("altitude_max_m", Json::Number(fr.altitude_max_m));
+      fj.Set("flown_range", range);
+    }
     fj.Set("segment_start_s", Json::Numbers(fe.segment_start_s));
     fj.Set("trajectory", Json::String("trajectory_" + fe.id + ".csv"));
     Json stats = Json::Object();
@@ -174,6 +214,13 @@ std::string ReconstructSummaryJson(const data::FlightCase& c, const ReconstructI
       s.Set("rms_normalised", Json::Number(st.rms_normalized));
       s.Set("worst_t_s", Json::Number(st.worst_t_s));
       s.Set("worst_line", Json::Integer(st.worst_line));
+      if (f < r.channel_verdicts.size()) {
+        const auto& v = r.channel_verdicts[f][ch];
+        s.Set("lag1_autocorrelation", Json::Number(v.lag1_autocorrelation));
+        s.Set("colour_sigma_ratio", Json::Number(v.colour_sigma_ratio));
+        s.Set("autocorrelation_lags", Json::Integer(v.lags));
+        s.Set("verdict", v.verdict.empty() ? Json::Null() : Json::String(v.verdict));
+      }
       stats.Set(kFlightChannelSiNames[ch], s);
     }
     fj.Set("channels", stats);
@@ -195,6 +242,7 @@ std::string ReconstructSummaryJson(const data::FlightCase& c, const ReconstructI
   solver.Set("residual_time_s", Json::Number(r.residual_time_s));
   solver.Set("linear_solver_time_s", Json::Number(r.linear_solver_time_s));
   solver.Set("covariance_time_s", Json::Number(r.covariance_time_s));
+  solver.Set("coloured_sigma_time_s", Json::Number(r.coloured_sigma_time_s));
   j.Set("solver", solver);
   return j.Text() + "\n";
 }
@@ -206,7 +254,8 @@ std::string ReconstructReport(const data::FlightCase& c, const ReconstructInputs
       << r.parameters << " parameters (single-shooting equivalent)\n";
   char line[256];
   std::size_t p = 0;
-  out << "  parameter                         start              fitted   1-sigma\n";
+  out << "  parameter                         start              fitted   1-sigma   "
+         "[coloured-residual 1-sigma]\n";
   for (const auto& f : in.free)
     for (std::size_t k = 0; k < f.terms.size(); ++k, ++p) {
       const auto& e = r.aero[p];
@@ -221,7 +270,16 @@ std::string ReconstructReport(const data::FlightCase& c, const ReconstructInputs
       else
         std::snprintf(line, sizeof line, "  %-28s %10.4g %19.10g   undetermined\n", e.name.c_str(),
                       f.initial[k], e.value);
-      out << line;
+      std::string text = line;
+      text.pop_back();  // the newline, after the verdict's notes
+      if (const auto* cs = estimation::FindColouredSigma(r, e.name);
+          cs && std::isfinite(cs->coloured)) {
+        std::snprintf(line, sizeof line, "   [%.3g]", cs->coloured);
+        text += line;
+      }
+      const std::string outside = estimation::OutsideFlownRangeReason(r, e.name);
+      if (!outside.empty()) text += "  (" + outside + ")";
+      out << text << "\n";
     }
   // "value ± sigma", or "value (1-sigma not computed)" without a covariance.
   auto pm = [](double value, double sigma, const char* value_format) {
@@ -234,17 +292,27 @@ std::string ReconstructReport(const data::FlightCase& c, const ReconstructInputs
     }
     return t + " (1-sigma not computed)";
   };
+  // The coloured-residual 1-sigma, "  [a, b, c]", when computed.
+  auto coloured = [](const std::array<double, 3>& v, double factor) {
+    if (!std::isfinite(v[0])) return std::string();
+    char buf[96];
+    std::snprintf(buf, sizeof buf, "  [%.2g, %.2g, %.2g]", v[0] * factor, v[1] * factor,
+                  v[2] * factor);
+    return std::string(buf);
+  };
   for (const auto& fe : r.flights) {
     if (in.options.gyro_bias)
       out << "  " << fe.id << " gyro bias (deg/s): "
           << pm(fe.gyro_bias_rad_s[0] * kDeg, fe.gyro_bias_sigma[0] * kDeg, "%.4g") << ", "
           << pm(fe.gyro_bias_rad_s[1] * kDeg, fe.gyro_bias_sigma[1] * kDeg, "%.4g") << ", "
-          << pm(fe.gyro_bias_rad_s[2] * kDeg, fe.gyro_bias_sigma[2] * kDeg, "%.4g") << "\n";
+          << pm(fe.gyro_bias_rad_s[2] * kDeg, fe.gyro_bias_sigma[2] * kDeg, "%.4g")
+          << coloured(fe.gyro_bias_sigma_coloured, kDeg) << "\n";
     if (in.options.accel_bias)
       out << "  " << fe.id << " accelerometer bias (m/s^2): "
           << pm(fe.accel_bias_m_s2[0], fe.accel_bias_sigma[0], "%.4g") << ", "
           << pm(fe.accel_bias_m_s2[1], fe.accel_bias_sigma[1], "%.4g") << ", "
-          << pm(fe.accel_bias_m_s2[2], fe.accel_bias_sigma[2], "%.4g") << "\n";
+          << pm(fe.accel_bias_m_s2[2], fe.accel_bias_sigma[2], "%.4g")
+          << coloured(fe.accel_bias_sigma_coloured, 1.0) << "\n";
     if (in.options.density_scale)
       out << "  " << fe.id
           << " density scale: " << pm(fe.density_scale, fe.density_scale_sigma, "%.5g") << "\n";
@@ -258,11 +326,16 @@ std::string ReconstructReport(const data::FlightCase& c, const ReconstructInputs
       for (std::size_t k = 0; k < fe.wind_altitude_m.size(); ++k) {
         std::snprintf(line, sizeof line, "  %12.6g", fe.wind_altitude_m[k]);
         out << line;
+        if (k < fe.wind_outside_flown_range.size() && fe.wind_outside_flown_range[k]) {
+          out << "   outside the flown altitude range (no estimate)\n";
+          continue;
+        }
         for (int c = 0; c < 3; ++c)
           if (in.options.wind_free[c])
             out << "   " << pm(fe.wind_m_s[c][k], fe.wind_sigma_m_s[c][k], "%.3f");
         out << "\n";
       }
+      if (!fe.wind_spacing_note.empty()) out << "  " << fe.id << " wind: " << fe.wind_spacing_note << "\n";
     }
   }
   if (!r.usable)
@@ -277,27 +350,41 @@ std::string ReconstructReport(const data::FlightCase& c, const ReconstructInputs
     std::snprintf(line, sizeof line, "  sigmas as stated (not scaled)\n");
   out << line;
   for (std::size_t f = 0; f < r.flights.size(); ++f) {
-    out << "  " << r.flights[f].id << ": channel   count      RMS  RMS/sigma      max\n";
+    out << "  " << r.flights[f].id
+        << ": channel   count      RMS  RMS/sigma      max     lag-1  colour  verdict\n";
     for (int ch = 0; ch < kFlightChannels; ++ch) {
       const auto& st = r.statistics[f][ch];
       if (st.count == 0) continue;
-      std::snprintf(line, sizeof line, "    %-14s %6d %9.3g %9.3f %9.3g\n",
-                    kFlightChannelSiNames[ch], st.count, st.rms, st.rms_normalized, st.max_abs);
+      const estimation::ChannelVerdict v =
+          f < r.channel_verdicts.size() ? r.channel_verdicts[f][ch] : estimation::ChannelVerdict{};
+      std::snprintf(line, sizeof line, "    %-14s %6d %9.3g %9.3f %9.3g %9.3f %7.2f  %s\n",
+                    kFlightChannelSiNames[ch], st.count, st.rms, st.rms_normalized, st.max_abs,
+                    v.lag1_autocorrelation, v.colour_sigma_ratio, v.verdict.c_str());
       out << line;
     }
   }
   std::snprintf(
       line, sizeof line,
       "  chi-square %.6g, %d dof, reduced %.4g\n  %d iterations, %.2f s (Jacobians %.2f s, "
-      "residuals %.2f s, linear solver %.2f s, covariance %.2f s)\n",
+      "residuals %.2f s, linear solver %.2f s, covariance %.2f s of which coloured-residual "
+      "sigmas %.2f s)\n",
       r.chi_square, r.dof, r.reduced_chi_square, r.iterations, r.wall_time_s, r.jacobian_time_s,
-      r.residual_time_s, r.linear_solver_time_s, r.covariance_time_s);
+      r.residual_time_s, r.linear_solver_time_s, r.covariance_time_s, r.coloured_sigma_time_s);
   out << line << "  termination: " << r.termination << "\n";
   if (!r.undetermined.empty()) {
     out << "  undetermined (the data cannot see them):";
     for (const auto& n : r.undetermined) out << " " << n;
     out << "\n";
   }
+  // The verdict last, where the eye lands: "converged" only without a warning.
+  if (!r.converged)
+    out << "  verdict: not converged\n";
+  else if (r.suspect)
+    out << "  verdict: SUSPECT: converged, but " << r.warnings.size() << " warning"
+        << (r.warnings.size() == 1 ? "" : "s") << " (a wrong minimum or a model error?)\n";
+  else
+    out << "  verdict: converged, every channel's residuals as white noise of their sigma\n";
+  for (const auto& w : r.warnings) out << "  warning: " << w << "\n";
   return out.str();
 }
 

@@ -132,6 +132,13 @@ TEST_F(ReconstructReport, RendersAndHoldsTheSummarysNumbers) {
                                                                    : "data";
     EXPECT_EQ(row.at("status"), want) << name;
     held += want == "held";
+    // The verdict's columns (docs/reconstruct.md, "Verdict per channel").
+    if (p["sigma_coloured"].kind == Json::Kind::kNumber)
+      EXPECT_EQ(Number(row.at("sigma_coloured")), p["sigma_coloured"].number) << name;
+    else
+      EXPECT_EQ(row.at("sigma_coloured"), "null") << name;
+    EXPECT_EQ(row.at("outside_flown_range"), p["outside_flown_range"].boolean ? "true" : "false")
+        << name;
   }
   // An 8 s flight from Mach 3 sees only the top of the Mach tables: the smoothing
   // holds the nodes below.
@@ -146,6 +153,7 @@ TEST_F(ReconstructReport, RendersAndHoldsTheSummarysNumbers) {
     EXPECT_EQ(Number(page.at("statistics." + k)), st[k].number) << k;
   EXPECT_EQ(Number(page.at("solver.iterations")), s["solver"]["iterations"].number);
   EXPECT_EQ(page.at("converged"), "true");
+  EXPECT_EQ(page.at("verdict"), s["verdict"].string);
   EXPECT_EQ(Number(page.at("reference.length_m")), s["reference"]["length_m"].number);
   EXPECT_EQ(Number(page.at("reference.area_m2")), s["reference"]["area_m2"].number);
   EXPECT_EQ(Number(page.at("reference.centre_of_mass_m.zeta_m")),
@@ -160,6 +168,9 @@ TEST_F(ReconstructReport, RendersAndHoldsTheSummarysNumbers) {
     EXPECT_EQ(Number(cells.at(row).at("rms")), c["rms"].number) << row;
     EXPECT_EQ(Number(cells.at(row).at("rms_normalised")), c["rms_normalised"].number) << row;
     EXPECT_EQ(Number(cells.at(row).at("worst_line")), c["worst_line"].number) << row;
+    EXPECT_EQ(Number(cells.at(row).at("lag1_autocorrelation")), c["lag1_autocorrelation"].number)
+        << row;
+    EXPECT_EQ(cells.at(row).at("verdict"), c["verdict"].string) << row;
     ++channels;
   }
   EXPECT_EQ(channels, 9);  // x, y, z, p, q, r, ax, ay, az

@@ -164,6 +164,8 @@ def run_table(s):
             ("reconstructed", esc(s.get("time_utc")), None),
             ("starting database", esc(s.get("starting_database")), None),
             ("converged", "yes" if s["converged"] else "NO", "converged"),
+            ("verdict", esc(s.get("verdict") or ("converged" if s["converged"] else
+                                                 "not converged")), "verdict"),
             ("covariance computed", "yes" if s.get("covariance_computed") else
              "no" + (f": {esc(s['covariance_not_computed'])}"
                      if s.get("covariance_not_computed") else ""), None),
@@ -190,9 +192,26 @@ def run_table(s):
             h.append(f'<tr><th>{esc(label)}</th><td class="{"pass" if ok else "fail"}" '
                      f'data-field="converged" data-value="{"true" if ok else "false"}">{text}'
                      "</td></tr>")
+        elif cell == "verdict":
+            # "converged" only without a warning (docs/reconstruct.md, "Verdict per
+            # channel"): a suspect result is not shown as a clean success.
+            v = s.get("verdict") or ("converged" if s["converged"] else "not converged")
+            h.append(f'<tr><th>{esc(label)}</th><td class="{"pass" if v == "converged" else "fail"}" '
+                     f'data-field="verdict" data-value="{esc(v)}">{text}</td></tr>')
         else:
             h.append(f"<tr><th>{esc(label)}</th><td>{text}</td></tr>")
     return "".join(h) + "</table>"
+
+
+def warning_list(s):
+    """The summary's warnings (a misfit or coloured channel, a corrected 1-sigma far
+    beyond the white-noise one, a wind profile too coarse), one item each."""
+    warnings = s.get("warnings") or []
+    if not warnings:
+        return '<p id="warnings">No warning: every fitted channel\'s residuals look like white ' \
+               "noise of their sigma.</p>"
+    return ('<ul id="warnings">' + "".join(f'<li class="fail">{esc(w)}</li>' for w in warnings)
+            + "</ul>")
 
 
 def bias_table(flights, settings):
@@ -200,32 +219,37 @@ def bias_table(flights, settings):
     Rows carry data-param="FLIGHT.KEY[i]" and the exact SI numbers of the summary."""
     axes = ["x", "y", "z"]
     h = ['<table id="bias-table"><tr><th>flight</th><th>estimate</th><th>value</th>'
-         "<th>1-sigma</th><th>unit</th></tr>"]
+         "<th>1-sigma</th><th>unit</th><th>1-sigma, coloured residuals</th></tr>"]
     for f in flights:
         fid = f["id"]
         groups = [("gyro_bias_rad_s", "gyro_bias_sigma_rad_s", "gyro bias", ["p", "q", "r"],
-                   DEG_PER_RAD, "deg/s"),
+                   DEG_PER_RAD, "deg/s", "gyro_bias_sigma_coloured_rad_s"),
                   ("accelerometer_bias_m_s2", "accelerometer_bias_sigma_m_s2",
-                   "accelerometer bias", ["ax", "ay", "az"], 1.0, "m/s^2")]
-        for key, sigma_key, label, names, factor, unit in groups:
+                   "accelerometer bias", ["ax", "ay", "az"], 1.0, "m/s^2",
+                   "accelerometer_bias_sigma_coloured_m_s2")]
+        for key, sigma_key, label, names, factor, unit, coloured_key in groups:
             if key not in f:
                 h.append(f"<tr><td>{esc(fid)}</td><td>{esc(label)}</td>"
-                         '<td colspan="3" class="na">not estimated</td></tr>')
+                         '<td colspan="4" class="na">not estimated</td></tr>')
                 continue
             for i, name in enumerate(names):
                 v = f[key][i]
                 sg = (f.get(sigma_key) or [None] * 3)[i]
+                sc = (f.get(coloured_key) or [None] * 3)[i]
                 h.append(f'<tr data-param="{esc(fid)}.{esc(key)}[{i}]"><td>{esc(fid)}</td>'
                          f"<td>{esc(label)} {esc(name)} ({axes[i]} body axis)</td>"
                          + shown_cell("value", v, factor, 6) + shown_cell("sigma", sg, factor, 3)
-                         + f"<td>{esc(unit)}</td></tr>")
+                         + f"<td>{esc(unit)}</td>"
+                         + shown_cell("sigma_coloured", sc, factor, 3) + "</tr>")
         free = bool(settings.get("density_scale_free"))
         h.append(f'<tr data-param="{esc(fid)}.density_scale"><td>{esc(fid)}</td>'
                  f"<td>density scale k (rho = k rho_model){'' if free else ', held'}</td>"
                  + shown_cell("value", f.get("density_scale"), 1.0, 6)
                  + (shown_cell("sigma", f.get("density_scale_sigma"), 1.0, 3) if free else
                     '<td class="na" data-field="sigma" data-value="null">held</td>')
-                 + "<td>1</td></tr>")
+                 + "<td>1</td>"
+                 + (shown_cell("sigma_coloured", f.get("density_scale_sigma_coloured"), 1.0, 3)
+                    if free else "<td></td>") + "</tr>")
     return "".join(h) + "</table>"
 
 
@@ -241,7 +265,8 @@ def shown_cell(field_name, v, factor, digits):
 
 def parameter_table(params):
     h = ['<table id="parameter-table"><tr><th>parameter</th><th>value</th><th>1-sigma</th>'
-         "<th>sigma / |value|</th><th>determined by</th><th>unit</th><th>start</th></tr>"]
+         "<th>sigma / |value|</th><th>determined by</th><th>unit</th><th>start</th>"
+         "<th>1-sigma, coloured residuals</th><th>flown range</th></tr>"]
     for p in params:
         val, sig = num_or_none(p["value"]), num_or_none(p["sigma"])
         status = node_status(p)
@@ -253,7 +278,13 @@ def parameter_table(params):
                  + num_cell("value", p["value"], 8) + sigma_cell + f"<td>{esc(rel)}</td>"
                  + f'<td class="status-{status}" data-field="status" data-value="{status}">'
                  f"{esc(STATUS_TEXT[status])}</td><td>{esc(unit_of(p))}</td>"
-                 + num_cell("initial", p["initial"], 6) + "</tr>")
+                 + num_cell("initial", p["initial"], 6)
+                 + num_cell("sigma_coloured", p.get("sigma_coloured"), 3)
+                 + (f'<td class="note" data-field="outside_flown_range" data-value="true">'
+                    f'{esc(p.get("outside_flown_range_reason") or "outside")}</td>'
+                    if p.get("outside_flown_range") else
+                    '<td data-field="outside_flown_range" data-value="false">inside</td>')
+                 + "</tr>")
     return "".join(h) + "</table>"
 
 
@@ -262,7 +293,8 @@ def channel_table(flights):
     the time and data line of the worst sample."""
     h = ['<table id="channel-table"><tr><th>flight</th><th>channel</th><th>values</th>'
          "<th>RMS</th><th>RMS / sigma</th><th>max |residual|</th><th>unit</th>"
-         "<th>worst at t (s)</th><th>line</th></tr>"]
+         "<th>worst at t (s)</th><th>line</th><th>lag-1 autocorrelation</th>"
+         "<th>colour: 1-sigma ratio of the mean</th><th>verdict</th></tr>"]
     for f in flights:
         chans = f.get("channels") or {}
         for ch in [c for c in FLIGHT_CHANNELS if c in chans]:
@@ -274,8 +306,19 @@ def channel_table(flights):
                      + num_cell("rms_normalised", c.get("rms_normalised"), 4)
                      + shown_cell("max_abs", c.get("max_abs"), factor, 4)
                      + f"<td>{esc(unit)}</td>" + num_cell("worst_t_s", c.get("worst_t_s"), 6)
-                     + num_cell("worst_line", c.get("worst_line"), 8) + "</tr>")
+                     + num_cell("worst_line", c.get("worst_line"), 8)
+                     + num_cell("lag1_autocorrelation", c.get("lag1_autocorrelation"), 3)
+                     + num_cell("colour_sigma_ratio", c.get("colour_sigma_ratio"), 3)
+                     + verdict_cell(c.get("verdict")) + "</tr>")
     return "".join(h) + "</table>"
+
+
+def verdict_cell(v):
+    """A channel's verdict: ok (pass), misfit or coloured (fail), or none."""
+    if not v:
+        return '<td class="na" data-field="verdict" data-value="null">—</td>'
+    return (f'<td class="{"pass" if v == "ok" else "fail"}" data-field="verdict" '
+            f'data-value="{esc(v)}">{esc(v)}</td>')
 
 
 # ---------------------------------------------------------------------------
@@ -307,7 +350,7 @@ def reconstruct_report(args, curves_path):
     names = s["correlation"].get("names") or []
     corr = s["correlation"].get("matrix") or []
     corr_index = {n: i for i, n in enumerate(names)}
-    body = [run_table(s)]
+    body = [run_table(s), warning_list(s)]
     if not converged:
         body.append('<p class="note">The reconstruction did not converge: there is no '
                     "reconstructed database, and the trajectory and residuals are those of its "
