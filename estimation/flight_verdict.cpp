@@ -227,6 +227,7 @@ void FlightVerdict(const FlightStart& s, const std::vector<FreeCoefficient>& fre
       const ResidualStatistics& st = res.statistics[f][c];
       if (st.count == 0) continue;
       const std::string where = flights[f].id + " " + kFlightChannelSiNames[c];
+      v.coloured = v.colour_sigma_ratio > kVerdictColourLimit;
       if (st.rms_normalized > kVerdictRmsLimit) {
         v.verdict = "misfit";
         res.warnings.push_back(where + ": normalised residual RMS " +
@@ -251,6 +252,7 @@ void FlightVerdict(const FlightStart& s, const std::vector<FreeCoefficient>& fre
                            "), mostly from " + cs.dominant_channel);
     if (cs.dominant_flight >= 0) {
       ChannelVerdict& v = res.channel_verdicts[cs.dominant_flight][cs.dominant_channel_index];
+      v.coloured = true;
       if (v.verdict == "ok") v.verdict = "coloured";
     }
   }
@@ -261,7 +263,7 @@ void FlightVerdict(const FlightStart& s, const std::vector<FreeCoefficient>& fre
     std::string channels;
     double worst_lag1 = 0.0;
     for (int c = 0; c < kFlightChannels; ++c)
-      if (res.channel_verdicts[f][c].verdict == "coloured") {
+      if (res.channel_verdicts[f][c].coloured) {
         channels += std::string(channels.empty() ? "" : ", ") + kFlightChannelSiNames[c];
         worst_lag1 = std::max(worst_lag1, res.channel_verdicts[f][c].lag1_autocorrelation);
       }

@@ -30,6 +30,9 @@ struct ChannelVerdict {
   /// or that of a parameter it contributes most to, > kVerdictColourLimit); empty
   /// when the channel is not fitted.
   std::string verdict;
+  /// Its colour ratio, or that of a parameter it contributes most to, exceeds
+  /// kVerdictColourLimit (whatever the verdict: a misfit is often coloured too).
+  bool coloured = false;
 };
 
 /// A reported parameter (free term, bias, density scale, wind node): its white-noise

@@ -220,6 +220,7 @@ std::string ReconstructSummaryJson(const data::FlightCase& c, const ReconstructI
         s.Set("colour_sigma_ratio", Json::Number(v.colour_sigma_ratio));
         s.Set("autocorrelation_lags", Json::Integer(v.lags));
         s.Set("verdict", v.verdict.empty() ? Json::Null() : Json::String(v.verdict));
+        s.Set("coloured", Json::Bool(v.coloured));
       }
       stats.Set(kFlightChannelSiNames[ch], s);
     }

@@ -464,5 +464,59 @@ TEST(ReconstructVerdict, WindNodesAboveTheFlownTopAreNeverNumbers) {
   EXPECT_EQ(csv.find("nan"), std::string::npos) << csv;
 }
 
+
+// The known symptom (issue 22, item 5): a descent through a shear that the estimated
+// profile's nodes, 2 km apart, cannot follow. The truth's north wind is a 0.25 m/s
+// sine of 2.5 km wavelength about 10 m/s (nodes every 250 m); the fit's nodes at 2 km
+// miss it between them by ~0.18 m/s RMS. Every channel's normalised RMS stays below
+// 1.5 (reduced chi-square ~1.2), so only the residuals' colour can tell (measured:
+// the axial accelerometer's lag-1 autocorrelation 0.48, its mean's 1-sigma ratio
+// 6.6): the result is suspect, the channel named, and the wind's spacing named too
+// coarse. (At 0.5 m/s the axial accelerometer is a misfit as well, at 0.15 m/s still
+// coloured, ratio 4.6, at a reduced chi-square of 1.07.)
+TEST(ReconstructVerdict, WindNodesTooCoarseForAShearAreNamed) {
+  auto truth = testing::EntryCapsule();
+  const double kAmplitude_m_s = 0.25;
+  for (double h = 18000; h <= 37000; h += 250) {
+    truth.wind.altitude_m.push_back(h);
+    truth.wind.north_m_s.push_back(10.0 + kAmplitude_m_s * std::sin(2 * M_PI * h / 2500.0));
+    truth.wind.east_m_s.push_back(0.0);
+    truth.wind.down_m_s.push_back(0.0);
+  }
+  std::mt19937 rng(25);
+  testing::FlightSpec spec;
+  const auto flight = testing::MakeFlight(truth, spec, &rng);
+  const auto free = Free(truth.aero, {4, 5, 6}, 1.0);
+  auto o = Options();
+  for (double h = 24000; h <= 36000; h += 2000) o.wind_altitude_m.push_back(h);
+  o.wind_free = {true, false, false};
+  o.wind_smoothness_m_s = 2.0;
+  auto start = flight;
+  start.model.wind = dynamics::Wind<double>();  // the fit starts without wind
+  const auto r = estimation::Reconstruct({start}, truth.aero, free, o);
+  std::printf("converged %d, reduced chi-square %.4g, suspect %d\n", r.converged,
+              r.reduced_chi_square, r.suspect);
+  const auto& fe = r.flights[0];
+  for (int i = 0; i < 3; ++i)
+    std::printf("gyro bias %d: off by %.1f white sigma, %.1f coloured sigma\n", i,
+                (fe.gyro_bias_rad_s[i] - spec.gyro_bias_rad_s[i]) / fe.gyro_bias_sigma[i],
+                (fe.gyro_bias_rad_s[i] - spec.gyro_bias_rad_s[i]) / fe.gyro_bias_sigma_coloured[i]);
+  for (int c = 0; c < estimation::kFlightChannels; ++c)
+    if (r.statistics[0][c].count > 0)
+      std::printf("  %-8s RMS/sigma %.3f lag-1 %.3f colour %.2f %s\n",
+                  estimation::kFlightChannelSiNames[c], r.statistics[0][c].rms_normalized,
+                  r.channel_verdicts[0][c].lag1_autocorrelation,
+                  r.channel_verdicts[0][c].colour_sigma_ratio,
+                  r.channel_verdicts[0][c].verdict.c_str());
+  for (const auto& w : r.warnings) std::printf("  warning: %s\n", w.c_str());
+  ASSERT_TRUE(r.converged) << r.termination;
+  for (int c = 0; c < estimation::kFlightChannels; ++c)
+    EXPECT_LT(r.statistics[0][c].rms_normalized, estimation::kVerdictRmsLimit)
+        << estimation::kFlightChannelSiNames[c];
+  EXPECT_TRUE(r.suspect);
+  EXPECT_EQ(r.channel_verdicts[0][estimation::kFlightAx].verdict, "coloured");
+  EXPECT_NE(fe.wind_spacing_note.find("ax_m_s2"), std::string::npos) << fe.wind_spacing_note;
+}
+
 }  // namespace
 }  // namespace aerofit
