@@ -69,6 +69,20 @@ struct ReconstructOptions {
   /// which Levenberg-Marquardt reconstructs in 16 (docs/decisions.md, "Dogleg for a
   /// long flight").
   TrustRegion trust_region = TrustRegion::kLevenbergMarquardt;
+  /// A converged result the verdict finds suspect is reconstructed once more from a
+  /// perturbed start (the free terms' starting values 20 % up and down in turn) and
+  /// the better kept (docs/reconstruct.md, "Verdict per channel"); false: never.
+  bool restart_when_suspect = true;
+};
+
+/// The second start of a suspect reconstruction: both ends' costs, and which is kept
+/// (the lower data chi-square of the converged ones).
+struct ReconstructRestart {
+  bool tried = false;
+  double first_chi_square = 0, second_chi_square = 0;
+  bool first_converged = false, second_converged = false;
+  bool first_suspect = false, second_suspect = false;
+  bool kept_second = false;
 };
 
 /// Per flight: sensor biases, density scale, segment states.
@@ -155,6 +169,7 @@ struct ReconstructResult {
   std::vector<OutsideFlownRange> outside_flown_range;
   /// The coloured-residual correction's own time (within covariance_time_s).
   double coloured_sigma_time_s = 0;
+  ReconstructRestart restart;
 };
 
 /// The parameter's coloured-residual 1-sigma entry, null when there is none.

@@ -136,6 +136,21 @@ std::string ReconstructSummaryJson(const data::FlightCase& c, const ReconstructI
   limits.Set("sigma_coloured_ratio", Json::Number(estimation::kVerdictColourLimit));
   limits.Set("autocorrelation_max_lag", Json::Integer(estimation::kColouredMaxLag));
   j.Set("verdict_limits", limits);
+  // The second start of a suspect result (null when none was tried): both costs.
+  if (r.restart.tried) {
+    const auto& rs = r.restart;
+    Json restart = Json::Object();
+    restart.Set("first_chi_square", Json::Number(rs.first_chi_square));
+    restart.Set("first_converged", Json::Bool(rs.first_converged));
+    restart.Set("first_suspect", Json::Bool(rs.first_suspect));
+    restart.Set("second_chi_square", Json::Number(rs.second_chi_square));
+    restart.Set("second_converged", Json::Bool(rs.second_converged));
+    restart.Set("second_suspect", Json::Bool(rs.second_suspect));
+    restart.Set("kept", Json::String(rs.kept_second ? "second" : "first"));
+    j.Set("restart", restart);
+  } else {
+    j.Set("restart", Json::Null());
+  }
   j.Set("covariance_computed", Json::Bool(r.usable));
   j.Set("covariance_not_computed",
         r.covariance_not_computed.empty() ? Json::Null() : Json::String(r.covariance_not_computed));
@@ -386,6 +401,16 @@ std::string ReconstructReport(const data::FlightCase& c, const ReconstructInputs
   else
     out << "  verdict: converged, every channel's residuals as white noise of their sigma\n";
   for (const auto& w : r.warnings) out << "  warning: " << w << "\n";
+  if (r.restart.tried) {
+    const auto& rs = r.restart;
+    std::snprintf(line, sizeof line,
+                  "  second start (the free terms 20 %% up and down): chi-square %.6g%s, the "
+                  "first's %.6g%s; kept the %s\n",
+                  rs.second_chi_square, rs.second_converged ? "" : " (not converged)",
+                  rs.first_chi_square, rs.first_converged ? "" : " (not converged)",
+                  rs.kept_second ? "second" : "first");
+    out << line;
+  }
   return out.str();
 }
 

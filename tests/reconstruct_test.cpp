@@ -353,6 +353,19 @@ TEST(ReconstructVerdict, HeldAxialForceTenPercentOffWarnsAndNamesTheChannel) {
   for (const auto& w : r.warnings) std::printf("  warning: %s\n", w.c_str());
   EXPECT_TRUE(r.suspect || !r.converged);
   EXPECT_EQ(r.channel_verdicts[0][estimation::kFlightAx].verdict, "misfit");
+  // Suspect: a second start from the free terms 20 % up and down; the better kept
+  // (the model error is in both: the costs close, neither clean).
+  if (r.converged) {
+    ASSERT_TRUE(r.restart.tried);
+    std::printf("first chi-square %.6g, second %.6g (converged %d), kept the %s\n",
+                r.restart.first_chi_square, r.restart.second_chi_square,
+                r.restart.second_converged, r.restart.kept_second ? "second" : "first");
+    EXPECT_EQ(r.chi_square,
+              r.restart.kept_second ? r.restart.second_chi_square : r.restart.first_chi_square);
+    if (r.restart.second_converged)
+      EXPECT_EQ(r.chi_square, std::min(r.restart.first_chi_square, r.restart.second_chi_square));
+    EXPECT_TRUE(r.suspect);
+  }
   bool named = false;
   for (const auto& w : r.warnings) named = named || w.find("flight ax_m_s2") != std::string::npos;
   EXPECT_TRUE(named);
@@ -390,8 +403,11 @@ TEST(ReconstructVerdict, Ar1AccelerometerNoiseInflatesItsBiasSigmaAsTheory) {
     for (int a = 1; a < 3; ++a)
       if (smp.present[estimation::kFlightAx + a]) smp.value[estimation::kFlightAx + a] += sigma * n01(rng);
   const auto free = Free(truth.aero, {4, 5, 6}, 1.0);
-  const auto r = estimation::Reconstruct({flight}, truth.aero, free, Options());
+  auto o = Options();
+  o.restart_when_suspect = false;  // the verdict is the point (and a second start's time)
+  const auto r = estimation::Reconstruct({flight}, truth.aero, free, o);
   ASSERT_TRUE(r.converged) << r.termination;
+  EXPECT_FALSE(r.restart.tried);
   const auto& ax = r.channel_verdicts[0][estimation::kFlightAx];
   EXPECT_NEAR(ax.lag1_autocorrelation, rho, 3.0 / std::sqrt(n));
   const estimation::ColouredSigma* bias = estimation::FindColouredSigma(r, "flight accel bias x_m_s2");
@@ -491,6 +507,7 @@ TEST(ReconstructVerdict, WindNodesTooCoarseForAShearAreNamed) {
   for (double h = 24000; h <= 36000; h += 2000) o.wind_altitude_m.push_back(h);
   o.wind_free = {true, false, false};
   o.wind_smoothness_m_s = 2.0;
+  o.restart_when_suspect = false;  // the verdict is the point (and a second start's time)
   auto start = flight;
   start.model.wind = dynamics::Wind<double>();  // the fit starts without wind
   const auto r = estimation::Reconstruct({start}, truth.aero, free, o);
