@@ -170,6 +170,7 @@ def run_table(s):
              "no" + (f": {esc(s['covariance_not_computed'])}"
                      if s.get("covariance_not_computed") else ""), None),
             ("termination", esc(solver.get("termination")), None),
+            ("second start (suspect first result)", restart_text(s.get("restart")), None),
             ("iterations", None, ("solver.iterations", solver.get("iterations"), 6)),
             ("chi-square", None, ("statistics.chi_square", st.get("chi_square"), 8)),
             ("measured values", None, ("statistics.measurements", st.get("measurements"), 8)),
@@ -201,6 +202,19 @@ def run_table(s):
         else:
             h.append(f"<tr><th>{esc(label)}</th><td>{text}</td></tr>")
     return "".join(h) + "</table>"
+
+
+def restart_text(r):
+    """Both costs of the second start from a perturbed point, or why there was none."""
+    if not r:
+        return "not tried"
+    def one(which):
+        text = fmt(r.get(f"{which}_chi_square"), 8)
+        if not r.get(f"{which}_converged"):
+            text += " (not converged)"
+        return text
+    return esc(f"chi-square {one('first')} first, {one('second')} second; kept the "
+               f"{r.get('kept')}")
 
 
 def warning_list(s):
