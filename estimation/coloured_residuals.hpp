@@ -32,7 +32,7 @@ inline constexpr int kColouredMaxLag = 100;
 /// colour, 1 + 2 sum_{k=1}^{lags} R(k)/R(0) ((1 + rho)/(1 - rho) for AR(1)).
 struct SeriesColour {
   int count = 0;
-  int lags = 0;  // lags 1 .. lags summed (0: white at lag 1)
+  int lags = 0;                        // lags 1 .. lags summed (0: white at lag 1)
   std::vector<double> autocovariance;  // R(0) .. R(lags)
   double lag1_autocorrelation = 0.0;   // NaN with fewer than 2 samples
   double mean_variance_factor = 1.0;

@@ -114,16 +114,15 @@ void CorrectForColouredResiduals(const FlightStart& s, const ceres::CRSMatrix& j
     ColouredSigma c;
     c.name = names[a];
     c.white = white_sigma[a];
-    if (std::isfinite(c.white))
-      c.coloured = std::sqrt(std::max(0.0, cv.variance[a])) / scale;
+    if (std::isfinite(c.white)) c.coloured = std::sqrt(std::max(0.0, cv.variance[a])) / scale;
     const int d = cv.dominant_series[a];
     if (d < 0) {
       c.dominant_channel = "continuity and smoothing rows";
     } else {
       c.dominant_flight = series.flight[d];
       c.dominant_channel_index = series.channel[d];
-      c.dominant_channel = s.flights[c.dominant_flight].id + " " +
-                           kFlightChannelSiNames[series.channel[d]];
+      c.dominant_channel =
+          s.flights[c.dominant_flight].id + " " + kFlightChannelSiNames[series.channel[d]];
     }
     res->coloured_sigmas.push_back(c);
   }
@@ -145,10 +144,12 @@ void FlightVerdict(const FlightStart& s, const std::vector<FreeCoefficient>& fre
     for (const TrajectoryPoint& pt : res.trajectories[f]) {
       fr.mach_min = std::isnan(fr.mach_min) ? pt.mach : std::min(fr.mach_min, pt.mach);
       fr.mach_max = std::isnan(fr.mach_max) ? pt.mach : std::max(fr.mach_max, pt.mach);
-      fr.altitude_min_m =
-          std::isnan(fr.altitude_min_m) ? pt.altitude_m : std::min(fr.altitude_min_m, pt.altitude_m);
-      fr.altitude_max_m =
-          std::isnan(fr.altitude_max_m) ? pt.altitude_m : std::max(fr.altitude_max_m, pt.altitude_m);
+      fr.altitude_min_m = std::isnan(fr.altitude_min_m)
+                              ? pt.altitude_m
+                              : std::min(fr.altitude_min_m, pt.altitude_m);
+      fr.altitude_max_m = std::isnan(fr.altitude_max_m)
+                              ? pt.altitude_m
+                              : std::max(fr.altitude_max_m, pt.altitude_m);
     }
     if (!std::isnan(fr.mach_min)) {
       mach_min = std::isnan(mach_min) ? fr.mach_min : std::min(mach_min, fr.mach_min);
@@ -194,7 +195,8 @@ void FlightVerdict(const FlightStart& s, const std::vector<FreeCoefficient>& fre
         // As ParameterEstimate's rule (Estimate): 1-sigma > 50 % of |value|.
         const double sigma = fe.wind_sigma_m_s[c][k];
         fe.wind_poorly_determined[c][k] =
-            std::isfinite(sigma) && sigma > kPoorlyDeterminedSigmaRatio * std::abs(fe.wind_m_s[c][k]);
+            std::isfinite(sigma) &&
+            sigma > kPoorlyDeterminedSigmaRatio * std::abs(fe.wind_m_s[c][k]);
       }
     }
   }
@@ -216,8 +218,8 @@ void FlightVerdict(const FlightStart& s, const std::vector<FreeCoefficient>& fre
     for (int c = 0; c < 3; ++c) {
       fe.wind_sigma_coloured_m_s[c].clear();
       for (double h : fe.wind_altitude_m)
-        fe.wind_sigma_coloured_m_s[c].push_back(
-            o.wind_free[c] ? coloured(WindNodeName(fe.id, c, h)) : kNaN);
+        fe.wind_sigma_coloured_m_s[c].push_back(o.wind_free[c] ? coloured(WindNodeName(fe.id, c, h))
+                                                               : kNaN);
     }
   }
   // The channels.
@@ -271,11 +273,11 @@ void FlightVerdict(const FlightStart& s, const std::vector<FreeCoefficient>& fre
     double spacing = 0.0;
     for (std::size_t k = 1; k < fe.wind_altitude_m.size(); ++k)
       spacing = std::max(spacing, fe.wind_altitude_m[k] - fe.wind_altitude_m[k - 1]);
-    fe.wind_spacing_note =
-        "residuals coloured in " + channels + " (lag-1 autocorrelation up to " +
-        Format("%.2f", worst_lag1) + ") with the wind free: the wind nodes, up to " +
-        Format("%.6g", spacing) +
-        " m apart, may be too coarse for the data (try nodes closer together)";
+    fe.wind_spacing_note = "residuals coloured in " + channels + " (lag-1 autocorrelation up to " +
+                           Format("%.2f", worst_lag1) +
+                           ") with the wind free: the wind nodes, up to " +
+                           Format("%.6g", spacing) +
+                           " m apart, may be too coarse for the data (try nodes closer together)";
     res.warnings.push_back(fe.id + ": " + fe.wind_spacing_note);
   }
   res.suspect = res.converged && !res.warnings.empty();

@@ -351,7 +351,8 @@ std::string ReconstructReport(const data::FlightCase& c, const ReconstructInputs
             out << "   " << pm(fe.wind_m_s[c][k], fe.wind_sigma_m_s[c][k], "%.3f");
         out << "\n";
       }
-      if (!fe.wind_spacing_note.empty()) out << "  " << fe.id << " wind: " << fe.wind_spacing_note << "\n";
+      if (!fe.wind_spacing_note.empty())
+        out << "  " << fe.id << " wind: " << fe.wind_spacing_note << "\n";
     }
   }
   if (!r.usable)

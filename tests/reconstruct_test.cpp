@@ -243,7 +243,6 @@ TEST(Reconstruct, MachNodesBeyondTheFlightAreUndeterminedOrHeldByRegularisation)
   }
 }
 
-
 // ---------------------------------------------------------------------------
 // The verdict per channel (docs/reconstruct.md, "Verdict per channel").
 
@@ -358,8 +357,8 @@ TEST(ReconstructVerdict, HeldAxialForceTenPercentOffWarnsAndNamesTheChannel) {
   if (r.converged) {
     ASSERT_TRUE(r.restart.tried);
     std::printf("first chi-square %.6g, second %.6g (converged %d), kept the %s\n",
-                r.restart.first_chi_square, r.restart.second_chi_square,
-                r.restart.second_converged, r.restart.kept_second ? "second" : "first");
+                r.restart.first_chi_square, r.restart.second_chi_square, r.restart.second_converged,
+                r.restart.kept_second ? "second" : "first");
     EXPECT_EQ(r.chi_square,
               r.restart.kept_second ? r.restart.second_chi_square : r.restart.first_chi_square);
     if (r.restart.second_converged)
@@ -401,7 +400,8 @@ TEST(ReconstructVerdict, Ar1AccelerometerNoiseInflatesItsBiasSigmaAsTheory) {
   std::normal_distribution<double> n01(0.0, 1.0);
   for (auto& smp : flight.samples)
     for (int a = 1; a < 3; ++a)
-      if (smp.present[estimation::kFlightAx + a]) smp.value[estimation::kFlightAx + a] += sigma * n01(rng);
+      if (smp.present[estimation::kFlightAx + a])
+        smp.value[estimation::kFlightAx + a] += sigma * n01(rng);
   const auto free = Free(truth.aero, {4, 5, 6}, 1.0);
   auto o = Options();
   o.restart_when_suspect = false;  // the verdict is the point (and a second start's time)
@@ -410,13 +410,15 @@ TEST(ReconstructVerdict, Ar1AccelerometerNoiseInflatesItsBiasSigmaAsTheory) {
   EXPECT_FALSE(r.restart.tried);
   const auto& ax = r.channel_verdicts[0][estimation::kFlightAx];
   EXPECT_NEAR(ax.lag1_autocorrelation, rho, 3.0 / std::sqrt(n));
-  const estimation::ColouredSigma* bias = estimation::FindColouredSigma(r, "flight accel bias x_m_s2");
+  const estimation::ColouredSigma* bias =
+      estimation::FindColouredSigma(r, "flight accel bias x_m_s2");
   ASSERT_NE(bias, nullptr);
   const double ratio = bias->coloured / bias->white, theory = std::sqrt((1 + rho) / (1 - rho));
-  std::printf("ax: lag-1 %.3f, lags %d, colour ratio %.3f; bias x sigma %.3g white, %.3g coloured "
-              "(ratio %.3f, theory %.3f), from %s\n",
-              ax.lag1_autocorrelation, ax.lags, ax.colour_sigma_ratio, bias->white, bias->coloured,
-              ratio, theory, bias->dominant_channel.c_str());
+  std::printf(
+      "ax: lag-1 %.3f, lags %d, colour ratio %.3f; bias x sigma %.3g white, %.3g coloured "
+      "(ratio %.3f, theory %.3f), from %s\n",
+      ax.lag1_autocorrelation, ax.lags, ax.colour_sigma_ratio, bias->white, bias->coloured, ratio,
+      theory, bias->dominant_channel.c_str());
   // The variance factor's estimate over L ~ 30-40 lags of N = 2000 has a relative sd of
   // sqrt(2 (2L + 1) / N) = 0.26-0.28, 14 % on the sigma; 2 sd.
   EXPECT_NEAR(ax.colour_sigma_ratio / theory, 1.0, 0.28);
@@ -449,8 +451,7 @@ TEST(ReconstructVerdict, WindNodesAboveTheFlownTopAreNeverNumbers) {
   const auto& fe = r.flights[0];
   const auto& range = r.flown_ranges[0];
   std::printf("flown %.0f-%.0f m; north wind:", range.altitude_min_m, range.altitude_max_m);
-  for (std::size_t k = 0; k < fe.wind_altitude_m.size(); ++k)
-    std::printf(" %g", fe.wind_m_s[0][k]);
+  for (std::size_t k = 0; k < fe.wind_altitude_m.size(); ++k) std::printf(" %g", fe.wind_m_s[0][k]);
   std::printf("\n");
   ASSERT_EQ(fe.wind_outside_flown_range.size(), 6u);
   for (std::size_t k = 0; k < 6; ++k) {
@@ -463,9 +464,8 @@ TEST(ReconstructVerdict, WindNodesAboveTheFlownTopAreNeverNumbers) {
   // The flight starts at 35 km and descends: 37 and 40 km are above its top, and
   // some node is inside.
   EXPECT_TRUE(fe.wind_outside_flown_range[4] && fe.wind_outside_flown_range[5]);
-  EXPECT_NE(std::count(fe.wind_outside_flown_range.begin(), fe.wind_outside_flown_range.end(),
-                       false),
-            0);
+  EXPECT_NE(
+      std::count(fe.wind_outside_flown_range.begin(), fe.wind_outside_flown_range.end(), false), 0);
   EXPECT_FALSE(estimation::OutsideFlownRangeReason(r, "flight wind north_m_s@40000m").empty());
   // wind_<flight>.csv: the header and the rows inside the flown range only, each a
   // number.
@@ -474,12 +474,12 @@ TEST(ReconstructVerdict, WindNodesAboveTheFlownTopAreNeverNumbers) {
     char row[32];
     std::snprintf(row, sizeof row, "\n%.0f,", fe.wind_altitude_m[k]);
     EXPECT_EQ(csv.find(row) != std::string::npos, !fe.wind_outside_flown_range[k])
-        << fe.wind_altitude_m[k] << "\n" << csv;
+        << fe.wind_altitude_m[k] << "\n"
+        << csv;
   }
   EXPECT_EQ(csv.find(",,"), std::string::npos) << csv;
   EXPECT_EQ(csv.find("nan"), std::string::npos) << csv;
 }
-
 
 // The known symptom (issue 22, item 5): a descent through a shear that the estimated
 // profile's nodes, 2 km apart, cannot follow. The truth's north wind is a 0.25 m/s
@@ -520,11 +520,10 @@ TEST(ReconstructVerdict, WindNodesTooCoarseForAShearAreNamed) {
                 (fe.gyro_bias_rad_s[i] - spec.gyro_bias_rad_s[i]) / fe.gyro_bias_sigma_coloured[i]);
   for (int c = 0; c < estimation::kFlightChannels; ++c)
     if (r.statistics[0][c].count > 0)
-      std::printf("  %-8s RMS/sigma %.3f lag-1 %.3f colour %.2f %s\n",
-                  estimation::kFlightChannelSiNames[c], r.statistics[0][c].rms_normalized,
-                  r.channel_verdicts[0][c].lag1_autocorrelation,
-                  r.channel_verdicts[0][c].colour_sigma_ratio,
-                  r.channel_verdicts[0][c].verdict.c_str());
+      std::printf(
+          "  %-8s RMS/sigma %.3f lag-1 %.3f colour %.2f %s\n", estimation::kFlightChannelSiNames[c],
+          r.statistics[0][c].rms_normalized, r.channel_verdicts[0][c].lag1_autocorrelation,
+          r.channel_verdicts[0][c].colour_sigma_ratio, r.channel_verdicts[0][c].verdict.c_str());
   for (const auto& w : r.warnings) std::printf("  warning: %s\n", w.c_str());
   ASSERT_TRUE(r.converged) << r.termination;
   for (int c = 0; c < estimation::kFlightChannels; ++c)
