@@ -44,6 +44,7 @@ set(AEROFIT_PUBLIC_HEADERS
   estimation/epicyclic.hpp
   estimation/flight_fit.hpp
   estimation/flight_measurements.hpp
+  estimation/flight_verdict.hpp
   estimation/free_coefficients.hpp
   estimation/linear_reduction.hpp
   estimation/loss_kind.hpp
