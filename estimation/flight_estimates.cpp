@@ -113,11 +113,19 @@ FlightCovariance FlightEstimates(FlightStart& s, const std::vector<FreeCoefficie
   const HeldLayout layout = LayoutWithoutHeld(*p.problem, order, s.held);
   // With the smoothing and the priors (all residual blocks) and from the data alone:
   // a term only the smoothing determines is "held by the regularisation", one only
-  // its prior determines "held by its prior".
+  // its prior determines "held by its prior". The Jacobian is kept for the
+  // coloured-residual correction (flight_verdict.cpp), its columns put in the full
+  // layout too (a held column is empty).
+  const ResidualSeriesSet series = ResidualSeriesOf(s, p, &res);
+  ceres::CRSMatrix jacobian;
   WithAndWithoutSmoothing analyses = AnalyseJacobianWithAndWithoutSmoothing(
-      *p.problem, layout.free_blocks, p.data_blocks, ThreadCount(o.threads));
+      *p.problem, layout.free_blocks, p.data_blocks, ThreadCount(o.threads), &jacobian);
   analyses.with_smoothing = ExpandToFullLayout(analyses.with_smoothing, layout);
   analyses.data_alone = ExpandToFullLayout(analyses.data_alone, layout);
+  if (jacobian.num_cols > 0) {
+    for (int& col : jacobian.cols) col = layout.full_column[col];
+    jacobian.num_cols = layout.full_size;
+  }
   Identifiability& with_smoothing = analyses.with_smoothing;
   const Identifiability& data_alone = analyses.data_alone;
   const bool have_j = with_smoothing.ok && data_alone.ok;
@@ -240,6 +248,26 @@ FlightCovariance FlightEstimates(FlightStart& s, const std::vector<FreeCoefficie
     if (po.determined_by == "prior" && std::find(res.held_by_prior.begin(), res.held_by_prior.end(),
                                                  po.name) == res.held_by_prior.end())
       res.held_by_prior.push_back(po.name);
+  if (cov_ok) {
+    // Every reported parameter (not the segment states): its white-noise 1-sigma and
+    // the one corrected for coloured residuals (Morelli and Klein).
+    std::vector<bool> state(names.size(), false);
+    for (const auto& firsts : out.state_first_column)
+      for (int first : firsts)
+        for (int i = 0; i < 12; ++i) state[first + i] = true;
+    std::vector<int> columns;
+    std::vector<std::string> reported;
+    std::vector<double> white;
+    for (int c = 0; c < static_cast<int>(names.size()); ++c) {
+      if (state[c]) continue;
+      columns.push_back(c);
+      reported.push_back(names[c]);
+      white.push_back(undetermined(c) ? std::numeric_limits<double>::quiet_NaN() : sigma_of(c));
+    }
+    const double scale = res.sigmas_scaled ? res.reduced_chi_square : 1.0;
+    CorrectForColouredResiduals(s, jacobian, cov, scale, columns, reported, white, series,
+                                ThreadCount(o.threads), &res);
+  }
   res.usable = res.converged && have_j;
   out.ok = cov_ok;
   if (cov_ok) out.matrix = std::move(cov);
