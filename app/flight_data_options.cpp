@@ -27,6 +27,39 @@ void AddFlightDataOptions(CLI::App* cmd, FlightDataOptions* o) {
       ->delimiter(',')
       ->type_name("BX,BY,BZ")
       ->needs(path);
+  // The IMU as mounted (docs/flight-data.md, "The IMU as mounted").
+  cmd->add_option("--imu-axes", o->imu_axes,
+                  "The signed sensor axis that is the body's x, y, z, e.g. -Y,X,Z (default "
+                  "X,Y,Z: body axes)")
+      ->delimiter(',')
+      ->type_name("AX,AY,AZ")
+      ->needs(path);
+  cmd->add_option("--imu-quaternion", o->imu_quaternion,
+                  "The unit quaternion (Hamilton, scalar first) from sensor to body axes, "
+                  "instead of --imu-axes")
+      ->delimiter(',')
+      ->type_name("W,X,Y,Z")
+      ->needs(path);
+  cmd->add_option("--imu-position-m", o->imu_position_m,
+                  "The IMU's position from the body datum O (as vehicle.centre_of_mass_m), m "
+                  "(default: at the centre of mass)")
+      ->delimiter(',')
+      ->type_name("XI,ETA,ZETA")
+      ->needs(path);
+  cmd->add_option("--gyro-scale", o->gyro_scale,
+                  "Gyro scale factors s, sensor axes: reading = (1 + s) rate + bias (default 0,0,0)")
+      ->delimiter(',')
+      ->type_name("SX,SY,SZ")
+      ->needs(path);
+  cmd->add_option("--accel-scale", o->accel_scale,
+                  "Accelerometer scale factors s, sensor axes (default 0,0,0)")
+      ->delimiter(',')
+      ->type_name("SX,SY,SZ")
+      ->needs(path);
+  number("--gyro-time-offset-s", &o->gyro_time_offset_s,
+         "The gyros read at log time t the rates at t + DT, s (default 0)");
+  number("--accel-time-offset-s", &o->accel_time_offset_s,
+         "The accelerometer reads at log time t the specific force at t + DT, s (default 0)");
   number("--gyro-noise-deg-s", &o->gyro_noise_deg_s,
          "1-sigma white noise on p, q, r, deg/s (default 0)");
   number("--accel-noise-m-s2", &o->accel_noise_m_s2,

@@ -19,6 +19,7 @@ add_library(aerofit_data
   curve_io.cpp
   fit_case.cpp
   fitted_states.cpp
+  imu_mounting.cpp
   fit_case_free.cpp
   fit_case_shots.cpp
   file_identity.cpp

@@ -177,6 +177,28 @@ void CheckBiasesFitted(const YamlMap& root, const FlightCase& c) {
                             "(ax_m_s2, ay_m_s2 or az_m_s2 in sigmas)");
 }
 
+/// An IMU scale factor or free time offset is estimated from its sensor's channels.
+void CheckImuFitted(const YamlMap& root, const FlightCase& c) {
+  const auto any = [&](int first) {
+    return c.fitted[first] || c.fitted[first + 1] || c.fitted[first + 2];
+  };
+  const char* const kGyro = "needs a gyro channel to fit (p_deg_s, q_deg_s or r_deg_s in sigmas)";
+  const char* const kAccel =
+      "needs an accelerometer channel to fit (ax_m_s2, ay_m_s2 or az_m_s2 in sigmas)";
+  if (!c.imu.given) return;
+  const YamlMap imu = root.Map("imu");
+  if (c.imu.gyro_scale && !any(kFlightP))
+    imu.Map("scale_factors").Fail("gyro", std::string("a gyro scale factor ") + kGyro);
+  if (c.imu.accel_scale && !any(kFlightAx))
+    imu.Map("scale_factors")
+        .Fail("accelerometer", std::string("an accelerometer scale factor ") + kAccel);
+  if (c.imu.gyro_time_offset.free && !any(kFlightP))
+    imu.Map("time_offset").Fail("gyro", std::string("a free gyro time offset ") + kGyro);
+  if (c.imu.accel_time_offset.free && !any(kFlightAx))
+    imu.Map("time_offset")
+        .Fail("accelerometer", std::string("a free accelerometer time offset ") + kAccel);
+}
+
 /// An `initial_state:` block (of the case or of a flight), as a simulate case's.
 /// Returns its t0_s if it gives one.
 dynamics::QuaternionState<double> ReadInitialGuess(const YamlMap& m, std::optional<double>* t0_s) {
@@ -286,7 +308,8 @@ void CheckDegreesOfFreedom(const YamlMap& root, const FlightCase& c) {
   if (values <= parameters)
     root.Fail(root.Has("free") ? "free" : "flights",
               "the reconstruction has " + std::to_string(parameters) +
-                  " parameters (free coefficient terms, biases, density scale, free wind "
+                  " parameters (free coefficient terms, biases, IMU scale factors and time "
+                  "offsets, density scale, free wind "
                   "nodes and 12 per segment of each flight) but the flights hold only " +
                   std::to_string(values) +
                   " values of the fitted channels; it needs more values than parameters");
@@ -300,6 +323,9 @@ long FlightCaseParameterCount(const FlightCase& c) {
   n += c.gyro_bias ? 3 : 0;
   n += c.accel_bias ? 3 : 0;
   n += c.density_scale_free ? 1 : 0;
+  const long imu = 3 * (static_cast<long>(c.imu.gyro_scale) + c.imu.accel_scale) +
+                   c.imu.gyro_time_offset.free + c.imu.accel_time_offset.free;
+  n += imu * static_cast<long>(c.flights.size());
   if (c.wind_estimate.given) {
     const long components = static_cast<long>(c.wind_estimate.free[0]) + c.wind_estimate.free[1] +
                             c.wind_estimate.free[2];
@@ -315,7 +341,7 @@ FlightCase ReadFlightCase(const std::string& path) {
   const YamlMap root(path, LoadYamlFile(path), "", 1);
   root.CheckKeys({"name", "description", "vehicle", "environment", "aero", "free",
                   "tie_yaw_to_pitch", "regularisation", "biases", "density_scale", "segments",
-                  "wind_estimate", "sigmas", "initial_state", "settings", "flights",
+                  "wind_estimate", "imu", "sigmas", "initial_state", "settings", "flights",
                   "dispersions"});
   FlightCase c;
   c.path = path;
@@ -337,6 +363,8 @@ FlightCase ReadFlightCase(const std::string& path) {
   ReadWindEstimate(root, &c);
   ReadSigmas(root, &c);
   CheckBiasesFitted(root, c);
+  c.imu = ReadImuSpec(root, c.model.r_cm_m);
+  CheckImuFitted(root, c);
   if (root.Has("initial_state")) {
     std::optional<double> t0_s;
     c.initial_state = ReadInitialGuess(root.Map("initial_state"), &t0_s);

@@ -18,6 +18,7 @@
 #include "data/dispersions.hpp"
 #include "data/fit_case.hpp"
 #include "data/flight_data.hpp"
+#include "data/imu_mounting.hpp"
 #include "dynamics/state.hpp"
 #include "dynamics/vehicle_model.hpp"
 
@@ -72,6 +73,10 @@ struct FlightCase {
   /// az), body axes. false: the sensors are taken as unbiased.
   bool gyro_bias = false;
   bool accel_bias = false;
+  /// The optional `imu:` block: the IMU's mounting (sensor to body axes), lever arm,
+  /// and which scale factors and time offsets are estimated (data/imu_mounting.hpp).
+  /// The gyro and accelerometer channels and their biases are in sensor axes.
+  ImuSpec imu;
   /// The density scale k (rho = k rho_model): estimated when free, else held at
   /// density_scale_initial (> 0; 1 = the model atmosphere).
   bool density_scale_free = false;
@@ -96,7 +101,8 @@ struct FlightCase {
 };
 
 /// The free parameters of the reconstruction, for the "more samples than
-/// parameters" check: free terms, 3 per estimated bias, 1 for a free density scale,
+/// parameters" check: free terms, 3 per estimated bias, 3 per estimated IMU scale
+/// factor and 1 per estimated IMU time offset (per flight), 1 for a free density scale,
 /// the free wind components' nodes per flight, 12 (position, velocity, attitude on
 /// the manifold, rates) per segment per flight.
 long FlightCaseParameterCount(const FlightCase& c);

@@ -1,6 +1,6 @@
 // The reconstruction's covariance and estimates: every parameter in the tangent
-// space (the free terms, then per flight its biases, density scale, wind nodes and
-// segment states), which ones the data alone or only the smoothing determine, and the
+// space (the free terms, then per flight its biases, the IMU's scale factors and time
+// offsets, density scale, wind nodes and segment states), which ones the data alone or only the smoothing determine, and the
 // reported values, sigmas and correlations.
 #include <chrono>
 #include <cmath>
@@ -40,6 +40,24 @@ FlightCovariance FlightEstimates(FlightStart& s, const std::vector<FreeCoefficie
     if (o.accel_bias) {
       order.push_back(fb[f].accel.data());
       for (const char* a : {"x", "y", "z"}) names.push_back(id + " accel bias " + a + "_m_s2");
+    }
+    // The IMU's scale factors and time offsets (sensor axes), as the summary names
+    // them.
+    if (o.imu.gyro_scale_free) {
+      order.push_back(fb[f].gyro_scale.data());
+      for (const char* a : {"p", "q", "r"}) names.push_back(id + " gyro scale " + a);
+    }
+    if (o.imu.accel_scale_free) {
+      order.push_back(fb[f].accel_scale.data());
+      for (const char* a : {"x", "y", "z"}) names.push_back(id + " accel scale " + a);
+    }
+    if (o.imu.gyro_time_offset.free) {
+      order.push_back(&fb[f].gyro_time_offset_s);
+      names.push_back(id + " gyro time offset_s");
+    }
+    if (o.imu.accel_time_offset.free) {
+      order.push_back(&fb[f].accel_time_offset_s);
+      names.push_back(id + " accel time offset_s");
     }
     if (o.density_scale) {
       out.density_column[f] = static_cast<int>(names.size());
@@ -124,6 +142,20 @@ FlightCovariance FlightEstimates(FlightStart& s, const std::vector<FreeCoefficie
         e.accel_bias_sigma[i] = bias_sigma(col);
       }
     }
+    if (o.imu.gyro_scale_free)
+      for (int i = 0; i < 3; ++i, ++col) {
+        e.gyro_scale[i] = fb[f].gyro_scale[i];
+        e.gyro_scale_sigma[i] = bias_sigma(col);
+      }
+    if (o.imu.accel_scale_free)
+      for (int i = 0; i < 3; ++i, ++col) {
+        e.accel_scale[i] = fb[f].accel_scale[i];
+        e.accel_scale_sigma[i] = bias_sigma(col);
+      }
+    e.gyro_time_offset_s = fb[f].gyro_time_offset_s;  // the held value when held
+    if (o.imu.gyro_time_offset.free) e.gyro_time_offset_sigma_s = bias_sigma(col++);
+    e.accel_time_offset_s = fb[f].accel_time_offset_s;
+    if (o.imu.accel_time_offset.free) e.accel_time_offset_sigma_s = bias_sigma(col++);
     if (o.density_scale) {
       e.density_scale = fb[f].density;
       e.density_scale_sigma = bias_sigma(col);

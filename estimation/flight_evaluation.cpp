@@ -47,11 +47,12 @@ void EvaluateFlightsAtFit(const FlightStart& s, const std::vector<FreeCoefficien
   }
   // Parameters of the equivalent single-shooting problem: 12 per flight for its
   // initial state (the other segments' states are fixed by continuity), the free
-  // terms, biases, density scale and wind nodes.
+  // terms, biases, density scale, wind nodes and the IMU's scale factors and time
+  // offsets.
   res.parameters = free_terms;
   for (std::size_t f = 0; f < flights.size(); ++f)
     res.parameters += 12 + (o.gyro_bias ? 3 : 0) + (o.accel_bias ? 3 : 0) +
-                      (o.density_scale ? 1 : 0) + WindParameters(o);
+                      (o.density_scale ? 1 : 0) + WindParameters(o) + ImuParameters(o.imu);
   res.dof = res.measurements - res.parameters;
   res.reduced_chi_square =
       res.dof > 0 ? res.chi_square / res.dof : std::numeric_limits<double>::quiet_NaN();

@@ -17,6 +17,7 @@
 #include "dynamics/state.hpp"
 #include "estimation/flight_measurements.hpp"
 #include "estimation/free_coefficients.hpp"
+#include "estimation/imu_model.hpp"
 #include "estimation/range_fit.hpp"
 
 namespace aerofit::estimation {
@@ -34,6 +35,10 @@ struct ReconstructOptions {
   std::vector<double> wind_altitude_m;
   std::array<bool, 3> wind_free{};
   double wind_smoothness_m_s = 0.0;
+  /// The IMU as mounted (estimation/imu_model.hpp): axes, lever arm, which scale
+  /// factors and time offsets are estimated (per flight). The default is the ideal
+  /// IMU in body axes at the centre of mass.
+  ImuModel imu;
   bool tie_yaw_to_pitch = false;
   bool sigmas_nominal = true;  // scale the covariance by the reduced chi-square
   /// Initial-state guess at the first sample (a case's initial_state); without one
@@ -75,6 +80,12 @@ struct FlightEstimate {
   std::string id;
   std::array<double, 3> gyro_bias_rad_s{}, gyro_bias_sigma{};
   std::array<double, 3> accel_bias_m_s2{}, accel_bias_sigma{};
+  /// The IMU's scale factors s (reading = (1 + s) true + bias; 0 and sigma 0 when
+  /// not estimated) and time offsets (the held value and sigma 0 when held).
+  std::array<double, 3> gyro_scale{}, gyro_scale_sigma{};
+  std::array<double, 3> accel_scale{}, accel_scale_sigma{};
+  double gyro_time_offset_s = 0.0, gyro_time_offset_sigma_s = 0.0;
+  double accel_time_offset_s = 0.0, accel_time_offset_sigma_s = 0.0;
   double density_scale = 1.0, density_scale_sigma = 0.0;
   /// The estimated wind profile (empty without ReconstructOptions::wind_altitude_m):
   /// per component (north, east, down) the node values and their 1-sigma (NaN for a

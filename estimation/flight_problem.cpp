@@ -51,6 +51,7 @@ FlightProblem Build(const std::vector<FlightMeasurements>& flights,
         m->wind_free = o.wind_free;
         m->wind_nodes = static_cast<int>(o.wind_altitude_m.size());
       }
+      if (!o.imu.AtCentreOfMassInBodyAxes()) m->imu = &o.imu;
       m->integration = o.integration;
       m->jacobian_integration = JacobianSettings(o);
       m->t_start_s = b.segment_start_s[k];
@@ -69,14 +70,19 @@ FlightProblem Build(const std::vector<FlightMeasurements>& flights,
           }
         if (any) m->samples.push_back(static_cast<int>(s));
       }
-      auto* cost = new SegmentCost(m, o.gyro_bias, o.accel_bias);
+      auto* cost = new SegmentCost(m, o.gyro_bias, o.accel_bias, o.imu.gyro_scale_free,
+                                   o.imu.accel_scale_free);
       std::vector<double*> blocks = {b.states[k].data()};
       for (auto& a : *aero) blocks.push_back(a.data());
       if (o.density_scale) blocks.push_back(&b.density);
       for (int c = 0; c < 3 && FreeWindComponents(o) > 0; ++c)
         if (o.wind_free[c]) blocks.push_back(b.wind[c].data());
+      if (m->imu && o.imu.gyro_time_offset.free) blocks.push_back(&b.gyro_time_offset_s);
+      if (m->imu && o.imu.accel_time_offset.free) blocks.push_back(&b.accel_time_offset_s);
       if (o.gyro_bias) blocks.push_back(b.gyro.data());
       if (o.accel_bias) blocks.push_back(b.accel.data());
+      if (o.imu.gyro_scale_free) blocks.push_back(b.gyro_scale.data());
+      if (o.imu.accel_scale_free) blocks.push_back(b.accel_scale.data());
       if (m->with_end_state) blocks.push_back(b.states[k + 1].data());
       p.data_blocks.push_back(p.problem->AddResidualBlock(cost, nullptr, blocks));
       p.segments.push_back(cost);
@@ -154,11 +160,15 @@ FlightStart StartFlights(const std::vector<FlightMeasurements>& flights_in,
     const double t0 = fl.samples.front().t_s, t1 = fl.samples.back().t_s;
     const int n_seg = std::max(1, o.segments);
     for (int k = 0; k < n_seg; ++k) fb[f].segment_start_s.push_back(t0 + (t1 - t0) * k / n_seg);
+    // The guesses read body rates: a mounted IMU's gyros rotated into body axes.
+    const bool rotated = o.imu.body_from_sensor != Eigen::Matrix3d::Identity();
+    const FlightMeasurements body_rates = rotated ? GyrosInBodyAxes(fl, o.imu) : FlightMeasurements{};
+    const FlightMeasurements& guess_data = rotated ? body_rates : fl;
     const dynamics::QuaternionState<double> x0 =
-        (o.has_initial_guess && f == 0) ? o.initial_guess : InitialFlightGuess(fl);
+        (o.has_initial_guess && f == 0) ? o.initial_guess : InitialFlightGuess(guess_data);
     std::vector<dynamics::QuaternionState<double>> guesses;
     if (o.segment_states_from_data) {
-      guesses = SegmentGuessesFromData(fl, x0, fb[f].segment_start_s);
+      guesses = SegmentGuessesFromData(guess_data, x0, fb[f].segment_start_s);
     } else {
       // One integration of the starting model from x0: the segments start on the
       // single-shooting trajectory.
@@ -181,6 +191,8 @@ FlightStart StartFlights(const std::vector<FlightMeasurements>& flights_in,
       fb[f].states.push_back(a);
     }
     fb[f].density = o.density_scale_initial;
+    fb[f].gyro_time_offset_s = o.imu.gyro_time_offset.value_s;
+    fb[f].accel_time_offset_s = o.imu.accel_time_offset.value_s;
     if (FreeWindComponents(o) > 0) {
       // The flight's wind becomes the profile on the estimated nodes, started at its
       // own values there (zero without one); SegmentModel overwrites the free ones.

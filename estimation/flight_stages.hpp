@@ -25,6 +25,9 @@ struct FlightBlocks {
   std::vector<double> segment_start_s;
   std::vector<std::array<double, kFlightStateSize>> states;
   std::array<double, 3> gyro{}, accel{};
+  /// The IMU's scale factors and time offsets (ReconstructOptions::imu).
+  std::array<double, 3> gyro_scale{}, accel_scale{};
+  double gyro_time_offset_s = 0.0, accel_time_offset_s = 0.0;
   double density = 1.0;
   /// The wind's node values per component (north, east, down): a parameter block
   /// each for the free ones (ReconstructOptions::wind_free).

@@ -1,17 +1,19 @@
 // The residuals of one multiple-shooting segment: (measured - read) / sigma for
-// every fitted sample and channel, a sensor's constant bias added to what the model
-// reads (gyros: p, q, r; accelerometers: ax, ay, az), and, when another segment
+// every fitted sample and channel, a sensor's scale factor and constant bias applied
+// to what the model reads ((1 + s) y + b; gyros: p, q, r; accelerometers: ax, ay,
+// az; estimation/imu_model.hpp), and, when another segment
 // follows, the continuity residuals (x(t_end) - x_next) / sigma_continuity that join
 // the segments into one trajectory.
 //
 // Parameter blocks: those of SegmentModel (segment_model.hpp), then the gyro bias
-// (3) and the accelerometer bias (3) when estimated, then the next segment's state
+// (3) and the accelerometer bias (3) when estimated, then the gyro and the
+// accelerometer scale factors (3 each) when estimated, then the next segment's state
 // (13) when one follows.
 //
 // Values come from a double integration at SegmentModel::integration; the Jacobian
 // of the model's readings from Jets (ceres::DynamicAutoDiffCostFunction) at
-// SegmentModel::jacobian_integration (see ShotCostFunction for why); the biases'
-// and the next state's columns are exact constants.
+// SegmentModel::jacobian_integration (see ShotCostFunction for why); the biases',
+// the scale factors' and the next state's columns are exact.
 #pragma once
 
 #include <ceres/ceres.h>
@@ -38,19 +40,27 @@ inline constexpr double kContinuitySigma[13] = {1e-1, 1e-1, 1e-1, 1e-3, 1e-3, 1e
 class SegmentCost final : public ceres::CostFunction {
  public:
   /// Takes ownership of `model`.
-  SegmentCost(SegmentModel* model, bool gyro_bias, bool accel_bias)
-      : model_(model), gyro_bias_(gyro_bias), accel_bias_(accel_bias) {
+  SegmentCost(SegmentModel* model, bool gyro_bias, bool accel_bias, bool gyro_scale = false,
+              bool accel_scale = false)
+      : model_(model),
+        gyro_bias_(gyro_bias),
+        accel_bias_(accel_bias),
+        gyro_scale_(gyro_scale),
+        accel_scale_(accel_scale) {
     auto* ad = new ceres::DynamicAutoDiffCostFunction<SegmentModel, kSegmentStride>(
         model, ceres::DO_NOT_TAKE_OWNERSHIP);
     ad->AddParameterBlock(dynamics::kQuaternionStateSize);
     for (const auto& f : *model->free) ad->AddParameterBlock(static_cast<int>(f.terms.size()));
     if (model->density_free) ad->AddParameterBlock(1);
     for (int c = 0; c < model->FreeWindBlocks(); ++c) ad->AddParameterBlock(model->wind_nodes);
+    for (int c = 0; c < ImuTimeOffsetBlocks(model->imu); ++c) ad->AddParameterBlock(1);
     ad->SetNumResiduals(model->NumOutputs());
     autodiff_.reset(ad);
     *mutable_parameter_block_sizes() = ad->parameter_block_sizes();
     if (gyro_bias_) mutable_parameter_block_sizes()->push_back(3);
     if (accel_bias_) mutable_parameter_block_sizes()->push_back(3);
+    if (gyro_scale_) mutable_parameter_block_sizes()->push_back(3);
+    if (accel_scale_) mutable_parameter_block_sizes()->push_back(3);
     if (model->with_end_state) mutable_parameter_block_sizes()->push_back(13);
     set_num_residuals(model->NumOutputs());
   }
@@ -72,16 +82,19 @@ class SegmentCost final : public ceres::CostFunction {
     int block = n_in;
     const double* gyro = gyro_bias_ ? p[block++] : nullptr;
     const double* accel = accel_bias_ ? p[block++] : nullptr;
+    const double* gyro_s = gyro_scale_ ? p[block++] : nullptr;
+    const double* accel_s = accel_scale_ ? p[block++] : nullptr;
     const double* next = m.with_end_state ? p[block++] : nullptr;
 
     std::vector<double> scale(n_out);  // d residual / d y
     for (int i = 0; i < n_pairs; ++i) {
       const auto [s, c] = m.outputs[i];
       const FlightSample& smp = m.flight->samples[s];
-      double d = smp.value[c] - y[i] - Bias(c, gyro, accel);
+      const double factor = 1.0 + Bias(c, gyro_s, accel_s);  // (1 + s)
+      double d = smp.value[c] - factor * y[i] - Bias(c, gyro, accel);
       if (IsAngleChannel(c)) d = WrappedAngleDifference(d);
       residuals[i] = d / smp.sigma[c];
-      scale[i] = -1.0 / smp.sigma[c];
+      scale[i] = -factor / smp.sigma[c];
     }
     for (int j = 0; next && j < dynamics::kQuaternionStateSize; ++j) {
       residuals[n_pairs + j] = (y[n_pairs + j] - next[j]) / kContinuitySigma[j];
@@ -95,17 +108,21 @@ class SegmentCost final : public ceres::CostFunction {
         for (int k = 0; k < sizes[b]; ++k) jacobians[b][r * sizes[b] + k] *= scale[r];
     }
     block = n_in;
-    auto bias_jacobian = [&](int first_channel) {
+    // d residual / d b = -1 / sigma; d residual / d s = -y / sigma.
+    auto bias_jacobian = [&](int first_channel, bool times_reading) {
       double* j = jacobians[block++];
       if (j == nullptr) return;
       std::fill(j, j + n_out * 3, 0.0);
       for (int i = 0; i < n_pairs; ++i) {
-        const int k = m.outputs[i].second - first_channel;
-        if (k >= 0 && k < 3) j[i * 3 + k] = scale[i];
+        const int c = m.outputs[i].second, k = c - first_channel;
+        const double per_unit = -1.0 / m.flight->samples[m.outputs[i].first].sigma[c];
+        if (k >= 0 && k < 3) j[i * 3 + k] = times_reading ? per_unit * y[i] : per_unit;
       }
     };
-    if (gyro_bias_) bias_jacobian(kFlightP);
-    if (accel_bias_) bias_jacobian(kFlightAx);
+    if (gyro_bias_) bias_jacobian(kFlightP, false);
+    if (accel_bias_) bias_jacobian(kFlightAx, false);
+    if (gyro_scale_) bias_jacobian(kFlightP, true);
+    if (accel_scale_) bias_jacobian(kFlightAx, true);
     if (next && jacobians[block] != nullptr) {
       double* j = jacobians[block];
       std::fill(j, j + n_out * 13, 0.0);
@@ -126,7 +143,7 @@ class SegmentCost final : public ceres::CostFunction {
 
   std::unique_ptr<SegmentModel> model_;
   std::unique_ptr<ceres::CostFunction> autodiff_;
-  bool gyro_bias_, accel_bias_;
+  bool gyro_bias_, accel_bias_, gyro_scale_, accel_scale_;
 };
 
 }  // namespace aerofit::estimation

@@ -7,8 +7,9 @@
 // Parameter blocks: [0] the segment's 13-state at t_start, [1..n_free] the free aero
 // coefficient blocks (shared by every segment and flight), then the density scale
 // factor (1) when it is estimated, then one block per free wind component (north,
-// east, down: its node values, `wind_nodes` each) when the wind is estimated.
-// Sensor biases and the next segment's state enter
+// east, down: its node values, `wind_nodes` each) when the wind is estimated, then
+// the IMU's free time offsets (gyro, accelerometer: 1 each; estimation/imu_model.hpp).
+// Sensor biases, scale factors and the next segment's state enter
 // the residuals linearly and are handled by SegmentCost (segment_cost.hpp), so that
 // the Jets carry only the parameters the integration depends on.
 #pragma once
@@ -21,6 +22,7 @@
 #include "dynamics/propagate.hpp"
 #include "estimation/flight_outputs.hpp"
 #include "estimation/free_coefficients.hpp"
+#include "estimation/imu_model.hpp"
 #include "estimation/shot_residual.hpp"
 
 namespace aerofit::estimation {
@@ -34,6 +36,9 @@ struct SegmentModel {
   /// nodes, its held components at their starting values.
   std::array<bool, 3> wind_free{};
   int wind_nodes = 0;
+  /// The IMU as mounted; null: the ideal IMU in body axes at the centre of mass
+  /// (PredictFlightChannels alone).
+  const ImuModel* imu = nullptr;
   dynamics::RungeKuttaSettings integration;           // values (double)
   dynamics::RungeKuttaSettings jacobian_integration;  // Jets (rtol 0: `integration`)
   double t_start_s = 0.0;
@@ -50,7 +55,8 @@ struct SegmentModel {
     return wind_nodes > 0 ? static_cast<int>(wind_free[0]) + wind_free[1] + wind_free[2] : 0;
   }
   int NumParameterBlocks() const {
-    return 1 + static_cast<int>(free->size()) + (density_free ? 1 : 0) + FreeWindBlocks();
+    return 1 + static_cast<int>(free->size()) + (density_free ? 1 : 0) + FreeWindBlocks() +
+           ImuTimeOffsetBlocks(imu);
   }
 
   template <typename T>
@@ -73,6 +79,10 @@ struct SegmentModel {
         components[c]->assign(v, v + wind_nodes);
       }
     }
+    T dt_gyro_s(imu ? imu->gyro_time_offset.value_s : 0.0);
+    T dt_accel_s(imu ? imu->accel_time_offset.value_s : 0.0);
+    if (imu && imu->gyro_time_offset.free) dt_gyro_s = p[block++][0];
+    if (imu && imu->accel_time_offset.free) dt_accel_s = p[block++][0];
     dynamics::QuaternionState<T> x0;
     for (int i = 0; i < dynamics::kQuaternionStateSize; ++i) x0[i] = p[0][i];
 
@@ -105,7 +115,11 @@ struct SegmentModel {
       }
       if (end == o) continue;
       std::array<T, kFlightChannels> reading;
-      PredictFlightChannels<T>(model, *at[k], wanted, &reading);
+      if (imu == nullptr) {
+        PredictFlightChannels<T>(model, *at[k], wanted, &reading);
+      } else {
+        PredictMountedImu<T>(model, *at[k], *imu, dt_gyro_s, dt_accel_s, wanted, &reading);
+      }
       for (; o < end; ++o) y[o] = reading[outputs[o].second];
     }
     if (with_end_state)

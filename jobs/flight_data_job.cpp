@@ -4,6 +4,7 @@
 #include <map>
 #include <random>
 
+#include "data/imu_mounting.hpp"
 #include "data/numbers.hpp"
 #include "dynamics/measured_channels.hpp"
 #include "estimation/flight_outputs.hpp"
@@ -15,6 +16,8 @@ using dynamics::kFlightChannels;
 namespace {
 
 constexpr unsigned kImu = 1, kPosition = 2, kAltitude = 4;
+// Times t + dt of the IMU's rows with time offsets: samples without rows of their own.
+constexpr unsigned kGyroShifted = 8, kAccelShifted = 16;
 
 // Above this a rate is a typing mistake (and far above any flight instrumentation).
 constexpr double kMaxRate_hz = 1e5;
@@ -24,6 +27,42 @@ std::string Finite(const std::string& name, double v) {
 }
 
 }  // namespace
+
+std::string ImuOfFlightDataOptions(const FlightDataOptions& o, const Eigen::Vector3d& r_cm_m,
+                                   estimation::ImuModel* imu) {
+  *imu = estimation::ImuModel{};
+  if (!o.imu_axes.empty() && !o.imu_quaternion.empty())
+    return "--imu-axes, --imu-quaternion: give the mounting one way, not both";
+  if (!o.imu_axes.empty()) {
+    if (o.imu_axes.size() != 3)
+      return "--imu-axes: give the sensor axes of body x, y and z, e.g. -Y,X,Z";
+    int bad = -1;
+    const std::string why = data::BodyFromSensorAxes({o.imu_axes[0], o.imu_axes[1], o.imu_axes[2]},
+                                                     &imu->body_from_sensor, &bad);
+    if (!why.empty()) return "--imu-axes: " + why;
+  }
+  if (!o.imu_quaternion.empty()) {
+    if (o.imu_quaternion.size() != 4) return "--imu-quaternion: give four numbers, W,X,Y,Z";
+    const std::string why = data::BodyFromSensorQuaternion(
+        {o.imu_quaternion[0], o.imu_quaternion[1], o.imu_quaternion[2], o.imu_quaternion[3]},
+        &imu->body_from_sensor);
+    if (!why.empty()) return "--imu-quaternion: " + why;
+  }
+  if (!o.imu_position_m.empty()) {
+    if (o.imu_position_m.size() != 3) return "--imu-position-m: give three numbers, XI,ETA,ZETA";
+    for (const double v : o.imu_position_m)
+      if (!std::isfinite(v)) return "--imu-position-m: must be finite";
+    imu->lever_arm_body_m =
+        Eigen::Vector3d(o.imu_position_m[0], o.imu_position_m[1], o.imu_position_m[2]) - r_cm_m;
+  }
+  for (const auto& [name, v] : {std::pair{"--gyro-time-offset-s", o.gyro_time_offset_s},
+                                std::pair{"--accel-time-offset-s", o.accel_time_offset_s}})
+    if (!std::isfinite(v) || std::abs(v) > 1.0)
+      return std::string(name) + ": must be finite and at most 1 s in size";
+  imu->gyro_time_offset.value_s = o.gyro_time_offset_s;
+  imu->accel_time_offset.value_s = o.accel_time_offset_s;
+  return "";
+}
 
 std::string CheckFlightDataOptions(const FlightDataOptions& o) {
   if (o.path.empty()) return "";
@@ -41,6 +80,17 @@ std::string CheckFlightDataOptions(const FlightDataOptions& o) {
     for (const double b : *bias)
       if (!std::isfinite(b)) return std::string(name) + ": must be finite";
   }
+  for (const auto& [name, scale] : {std::pair{"--gyro-scale", &o.gyro_scale},
+                                    std::pair{"--accel-scale", &o.accel_scale}}) {
+    if (scale->size() != 3) return std::string(name) + ": give three numbers, SX,SY,SZ";
+    for (const double s : *scale)
+      if (!std::isfinite(s) || !(std::abs(s) < 1.0))
+        return std::string(name) + ": must be finite and above -1 and below 1 (reading = (1 + s) "
+                                   "true + bias)";
+  }
+  estimation::ImuModel imu;
+  if (std::string bad = ImuOfFlightDataOptions(o, Eigen::Vector3d::Zero(), &imu); !bad.empty())
+    return bad;
   for (const auto& [name, sigma] : {std::pair{"--gyro-noise-deg-s", o.gyro_noise_deg_s},
                                     std::pair{"--accel-noise-m-s2", o.accel_noise_m_s2},
                                     std::pair{"--position-noise-m", o.position_noise_m},
@@ -66,6 +116,11 @@ std::string FlightDataPlan(const data::CaseFile& c, const FlightDataOptions& o,
       const double t = c.t0_s + static_cast<double>(k) / rate;
       if (t > c.plan.t_end_s) break;
       times[t] |= bit;
+      // The IMU's quantities at t + dt (FlightDataFromSimulation), where the flight has them.
+      for (const auto& [dt, shifted] : {std::pair{o.gyro_time_offset_s, kGyroShifted},
+                                        std::pair{o.accel_time_offset_s, kAccelShifted}})
+        if (bit == kImu && dt != 0.0 && t + dt >= c.t0_s && t + dt <= c.plan.t_end_s)
+          times[t + dt] |= shifted;
     }
   }
   *plan = c.plan;
@@ -87,11 +142,34 @@ data::FlightData FlightDataFromSimulation(const dynamics::VehicleModel<double>& 
   std::mt19937_64 rng(seed);
   std::normal_distribution<double> n01(0.0, 1.0);
   const double gyro_sigma = o.gyro_noise_deg_s * data::kRadPerDeg;
+  estimation::ImuModel imu;
+  ImuOfFlightDataOptions(o, model.r_cm_m, &imu);  // checked by CheckFlightDataOptions
+  const bool mounted = !imu.AtCentreOfMassInBodyAxes() || o.gyro_scale != std::vector(3, 0.0) ||
+                       o.accel_scale != std::vector(3, 0.0);
+  // The states of the flight by time, for the IMU's shifted samples.
+  std::map<double, const dynamics::QuaternionState<double>*> at;
+  for (const auto& smp : result.samples)
+    if (smp.kind == dynamics::SampleKind::kTime) at.emplace(smp.t_s, &smp.x);
   for (const auto& smp : result.samples) {
     if (smp.kind != dynamics::SampleKind::kTime) continue;
     if (smp.index < 0 || static_cast<std::size_t>(smp.index) >= masks.size()) continue;
     if (!d.rows.empty() && !(smp.t_s > d.rows.back().t_s)) continue;
-    const unsigned mask = masks[static_cast<std::size_t>(smp.index)];
+    unsigned mask = masks[static_cast<std::size_t>(smp.index)] & (kImu | kPosition | kAltitude);
+    // A mounted IMU reads at t + dt: the state there (a plan time of FlightDataPlan),
+    // none past the flight's ends.
+    const dynamics::QuaternionState<double>* x_gyro = &smp.x;
+    const dynamics::QuaternionState<double>* x_accel = &smp.x;
+    if ((mask & kImu) && mounted) {
+      auto state_at = [&](double dt) -> const dynamics::QuaternionState<double>* {
+        if (dt == 0.0) return &smp.x;
+        const auto it = at.find(smp.t_s + dt);
+        return it == at.end() ? nullptr : it->second;
+      };
+      x_gyro = state_at(o.gyro_time_offset_s);
+      x_accel = state_at(o.accel_time_offset_s);
+      if (x_gyro == nullptr || x_accel == nullptr) mask &= ~kImu;
+    }
+    if (mask == 0) continue;
     data::FlightDataRow row;
     row.t_s = smp.t_s;
     auto put = [&](int channel, double truth, double sigma) {
@@ -108,7 +186,18 @@ data::FlightData FlightDataFromSimulation(const dynamics::VehicleModel<double>& 
     wanted[kFlightAltitude] = (mask & kAltitude) != 0;
     std::array<double, kFlightChannels> truth{};
     estimation::PredictFlightChannels(model, smp.x, wanted, &truth);
-    if (mask & kImu) {
+    if ((mask & kImu) && mounted) {
+      // Sensor axes, at the sensor, at t + dt; (1 + s) true + bias.
+      dynamics::Vec3<double> g, a;
+      estimation::PredictImuReadings<double>(model, *x_gyro, imu, 0.0, 0.0, &g, nullptr);
+      estimation::PredictImuReadings<double>(model, *x_accel, imu, 0.0, 0.0, nullptr, &a);
+      for (int i = 0; i < 3; ++i)
+        put(kFlightP + i, (1.0 + o.gyro_scale[i]) * g[i] + o.gyro_bias_deg_s[i] * data::kRadPerDeg,
+            gyro_sigma);
+      for (int i = 0; i < 3; ++i)
+        put(kFlightAx + i, (1.0 + o.accel_scale[i]) * a[i] + o.accel_bias_m_s2[i],
+            o.accel_noise_m_s2);
+    } else if (mask & kImu) {
       for (int i = 0; i < 3; ++i)
         put(kFlightP + i, truth[kFlightP + i] + o.gyro_bias_deg_s[i] * data::kRadPerDeg,
             gyro_sigma);
@@ -132,6 +221,21 @@ std::string FlightDataComment(const data::CaseFile& c, const FlightDataOptions& 
   if (o.imu_rate_hz > 0.0)
     s += "IMU (p, q, r, ax, ay, az) at " + g(o.imu_rate_hz) + " Hz, white noise " +
          g(o.gyro_noise_deg_s) + " deg/s and " + g(o.accel_noise_m_s2) + " m/s^2\n";
+  if (o.imu_rate_hz > 0.0 && (!o.imu_axes.empty() || !o.imu_quaternion.empty() ||
+                             !o.imu_position_m.empty())) {
+    // The mounting is installation data (the scale factors, time offsets and biases
+    // are what a reconstruction estimates, and are not written).
+    s += "IMU mounting:";
+    if (!o.imu_axes.empty())
+      s += " axes x: " + o.imu_axes[0] + ", y: " + o.imu_axes[1] + ", z: " + o.imu_axes[2] + ";";
+    if (!o.imu_quaternion.empty())
+      s += " quaternion w, x, y, z: " + g(o.imu_quaternion[0]) + ", " + g(o.imu_quaternion[1]) +
+           ", " + g(o.imu_quaternion[2]) + ", " + g(o.imu_quaternion[3]) + ";";
+    if (!o.imu_position_m.empty())
+      s += " position from O xi, eta, zeta: " + g(o.imu_position_m[0]) + ", " +
+           g(o.imu_position_m[1]) + ", " + g(o.imu_position_m[2]) + " m;";
+    s += "\n";
+  }
   if (o.position_rate_hz > 0.0)
     s += "position (x, y, z) at " + g(o.position_rate_hz) + " Hz, white noise " +
          g(o.position_noise_m) + " m\n";

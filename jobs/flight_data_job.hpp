@@ -13,6 +13,7 @@
 #include "data/case_file.hpp"
 #include "data/flight_data.hpp"
 #include "dynamics/simulate.hpp"
+#include "estimation/imu_model.hpp"
 
 namespace aerofit::jobs {
 
@@ -27,7 +28,24 @@ struct FlightDataOptions {
   double accel_noise_m_s2 = 0.0;                          // on ax, ay, az
   double position_noise_m = 0.0;                          // on x, y, z
   double altitude_noise_m = 0.0;                          // on h
+  /// The IMU as mounted (docs/flight-data.md, "The IMU as mounted"): the signed
+  /// sensor axis that is the body's x, y, z ("-Y", "X", "Z"), or a unit quaternion
+  /// w, x, y, z (sensor to body), not both (neither: body axes); the sensor's
+  /// position from the body datum O, m (empty: at the centre of mass); the scale
+  /// factors s (reading = (1 + s) true + bias) and the time offsets (the reading at
+  /// log time t is the quantity at t + dt).
+  std::vector<std::string> imu_axes;
+  std::vector<double> imu_quaternion;
+  std::vector<double> imu_position_m;
+  std::vector<double> gyro_scale = {0.0, 0.0, 0.0};
+  std::vector<double> accel_scale = {0.0, 0.0, 0.0};
+  double gyro_time_offset_s = 0.0, accel_time_offset_s = 0.0;
 };
+
+/// The mounted IMU of the options (`r_cm_m`: the vehicle's centre of mass from O):
+/// an empty string, or the message of a bad mounting.
+std::string ImuOfFlightDataOptions(const FlightDataOptions& options, const Eigen::Vector3d& r_cm_m,
+                                   estimation::ImuModel* imu);
 
 /// An empty string if the options are usable, else the message for the one-line
 /// error ("--imu-rate-hz: must be finite and not negative").
@@ -37,7 +55,9 @@ std::string CheckFlightDataOptions(const FlightDataOptions& options);
 /// times: t0 + k / rate for every k >= 0 up to t_end_s, for each rate that is not 0,
 /// merged (equal times once). Stations and stop rules stay, so the flight ends as
 /// the case's does. Sets `masks` to one bit set per time: 1 IMU, 2 position, 4
-/// altitude. Fails (returns an error message) above kMaxFlightDataRows times.
+/// altitude. Fails (returns an error message) above kMaxFlightDataRows times. With
+/// IMU time offsets, the times t + dt of the IMU's rows are plan times too (bits 8,
+/// gyro, and 16, accelerometer; no row of their own).
 std::string FlightDataPlan(const data::CaseFile& c, const FlightDataOptions& options,
                            dynamics::OutputPlan* plan, std::vector<unsigned>* masks);
 
@@ -49,7 +69,10 @@ inline constexpr long kMaxFlightDataRows = 10'000'000;
 ///   - IMU rows: p, q, r = body rates + gyro bias + noise; ax, ay, az = aerodynamic
 ///     force in body axes (dynamics::EvaluateRhs, RhsWorkspace::force_aero_body_n)
 ///     / mass + accelerometer bias + noise: the specific force at the CM, gravity
-///     excluded;
+///     excluded. A mounted IMU (ImuOfFlightDataOptions) reads instead (1 + s) times
+///     estimation::PredictImuReadings (sensor axes, the lever arm) at the sample
+///     time + its time offset, exactly (the simulated state there), + bias + noise;
+///     an IMU row whose shifted time is outside the flight has no IMU values;
 ///   - position rows: x, y, z (planet frame, Z down) + noise; altitude rows: h = -z
 ///     + its own noise.
 /// Noise: std::normal_distribution<double> draws from std::mt19937_64 seeded with

@@ -17,6 +17,25 @@ void SetFlightEstimates(const estimation::FlightEstimate& fe,
     flight->Set("accelerometer_bias_m_s2", vec(fe.accel_bias_m_s2));
     flight->Set("accelerometer_bias_sigma_m_s2", vec(fe.accel_bias_sigma));
   }
+  // The IMU's scale factors (sensor axes) and time offsets, when estimated; a sigma
+  // the data could not determine is null.
+  if (o.imu.gyro_scale_free) {
+    flight->Set("gyro_scale", vec(fe.gyro_scale));
+    flight->Set("gyro_scale_sigma", vec(fe.gyro_scale_sigma));
+  }
+  if (o.imu.accel_scale_free) {
+    flight->Set("accelerometer_scale", vec(fe.accel_scale));
+    flight->Set("accelerometer_scale_sigma", vec(fe.accel_scale_sigma));
+  }
+  if (o.imu.gyro_time_offset.free) {
+    flight->Set("gyro_time_offset_s", Json::Number(fe.gyro_time_offset_s));
+    flight->Set("gyro_time_offset_sigma_s", Json::Number(fe.gyro_time_offset_sigma_s));
+  }
+  if (o.imu.accel_time_offset.free) {
+    flight->Set("accelerometer_time_offset_s", Json::Number(fe.accel_time_offset_s));
+    flight->Set("accelerometer_time_offset_sigma_s",
+                Json::Number(fe.accel_time_offset_sigma_s));
+  }
   flight->Set("density_scale", Json::Number(fe.density_scale));
   flight->Set("density_scale_sigma",
               o.density_scale ? Json::Number(fe.density_scale_sigma) : Json::Null());

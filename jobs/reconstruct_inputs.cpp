@@ -35,6 +35,12 @@ ReconstructInputs MakeReconstructInputs(const data::FlightCase& c, bool progress
   o.segments = c.segment_count;
   o.gyro_bias = c.gyro_bias;
   o.accel_bias = c.accel_bias;
+  o.imu.body_from_sensor = c.imu.body_from_sensor;
+  o.imu.lever_arm_body_m = c.imu.lever_arm_body_m;
+  o.imu.gyro_scale_free = c.imu.gyro_scale;
+  o.imu.accel_scale_free = c.imu.accel_scale;
+  o.imu.gyro_time_offset = {c.imu.gyro_time_offset.free, c.imu.gyro_time_offset.value_s};
+  o.imu.accel_time_offset = {c.imu.accel_time_offset.free, c.imu.accel_time_offset.value_s};
   o.density_scale = c.density_scale_free && free_database;
   o.density_scale_initial = c.density_scale_initial;
   o.regularisation_weight = c.regularisation_weight;

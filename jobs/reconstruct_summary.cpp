@@ -117,6 +117,24 @@ std::string ReconstructSummaryJson(const data::FlightCase& c, const ReconstructI
   settings.Set("regularisation_weight", Json::Number(o.regularisation_weight));
   settings.Set("gyro_bias", Json::Bool(o.gyro_bias));
   settings.Set("accelerometer_bias", Json::Bool(o.accel_bias));
+  {
+    // The IMU as mounted (docs/flight-case.md, "imu").
+    Json imu = Json::Object();
+    std::vector<double> rows;
+    for (int i = 0; i < 3; ++i)
+      for (int k = 0; k < 3; ++k) rows.push_back(o.imu.body_from_sensor(i, k));
+    imu.Set("body_from_sensor", Json::Numbers(rows));
+    imu.Set("lever_arm_body_m",
+            Json::Numbers({o.imu.lever_arm_body_m[0], o.imu.lever_arm_body_m[1],
+                           o.imu.lever_arm_body_m[2]}));
+    imu.Set("gyro_scale_free", Json::Bool(o.imu.gyro_scale_free));
+    imu.Set("accelerometer_scale_free", Json::Bool(o.imu.accel_scale_free));
+    imu.Set("gyro_time_offset_free", Json::Bool(o.imu.gyro_time_offset.free));
+    imu.Set("gyro_time_offset_s", Json::Number(o.imu.gyro_time_offset.value_s));
+    imu.Set("accelerometer_time_offset_free", Json::Bool(o.imu.accel_time_offset.free));
+    imu.Set("accelerometer_time_offset_s", Json::Number(o.imu.accel_time_offset.value_s));
+    settings.Set("imu", std::move(imu));
+  }
   settings.Set("density_scale_free", Json::Bool(o.density_scale));
   settings.Set("wind_nodes", Json::Integer(static_cast<long>(o.wind_altitude_m.size())));
   settings.Set("wind_smoothness_m_s",
@@ -245,6 +263,34 @@ std::string ReconstructReport(const data::FlightCase& c, const ReconstructInputs
           << pm(fe.accel_bias_m_s2[0], fe.accel_bias_sigma[0], "%.4g") << ", "
           << pm(fe.accel_bias_m_s2[1], fe.accel_bias_sigma[1], "%.4g") << ", "
           << pm(fe.accel_bias_m_s2[2], fe.accel_bias_sigma[2], "%.4g") << "\n";
+    {
+      // The IMU's scale factors and time offsets, by the names of the covariance
+      // (estimation/flight_estimates.cpp); one the data cannot see is named, not printed.
+      const auto& imu = in.options.imu;
+      auto imu_line = [&](const std::string& name, double value, double sigma, double unit,
+                          const char* unit_name) {
+        const bool undetermined = std::find(r.undetermined.begin(), r.undetermined.end(),
+                                            fe.id + " " + name) != r.undetermined.end();
+        out << "  " << fe.id << " " << name << unit_name << ": "
+            << (undetermined ? std::string("undetermined")
+                             : pm(value * unit, sigma * unit, "%.4g"))
+            << "\n";
+      };
+      const char* const gyro_axes[3] = {"p", "q", "r"};
+      const char* const accel_axes[3] = {"x", "y", "z"};
+      for (int a = 0; a < 3 && imu.gyro_scale_free; ++a)
+        imu_line(std::string("gyro scale ") + gyro_axes[a], fe.gyro_scale[a],
+                 fe.gyro_scale_sigma[a], 1.0, "");
+      for (int a = 0; a < 3 && imu.accel_scale_free; ++a)
+        imu_line(std::string("accel scale ") + accel_axes[a], fe.accel_scale[a],
+                 fe.accel_scale_sigma[a], 1.0, "");
+      if (imu.gyro_time_offset.free)
+        imu_line("gyro time offset_s", fe.gyro_time_offset_s, fe.gyro_time_offset_sigma_s, 1.0,
+                 "");
+      if (imu.accel_time_offset.free)
+        imu_line("accel time offset_s", fe.accel_time_offset_s, fe.accel_time_offset_sigma_s, 1.0,
+                 "");
+    }
     if (in.options.density_scale)
       out << "  " << fe.id
           << " density scale: " << pm(fe.density_scale, fe.density_scale_sigma, "%.5g") << "\n";

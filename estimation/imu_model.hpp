@@ -1,0 +1,180 @@
+// The IMU as it is flown (docs/flight-data.md, "The IMU as mounted"): a rotation
+// from the sensor's axes to body axes, the sensor's position away from the centre
+// of mass (a lever arm), a scale factor per axis and a time offset per sensor. What
+// the mounted gyros and accelerometer read for a given 13-state, in the scalar of
+// the state, before the scale factors and biases (estimation/segment_cost.hpp
+// applies those: they enter linearly).
+//
+// The data stay in sensor axes; the body-axis quantities of the model are rotated
+// into them. The model's centre of mass is constant (dynamics::VehicleModel::r_cm_m,
+// constant mass properties), so the lever arm r = r_imu - r_cm is constant too.
+#pragma once
+
+#include <Eigen/Core>
+#include <Eigen/LU>
+#include <cmath>
+#include <string>
+
+#include "dynamics/equations_of_motion.hpp"
+#include "dynamics/state.hpp"
+#include "estimation/flight_outputs.hpp"
+
+namespace aerofit::estimation {
+
+/// One sensor's time offset dt: the reading logged at time t is the quantity at
+/// t + dt (a sensor whose samples are stamped late has dt > 0).
+struct ImuTimeOffset {
+  bool free = false;
+  double value_s = 0.0;  // the held value, or where the estimate starts when free
+};
+
+struct ImuModel {
+  /// v_body = body_from_sensor v_sensor. Row i holds the sensor-axis components of
+  /// the body's axis i (for an axis map, the signed sensor axis that is the body's
+  /// x, y, z); the sensor reads body_from_sensor^T v_body.
+  Eigen::Matrix3d body_from_sensor = Eigen::Matrix3d::Identity();
+  /// r = r_imu - r_cm, body axes, m: from the centre of mass to the sensor.
+  Eigen::Vector3d lever_arm_body_m = Eigen::Vector3d::Zero();
+  /// Per-axis scale factors s (reading = (1 + s) true + bias), estimated when free,
+  /// else 0 (an ideal scale).
+  bool gyro_scale_free = false, accel_scale_free = false;
+  ImuTimeOffset gyro_time_offset, accel_time_offset;
+
+  /// True for the ideal IMU of the plain channels: body axes, at the centre of
+  /// mass, no time offset (held at 0). Scale factors are SegmentCost's and do not
+  /// count here.
+  bool AtCentreOfMassInBodyAxes() const {
+    return body_from_sensor == Eigen::Matrix3d::Identity() && lever_arm_body_m.isZero(0.0) &&
+           !gyro_time_offset.free && gyro_time_offset.value_s == 0.0 &&
+           !accel_time_offset.free && accel_time_offset.value_s == 0.0;
+  }
+  /// body_from_sensor a proper rotation (orthonormal to 1e-9, det +1), the lever
+  /// arm and the offsets finite.
+  bool IsValid(std::string* error) const {
+    auto fail = [&](const char* why) {
+      if (error) *error = why;
+      return false;
+    };
+    if (!body_from_sensor.allFinite() || !lever_arm_body_m.allFinite() ||
+        !std::isfinite(gyro_time_offset.value_s) || !std::isfinite(accel_time_offset.value_s))
+      return fail("IMU mounting, lever arm and time offsets must be finite");
+    const double ortho =
+        (body_from_sensor * body_from_sensor.transpose() - Eigen::Matrix3d::Identity()).norm();
+    if (ortho > 1e-9 || std::abs(body_from_sensor.determinant() - 1.0) > 1e-9)
+      return fail("IMU mounting is not a proper rotation (orthonormal, det +1)");
+    return true;
+  }
+};
+
+/// The estimated parameters of ImuModel per flight: 3 per free scale factor, 1 per
+/// free time offset.
+inline int ImuParameters(const ImuModel& imu) {
+  return 3 * (static_cast<int>(imu.gyro_scale_free) + static_cast<int>(imu.accel_scale_free)) +
+         static_cast<int>(imu.gyro_time_offset.free) +
+         static_cast<int>(imu.accel_time_offset.free);
+}
+
+/// Parameter blocks of ImuModel in a segment's integration (1 each): the free time
+/// offsets (gyro first). The scale factors are not among them (linear).
+inline int ImuTimeOffsetBlocks(const ImuModel* imu) {
+  return imu == nullptr ? 0 : static_cast<int>(imu->gyro_time_offset.free) +
+                                  static_cast<int>(imu->accel_time_offset.free);
+}
+
+/// What the mounted IMU reads at the state x, sensor axes, before scale factors and
+/// biases:
+///   gyro  = R_sb omega(x_g),
+///   accel = R_sb (F_aero(x_a) / m + omega_dot(x_a) x r + omega(x_a) x (omega(x_a) x r)),
+/// with R_sb = body_from_sensor^T, r the lever arm, and the time offsets to first
+/// order through the state: x_g = x + dt_g xdot(x), x_a = x + dt_a xdot(x), so that
+/// y(x_g) = y(t) + dt_g ydot(t) + O(dt^2) for any reading y of the state (the
+/// right-hand side does not depend on time). It holds while dt^2 |y''| / 2 is far
+/// below the channel's sigma (docs/flight-data.md). The acceleration of a point r
+/// of a rigid body is a_cm + omega_dot x r + omega x (omega x r); the specific
+/// force subtracts gravity, which acts on the whole body alike, so only the
+/// aerodynamic force (every non-gravitational force) of a_cm remains (eqs 40-43).
+/// omega_dot is the right-hand side's rate derivative, eq (89).
+/// \param[in] dt_gyro_s, dt_accel_s  the time offsets (Jets when estimated)
+/// \param[out] gyro_rad_s, accel_m_s2  sensor axes; either may be null (not wanted)
+template <typename T>
+void PredictImuReadings(const dynamics::VehicleModel<T>& model,
+                        const dynamics::QuaternionState<T>& x, const ImuModel& imu,
+                        const T& dt_gyro_s, const T& dt_accel_s, dynamics::Vec3<T>* gyro_rad_s,
+                        dynamics::Vec3<T>* accel_m_s2) {
+  using dynamics::kQuaternionStateSize;
+  using dynamics::kRateIndex;
+  const Eigen::Matrix<T, 3, 3> sensor_from_body = imu.body_from_sensor.transpose().cast<T>();
+  dynamics::QuaternionState<T> xdot;
+  dynamics::EvaluateRhs<T, kQuaternionStateSize>(model, x, &xdot);
+  if (gyro_rad_s != nullptr) {
+    const dynamics::Vec3<T> omega =
+        x.template segment<3>(kRateIndex) + dt_gyro_s * xdot.template segment<3>(kRateIndex);
+    *gyro_rad_s = sensor_from_body * omega;
+  }
+  if (accel_m_s2 != nullptr) {
+    const dynamics::QuaternionState<T> xa = x + dt_accel_s * xdot;
+    dynamics::QuaternionState<T> xa_dot;
+    dynamics::RhsWorkspace<T> ws;
+    dynamics::EvaluateRhs<T, kQuaternionStateSize>(model, xa, &xa_dot, &ws);
+    const dynamics::Vec3<T> r = imu.lever_arm_body_m.cast<T>();
+    const dynamics::Vec3<T> omega = xa.template segment<3>(kRateIndex);
+    const dynamics::Vec3<T> omega_dot = xa_dot.template segment<3>(kRateIndex);
+    const double inv_mass = 1.0 / model.body.properties.mass_kg;
+    const dynamics::Vec3<T> f_body = ws.force_aero_body_n * inv_mass + omega_dot.cross(r) +
+                                     omega.cross(omega.cross(r));
+    *accel_m_s2 = sensor_from_body * f_body;
+  }
+}
+
+/// PredictFlightChannels with the IMU channels (p, q, r, ax, ay, az) as the mounted
+/// IMU reads them (PredictImuReadings): sensor axes, at the sensor, time offsets.
+template <typename T>
+void PredictMountedImu(const dynamics::VehicleModel<T>& model,
+                       const dynamics::QuaternionState<T>& x, const ImuModel& imu,
+                       const T& dt_gyro_s, const T& dt_accel_s,
+                       const std::array<bool, kFlightChannels>& wanted,
+                       std::array<T, kFlightChannels>* out) {
+  std::array<bool, kFlightChannels> others = wanted;
+  bool gyro = false, accel = false;
+  for (int i = 0; i < 3; ++i) {
+    gyro = gyro || wanted[kFlightP + i];
+    accel = accel || wanted[kFlightAx + i];
+    others[kFlightP + i] = others[kFlightAx + i] = false;
+  }
+  PredictFlightChannels<T>(model, x, others, out);
+  if (!gyro && !accel) return;
+  dynamics::Vec3<T> g, a;
+  PredictImuReadings<T>(model, x, imu, dt_gyro_s, dt_accel_s, gyro ? &g : nullptr,
+                        accel ? &a : nullptr);
+  for (int i = 0; i < 3; ++i) {
+    if (gyro) (*out)[kFlightP + i] = g[i];
+    if (accel) (*out)[kFlightAx + i] = a[i];
+  }
+}
+
+/// The flight with its gyro channels rotated into body axes (absent sensor axes as
+/// 0; a body rate present where any gyro is), for the data's guesses of the states
+/// (InitialFlightGuess, SegmentGuessesFromData), which read body rates. Scale
+/// factors, biases and time offsets are left out: they are small, and the guesses
+/// only start the fit.
+inline FlightMeasurements GyrosInBodyAxes(const FlightMeasurements& flight, const ImuModel& imu) {
+  FlightMeasurements out = flight;
+  for (FlightSample& s : out.samples) {
+    Eigen::Vector3d sensor = Eigen::Vector3d::Zero();
+    bool any = false;
+    for (int i = 0; i < 3; ++i)
+      if (s.present[kFlightP + i]) {
+        sensor[i] = s.value[kFlightP + i];
+        any = true;
+      }
+    if (!any) continue;
+    const Eigen::Vector3d body = imu.body_from_sensor * sensor;
+    for (int i = 0; i < 3; ++i) {
+      s.value[kFlightP + i] = body[i];
+      s.present[kFlightP + i] = true;
+    }
+  }
+  return out;
+}
+
+}  // namespace aerofit::estimation
