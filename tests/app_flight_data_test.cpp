@@ -323,6 +323,14 @@ TEST_F(AppFlightData, BadOptionsAreOneLineErrors) {
       {"--flight-data x.csv --range-data x.csv", "names the file of --range-data"},
       {"--imu-rate-hz 50", "--imu-rate-hz"},  // needs --flight-data
       {"--noise-seed 3", "--noise-seed requires --range-data or --flight-data"},
+      {"--flight-data x.csv --imu-axes=Y,X,Z", "--imu-axes: {x: Y, y: X, z: Z} is a reflection"},
+      {"--flight-data x.csv --imu-axes=X,X,Z", "--imu-axes: sensor axis X is named for body x"},
+      {"--flight-data x.csv --imu-axes=X,Y,W", "--imu-axes: unknown sensor axis 'W'"},
+      {"--flight-data x.csv --imu-axes=X,Y", "--imu-axes: give the sensor axes of body x, y and z"},
+      {"--flight-data x.csv --imu-quaternion=1,0,0,0.5", "--imu-quaternion: is not a unit"},
+      {"--flight-data x.csv --imu-axes=X,Y,Z --imu-quaternion=1,0,0,0", "not both"},
+      {"--flight-data x.csv --gyro-scale=0.1,0.2", "--gyro-scale: give three numbers"},
+      {"--flight-data x.csv --accel-time-offset-s 2", "--accel-time-offset-s: must be finite"},
   };
   for (const Bad& b : bad) {
     SCOPED_TRACE(b.args);
@@ -334,6 +342,103 @@ TEST_F(AppFlightData, BadOptionsAreOneLineErrors) {
     EXPECT_FALSE(fs::exists(Path("x.csv")));
     EXPECT_FALSE(fs::exists(Path("sim_bad")));
   }
+}
+
+// The IMU as mounted (docs/flight-data.md, "The IMU as mounted"), against the clean
+// file of the same flight (an IMU in body axes at the centre of mass):
+//  - the mounting -Y, X, Z (body x = -Y_sensor) reads q on the sensor's X, -p on its
+//    Y, r on its Z: exactly (a sign and a permutation);
+//  - the lever arm r (0.3, 0.05, -0.04 from O, the CM at (0, 0, 0.01)): the
+//    accelerometer, rotated back to body axes, less the clean one, is
+//    omega_dot x r + omega x (omega x r) with omega the clean gyros and omega_dot
+//    their central differences at 1 kHz, independent of the right-hand side's
+//    omega_dot that the writer uses.
+TEST_F(AppFlightData, MountedImuRotationAndLeverArm) {
+  const RunResult run =
+      Run("simulate check.yaml -o sim_mounted --flight-data mounted.csv --imu-rate-hz 1000 "
+          "--position-rate-hz 10 --altitude-rate-hz 20 --imu-axes=-Y,X,Z "
+          "--imu-position-m=0.3,0.05,-0.04");
+  ASSERT_EQ(run.status, 0) << run.err;
+  const data::FlightData clean = data::ReadFlightData(Path("clean.csv"));
+  const data::FlightData m = data::ReadFlightData(Path("mounted.csv"));
+  ASSERT_EQ(m.rows.size(), clean.rows.size());
+  EXPECT_NE(Read(Path("mounted.csv")).find("# IMU mounting: axes x: -Y, y: X, z: Z;"),
+            std::string::npos);
+  const Eigen::Vector3d r(0.3, 0.05, -0.04 - 0.01);
+  using enum dynamics::FlightChannel;
+  auto gyro = [&](std::size_t i) {
+    const auto& v = clean.rows[i].value;
+    return Eigen::Vector3d(v[kFlightP], v[kFlightQ], v[kFlightR]);
+  };
+  // The tolerance, derived: the central difference errs by h^2/6 |omega'''|
+  // (third differences, doubled), times |r|, plus the rounding of the differenced
+  // rates (1e-16 |omega| / h) times |r|.
+  const double h = 1e-3;
+  double jerk = 0.0;
+  for (std::size_t i = 1; i + 2 < clean.rows.size(); ++i)
+    jerk = std::max(jerk, (gyro(i + 2) - 3 * gyro(i + 1) + 3 * gyro(i) - gyro(i - 1))
+                                  .cwiseAbs()
+                                  .maxCoeff() /
+                              (h * h * h));
+  const double tolerance = (2 * h * h / 6 * jerk + 1e-15 / h) * r.norm();
+  double worst = 0.0, largest = 0.0;
+  for (std::size_t i = 0; i < m.rows.size(); ++i) {
+    const auto& w = m.rows[i].value;
+    const auto& c = clean.rows[i].value;
+    ASSERT_EQ(m.rows[i].t_s, clean.rows[i].t_s);
+    EXPECT_EQ(w[kFlightP], c[kFlightQ]);
+    EXPECT_EQ(w[kFlightQ], -c[kFlightP]);
+    EXPECT_EQ(w[kFlightR], c[kFlightR]);
+    if (i == 0 || i + 1 == m.rows.size()) continue;
+    const Eigen::Vector3d omega = gyro(i);
+    const Eigen::Vector3d omega_dot = (gyro(i + 1) - gyro(i - 1)) / (2 * h);
+    const Eigen::Vector3d lever = omega_dot.cross(r) + omega.cross(omega.cross(r));
+    // Body from sensor: f_x = -f_Y, f_y = f_X, f_z = f_Z.
+    const Eigen::Vector3d f_body(-w[kFlightAy], w[kFlightAx], w[kFlightAz]);
+    const Eigen::Vector3d f_cm(c[kFlightAx], c[kFlightAy], c[kFlightAz]);
+    worst = std::max(worst, (f_body - f_cm - lever).cwiseAbs().maxCoeff());
+    largest = std::max(largest, lever.cwiseAbs().maxCoeff());
+  }
+  std::printf("lever-arm acceleration up to %.3g m/s^2; off its finite differences by %.3g "
+              "(tolerance %.3g)\n",
+              largest, worst, tolerance);
+  EXPECT_LT(worst, tolerance);
+  EXPECT_GT(largest, 100 * tolerance);  // the check sees the lever arm
+}
+
+// Scale factors and time offsets: with --gyro-time-offset-s 0.002 and
+// --accel-time-offset-s 0.003 at 1 kHz the row at t reads (1 + s) times the clean
+// row at t + 2 ms (gyros) and t + 3 ms (accelerometer): the same flight, sampled 2
+// and 3 steps later (to the rounding of t + dt against the later row's time, far
+// below 1e-12 relative). Rows whose t + dt is past the flight's end have no IMU.
+TEST_F(AppFlightData, ScaleFactorsAndTimeOffsets) {
+  const RunResult run =
+      Run("simulate check.yaml -o sim_scaled --flight-data scaled.csv --imu-rate-hz 1000 "
+          "--position-rate-hz 10 --altitude-rate-hz 20 --gyro-scale=0.01,-0.02,0.03 "
+          "--accel-scale=0.005,-0.01,0.02 --gyro-time-offset-s 0.002 --accel-time-offset-s 0.003");
+  ASSERT_EQ(run.status, 0) << run.err;
+  const data::FlightData clean = data::ReadFlightData(Path("clean.csv"));
+  const data::FlightData m = data::ReadFlightData(Path("scaled.csv"));
+  using enum dynamics::FlightChannel;
+  const double gs[3] = {0.01, -0.02, 0.03}, as[3] = {0.005, -0.01, 0.02};
+  int compared = 0;
+  for (const data::FlightDataRow& row : m.rows) {
+    if (!row.present[kFlightP]) continue;
+    const data::FlightDataRow* g = RowAt(clean, row.t_s + 0.002);
+    const data::FlightDataRow* a = RowAt(clean, row.t_s + 0.003);
+    ASSERT_TRUE(g && a) << row.t_s;
+    for (int k = 0; k < 3; ++k) {
+      const double want_g = (1 + gs[k]) * g->value[kFlightP + k];
+      const double want_a = (1 + as[k]) * a->value[kFlightAx + k];
+      EXPECT_NEAR(row.value[kFlightP + k], want_g, 1e-12 * std::abs(want_g) + 1e-15) << row.t_s;
+      EXPECT_NEAR(row.value[kFlightAx + k], want_a, 1e-12 * std::abs(want_a) + 1e-13) << row.t_s;
+    }
+    ++compared;
+  }
+  // 0 to 2 s at 1 kHz, less the last 3 (or 4, by the rounding of t + 0.003) rows.
+  EXPECT_GE(compared, 1997);
+  EXPECT_LE(compared, 1998);
+  EXPECT_EQ(m.Count(kFlightX), 21);  // the position rows are all there
 }
 
 }  // namespace

@@ -606,5 +606,111 @@ TEST_F(FlightCaseTest, FewerSamplesThanParameters) {
   Expect(ReadError(), 12, "free", "the reconstruction has 39 parameters");
 }
 
+// --- the IMU as mounted (docs/flight-case.md, "imu") ---------------------------------
+
+// The axis map against matrices worked out by hand: row i of body_from_sensor is the
+// signed sensor axis named for body axis i, so v_body = M v_sensor.
+TEST(ImuMounting, AxisMapIsTheHandComputedRotation) {
+  Eigen::Matrix3d m;
+  int bad = 7;
+  // Hedy: the flight computer's -Y points to the nose, X to the right wing, Z down.
+  ASSERT_EQ(data::BodyFromSensorAxes({"-Y", "X", "Z"}, &m, &bad), "");
+  Eigen::Matrix3d hedy;
+  hedy << 0, -1, 0,  //
+      1, 0, 0,       //
+      0, 0, 1;
+  EXPECT_EQ(m, hedy);
+  // A roll rate about the nose (body p = 1) is read by the sensor's Y axis as -1,
+  // and a pitch rate (body q = 1) by its X axis: v_sensor = M^T v_body.
+  EXPECT_EQ(m.transpose() * Eigen::Vector3d(1, 0, 0), Eigen::Vector3d(0, -1, 0));
+  EXPECT_EQ(m.transpose() * Eigen::Vector3d(0, 1, 0), Eigen::Vector3d(1, 0, 0));
+  // A cyclic permutation: body x = sensor Z, body y = sensor X, body z = sensor Y.
+  ASSERT_EQ(data::BodyFromSensorAxes({"Z", "+X", "Y"}, &m, &bad), "");
+  Eigen::Matrix3d cyclic;
+  cyclic << 0, 0, 1,  //
+      1, 0, 0,        //
+      0, 1, 0;
+  EXPECT_EQ(m, cyclic);
+  // Upside down about the nose: y and z flipped.
+  ASSERT_EQ(data::BodyFromSensorAxes({"X", "-Y", "-Z"}, &m, &bad), "");
+  EXPECT_EQ(m, Eigen::Vector3d(1, -1, -1).asDiagonal().toDenseMatrix());
+  // The quaternion of the Hedy mounting: the sensor turned -90 deg about z (its -Y
+  // onto the body's x), q = (cos 45, 0, 0, -sin 45), to the rounding of cos 45 deg.
+  const double c = std::sqrt(0.5);
+  ASSERT_EQ(data::BodyFromSensorQuaternion({c, 0, 0, -c}, &m), "");
+  EXPECT_LT((m - hedy).cwiseAbs().maxCoeff(), 1e-15) << m;
+  // Not rotations.
+  EXPECT_NE(data::BodyFromSensorAxes({"Y", "X", "Z"}, &m, &bad).find("reflection (det -1)"),
+            std::string::npos);
+  EXPECT_EQ(bad, -1);
+  EXPECT_NE(data::BodyFromSensorAxes({"X", "X", "Z"}, &m, &bad).find("each of X, Y, Z"),
+            std::string::npos);
+  EXPECT_EQ(bad, 1);
+  EXPECT_NE(data::BodyFromSensorAxes({"X", "Y", "W"}, &m, &bad).find("unknown sensor axis 'W'"),
+            std::string::npos);
+  EXPECT_EQ(bad, 2);
+  EXPECT_NE(data::BodyFromSensorQuaternion({1, 0, 0, 0.1}, &m).find("not a unit quaternion"),
+            std::string::npos);
+}
+
+TEST_F(FlightCaseTest, ImuBlockReads) {
+  case_.lines.push_back("imu:");                                          // 50
+  case_.lines.push_back("  axes: {x: -Y, y: X, z: Z}");                   // 51
+  case_.lines.push_back("  position_m: {xi_m: 0.25, eta_m: -0.01, zeta_m: 0.03}");  // 52
+  case_.lines.push_back("  scale_factors: {gyro: true, accelerometer: false}");     // 53
+  case_.lines.push_back("  time_offset: {gyro: {free: true}, accelerometer: {held_s: 0.002}}");
+  const data::FlightCase c = Read();
+  ASSERT_TRUE(c.imu.given);
+  Eigen::Matrix3d hedy;
+  hedy << 0, -1, 0, 1, 0, 0, 0, 0, 1;
+  EXPECT_EQ(c.imu.body_from_sensor, hedy);
+  // The lever arm from the centre of mass (0, 0, 0.004 from the same datum).
+  EXPECT_EQ(c.imu.lever_arm_body_m, Eigen::Vector3d(0.25, -0.01, 0.03 - 0.004));
+  EXPECT_TRUE(c.imu.gyro_scale);
+  EXPECT_FALSE(c.imu.accel_scale);
+  EXPECT_TRUE(c.imu.gyro_time_offset.free);
+  EXPECT_EQ(c.imu.gyro_time_offset.value_s, 0.0);
+  EXPECT_FALSE(c.imu.accel_time_offset.free);
+  EXPECT_EQ(c.imu.accel_time_offset.value_s, 0.002);
+  // As ReadsEverythingConverted, plus per flight 3 gyro scale factors and 1 time offset.
+  EXPECT_EQ(data::FlightCaseParameterCount(c), 11 + 3 + 1 + 48 + 2 * 4);
+}
+
+TEST_F(FlightCaseTest, ImuBadInput) {
+  const Lines good = case_;
+  auto block = [&](const std::vector<std::string>& lines) {
+    case_ = good;
+    case_.lines.push_back("imu:");  // 50
+    for (const std::string& l : lines) case_.lines.push_back(l);
+  };
+  block({"  axes: {x: -Y, y: X, z: W}"});
+  Expect(ReadError(), 51, "imu.axes.z", "unknown sensor axis 'W'");
+  block({"  axes: {x: -y, y: X, z: Z}"});
+  Expect(ReadError(), 51, "imu.axes.x", "unknown sensor axis '-y'");
+  block({"  axes: {x: Y, y: X, z: Z}"});  // a reflection
+  Expect(ReadError(), 51, "imu.axes", "is a reflection (det -1), not a rotation");
+  block({"  axes: {x: X, y: X, z: Z}"});
+  Expect(ReadError(), 51, "imu.axes.y", "each of X, Y, Z must be used once");
+  block({"  axes: {x: X, y: Y}"});
+  Expect(ReadError(), 51, "imu.axes.z", "missing");
+  block({"  quaternion: {w: 0.9, x: 0, y: 0, z: 0.1}"});
+  Expect(ReadError(), 51, "imu.quaternion", "not a unit quaternion");
+  block({"  axes: {x: X, y: Y, z: Z}", "  quaternion: {w: 1, x: 0, y: 0, z: 0}"});
+  Expect(ReadError(), 52, "imu.quaternion", "not both");
+  block({"  position_m: {xi_m: 0, eta_m: 0}"});
+  Expect(ReadError(), 51, "imu.position_m.zeta_m", "missing");
+  block({"  time_offset: {gyro: {free: true, held_s: 0.1}}"});
+  Expect(ReadError(), 51, "imu.time_offset.gyro.held_s", "a free time offset is not held");
+  block({"  time_offset: {gyro: {initial_s: 0.1}}"});
+  Expect(ReadError(), 51, "imu.time_offset.gyro.initial_s", "give held_s, or free: true");
+  block({"  lever_arm: {xi_m: 0}"});
+  Expect(ReadError(), 51, "imu.lever_arm", "");
+  // A scale factor needs its sensor's channel fitted (the case fits q and ax only).
+  block({"  scale_factors: {accelerometer: true}"});
+  case_.Set(24, "  x_m: 5");
+  Expect(ReadError(), 51, "imu.scale_factors.accelerometer",
+         "needs an accelerometer channel to fit");
+}
+
 }  // namespace
 }  // namespace aerofit

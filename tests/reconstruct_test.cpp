@@ -1,6 +1,8 @@
 // Flight reconstruction (estimation::Reconstruct) on synthetic flights of an entry
 // capsule (tests/flight_data.hpp: a separate integrator, accelerometer from finite
-// differences of the velocity): truth recovery within 3 sigma, multiple shooting
+// differences of the velocity; tests/imu_flight_data.hpp: the same for an IMU mounted
+// rotated, off the centre of mass, with scale factors and time offsets): truth
+// recovery within 3 sigma, multiple shooting
 // against single shooting from the same far-off start, and Mach-table nodes the
 // flight never reaches reported as undetermined, or as held by the regularisation.
 #include <gtest/gtest.h>
@@ -11,6 +13,7 @@
 
 #include "estimation/flight_fit.hpp"
 #include "tests/flight_data.hpp"
+#include "tests/imu_flight_data.hpp"
 
 namespace aerofit {
 namespace {
@@ -226,6 +229,117 @@ TEST(Reconstruct, MachNodesBeyondTheFlightAreUndeterminedOrHeldByRegularisation)
     EXPECT_FALSE(named(smooth.undetermined, n)) << n;
     EXPECT_TRUE(named(smooth.held_by_regularisation, n)) << n;
   }
+}
+
+// --- the IMU as mounted (estimation/imu_model.hpp) -----------------------------------
+
+// The flight computer of Hedy: its -Y axis to the nose (body x = -Y_sensor), X to
+// the right, Z down; 0.35 m ahead of the centre of mass and a little off the axis.
+testing::MountedImu HedyImu() {
+  testing::MountedImu imu;
+  imu.body_from_sensor << 0, -1, 0,  //
+      1, 0, 0,                       //
+      0, 0, 1;
+  imu.lever_arm_body_m = Eigen::Vector3d(0.35, 0.04, -0.05);
+  return imu;
+}
+
+estimation::ImuModel ImuOptions(const testing::MountedImu& m) {
+  estimation::ImuModel imu;
+  imu.body_from_sensor = m.body_from_sensor;
+  imu.lever_arm_body_m = m.lever_arm_body_m;
+  return imu;
+}
+
+// The mounted IMU's model (sensor axes, the lever arm, the time offsets to first
+// order) against data made apart from it (exact time shifts, the sensor point's
+// acceleration by differences of its velocity), started at the truth: every channel's
+// normalised residual RMS is 1 within its sampling spread, as for the ideal IMU
+// above. The time offsets (2 and 5 ms) are held at the truth; their first-order
+// error dt^2 |y''| / 2 is below 1e-5 rad/s and 1e-3 m/s^2, a tenth of the noise.
+// Without the lever arm (held at 0) the accelerometer misses omega x (omega x r) and
+// omega_dot x r: its RMS is then several sigmas.
+TEST(Reconstruct, MountedImuModelMatchesIndependentDataAtTruth) {
+  const auto truth = testing::EntryCapsule();
+  std::mt19937 rng(4);
+  testing::FlightSpec spec;
+  spec.duration_s = 10.0;
+  testing::MountedImu mounted = HedyImu();
+  mounted.gyro_time_offset_s = 0.002;
+  mounted.accel_time_offset_s = 0.005;
+  const auto flight = testing::MakeMountedImuFlight(truth, spec, mounted, &rng);
+  auto o = Options();
+  o.imu = ImuOptions(mounted);
+  o.imu.gyro_time_offset.value_s = mounted.gyro_time_offset_s;
+  o.imu.accel_time_offset.value_s = mounted.accel_time_offset_s;
+  o.has_initial_guess = true;
+  o.initial_guess = testing::EntryState();
+  o.segment_states_from_data = false;  // segments on the truth trajectory
+  o.max_iterations = 1;
+  const auto free = Free(truth.aero, {5, 6}, 1.0);
+  const auto r = estimation::Reconstruct({flight}, truth.aero, free, o);
+  for (int c = 0; c < estimation::kFlightChannels; ++c) {
+    const auto& st = r.statistics[0][c];
+    if (st.count == 0) continue;
+    const double bound = c < 3 ? 0.5 : 0.1;
+    EXPECT_NEAR(st.rms_normalized, 1.0, bound) << estimation::kFlightChannelSiNames[c];
+  }
+  o.imu.lever_arm_body_m.setZero();
+  const auto no_arm = estimation::Reconstruct({flight}, truth.aero, free, o);
+  double worst = 0;
+  for (int c = estimation::kFlightAx; c <= estimation::kFlightAz; ++c)
+    worst = std::max(worst, no_arm.statistics[0][c].rms_normalized);
+  std::printf("accelerometer RMS without the lever arm: %.2f sigma\n", worst);
+  EXPECT_GT(worst, 2.0);
+}
+
+// A flight with the Hedy mounting, a lever arm (held, known), gyro and accelerometer
+// scale factors of 1-2 %, and time offsets of 2 and 5 ms: the scale factors, the
+// time offsets, the biases and the aero nodes are each recovered within 3 sigma, the
+// covariance naming them as the summary does.
+TEST(Reconstruct, RecoversImuScaleFactorsAndTimeOffsetsWithinThreeSigma) {
+  const auto truth = testing::EntryCapsule();
+  std::mt19937 rng(5);
+  testing::FlightSpec spec;
+  testing::MountedImu mounted = HedyImu();
+  mounted.gyro_scale = Eigen::Vector3d(0.02, -0.015, 0.01);
+  mounted.accel_scale = Eigen::Vector3d(-0.01, 0.02, 0.015);
+  mounted.gyro_time_offset_s = 0.002;
+  mounted.accel_time_offset_s = 0.005;
+  const auto flight = testing::MakeMountedImuFlight(truth, spec, mounted, &rng);
+  const auto free = Free(truth.aero, {4, 5, 6, 7}, 1.1);
+  auto o = Options();
+  o.imu = ImuOptions(mounted);
+  o.imu.gyro_scale_free = o.imu.accel_scale_free = true;
+  o.imu.gyro_time_offset.free = o.imu.accel_time_offset.free = true;
+  const auto r = estimation::Reconstruct({flight}, truth.aero, free, o);
+  ASSERT_TRUE(r.converged) << r.termination;
+  EXPECT_NEAR(r.reduced_chi_square, 1.0, 0.1);
+  EXPECT_TRUE(r.undetermined.empty()) << r.undetermined.front();
+  const auto& fe = r.flights[0];
+  auto within = [](const char* name, double value, double sigma, double t) {
+    std::printf("  %-22s %12.6g +- %-10.3g truth %-10.6g (%.2f sigma)\n", name, value, sigma, t,
+                (value - t) / sigma);
+    EXPECT_TRUE(std::isfinite(sigma) && sigma > 0) << name;
+    EXPECT_LT(std::abs(value - t), 3 * sigma) << name;
+  };
+  const char* const g[3] = {"gyro scale p", "gyro scale q", "gyro scale r"};
+  const char* const a[3] = {"accel scale x", "accel scale y", "accel scale z"};
+  for (int i = 0; i < 3; ++i) {
+    within(g[i], fe.gyro_scale[i], fe.gyro_scale_sigma[i], mounted.gyro_scale[i]);
+    within(a[i], fe.accel_scale[i], fe.accel_scale_sigma[i], mounted.accel_scale[i]);
+    within("gyro bias", fe.gyro_bias_rad_s[i], fe.gyro_bias_sigma[i], spec.gyro_bias_rad_s[i]);
+    within("accel bias", fe.accel_bias_m_s2[i], fe.accel_bias_sigma[i], spec.accel_bias_m_s2[i]);
+  }
+  within("gyro time offset_s", fe.gyro_time_offset_s, fe.gyro_time_offset_sigma_s,
+         mounted.gyro_time_offset_s);
+  within("accel time offset_s", fe.accel_time_offset_s, fe.accel_time_offset_sigma_s,
+         mounted.accel_time_offset_s);
+  for (std::size_t f = 0, p = 0; f < free.size(); ++f)
+    for (std::size_t k = 0; k < free[f].terms.size(); ++k, ++p) {
+      const double t = estimation::CurveOf(truth.aero, free[f].curve).values[free[f].terms[k]];
+      if (r.aero[p].determined) within(r.aero[p].name.c_str(), r.aero[p].value, r.aero[p].sigma, t);
+    }
 }
 
 }  // namespace
