@@ -634,10 +634,11 @@ TEST(ImuMounting, AxisMapIsTheHandComputedRotation) {
   // Upside down about the nose: y and z flipped.
   ASSERT_EQ(data::BodyFromSensorAxes({"X", "-Y", "-Z"}, &m, &bad), "");
   EXPECT_EQ(m, Eigen::Vector3d(1, -1, -1).asDiagonal().toDenseMatrix());
-  // The quaternion of the Hedy mounting: the sensor turned -90 deg about z (its -Y
-  // onto the body's x), q = (cos 45, 0, 0, -sin 45), to the rounding of cos 45 deg.
+  // The quaternion of the Hedy mounting: M is a turn of +90 deg about z (sensor -Y
+  // onto body x, sensor X onto body y), q = (cos 45, 0, 0, sin 45), to the rounding
+  // of cos 45 deg.
   const double c = std::sqrt(0.5);
-  ASSERT_EQ(data::BodyFromSensorQuaternion({c, 0, 0, -c}, &m), "");
+  ASSERT_EQ(data::BodyFromSensorQuaternion({c, 0, 0, c}, &m), "");
   EXPECT_LT((m - hedy).cwiseAbs().maxCoeff(), 1e-15) << m;
   // Not rotations.
   EXPECT_NE(data::BodyFromSensorAxes({"Y", "X", "Z"}, &m, &bad).find("reflection (det -1)"),
@@ -708,6 +709,7 @@ TEST_F(FlightCaseTest, ImuBadInput) {
   // A scale factor needs its sensor's channel fitted (the case fits q and ax only).
   block({"  scale_factors: {accelerometer: true}"});
   case_.Set(24, "  x_m: 5");
+  case_.Set(21, "  y_m: 5");
   Expect(ReadError(), 51, "imu.scale_factors.accelerometer",
          "needs an accelerometer channel to fit");
 }
