@@ -255,8 +255,9 @@ estimation::ImuModel ImuOptions(const testing::MountedImu& m) {
 // order) against data made apart from it (exact time shifts, the sensor point's
 // acceleration by differences of its velocity), started at the truth: every channel's
 // normalised residual RMS is 1 within its sampling spread, as for the ideal IMU
-// above. The time offsets (2 and 5 ms) are held at the truth; their first-order
-// error dt^2 |y''| / 2 is below 1e-5 rad/s and 1e-3 m/s^2, a tenth of the noise.
+// above. The time offsets (2 and 5 ms) are held at the truth: their first-order
+// error dt^2 |y''| / 2 adds in quadrature to the noise, so an RMS of 1 within 0.1
+// bounds it (and any other model error) below 0.45 sigma.
 // Without the lever arm (held at 0) the accelerometer misses omega x (omega x r) and
 // omega_dot x r: its RMS is then several sigmas.
 TEST(Reconstruct, MountedImuModelMatchesIndependentDataAtTruth) {
