@@ -4,8 +4,9 @@
 // trajectory, differentiated by central differences, minus gravity, rotated into
 // body axes — the definition "aerodynamic force / mass, gravity excluded" checked
 // against the kinematics. Also: the gyros are the body rates, the rates and columns
-// asked for, biases and noise of the stated levels, byte-reproducible noise, and the
-// one-line errors of bad options.
+// asked for, biases and noise of the stated levels, byte-reproducible noise, the IMU
+// as mounted (axes, a lever arm checked against finite differences of the rates,
+// scale factors, time offsets), and the one-line errors of bad options.
 #include <gtest/gtest.h>
 
 #include <algorithm>

@@ -2,7 +2,9 @@
 // everything converted and resolved (free Mach nodes, tie, biases, segments, fitted
 // channels and their sigmas, the initial guess), and so does its wind variant with
 // its wind_estimate block; their truth files agree with the commands that made their
-// data; and each bad input gives one InputError at the right file, line and key.
+// data; and each bad input gives one InputError at the right file, line and key. The
+// `imu:` block: its axis map and quaternion against matrices worked out by hand, and
+// its bad input (not a rotation, an unknown axis letter, ...) at its key.
 #include <gtest/gtest.h>
 #include <unistd.h>
 #include <yaml-cpp/yaml.h>
