@@ -4,7 +4,9 @@
 // The Jacobian of a reconstruction segment's residuals (estimation::SegmentCost:
 // autodiff through DOP853 for the state, aero terms and density scale; constant
 // columns for the sensor biases and the next segment's state) against central
-// differences of the same residuals, on a synthetic entry flight.
+// differences of the same residuals, on a synthetic entry flight; and again with the
+// IMU mounted (estimation/imu_model.hpp: rotated, a lever arm, free time offsets as
+// Jet lanes, free scale factors as linear columns).
 #include <ceres/manifold.h>
 #include <gtest/gtest.h>
 
@@ -16,7 +18,7 @@
 namespace aerofit {
 namespace {
 
-TEST(SegmentCostJacobian, EqualsCentralDifferences) {
+void CheckAgainstCentralDifferences(bool mounted_imu) {
   const auto truth = testing::EntryCapsule();
   std::mt19937 rng(4);
   testing::FlightSpec spec;
@@ -37,6 +39,14 @@ TEST(SegmentCostJacobian, EqualsCentralDifferences) {
   m->integration.absolute_tolerance = 1e-13;
   m->integration.max_steps = 1000000;
   m->jacobian_integration = m->integration;
+  estimation::ImuModel imu;
+  if (mounted_imu) {
+    imu.body_from_sensor << 0, -1, 0, 1, 0, 0, 0, 0, 1;  // body x = -Y_sensor
+    imu.lever_arm_body_m = Eigen::Vector3d(0.35, 0.04, -0.05);
+    imu.gyro_scale_free = imu.accel_scale_free = true;
+    imu.gyro_time_offset.free = imu.accel_time_offset.free = true;
+    m->imu = &imu;
+  }
   m->t_start_s = 0.0;
   m->t_end_s = 2.0;
   m->with_end_state = true;
@@ -50,7 +60,7 @@ TEST(SegmentCostJacobian, EqualsCentralDifferences) {
       }
     if (any) m->samples.push_back(static_cast<int>(s));
   }
-  estimation::SegmentCost cost(m, true, true);
+  estimation::SegmentCost cost(m, true, true, mounted_imu, mounted_imu);
 
   // Parameters: state (slightly off the truth), aero, density, gyro and accel
   // biases, the next state (a guess near the flight at 2 s).
@@ -61,8 +71,16 @@ TEST(SegmentCostJacobian, EqualsCentralDifferences) {
   p.push_back(free[0].initial);
   p.push_back(free[1].initial);
   p.push_back({1.05});
+  if (mounted_imu) {
+    p.push_back({0.004});   // gyro time offset, s
+    p.push_back({-0.003});  // accelerometer time offset, s
+  }
   p.push_back({1e-4, -2e-4, 3e-4});
   p.push_back({0.01, 0.02, -0.01});
+  if (mounted_imu) {
+    p.push_back({0.01, -0.02, 0.015});  // gyro scale factors
+    p.push_back({-0.01, 0.02, 0.005});  // accelerometer scale factors
+  }
   std::vector<double> next = p[0];
   next[0] += 800.0;
   next[2] += 400.0;
@@ -149,6 +167,12 @@ TEST(SegmentCostJacobian, EqualsCentralDifferences) {
       }
     }
   }
+}
+
+TEST(SegmentCostJacobian, EqualsCentralDifferences) { CheckAgainstCentralDifferences(false); }
+
+TEST(SegmentCostJacobian, MountedImuEqualsCentralDifferences) {
+  CheckAgainstCentralDifferences(true);
 }
 
 }  // namespace
