@@ -46,8 +46,9 @@ void AddFlightDataOptions(CLI::App* cmd, FlightDataOptions* o) {
       ->delimiter(',')
       ->type_name("XI,ETA,ZETA")
       ->needs(path);
-  cmd->add_option("--gyro-scale", o->gyro_scale,
-                  "Gyro scale factors s, sensor axes: reading = (1 + s) rate + bias (default 0,0,0)")
+  cmd->add_option(
+         "--gyro-scale", o->gyro_scale,
+         "Gyro scale factors s, sensor axes: reading = (1 + s) rate + bias (default 0,0,0)")
       ->delimiter(',')
       ->type_name("SX,SY,SZ")
       ->needs(path);

@@ -104,8 +104,7 @@ ImuSpec ReadImuSpec(const YamlMap& root, const Eigen::Vector3d& r_cm_m) {
   if (imu->Has("quaternion")) {
     const YamlMap q = imu->Map("quaternion");
     q.CheckKeys({"w", "x", "y", "z"});
-    const std::array<double, 4> wxyz = {q.Number("w"), q.Number("x"), q.Number("y"),
-                                        q.Number("z")};
+    const std::array<double, 4> wxyz = {q.Number("w"), q.Number("x"), q.Number("y"), q.Number("z")};
     const std::string why = BodyFromSensorQuaternion(wxyz, &s.body_from_sensor);
     if (!why.empty()) imu->Fail("quaternion", why);
   }
@@ -123,7 +122,8 @@ ImuSpec ReadImuSpec(const YamlMap& root, const Eigen::Vector3d& r_cm_m) {
   }
   if (const std::optional<YamlMap> t = imu->OptionalMap("time_offset")) {
     t->CheckKeys({"gyro", "accelerometer"});
-    if (const std::optional<YamlMap> g = t->OptionalMap("gyro")) s.gyro_time_offset = ReadTimeOffset(*g);
+    if (const std::optional<YamlMap> g = t->OptionalMap("gyro"))
+      s.gyro_time_offset = ReadTimeOffset(*g);
     if (const std::optional<YamlMap> a = t->OptionalMap("accelerometer"))
       s.accel_time_offset = ReadTimeOffset(*a);
   }

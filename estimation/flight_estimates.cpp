@@ -1,7 +1,7 @@
 // The reconstruction's covariance and estimates: every parameter in the tangent
 // space (the free terms, then per flight its biases, the IMU's scale factors and time
-// offsets, density scale, wind nodes and segment states), which ones the data alone or only the smoothing determine, and the
-// reported values, sigmas and correlations.
+// offsets, density scale, wind nodes and segment states), which ones the data alone or only the
+// smoothing determine, and the reported values, sigmas and correlations.
 #include <chrono>
 #include <cmath>
 #include <limits>

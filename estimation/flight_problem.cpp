@@ -162,7 +162,8 @@ FlightStart StartFlights(const std::vector<FlightMeasurements>& flights_in,
     for (int k = 0; k < n_seg; ++k) fb[f].segment_start_s.push_back(t0 + (t1 - t0) * k / n_seg);
     // The guesses read body rates: a mounted IMU's gyros rotated into body axes.
     const bool rotated = o.imu.body_from_sensor != Eigen::Matrix3d::Identity();
-    const FlightMeasurements body_rates = rotated ? GyrosInBodyAxes(fl, o.imu) : FlightMeasurements{};
+    const FlightMeasurements body_rates =
+        rotated ? GyrosInBodyAxes(fl, o.imu) : FlightMeasurements{};
     const FlightMeasurements& guess_data = rotated ? body_rates : fl;
     const dynamics::QuaternionState<double> x0 =
         (o.has_initial_guess && f == 0) ? o.initial_guess : InitialFlightGuess(guess_data);

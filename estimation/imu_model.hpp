@@ -45,8 +45,8 @@ struct ImuModel {
   /// count here.
   bool AtCentreOfMassInBodyAxes() const {
     return body_from_sensor == Eigen::Matrix3d::Identity() && lever_arm_body_m.isZero(0.0) &&
-           !gyro_time_offset.free && gyro_time_offset.value_s == 0.0 &&
-           !accel_time_offset.free && accel_time_offset.value_s == 0.0;
+           !gyro_time_offset.free && gyro_time_offset.value_s == 0.0 && !accel_time_offset.free &&
+           accel_time_offset.value_s == 0.0;
   }
   /// body_from_sensor a proper rotation (orthonormal to 1e-9, det +1), the lever
   /// arm and the offsets finite.
@@ -70,15 +70,15 @@ struct ImuModel {
 /// free time offset.
 inline int ImuParameters(const ImuModel& imu) {
   return 3 * (static_cast<int>(imu.gyro_scale_free) + static_cast<int>(imu.accel_scale_free)) +
-         static_cast<int>(imu.gyro_time_offset.free) +
-         static_cast<int>(imu.accel_time_offset.free);
+         static_cast<int>(imu.gyro_time_offset.free) + static_cast<int>(imu.accel_time_offset.free);
 }
 
 /// Parameter blocks of ImuModel in a segment's integration (1 each): the free time
 /// offsets (gyro first). The scale factors are not among them (linear).
 inline int ImuTimeOffsetBlocks(const ImuModel* imu) {
-  return imu == nullptr ? 0 : static_cast<int>(imu->gyro_time_offset.free) +
-                                  static_cast<int>(imu->accel_time_offset.free);
+  return imu == nullptr ? 0
+                        : static_cast<int>(imu->gyro_time_offset.free) +
+                              static_cast<int>(imu->accel_time_offset.free);
 }
 
 /// What the mounted IMU reads at the state x, sensor axes, before scale factors and
@@ -120,8 +120,8 @@ void PredictImuReadings(const dynamics::VehicleModel<T>& model,
     const dynamics::Vec3<T> omega = xa.template segment<3>(kRateIndex);
     const dynamics::Vec3<T> omega_dot = xa_dot.template segment<3>(kRateIndex);
     const double inv_mass = 1.0 / model.body.properties.mass_kg;
-    const dynamics::Vec3<T> f_body = ws.force_aero_body_n * inv_mass + omega_dot.cross(r) +
-                                     omega.cross(omega.cross(r));
+    const dynamics::Vec3<T> f_body =
+        ws.force_aero_body_n * inv_mass + omega_dot.cross(r) + omega.cross(omega.cross(r));
     *accel_m_s2 = sensor_from_body * f_body;
   }
 }

@@ -130,9 +130,8 @@ MemoryEstimate EstimateReconstructMemory(const std::vector<FlightMeasurements>& 
   std::int64_t terms = 0;
   for (const auto& f : free) terms += static_cast<std::int64_t>(f.terms.size());
   const int segments = std::max(1, options.segments);
-  const std::int64_t per_flight =
-      (options.gyro_bias ? 3 : 0) + (options.accel_bias ? 3 : 0) + (options.density_scale ? 1 : 0) +
-      ImuParameters(options.imu);
+  const std::int64_t per_flight = (options.gyro_bias ? 3 : 0) + (options.accel_bias ? 3 : 0) +
+                                  (options.density_scale ? 1 : 0) + ImuParameters(options.imu);
   std::int64_t largest_segment_rows = 0, largest_segment_samples = 0;
   for (const auto& fl : flights) {
     std::int64_t values = 0;

@@ -80,13 +80,14 @@ std::string CheckFlightDataOptions(const FlightDataOptions& o) {
     for (const double b : *bias)
       if (!std::isfinite(b)) return std::string(name) + ": must be finite";
   }
-  for (const auto& [name, scale] : {std::pair{"--gyro-scale", &o.gyro_scale},
-                                    std::pair{"--accel-scale", &o.accel_scale}}) {
+  for (const auto& [name, scale] :
+       {std::pair{"--gyro-scale", &o.gyro_scale}, std::pair{"--accel-scale", &o.accel_scale}}) {
     if (scale->size() != 3) return std::string(name) + ": give three numbers, SX,SY,SZ";
     for (const double s : *scale)
       if (!std::isfinite(s) || !(std::abs(s) < 1.0))
-        return std::string(name) + ": must be finite and above -1 and below 1 (reading = (1 + s) "
-                                   "true + bias)";
+        return std::string(name) +
+               ": must be finite and above -1 and below 1 (reading = (1 + s) "
+               "true + bias)";
   }
   estimation::ImuModel imu;
   if (std::string bad = ImuOfFlightDataOptions(o, Eigen::Vector3d::Zero(), &imu); !bad.empty())
@@ -221,8 +222,8 @@ std::string FlightDataComment(const data::CaseFile& c, const FlightDataOptions& 
   if (o.imu_rate_hz > 0.0)
     s += "IMU (p, q, r, ax, ay, az) at " + g(o.imu_rate_hz) + " Hz, white noise " +
          g(o.gyro_noise_deg_s) + " deg/s and " + g(o.accel_noise_m_s2) + " m/s^2\n";
-  if (o.imu_rate_hz > 0.0 && (!o.imu_axes.empty() || !o.imu_quaternion.empty() ||
-                             !o.imu_position_m.empty())) {
+  if (o.imu_rate_hz > 0.0 &&
+      (!o.imu_axes.empty() || !o.imu_quaternion.empty() || !o.imu_position_m.empty())) {
     // The mounting is installation data (the scale factors, time offsets and biases
     // are what a reconstruction estimates, and are not written).
     s += "IMU mounting:";

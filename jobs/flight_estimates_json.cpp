@@ -33,8 +33,7 @@ void SetFlightEstimates(const estimation::FlightEstimate& fe,
   }
   if (o.imu.accel_time_offset.free) {
     flight->Set("accelerometer_time_offset_s", Json::Number(fe.accel_time_offset_s));
-    flight->Set("accelerometer_time_offset_sigma_s",
-                Json::Number(fe.accel_time_offset_sigma_s));
+    flight->Set("accelerometer_time_offset_sigma_s", Json::Number(fe.accel_time_offset_sigma_s));
   }
   flight->Set("density_scale", Json::Number(fe.density_scale));
   flight->Set("density_scale_sigma",

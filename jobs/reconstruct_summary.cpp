@@ -124,9 +124,8 @@ std::string ReconstructSummaryJson(const data::FlightCase& c, const ReconstructI
     for (int i = 0; i < 3; ++i)
       for (int k = 0; k < 3; ++k) rows.push_back(o.imu.body_from_sensor(i, k));
     imu.Set("body_from_sensor", Json::Numbers(rows));
-    imu.Set("lever_arm_body_m",
-            Json::Numbers({o.imu.lever_arm_body_m[0], o.imu.lever_arm_body_m[1],
-                           o.imu.lever_arm_body_m[2]}));
+    imu.Set("lever_arm_body_m", Json::Numbers({o.imu.lever_arm_body_m[0], o.imu.lever_arm_body_m[1],
+                                               o.imu.lever_arm_body_m[2]}));
     imu.Set("gyro_scale_free", Json::Bool(o.imu.gyro_scale_free));
     imu.Set("accelerometer_scale_free", Json::Bool(o.imu.accel_scale_free));
     imu.Set("gyro_time_offset_free", Json::Bool(o.imu.gyro_time_offset.free));
@@ -272,8 +271,7 @@ std::string ReconstructReport(const data::FlightCase& c, const ReconstructInputs
         const bool undetermined = std::find(r.undetermined.begin(), r.undetermined.end(),
                                             fe.id + " " + name) != r.undetermined.end();
         out << "  " << fe.id << " " << name << unit_name << ": "
-            << (undetermined ? std::string("undetermined")
-                             : pm(value * unit, sigma * unit, "%.4g"))
+            << (undetermined ? std::string("undetermined") : pm(value * unit, sigma * unit, "%.4g"))
             << "\n";
       };
       const char* const gyro_axes[3] = {"p", "q", "r"};
@@ -285,8 +283,7 @@ std::string ReconstructReport(const data::FlightCase& c, const ReconstructInputs
         imu_line(std::string("accel scale ") + accel_axes[a], fe.accel_scale[a],
                  fe.accel_scale_sigma[a], 1.0, "");
       if (imu.gyro_time_offset.free)
-        imu_line("gyro time offset_s", fe.gyro_time_offset_s, fe.gyro_time_offset_sigma_s, 1.0,
-                 "");
+        imu_line("gyro time offset_s", fe.gyro_time_offset_s, fe.gyro_time_offset_sigma_s, 1.0, "");
       if (imu.accel_time_offset.free)
         imu_line("accel time offset_s", fe.accel_time_offset_s, fe.accel_time_offset_sigma_s, 1.0,
                  "");

@@ -377,10 +377,9 @@ TEST_F(AppFlightData, MountedImuRotationAndLeverArm) {
   const double h = 1e-3;
   double jerk = 0.0;
   for (std::size_t i = 1; i + 2 < clean.rows.size(); ++i)
-    jerk = std::max(jerk, (gyro(i + 2) - 3 * gyro(i + 1) + 3 * gyro(i) - gyro(i - 1))
-                                  .cwiseAbs()
-                                  .maxCoeff() /
-                              (h * h * h));
+    jerk = std::max(
+        jerk, (gyro(i + 2) - 3 * gyro(i + 1) + 3 * gyro(i) - gyro(i - 1)).cwiseAbs().maxCoeff() /
+                  (h * h * h));
   const double tolerance = (2 * h * h / 6 * jerk + 1e-15 / h) * r.norm();
   double worst = 0.0, largest = 0.0;
   for (std::size_t i = 0; i < m.rows.size(); ++i) {
@@ -400,9 +399,10 @@ TEST_F(AppFlightData, MountedImuRotationAndLeverArm) {
     worst = std::max(worst, (f_body - f_cm - lever).cwiseAbs().maxCoeff());
     largest = std::max(largest, lever.cwiseAbs().maxCoeff());
   }
-  std::printf("lever-arm acceleration up to %.3g m/s^2; off its finite differences by %.3g "
-              "(tolerance %.3g)\n",
-              largest, worst, tolerance);
+  std::printf(
+      "lever-arm acceleration up to %.3g m/s^2; off its finite differences by %.3g "
+      "(tolerance %.3g)\n",
+      largest, worst, tolerance);
   EXPECT_LT(worst, tolerance);
   EXPECT_GT(largest, 100 * tolerance);  // the check sees the lever arm
 }

@@ -657,8 +657,8 @@ TEST(ImuMounting, AxisMapIsTheHandComputedRotation) {
 }
 
 TEST_F(FlightCaseTest, ImuBlockReads) {
-  case_.lines.push_back("imu:");                                          // 50
-  case_.lines.push_back("  axes: {x: -Y, y: X, z: Z}");                   // 51
+  case_.lines.push_back("imu:");                                                    // 50
+  case_.lines.push_back("  axes: {x: -Y, y: X, z: Z}");                             // 51
   case_.lines.push_back("  position_m: {xi_m: 0.25, eta_m: -0.01, zeta_m: 0.03}");  // 52
   case_.lines.push_back("  scale_factors: {gyro: true, accelerometer: false}");     // 53
   case_.lines.push_back("  time_offset: {gyro: {free: true}, accelerometer: {held_s: 0.002}}");
