@@ -22,7 +22,8 @@
 namespace aerofit::estimation {
 
 /// One sensor's time offset dt: the reading logged at time t is the quantity at
-/// t + dt (a sensor whose samples are stamped late has dt > 0).
+/// t + dt (samples stamped with a latency L, later than the instant they measure:
+/// dt = -L).
 struct ImuTimeOffset {
   bool free = false;
   double value_s = 0.0;  // the held value, or where the estimate starts when free
