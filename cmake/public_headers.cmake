@@ -14,6 +14,7 @@ set(AEROFIT_PUBLIC_HEADERS
   data/fitted_states.hpp
   data/flight_case.hpp
   data/flight_data.hpp
+  data/imu_mounting.hpp
   data/input_error.hpp
   data/numbers.hpp
   data/output_guard.hpp
@@ -48,6 +49,8 @@ set(AEROFIT_PUBLIC_HEADERS
   estimation/flight_measurements.hpp
   estimation/flight_verdict.hpp
   estimation/free_coefficients.hpp
+  estimation/flight_outputs.hpp
+  estimation/imu_model.hpp
   estimation/linear_reduction.hpp
   estimation/loss_kind.hpp
   estimation/trust_region.hpp
