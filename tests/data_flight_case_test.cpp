@@ -1004,5 +1004,47 @@ TEST_F(FlightCaseTest, ImuBadInput) {
          "needs an accelerometer channel to fit");
 }
 
+
+// The Hedy case (cases/hedy) reads its flight computer's log as recorded: the rows of
+// imu.csv up to the window's end, each value the file's own (sensor axes: the mounting
+// is the case's imu block), in SI. The file is parsed here by plain code, a second path.
+TEST(HedyCase, ReadsTheLogAsRecorded) {
+  const fs::path dir = fs::path(AEROFIT_SOURCE_DIR) / "cases" / "hedy";
+  const data::FlightCase c = data::ReadFlightCase((dir / "hedy.yaml").string());
+  ASSERT_EQ(c.flights.size(), 1u);
+  const data::FlightData& d = c.flights[0].data;
+  std::ifstream in(dir / "imu.csv");
+  std::string line;
+  std::getline(in, line);  // ts,id,Ax,Ay,Az,Gx,Gy,Gz
+  std::vector<std::vector<double>> rows;
+  while (std::getline(in, line)) {
+    std::vector<double> cells;
+    std::stringstream ss(line);
+    std::string cell;
+    for (int k = 0; std::getline(ss, cell, ','); ++k)
+      cells.push_back(k == 1 ? 0.0 : std::stod(cell));  // column 1 is the id, IMU0
+    if (cells[0] <= 33.9) rows.push_back(cells);
+  }
+  ASSERT_EQ(d.rows.size(), rows.size());
+  ASSERT_EQ(c.flights[0].log_files.at(0).rows_in_window, static_cast<long>(rows.size()));
+  for (std::size_t i = 0; i < rows.size(); i += 97) {
+    const data::FlightDataRow& r = d.rows[i];
+    EXPECT_EQ(r.t_s, rows[i][0]);
+    EXPECT_EQ(r.value[data::kFlightAx], rows[i][2]);
+    EXPECT_EQ(r.value[data::kFlightAy], rows[i][3]);
+    EXPECT_EQ(r.value[data::kFlightAz], rows[i][4]);
+    EXPECT_NEAR(r.value[data::kFlightP], rows[i][5] * kDeg, 1e-15);
+    EXPECT_NEAR(r.value[data::kFlightQ], rows[i][6] * kDeg, 1e-15);
+    EXPECT_NEAR(r.value[data::kFlightR], rows[i][7] * kDeg, 1e-15);
+  }
+  // On the rail the accelerometer's -Y reads +g sin(84 deg) (README): the case's
+  // mounting maps it to body x.
+  EXPECT_NEAR(-d.rows.front().value[data::kFlightAy], 9.80665 * std::sin(84 * kDeg), 0.4);
+  // The ERA5 atmosphere: a table on its 17 levels, the pad 164 m above sea level.
+  ASSERT_EQ(c.model.atmosphere.table_altitude_m.size(), 17u);
+  EXPECT_LT(c.model.atmosphere.table_altitude_m.front(), 0.0);  // 1000 hPa below the pad
+  EXPECT_GT(c.model.atmosphere.table_altitude_m.back(), 6000.0);
+}
+
 }  // namespace
 }  // namespace aerofit
