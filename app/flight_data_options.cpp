@@ -5,7 +5,8 @@ namespace aerofit::app {
 void AddFlightDataOptions(CLI::App* cmd, FlightDataOptions* o) {
   CLI::Option* path =
       cmd->add_option("--flight-data", o->path,
-                      "Also write the flight as IMU, position and altitude measurements "
+                      "Also write the flight as IMU, position, altitude, static pressure and GNSS "
+                      "measurements "
                       "(docs/flight-data.md)")
           ->type_name("OUT.csv");
   auto number = [&](const char* name, double* value, const std::string& help) {
@@ -34,6 +35,22 @@ void AddFlightDataOptions(CLI::App* cmd, FlightDataOptions* o) {
   number("--position-noise-m", &o->position_noise_m,
          "1-sigma white noise on x, y, z, m (default 0)");
   number("--altitude-noise-m", &o->altitude_noise_m, "1-sigma white noise on h, m (default 0)");
+  number("--pressure-rate-hz", &o->pressure_rate_hz,
+         "Rate of the static pressure (p_pa) rows, Hz (default 0: none)");
+  number("--pressure-noise-pa", &o->pressure_noise_pa,
+         "1-sigma white noise on p, Pa (default 0)");
+  number("--static-source-k", &o->static_source_k,
+         "Static-source position error K: the port reads p + K q_c (default 0)");
+  number("--gnss-rate-hz", &o->gnss_rate_hz,
+         "Rate of the GNSS fixes (lat_deg, lon_deg, gnss_h_m), Hz (default 0: none)");
+  number("--gnss-noise-m", &o->gnss_noise_m,
+         "1-sigma white noise on each of north, east, down of a fix, m (default 0)");
+  cmd->add_option("--gnss-site", o->gnss_site,
+                  "The site whose north-east-down frame is the planet frame: latitude deg, "
+                  "longitude deg, WGS-84 height of the origin m (required with --gnss-rate-hz)")
+      ->delimiter(',')
+      ->type_name("LAT,LON,H")
+      ->needs(path);
 }
 
 }  // namespace aerofit::app

@@ -14,6 +14,7 @@ set(AEROFIT_PUBLIC_HEADERS
   data/fitted_states.hpp
   data/flight_case.hpp
   data/flight_data.hpp
+  data/geodetic.hpp
   data/input_error.hpp
   data/numbers.hpp
   data/output_guard.hpp

@@ -23,7 +23,9 @@ add_library(aerofit_data
   fit_case_shots.cpp
   file_identity.cpp
   flight_case.cpp
+  flight_case_sensors.cpp
   flight_data.cpp
+  geodetic.cpp
   input_error.cpp
   input_record.cpp
   key_suggestion.cpp

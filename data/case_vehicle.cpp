@@ -12,7 +12,11 @@ namespace {
 
 using dynamics::Atmosphere;
 
-Atmosphere ReadAtmosphereTable(const std::string& csv_path) {
+/// An atmosphere table: columns h_m, rho_kg_m3, a_m_s and optionally p_pa; without
+/// p_pa the pressure is the hydrostatic integral from `first_row_pressure_pa` at the
+/// first row (NaN: rho a^2 / gamma of that row).
+Atmosphere ReadAtmosphereTable(const std::string& csv_path, double first_row_pressure_pa,
+                               const YamlMap& m) {
   const CsvTable t = ReadCsvTable(csv_path);
   const char* const kColumns[] = {"h_m", "rho_kg_m3", "a_m_s"};
   int index[3];
@@ -20,14 +24,20 @@ Atmosphere ReadAtmosphereTable(const std::string& csv_path) {
     index[k] = t.Find(kColumns[k]);
     if (index[k] < 0)
       throw InputError(t.path, t.header_line, kColumns[k],
-                       "missing column (an atmosphere table has columns h_m,rho_kg_m3,a_m_s)");
+                       "missing column (an atmosphere table has columns h_m,rho_kg_m3,a_m_s "
+                       "and optionally p_pa)");
   }
-  if (t.columns.size() != 3)
+  const int pressure = t.Find("p_pa");
+  if (t.columns.size() != (pressure >= 0 ? 4u : 3u))
     throw InputError(t.path, t.header_line, "",
-                     "an atmosphere table has exactly the columns h_m,rho_kg_m3,a_m_s");
+                     "an atmosphere table has exactly the columns h_m,rho_kg_m3,a_m_s and "
+                     "optionally p_pa");
+  if (pressure >= 0 && !std::isnan(first_row_pressure_pa))
+    m.Fail("base_pressure_pa",
+           "the table " + csv_path + " has a p_pa column: give one or the other, not both");
   if (t.rows.size() < 2)
     throw InputError(t.path, t.rows.front().line, "", "an atmosphere table needs at least 2 rows");
-  std::vector<double> h, rho, a;
+  std::vector<double> h, rho, a, p;
   for (std::size_t i = 0; i < t.rows.size(); ++i) {
     const CsvRow& r = t.rows[i];
     if (i > 0 && !(r.cells[index[0]] > h.back()))
@@ -37,11 +47,14 @@ Atmosphere ReadAtmosphereTable(const std::string& csv_path) {
       throw InputError(t.path, r.line, t.ColumnKey(index[1]), "density must be positive");
     if (!(r.cells[index[2]] > 0.0))
       throw InputError(t.path, r.line, t.ColumnKey(index[2]), "speed of sound must be positive");
+    if (pressure >= 0 && !(r.cells[pressure] > 0.0))
+      throw InputError(t.path, r.line, t.ColumnKey(pressure), "pressure must be positive");
     h.push_back(r.cells[index[0]]);
     rho.push_back(r.cells[index[1]]);
     a.push_back(r.cells[index[2]]);
+    if (pressure >= 0) p.push_back(r.cells[pressure]);
   }
-  return Atmosphere::Table(h, rho, a);
+  return Atmosphere::Table(h, rho, a, p, first_row_pressure_pa);
 }
 
 /// A wind table: a CSV with exactly the columns h_m, north_m_s, east_m_s, down_m_s,
@@ -108,21 +121,30 @@ Atmosphere ReadAtmosphere(const YamlMap& m) {
                                           {"us1976", AtmosphereModel::kUs1976},
                                           {"table", AtmosphereModel::kTable}});
   switch (model) {
-    case AtmosphereModel::kConstant:
-      m.CheckKeys({"model", "rho_kg_m3", "speed_of_sound_m_s"});
-      return Atmosphere::Constant(Positive(m, "rho_kg_m3"), Positive(m, "speed_of_sound_m_s"));
+    case AtmosphereModel::kConstant: {
+      m.CheckKeys({"model", "rho_kg_m3", "speed_of_sound_m_s", "base_pressure_pa"});
+      Atmosphere a =
+          Atmosphere::Constant(Positive(m, "rho_kg_m3"), Positive(m, "speed_of_sound_m_s"));
+      if (m.Has("base_pressure_pa")) a.base_pressure_pa = Positive(m, "base_pressure_pa");
+      return a;
+    }
     case AtmosphereModel::kExponential: {
-      m.CheckKeys({"model", "rho0_kg_m3", "scale_height_m", "speed_of_sound_m_s"});
+      m.CheckKeys({"model", "rho0_kg_m3", "scale_height_m", "speed_of_sound_m_s", "base_pressure_pa"});
       const double rho0 = Positive(m, "rho0_kg_m3");
       const double scale_height = Positive(m, "scale_height_m");
-      return Atmosphere::Exponential(rho0, scale_height, Positive(m, "speed_of_sound_m_s"));
+      Atmosphere a =
+          Atmosphere::Exponential(rho0, scale_height, Positive(m, "speed_of_sound_m_s"));
+      if (m.Has("base_pressure_pa")) a.base_pressure_pa = Positive(m, "base_pressure_pa");
+      return a;
     }
     case AtmosphereModel::kUs1976:
       m.CheckKeys({"model"});
       return Atmosphere::Us1976();
     case AtmosphereModel::kTable:
-      m.CheckKeys({"model", "file"});
-      return ReadAtmosphereTable(ResolveRelativeTo(m.file(), m.String("file")));
+      m.CheckKeys({"model", "file", "base_pressure_pa"});
+      return ReadAtmosphereTable(
+          ResolveRelativeTo(m.file(), m.String("file")),
+          m.Has("base_pressure_pa") ? Positive(m, "base_pressure_pa") : std::nan(""), m);
   }
   return Atmosphere();
 }

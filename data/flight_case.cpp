@@ -7,6 +7,7 @@
 #include "data/dispersions.hpp"
 #include "data/echo_value.hpp"
 #include "data/fit_case_sections.hpp"
+#include "data/flight_case_sensors.hpp"
 #include "data/input_error.hpp"
 #include "data/numbers.hpp"
 #include "data/range_data.hpp"
@@ -234,6 +235,7 @@ void ReadFlights(const YamlMap& root, FlightCase* c) {
     if (!inserted) item.Fail("id", "repeated (first at line " + std::to_string(it->second) + ")");
     flight.data_path = ResolveRelativeTo(root.file(), item.String("data"));
     flight.data = ReadFlightData(flight.data_path);
+    flight_case_sensors::ConvertGnssFixes(root, *c, &flight);
 
     for (int ch = 0; ch < kFlightChannels; ++ch) {
       if (!c->fitted[ch] || flight.data.Count(ch) > 0) continue;
@@ -300,6 +302,10 @@ long FlightCaseParameterCount(const FlightCase& c) {
   n += c.gyro_bias ? 3 : 0;
   n += c.accel_bias ? 3 : 0;
   n += c.density_scale_free ? 1 : 0;
+  // The static-source K and the GNSS latency, per flight when free.
+  const long sensors = (c.static_source.k_free ? static_cast<long>(c.static_source.k_initial.size()) : 0) +
+                       (c.gnss.latency_free ? 1 : 0);
+  n += sensors * static_cast<long>(c.flights.size());
   if (c.wind_estimate.given) {
     const long components = static_cast<long>(c.wind_estimate.free[0]) + c.wind_estimate.free[1] +
                             c.wind_estimate.free[2];
@@ -316,7 +322,7 @@ FlightCase ReadFlightCase(const std::string& path) {
   root.CheckKeys({"name", "description", "vehicle", "environment", "aero", "free",
                   "tie_yaw_to_pitch", "regularisation", "biases", "density_scale", "segments",
                   "wind_estimate", "sigmas", "initial_state", "settings", "flights",
-                  "dispersions"});
+                  "dispersions", "static_source", "site", "gnss"});
   FlightCase c;
   c.path = path;
   case_sections::ReadNameAndDescription(root, &c.name, &c.description);
@@ -337,6 +343,7 @@ FlightCase ReadFlightCase(const std::string& path) {
   ReadWindEstimate(root, &c);
   ReadSigmas(root, &c);
   CheckBiasesFitted(root, c);
+  flight_case_sensors::ReadSensorBlocks(root, &c);
   if (root.Has("initial_state")) {
     std::optional<double> t0_s;
     c.initial_state = ReadInitialGuess(root.Map("initial_state"), &t0_s);

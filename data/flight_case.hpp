@@ -18,6 +18,7 @@
 #include "data/dispersions.hpp"
 #include "data/fit_case.hpp"
 #include "data/flight_data.hpp"
+#include "data/geodetic.hpp"
 #include "dynamics/state.hpp"
 #include "dynamics/vehicle_model.hpp"
 
@@ -37,6 +38,37 @@ struct FlightCaseFlight {
   /// `initial_state`, else the case's, else none (the estimator guesses from the
   /// data).
   std::optional<dynamics::QuaternionState<double>> initial_state;
+  /// The file's GNSS fixes (lat_deg, lon_deg rows): how many, and how many were
+  /// dropped as stale (the same latitude and longitude as the fix before) or sparse
+  /// (fewer satellites than gnss.min_satellites); `used` = fixes - stale - sparse
+  /// became gnss_* values (docs/flight-case.md, "gnss").
+  struct GnssCounts {
+    long fixes = 0, used = 0, stale = 0, sparse = 0;
+  } gnss_counts;
+};
+
+/// The static port of the p_pa channel (docs/flight-case.md, "static_source";
+/// estimation/static_source.hpp): K's Mach nodes (empty: one constant K), its
+/// initial (or held) value at each, free or held, and the lag (s, held).
+struct StaticSourceSpec {
+  bool given = false;
+  int line = 0;
+  std::vector<double> mach_nodes;
+  std::vector<double> k_initial = {0.0};
+  bool k_free = false;
+  double lag_s = 0.0;
+};
+
+/// GNSS fixes (docs/flight-case.md, "site" and "gnss"): the site whose NED frame is
+/// the planet frame (its latitude, longitude and the ellipsoidal height of the
+/// frame's origin), the fewest satellites a fix may have, and the latency.
+struct GnssSpec {
+  bool site_given = false;
+  int site_line = 0;
+  Geodetic site;
+  long min_satellites = 0;
+  double latency_initial_s = 0.0;
+  bool latency_free = false;
 };
 
 /// The wind profile a reconstruction estimates (docs/flight-case.md, "wind_estimate"):
@@ -82,6 +114,9 @@ struct FlightCase {
   /// The optional `wind_estimate:` block: the wind profile's nodes and free
   /// components, estimated for every flight (given = false: the wind is held).
   WindEstimate wind_estimate;
+  /// `static_source:`, `site:` and `gnss:` (data/flight_case_sensors.cpp).
+  StaticSourceSpec static_source;
+  GnssSpec gnss;
   /// The channels fitted (those `sigmas:` names) and each one's default 1-sigma, SI
   /// (0 for a channel not fitted). Indexed by FlightChannel.
   std::array<bool, kFlightChannels> fitted{};

@@ -17,7 +17,7 @@ namespace aerofit::data {
 namespace {
 
 // How a channel's quantity is measured: its unit family and range.
-enum class Kind { kLength, kSpeed, kAngle, kRate, kSpecificForce };
+enum class Kind { kLength, kSpeed, kAngle, kRate, kSpecificForce, kPressure };
 
 struct ChannelSpec {
   const char* base;  // the name without its unit
@@ -26,6 +26,7 @@ struct ChannelSpec {
   const char* limit_deg_text = "";
   const char* limit_rad_text = "";
   bool non_negative = false;  // airspeed
+  bool positive = false;      // pressure
 };
 
 const std::array<ChannelSpec, kFlightChannels>& Specs() {
@@ -49,6 +50,11 @@ const std::array<ChannelSpec, kFlightChannels>& Specs() {
       {"airspeed", Kind::kSpeed, 0.0, "", "", true},
       {"alpha", Kind::kAngle, kPi, "[-180, 180] deg", "[-pi, pi] rad"},
       {"beta", Kind::kAngle, kPi / 2.0, "[-90, 90] deg", "[-pi/2, pi/2] rad"},
+      {"p", Kind::kPressure, 0.0, "", "", false, true},
+      // Filled from lat_deg, lon_deg, gnss_h_m by the flight case (never a column).
+      {"gnss_n", Kind::kLength},
+      {"gnss_e", Kind::kLength},
+      {"gnss_d", Kind::kLength},
   }};
   return specs;
 }
@@ -66,6 +72,8 @@ std::vector<std::pair<std::string, double>> Units(Kind kind) {
       return {{"rad_s", 1.0}, {"deg_s", kRadPerDeg}};
     case Kind::kSpecificForce:
       return {{"m_s2", 1.0}};
+    case Kind::kPressure:
+      return {{"pa", 1.0}, {"hpa", 100.0}};
   }
   return {};
 }
@@ -75,12 +83,21 @@ bool IsAngular(int channel) {
   return k == Kind::kAngle || k == Kind::kRate;
 }
 
+bool IsGnssChannel(int channel) {
+  return channel == kFlightGnssNorth || channel == kFlightGnssEast || channel == kFlightGnssDown;
+}
+
+// The columns of a GNSS fix, in the order of FlightData::gnss_column.
+constexpr std::array<const char*, 4> kGnssColumns = {"lat_deg", "lon_deg", "gnss_h_m",
+                                                     "gnss_satellites"};
+enum GnssColumn { kLat = 0, kLon, kHeight, kSatellites };
+
 // What a column holds.
-enum class Role { kTime, kValue, kSigma };
+enum class Role { kTime, kValue, kSigma, kGnss };
 
 struct Column {
   Role role = Role::kTime;
-  int channel = -1;
+  int channel = -1;  // kGnss: the GnssColumn
   double to_si = 1.0;
 };
 
@@ -99,7 +116,9 @@ std::vector<std::string> KnownColumnNames() {
   std::vector<std::string> names = {"t_s"};
   for (const std::string prefix : {"", "sigma_"})
     for (int c = 0; c < kFlightChannels; ++c)
-      for (const std::string& n : NamesForMessages(c, prefix)) names.push_back(n);
+      if (!IsGnssChannel(c))
+        for (const std::string& n : NamesForMessages(c, prefix)) names.push_back(n);
+  for (const char* n : kGnssColumns) names.push_back(n);
   return names;
 }
 
@@ -116,11 +135,14 @@ std::string JoinOr(const std::vector<std::string>& names) {
 std::string ChannelMessage(std::string_view name, bool column) {
   const std::string prefix = column && name.starts_with("sigma_") ? "sigma_" : "";
   const std::string_view rest = name.substr(prefix.size());
+  // (p is both the roll rate and the static pressure: every channel of the base.)
+  std::vector<std::string> same_base;
   for (int c = 0; c < kFlightChannels; ++c) {
     const std::string base = std::string(Specs()[c].base) + "_";
     if (rest.starts_with(base) && rest.size() > base.size())
-      return "unit not accepted here, use " + JoinOr(NamesForMessages(c, prefix));
+      for (const std::string& n : NamesForMessages(c, prefix)) same_base.push_back(n);
   }
+  if (!same_base.empty()) return "unit not accepted here, use " + JoinOr(same_base);
   std::vector<std::string> allowed;
   if (column) {
     allowed = KnownColumnNames();
@@ -132,8 +154,11 @@ std::string ChannelMessage(std::string_view name, bool column) {
   if (!m.starts_with("unknown key; allowed here")) return m;
   std::string list = column ? "t_s" : "";
   for (int c = 0; c < kFlightChannels; ++c)
-    for (const std::string& n : NamesForMessages(c, "")) list += (list.empty() ? "" : ", ") + n;
-  return column ? "the columns are " + list + ", and sigma_ followed by any of these but t_s"
+    if (!column || !IsGnssChannel(c))
+      for (const std::string& n : NamesForMessages(c, "")) list += (list.empty() ? "" : ", ") + n;
+  if (column) list += ", lat_deg, lon_deg, gnss_h_m, gnss_satellites";
+  return column ? "the columns are " + list +
+                      ", and sigma_ followed by any of these but t_s and the GNSS fix columns"
                 : "the channels are " + list;
 }
 
@@ -157,15 +182,24 @@ Header ParseHeader(FlightData* f, const std::vector<std::string_view>& cells) {
     if (std::find(f->columns.begin(), f->columns.end() - 1, c) != f->columns.end() - 1)
       throw InputError(f->path, f->header_line, key, "column name repeated in the header");
     Column col;
+    const auto gnss = std::find(kGnssColumns.begin(), kGnssColumns.end(), c);
     if (c == "t_s") {
       col.role = Role::kTime;
       h.time = static_cast<int>(j);
+    } else if (gnss != kGnssColumns.end()) {
+      col.role = Role::kGnss;
+      col.channel = static_cast<int>(gnss - kGnssColumns.begin());
+      f->gnss_column[col.channel] = static_cast<int>(j);
     } else {
       const bool is_sigma = c.starts_with("sigma_");
       const std::string_view name = is_sigma ? c.substr(6) : c;
       if (!FlightChannelFromName(name, &col.channel, &col.to_si))
         throw InputError(f->path, f->header_line, key,
                          "unknown column: " + ChannelMessage(c, true));
+      if (IsGnssChannel(col.channel))
+        throw InputError(f->path, f->header_line, key,
+                         "a GNSS fix is given as lat_deg, lon_deg (and gnss_h_m), WGS-84; the "
+                         "flight case converts it to gnss_n_m, gnss_e_m, gnss_d_m at its site");
       col.role = is_sigma ? Role::kSigma : Role::kValue;
       int& slot = is_sigma ? h.sigma[col.channel] : f->column[col.channel];
       if (slot >= 0)
@@ -179,7 +213,14 @@ Header ParseHeader(FlightData* f, const std::vector<std::string_view>& cells) {
   if (h.time < 0)
     throw InputError(f->path, f->header_line, "t_s",
                      "missing column (a flight-data file has a time column t_s)");
-  bool any = false;
+  const bool any_gnss = f->gnss_column[kLat] >= 0 || f->gnss_column[kLon] >= 0 ||
+                        f->gnss_column[kHeight] >= 0 || f->gnss_column[kSatellites] >= 0;
+  for (int k : {kLat, kLon})
+    if (any_gnss && f->gnss_column[k] < 0)
+      throw InputError(f->path, f->header_line, kGnssColumns[k],
+                       "missing column: a GNSS fix has lat_deg and lon_deg (gnss_h_m and "
+                       "gnss_satellites optional)");
+  bool any = any_gnss;
   for (int c = 0; c < kFlightChannels; ++c) {
     any = any || f->column[c] >= 0;
     if (h.sigma[c] < 0) continue;
@@ -195,8 +236,8 @@ Header ParseHeader(FlightData* f, const std::vector<std::string_view>& cells) {
   }
   if (!any)
     throw InputError(f->path, f->header_line, "",
-                     "no channel columns (x_m, h_m, phi_deg, p_deg_s, ax_m_s2, ...; see "
-                     "docs/flight-data.md)");
+                     "no channel columns (x_m, h_m, phi_deg, p_deg_s, ax_m_s2, p_pa, lat_deg, "
+                     "...; see docs/flight-data.md)");
   return h;
 }
 
@@ -233,6 +274,7 @@ FlightDataRow ParseRow(const FlightData& f, const Header& h, int line,
           fail(FormatExact(v) + " is outside " +
                (col.to_si == 1.0 ? spec.limit_rad_text : spec.limit_deg_text));
         if (spec.non_negative && v < 0.0) fail("must not be negative");
+        if (spec.positive && !(v > 0.0)) fail("must be positive (an absolute pressure)");
         row.value[col.channel] = si;
         row.present[col.channel] = true;
         any_value = true;
@@ -242,7 +284,41 @@ FlightDataRow ParseRow(const FlightData& f, const Header& h, int line,
         if (!(v > 0.0)) fail("must be positive (leave the cell empty for the default sigma)");
         sigma[col.channel] = v * col.to_si;
         break;
+      case Role::kGnss:
+        switch (col.channel) {
+          case kLat:
+            if (!(std::fabs(v) <= 90.0)) fail(FormatExact(v) + " is outside [-90, 90] deg");
+            row.gnss.latitude_rad = v * kRadPerDeg;
+            row.gnss.present = true;
+            break;
+          case kLon:
+            if (!(v >= -180.0 && v <= 360.0)) fail(FormatExact(v) + " is outside [-180, 360] deg");
+            row.gnss.longitude_rad = v * kRadPerDeg;
+            break;
+          case kHeight:
+            row.gnss.has_height = true;
+            row.gnss.height_m = v;
+            break;
+          case kSatellites:
+            if (!(v >= 0.0 && v == std::floor(v) && v < 1000.0))
+              fail("must be a whole number of satellites, 0 or more");
+            row.gnss.satellites = static_cast<int>(v);
+            break;
+        }
+        any_value = true;
+        break;
     }
+  }
+  // A fix is lat_deg and lon_deg together; its height and satellites go with them.
+  const auto cell = [&](int k) {
+    const int j = f.gnss_column[k];
+    return j >= 0 && !cells[static_cast<std::size_t>(j)].empty();
+  };
+  if (cell(kLat) != cell(kLon) || (!cell(kLat) && (cell(kHeight) || cell(kSatellites)))) {
+    const int k = !cell(kLat) ? kLat : kLon;
+    throw InputError(f.path, line, ColumnKeyAt(f.columns, f.gnss_column[k]),
+                     "empty cell in a GNSS fix: lat_deg and lon_deg are given together (with "
+                     "gnss_h_m, gnss_satellites)");
   }
   if (!any_value)
     throw InputError(f.path, line, ColumnKeyAt(f.columns, h.time),
@@ -314,6 +390,13 @@ void CheckForWriting(const FlightData& data) {
       if (spec.limit_rad > 0.0 && !(std::fabs(v) <= spec.limit_rad))
         Invalid(&r, i, std::string(spec.base) + " out of range " + spec.limit_rad_text);
       if (spec.non_negative && v < 0.0) Invalid(&r, i, std::string(spec.base) + " negative");
+      if (spec.positive && !(v > 0.0)) Invalid(&r, i, std::string(spec.base) + " not positive");
+    }
+    if (r.gnss.present) {
+      any = true;
+      if (!(std::fabs(r.gnss.latitude_rad) <= kPi / 2.0) || !std::isfinite(r.gnss.longitude_rad) ||
+          !std::isfinite(r.gnss.height_m))
+        Invalid(&r, i, "GNSS fix out of range or not finite");
     }
     if (!any) Invalid(&r, i, "no value in this row");
   }
@@ -426,11 +509,18 @@ void WriteFlightData(const std::string& path, const FlightData& data,
                      const FlightWriteOptions& options) {
   CheckForWriting(data);
   std::array<bool, kFlightChannels> value_column{}, sigma_column{};
-  for (const FlightDataRow& r : data.rows)
+  std::array<bool, 4> gnss_column{};
+  for (const FlightDataRow& r : data.rows) {
     for (int c = 0; c < kFlightChannels; ++c) {
+      if (IsGnssChannel(c)) continue;  // written as the fix it came from
       value_column[c] = value_column[c] || r.present[c];
       sigma_column[c] = sigma_column[c] || (r.present[c] && r.sigma[c] != 0.0);
     }
+    gnss_column[kLat] = gnss_column[kLon] = gnss_column[kLat] || r.gnss.present;
+    gnss_column[kHeight] = gnss_column[kHeight] || (r.gnss.present && r.gnss.has_height);
+    gnss_column[kSatellites] =
+        gnss_column[kSatellites] || (r.gnss.present && r.gnss.satellites >= 0);
+  }
   const bool deg = options.angles_in_degrees;
   // The column name of each channel: SI, or degrees for the angular ones.
   auto name = [&](int c) {
@@ -455,6 +545,11 @@ void WriteFlightData(const std::string& path, const FlightData& data,
       out += ",";
       out += name(c);
     }
+  for (int k = 0; k < 4; ++k)
+    if (gnss_column[k]) {
+      out += ",";
+      out += kGnssColumns[k];
+    }
   for (int c = 0; c < kFlightChannels; ++c)
     if (sigma_column[c]) {
       out += ",sigma_";
@@ -467,6 +562,15 @@ void WriteFlightData(const std::string& path, const FlightData& data,
       if (!value_column[c]) continue;
       out += ",";
       if (r.present[c]) out += number(c, r.value[c]);
+    }
+    for (int k = 0; k < 4; ++k) {
+      if (!gnss_column[k]) continue;
+      out += ",";
+      if (!r.gnss.present) continue;
+      if (k == kLat) out += FormatExact(DegreesFor(r.gnss.latitude_rad));
+      if (k == kLon) out += FormatExact(DegreesFor(r.gnss.longitude_rad));
+      if (k == kHeight && r.gnss.has_height) out += FormatExact(r.gnss.height_m);
+      if (k == kSatellites && r.gnss.satellites >= 0) out += std::to_string(r.gnss.satellites);
     }
     for (int c = 0; c < kFlightChannels; ++c) {
       if (!sigma_column[c]) continue;

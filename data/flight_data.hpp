@@ -41,6 +41,19 @@ const std::vector<std::string>& FlightChannelAllNames();
 /// unit is required, use phi_deg or phi_rad"), a near miss, or the list of channels.
 std::string UnknownFlightChannelMessage(std::string_view name);
 
+/// A GNSS fix as the file gives it (columns lat_deg, lon_deg, gnss_h_m,
+/// gnss_satellites; docs/flight-data.md): geodetic WGS-84 latitude and longitude,
+/// ellipsoidal height when given, the satellites used when given. The flight case
+/// turns it into the channels gnss_n_m, gnss_e_m (and gnss_d_m with a height) at
+/// its site (data/gnss_fixes.hpp), dropping stale and sparse fixes.
+struct GnssFixCells {
+  bool present = false;  // lat_deg and lon_deg given in this row
+  double latitude_rad = 0.0, longitude_rad = 0.0;
+  bool has_height = false;
+  double height_m = 0.0;
+  int satellites = -1;  // -1: not given
+};
+
 /// One row of a flight-data file: the values measured at one time.
 struct FlightDataRow {
   int line = 0;  // 1-based line in the CSV (0 for data made in code)
@@ -52,6 +65,9 @@ struct FlightDataRow {
   /// The row's own 1-sigma of a present value (SI), from a sigma_<column> cell;
   /// 0 = none (the case's default applies).
   std::array<double, kFlightChannels> sigma{};
+  /// The row's GNSS fix as given (the gnss_* channels are filled from it by the
+  /// flight case, which knows the site).
+  GnssFixCells gnss;
 };
 
 /// A whole flight-data file.
@@ -61,6 +77,8 @@ struct FlightData {
   std::vector<std::string> columns;  // as in the header
   /// Index into `columns` of each channel's value column, -1 when the file has none.
   std::array<int, kFlightChannels> column{};
+  /// Index into `columns` of lat_deg, lon_deg, gnss_h_m, gnss_satellites (-1: none).
+  std::array<int, 4> gnss_column{-1, -1, -1, -1};
   std::vector<FlightDataRow> rows;  // in strictly increasing time
 
   FlightData() { column.fill(-1); }
@@ -84,7 +102,12 @@ inline constexpr double kFlightGapFactor = 10.0;
 /// kFlightGapFactor times the median step; the message names the line before); an
 /// angle out of range (|theta| > 90 deg, |alpha| > 180 deg, |beta| > 90 deg;
 /// phi and psi may be any finite number, wrapped anyhow or cumulative), a negative airspeed, a
-/// sigma that is not positive.
+/// sigma that is not positive, a pressure (p_pa, p_hpa) that is not positive; a GNSS
+/// fix column (lat_deg, lon_deg, gnss_h_m, gnss_satellites) without lat_deg and
+/// lon_deg, a row with one of lat_deg, lon_deg but not the other (or a height or
+/// satellite count without them), a latitude outside [-90, 90] deg, a longitude
+/// outside [-180, 360] deg, a satellite count not a whole number >= 0; a gnss_n_m,
+/// gnss_e_m or gnss_d_m column (a fix is given geodetic, converted at the case's site).
 FlightData ReadFlightData(const std::string& path);
 
 struct FlightWriteOptions {
@@ -97,8 +120,9 @@ struct FlightWriteOptions {
 };
 
 /// Writes `data.rows` as one CSV: `t_s`, then a column for every channel present in
-/// any row (in FlightChannel order), then `sigma_<column>` for every channel
-/// with a row sigma; empty cells where a row has no value or sigma; every number the
+/// any row (in FlightChannel order; not the gnss_* channels), then lat_deg, lon_deg
+/// (and gnss_h_m, gnss_satellites where any row has them) of the rows' GNSS fixes,
+/// then `sigma_<column>` for every channel with a row sigma; empty cells where a row has no value or sigma; every number the
 /// shortest text that reads back exactly. Written to PATH.tmp and renamed into
 /// place. Throws std::invalid_argument for data the reader would refuse (no rows,
 /// a row with no value, a non-finite or out-of-range value, times not strictly

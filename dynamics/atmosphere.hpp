@@ -8,10 +8,16 @@
 // or an underground density of tonnes per cubic metre. A case that starts outside
 // US 1976's range is refused, and a flight that leaves a model's range says so in
 // its summary (docs/decisions.md, "Models outside their range").
+// Every model also gives the static pressure (Pressure(), what a static port sees):
+// US 1976 its own; a table its optional pressure column (C1 in (h, log p)) or,
+// without one, the hydrostatic integral dp/dh = -rho g(h) of its density from its
+// first row; the constant and exponential models the hydrostatic integral from
+// base_pressure_pa at h = 0 (docs/case-format.md, "atmosphere").
 // Templated on the altitude scalar so that derivatives with respect to the state
 // flow through.
 #pragma once
 
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -61,6 +67,17 @@ struct Atmosphere {
   std::vector<double> table_altitude_m;
   std::vector<double> table_log_density;
   std::vector<double> table_speed_of_sound_m_s;
+  /// kTable: log pressure at the nodes from the table's pressure column (empty:
+  /// none, the pressure is the hydrostatic integral from the first row).
+  std::vector<double> table_log_pressure;
+  /// kTable without a pressure column: the hydrostatic pressure at the nodes, filled
+  /// by Table() (FillHydrostaticPressure).
+  std::vector<double> table_node_pressure_pa;
+  /// The pressure the hydrostatic models start from: kConstant and kExponential at
+  /// h = 0; kTable without a pressure column at its first row, where NaN means the
+  /// ideal gas law on that row, p = rho a^2 / gamma (gamma 1.4, air). Unused by
+  /// kUs1976 (101325 Pa at 0 m by the standard) and by a table with a pressure column.
+  double base_pressure_pa = 101325.0;
 
   // kUs1976: base temperature and pressure of each layer, filled by Us1976().
   double us_base_temperature_K[us1976::kLayers] = {};
@@ -82,6 +99,22 @@ struct Atmosphere {
   /// Table from samples; altitudes strictly increasing, densities positive.
   static Atmosphere Table(const std::vector<double>& h_m, const std::vector<double>& rho,
                           const std::vector<double>& a);
+  /// As Table, with a pressure column (p_pa, positive; empty: none) or, without
+  /// one, the stated pressure at the first row (NaN: rho a^2 / gamma of that row).
+  static Atmosphere Table(const std::vector<double>& h_m, const std::vector<double>& rho,
+                          const std::vector<double>& a, const std::vector<double>& p_pa,
+                          double first_row_pressure_pa);
+  /// kTable: table_node_pressure_pa from the density by the hydrostatic equation.
+  void FillHydrostaticPressure();
+
+  /// Acceleration of gravity in the hydrostatic pressure, m/s^2: g0 (r0 / (r0 + h))^2
+  /// with US 1976's g0 and r0, the gravity of its geopotential height (so that a
+  /// table of US 1976's densities integrates to US 1976's pressure).
+  template <typename T>
+  static T HydrostaticGravity(const T& h_m) {
+    const T r = T(us1976::kEarthRadius_m) / (T(us1976::kEarthRadius_m) + h_m);
+    return T(us1976::kG0_m_s2) * r * r;
+  }
 
   bool IsValid(std::string* error) const;
 
@@ -134,6 +167,38 @@ struct Atmosphere {
     return {T(density_kg_m3), T(speed_of_sound_m_s)};
   }
 
+  /// The static pressure (Pa) at geometric altitude h (m); outside the defined range
+  /// the end value is held, as the density is. The density scale of a
+  /// reconstruction (VehicleModel::density_scale) does not act on it.
+  ///  - constant: p0 - rho g0 h (linear; it reaches 0 at p0 / (rho g0), 8.4 km
+  ///    for sea-level air: the model is for low flights only);
+  ///  - exponential: p0 - rho0 g0 H (1 - exp(-h / H)), g0 constant;
+  ///  - US 1976: the standard's (Us1976State);
+  ///  - table: exp of the C1 interpolant of its log-pressure column, or the
+  ///    hydrostatic integral p(h_i) - int_{h_i}^{h} rho g(h') dh' (HydrostaticGravity;
+  ///    5-point Gauss-Legendre on pieces of at most 2 km of the C1 log-density
+  ///    interpolant; the node pressures from the first row's).
+  template <typename T>
+  T Pressure(const T& h_m) const {
+    switch (model) {
+      case Model::kConstant:
+        return T(base_pressure_pa) - T(density_kg_m3 * us1976::kG0_m_s2) * h_m;
+      case Model::kExponential:
+        return T(base_pressure_pa) - T(density_kg_m3 * us1976::kG0_m_s2 * scale_height_m) *
+                                         (T(1.0) - exp(-h_m / T(scale_height_m)));
+      case Model::kTable:
+        if (!table_log_pressure.empty())
+          return exp(HermiteEvaluate(table_altitude_m, table_log_pressure.data(), h_m));
+        return TableHydrostaticPressure(h_m);
+      case Model::kUs1976: {
+        T p, temp;
+        Us1976State(h_m, &p, &temp);
+        return p;
+      }
+    }
+    return T(base_pressure_pa);
+  }
+
   /// Also the pressure (Pa) and temperature (K, molecular-scale) for US 1976. Outside
   /// [kBottomAltitude_m, kTopAltitude_m] the values at the nearer end are held (with a
   /// zero derivative): the layers extrapolated went to a negative temperature above
@@ -167,6 +232,39 @@ struct Atmosphere {
   }
 
  private:
+  /// int_a^b rho(h) g(h) dh for a <= b in one table interval (or beyond its ends,
+  /// where the density is held).
+  template <typename T>
+  T HydrostaticIntegral(const T& a, const T& b) const {
+    static constexpr double kX[5] = {0.0, -0.5384693101056831, 0.5384693101056831,
+                                     -0.9061798459386640, 0.9061798459386640};
+    static constexpr double kW[5] = {0.5688888888888889, 0.4786286704993665, 0.4786286704993665,
+                                     0.2369268850561891, 0.2369268850561891};
+    const int pieces = 1 + static_cast<int>(std::fabs(ScalarPart(b) - ScalarPart(a)) / 2000.0);
+    const T width = (b - a) / T(pieces);
+    T sum = T(0.0);
+    for (int k = 0; k < pieces; ++k) {
+      const T mid = a + width * (T(k) + T(0.5));
+      for (int j = 0; j < 5; ++j) {
+        const T h = mid + T(0.5 * kX[j]) * width;
+        sum += T(kW[j]) * exp(HermiteEvaluate(table_altitude_m, table_log_density.data(), h)) *
+               HydrostaticGravity(h);
+      }
+    }
+    return sum * T(0.5) * width;
+  }
+
+  template <typename T>
+  T TableHydrostaticPressure(const T& h_m) const {
+    const std::vector<double>& z = table_altitude_m;
+    const double hs = ScalarPart(h_m);
+    if (table_node_pressure_pa.size() != z.size() || z.empty()) return T(std::nan(""));
+    if (hs <= z.front()) return T(table_node_pressure_pa.front());
+    if (hs >= z.back()) return T(table_node_pressure_pa.back());
+    const std::size_t i = HermiteInterval(z, hs);
+    return T(table_node_pressure_pa[i]) - HydrostaticIntegral(T(z[i]), h_m);
+  }
+
   template <typename T>
   AtmosphereSample<T> EvaluateUs1976(const T& h_m) const {
     using namespace us1976;
@@ -206,7 +304,35 @@ inline Atmosphere Atmosphere::Table(const std::vector<double>& h_m, const std::v
   m.table_altitude_m = h_m;
   for (double r : rho) m.table_log_density.push_back(r > 0.0 ? std::log(r) : std::nan(""));
   m.table_speed_of_sound_m_s = a;
+  m.base_pressure_pa = std::nan("");
+  m.FillHydrostaticPressure();
   return m;
+}
+
+inline Atmosphere Atmosphere::Table(const std::vector<double>& h_m, const std::vector<double>& rho,
+                                    const std::vector<double>& a, const std::vector<double>& p_pa,
+                                    double first_row_pressure_pa) {
+  Atmosphere m = Table(h_m, rho, a);
+  for (double p : p_pa) m.table_log_pressure.push_back(p > 0.0 ? std::log(p) : std::nan(""));
+  m.base_pressure_pa = first_row_pressure_pa;
+  m.table_node_pressure_pa.clear();
+  if (p_pa.empty()) m.FillHydrostaticPressure();
+  return m;
+}
+
+inline void Atmosphere::FillHydrostaticPressure() {
+  table_node_pressure_pa.clear();
+  const std::size_t n = table_altitude_m.size();
+  if (n == 0 || table_log_density.size() != n || table_speed_of_sound_m_s.size() != n) return;
+  double p = base_pressure_pa;
+  if (std::isnan(p))  // the ideal gas law on the first row: a^2 = gamma p / rho
+    p = std::exp(table_log_density[0]) * table_speed_of_sound_m_s[0] *
+        table_speed_of_sound_m_s[0] / us1976::kGamma;
+  table_node_pressure_pa.push_back(p);
+  for (std::size_t i = 0; i + 1 < n; ++i) {
+    p -= HydrostaticIntegral(table_altitude_m[i], table_altitude_m[i + 1]);
+    table_node_pressure_pa.push_back(p);
+  }
 }
 
 inline bool Atmosphere::IsValid(std::string* error) const {
@@ -221,6 +347,8 @@ inline bool Atmosphere::IsValid(std::string* error) const {
       if (!(speed_of_sound_m_s > 0.0)) return fail("speed of sound must be positive");
       if (model == Model::kExponential && !(scale_height_m > 0.0))
         return fail("scale height must be positive");
+      if (!(base_pressure_pa > 0.0) || !std::isfinite(base_pressure_pa))
+        return fail("base pressure must be positive");
       return true;
     case Model::kTable: {
       const auto n = table_altitude_m.size();
@@ -232,6 +360,13 @@ inline bool Atmosphere::IsValid(std::string* error) const {
           return fail("atmosphere table altitudes are not strictly increasing");
         if (!std::isfinite(table_log_density[i])) return fail("density must be positive");
         if (!(table_speed_of_sound_m_s[i] > 0.0)) return fail("speed of sound must be positive");
+      }
+      if (!table_log_pressure.empty()) {
+        if (table_log_pressure.size() != n) return fail("atmosphere table columns differ in length");
+        for (double lp : table_log_pressure)
+          if (!std::isfinite(lp)) return fail("pressure must be positive");
+      } else if (!(base_pressure_pa > 0.0) && !std::isnan(base_pressure_pa)) {
+        return fail("base pressure must be positive");
       }
       return true;
     }

@@ -52,6 +52,15 @@ FlightCovariance FlightEstimates(FlightStart& s, const std::vector<FreeCoefficie
       order.push_back(fb[f].wind[c].data());
       for (double h : o.wind_altitude_m) names.push_back(WindNodeName(id, c, h));
     }
+    if (o.static_k_free) {
+      order.push_back(fb[f].static_k.data());
+      for (int k = 0; k < StaticKParameters(o); ++k)
+        names.push_back(StaticSourceKName(id, StaticSourceOf(o), k));
+    }
+    if (o.gnss_latency_free) {
+      order.push_back(&fb[f].gnss_latency);
+      names.push_back(id + " GNSS latency_s");
+    }
     for (std::size_t k = 0; k < fb[f].states.size(); ++k) {
       out.state_first_column[f].push_back(static_cast<int>(names.size()));
       order.push_back(fb[f].states[k].data());
@@ -145,6 +154,13 @@ FlightCovariance FlightEstimates(FlightStart& s, const std::vector<FreeCoefficie
         for (std::size_t k = 0; k < n; ++k, ++col) e.wind_sigma_m_s[c][k] = bias_sigma(col);
       }
     }
+    e.static_k = fb[f].static_k;
+    e.static_k_sigma.assign(e.static_k.size(), std::numeric_limits<double>::quiet_NaN());
+    if (o.static_k_free)
+      for (std::size_t k = 0; k < e.static_k.size(); ++k, ++col) e.static_k_sigma[k] = bias_sigma(col);
+    e.gnss_latency_s = fb[f].gnss_latency;
+    e.gnss_latency_sigma_s = std::numeric_limits<double>::quiet_NaN();
+    if (o.gnss_latency_free) e.gnss_latency_sigma_s = bias_sigma(col++);
     e.segment_start_s = fb[f].segment_start_s;
     for (const auto& st : fb[f].states) {
       dynamics::QuaternionState<double> x;

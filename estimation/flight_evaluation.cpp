@@ -51,7 +51,8 @@ void EvaluateFlightsAtFit(const FlightStart& s, const std::vector<FreeCoefficien
   res.parameters = free_terms;
   for (std::size_t f = 0; f < flights.size(); ++f)
     res.parameters += 12 + (o.gyro_bias ? 3 : 0) + (o.accel_bias ? 3 : 0) +
-                      (o.density_scale ? 1 : 0) + WindParameters(o);
+                      (o.density_scale ? 1 : 0) + WindParameters(o) + StaticKParameters(o) +
+                      (o.gnss_latency_free ? 1 : 0);
   res.dof = res.measurements - res.parameters;
   res.reduced_chi_square =
       res.dof > 0 ? res.chi_square / res.dof : std::numeric_limits<double>::quiet_NaN();

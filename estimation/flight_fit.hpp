@@ -34,6 +34,18 @@ struct ReconstructOptions {
   std::vector<double> wind_altitude_m;
   std::array<bool, 3> wind_free{};
   double wind_smoothness_m_s = 0.0;
+  /// The static port of the p_pa channel (estimation/static_source.hpp,
+  /// docs/reconstruct.md "Static pressure"): K's Mach nodes (none: one constant K),
+  /// the starting (or held) K at each, free or held (free: a block per flight), and
+  /// the lag tau (s, held).
+  std::vector<double> static_k_mach_nodes;
+  std::vector<double> static_k_initial = {0.0};
+  bool static_k_free = false;
+  double static_lag_s = 0.0;
+  /// The GNSS latency (s) of the gnss_*_m channels (estimation/gnss_fix.hpp): its
+  /// starting (or held) value, free or held (free: a block per flight).
+  double gnss_latency_initial_s = 0.0;
+  bool gnss_latency_free = false;
   bool tie_yaw_to_pitch = false;
   bool sigmas_nominal = true;  // scale the covariance by the reduced chi-square
   /// Initial-state guess at the first sample (a case's initial_state); without one
@@ -81,6 +93,10 @@ struct FlightEstimate {
   /// component held, or a node undetermined or without covariance).
   std::vector<double> wind_altitude_m;
   std::array<std::vector<double>, 3> wind_m_s, wind_sigma_m_s;
+  /// The static-source K at its Mach nodes (one value without nodes), and 1-sigma
+  /// (NaN held, undetermined or without covariance); the GNSS latency likewise.
+  std::vector<double> static_k, static_k_sigma;
+  double gnss_latency_s = 0.0, gnss_latency_sigma_s = 0.0;
   std::vector<double> segment_start_s;
   std::vector<dynamics::QuaternionState<double>> segment_states;
 };

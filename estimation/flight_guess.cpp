@@ -20,11 +20,14 @@ bool PositionVelocityAt(const FlightMeasurements& f, double t, Eigen::Vector3d* 
                         Eigen::Vector3d* vel) {
   for (int axis = 0; axis < 3; ++axis) {
     const FlightChannel c = axis == 0 ? kFlightX : axis == 1 ? kFlightY : kFlightZ;
+    // A GNSS fix is the position too (its latency, a fraction of a second, left out).
+    const auto gnss = static_cast<FlightChannel>(kFlightGnssNorth + axis);
     std::vector<std::pair<double, double>> pts;  // (|t - ti|, index)
     std::vector<int> idx;
     for (std::size_t i = 0; i < f.samples.size(); ++i) {
       const auto& s = f.samples[i];
-      if (Has(s, c) || (axis == 2 && Has(s, kFlightAltitude))) idx.push_back(static_cast<int>(i));
+      if (Has(s, c) || Has(s, gnss) || (axis == 2 && Has(s, kFlightAltitude)))
+        idx.push_back(static_cast<int>(i));
     }
     if (idx.size() < 3) return false;
     std::sort(idx.begin(), idx.end(), [&](int a, int b) {
@@ -37,7 +40,7 @@ bool PositionVelocityAt(const FlightMeasurements& f, double t, Eigen::Vector3d* 
       const auto& s = f.samples[idx[k]];
       const double dt = s.t_s - t;
       a.row(k) << 1.0, dt, dt * dt;
-      b[k] = Has(s, c) ? Value(s, c) : -Value(s, kFlightAltitude);
+      b[k] = Has(s, c) ? Value(s, c) : Has(s, gnss) ? Value(s, gnss) : -Value(s, kFlightAltitude);
     }
     const Eigen::Vector3d coef = a.colPivHouseholderQr().solve(b);
     (*pos)[axis] = coef[0];

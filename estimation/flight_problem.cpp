@@ -51,6 +51,11 @@ FlightProblem Build(const std::vector<FlightMeasurements>& flights,
         m->wind_free = o.wind_free;
         m->wind_nodes = static_cast<int>(o.wind_altitude_m.size());
       }
+      m->static_source = StaticSourceOf(o);
+      m->static_k_free = o.static_k_free;
+      m->static_k_held = b.static_k;
+      m->gnss_latency_free = o.gnss_latency_free;
+      m->gnss_latency_held_s = b.gnss_latency;
       m->integration = o.integration;
       m->jacobian_integration = JacobianSettings(o);
       m->t_start_s = b.segment_start_s[k];
@@ -75,6 +80,8 @@ FlightProblem Build(const std::vector<FlightMeasurements>& flights,
       if (o.density_scale) blocks.push_back(&b.density);
       for (int c = 0; c < 3 && FreeWindComponents(o) > 0; ++c)
         if (o.wind_free[c]) blocks.push_back(b.wind[c].data());
+      if (o.static_k_free) blocks.push_back(b.static_k.data());
+      if (o.gnss_latency_free) blocks.push_back(&b.gnss_latency);
       if (o.gyro_bias) blocks.push_back(b.gyro.data());
       if (o.accel_bias) blocks.push_back(b.accel.data());
       if (m->with_end_state) blocks.push_back(b.states[k + 1].data());
@@ -100,6 +107,7 @@ FlightProblem Build(const std::vector<FlightMeasurements>& flights,
       }
       if (!aero_free) p.problem->SetParameterBlockConstant(w);
     }
+    // K and the latency are sensor parameters, as the biases: free in every stage.
     if (o.density_scale) {
       p.problem->SetParameterLowerBound(&b.density, 0, 0.2);
       p.problem->SetParameterUpperBound(&b.density, 0, 5.0);
@@ -181,6 +189,10 @@ FlightStart StartFlights(const std::vector<FlightMeasurements>& flights_in,
       fb[f].states.push_back(a);
     }
     fb[f].density = o.density_scale_initial;
+    fb[f].static_k = o.static_k_initial;
+    fb[f].static_k.resize(static_cast<std::size_t>(StaticSourceOf(o).KCount()),
+                          o.static_k_initial.empty() ? 0.0 : o.static_k_initial.back());
+    fb[f].gnss_latency = o.gnss_latency_initial_s;
     if (FreeWindComponents(o) > 0) {
       // The flight's wind becomes the profile on the estimated nodes, started at its
       // own values there (zero without one); SegmentModel overwrites the free ones.

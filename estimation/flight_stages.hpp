@@ -29,6 +29,9 @@ struct FlightBlocks {
   /// The wind's node values per component (north, east, down): a parameter block
   /// each for the free ones (ReconstructOptions::wind_free).
   std::array<std::vector<double>, 3> wind;
+  /// The static-source K (a block when free) and the GNSS latency (when free).
+  std::vector<double> static_k;
+  double gnss_latency = 0.0;
 };
 
 /// A wind node's parameter name: "ID wind north_m_s@12000m".
@@ -46,6 +49,14 @@ inline int FreeWindComponents(const ReconstructOptions& o) {
 }
 inline int WindParameters(const ReconstructOptions& o) {
   return FreeWindComponents(o) * static_cast<int>(o.wind_altitude_m.size());
+}
+
+/// The static-source model of the options, and K's free parameters per flight.
+inline StaticSourceModel StaticSourceOf(const ReconstructOptions& o) {
+  return {o.static_k_mach_nodes, o.static_lag_s};
+}
+inline int StaticKParameters(const ReconstructOptions& o) {
+  return o.static_k_free ? StaticSourceOf(o).KCount() : 0;
 }
 
 /// What the reconstruction starts from: the flights flying the starting database,

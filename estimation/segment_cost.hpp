@@ -46,6 +46,8 @@ class SegmentCost final : public ceres::CostFunction {
     for (const auto& f : *model->free) ad->AddParameterBlock(static_cast<int>(f.terms.size()));
     if (model->density_free) ad->AddParameterBlock(1);
     for (int c = 0; c < model->FreeWindBlocks(); ++c) ad->AddParameterBlock(model->wind_nodes);
+    if (model->static_k_free) ad->AddParameterBlock(model->static_source.KCount());
+    if (model->gnss_latency_free) ad->AddParameterBlock(1);
     ad->SetNumResiduals(model->NumOutputs());
     autodiff_.reset(ad);
     *mutable_parameter_block_sizes() = ad->parameter_block_sizes();

@@ -7,7 +7,9 @@
 // Parameter blocks: [0] the segment's 13-state at t_start, [1..n_free] the free aero
 // coefficient blocks (shared by every segment and flight), then the density scale
 // factor (1) when it is estimated, then one block per free wind component (north,
-// east, down: its node values, `wind_nodes` each) when the wind is estimated.
+// east, down: its node values, `wind_nodes` each) when the wind is estimated, then
+// the static-source K (its Mach nodes' values) when free, then the GNSS latency (1)
+// when free.
 // Sensor biases and the next segment's state enter
 // the residuals linearly and are handled by SegmentCost (segment_cost.hpp), so that
 // the Jets carry only the parameters the integration depends on.
@@ -21,7 +23,9 @@
 #include "dynamics/propagate.hpp"
 #include "estimation/flight_outputs.hpp"
 #include "estimation/free_coefficients.hpp"
+#include "estimation/gnss_fix.hpp"
 #include "estimation/shot_residual.hpp"
+#include "estimation/static_source.hpp"
 
 namespace aerofit::estimation {
 
@@ -34,6 +38,14 @@ struct SegmentModel {
   /// nodes, its held components at their starting values.
   std::array<bool, 3> wind_free{};
   int wind_nodes = 0;
+  /// The static port (p_pa; estimation/static_source.hpp): K a parameter block when
+  /// static_k_free, else held at static_k_held (static_source.KCount() values).
+  StaticSourceModel static_source;
+  bool static_k_free = false;
+  std::vector<double> static_k_held = {0.0};
+  /// The GNSS latency (gnss_*_m; estimation/gnss_fix.hpp), s: a block when free.
+  bool gnss_latency_free = false;
+  double gnss_latency_held_s = 0.0;
   dynamics::RungeKuttaSettings integration;           // values (double)
   dynamics::RungeKuttaSettings jacobian_integration;  // Jets (rtol 0: `integration`)
   double t_start_s = 0.0;
@@ -50,7 +62,8 @@ struct SegmentModel {
     return wind_nodes > 0 ? static_cast<int>(wind_free[0]) + wind_free[1] + wind_free[2] : 0;
   }
   int NumParameterBlocks() const {
-    return 1 + static_cast<int>(free->size()) + (density_free ? 1 : 0) + FreeWindBlocks();
+    return 1 + static_cast<int>(free->size()) + (density_free ? 1 : 0) + FreeWindBlocks() +
+           (static_k_free ? 1 : 0) + (gnss_latency_free ? 1 : 0);
   }
 
   template <typename T>
@@ -73,6 +86,15 @@ struct SegmentModel {
         components[c]->assign(v, v + wind_nodes);
       }
     }
+    std::vector<T> k_held;
+    const T* static_k = nullptr;
+    if (static_k_free) {
+      static_k = p[block++];
+    } else {
+      for (double k : static_k_held) k_held.push_back(T(k));
+      static_k = k_held.data();
+    }
+    const T gnss_latency_s = gnss_latency_free ? p[block++][0] : T(gnss_latency_held_s);
     dynamics::QuaternionState<T> x0;
     for (int i = 0; i < dynamics::kQuaternionStateSize; ++i) x0[i] = p[0][i];
 
@@ -106,6 +128,13 @@ struct SegmentModel {
       if (end == o) continue;
       std::array<T, kFlightChannels> reading;
       PredictFlightChannels<T>(model, *at[k], wanted, &reading);
+      if (wanted[kFlightStaticPressure])
+        reading[kFlightStaticPressure] =
+            PredictStaticPressure<T>(model, *at[k], static_source, static_k);
+      if (wanted[kFlightGnssNorth] || wanted[kFlightGnssEast] || wanted[kFlightGnssDown]) {
+        const std::array<T, 3> fix = PredictGnssFix<T>(*at[k], gnss_latency_s);
+        for (int i = 0; i < 3; ++i) reading[kFlightGnssNorth + i] = fix[i];
+      }
       for (; o < end; ++o) y[o] = reading[outputs[o].second];
     }
     if (with_end_state)

@@ -23,6 +23,7 @@ add_library(aerofit_jobs
   report_job.cpp
   range_data_job.cpp
   reference_json.cpp
+  sensor_summary.cpp
   report_curves.cpp
   simulate_job.cpp
   simulate_summary.cpp

@@ -4,9 +4,11 @@
 #include <map>
 #include <random>
 
+#include "data/geodetic.hpp"
 #include "data/numbers.hpp"
 #include "dynamics/measured_channels.hpp"
 #include "estimation/flight_outputs.hpp"
+#include "estimation/static_source.hpp"
 
 namespace aerofit::jobs {
 
@@ -14,7 +16,7 @@ using enum dynamics::FlightChannel;
 using dynamics::kFlightChannels;
 namespace {
 
-constexpr unsigned kImu = 1, kPosition = 2, kAltitude = 4;
+constexpr unsigned kImu = 1, kPosition = 2, kAltitude = 4, kPressure = 8, kGnss = 16;
 
 // Above this a rate is a typing mistake (and far above any flight instrumentation).
 constexpr double kMaxRate_hz = 1e5;
@@ -29,12 +31,27 @@ std::string CheckFlightDataOptions(const FlightDataOptions& o) {
   if (o.path.empty()) return "";
   for (const auto& [name, rate] : {std::pair{"--imu-rate-hz", o.imu_rate_hz},
                                    std::pair{"--position-rate-hz", o.position_rate_hz},
-                                   std::pair{"--altitude-rate-hz", o.altitude_rate_hz}}) {
+                                   std::pair{"--altitude-rate-hz", o.altitude_rate_hz},
+                                   std::pair{"--pressure-rate-hz", o.pressure_rate_hz},
+                                   std::pair{"--gnss-rate-hz", o.gnss_rate_hz}}) {
     if (std::string bad = Finite(name, rate); !bad.empty()) return bad;
     if (rate > kMaxRate_hz) return std::string(name) + ": must not exceed 1e5 Hz";
   }
-  if (o.imu_rate_hz == 0.0 && o.position_rate_hz == 0.0 && o.altitude_rate_hz == 0.0)
-    return "--imu-rate-hz, --position-rate-hz, --altitude-rate-hz: all 0, nothing to write";
+  if (o.imu_rate_hz == 0.0 && o.position_rate_hz == 0.0 && o.altitude_rate_hz == 0.0 &&
+      o.pressure_rate_hz == 0.0 && o.gnss_rate_hz == 0.0)
+    return "--imu-rate-hz, --position-rate-hz, --altitude-rate-hz, --pressure-rate-hz, "
+           "--gnss-rate-hz: all 0, nothing to write";
+  if (!(std::fabs(o.static_source_k) < 1.0)) return "--static-source-k: |K| must be below 1";
+  if (o.gnss_rate_hz > 0.0 && o.gnss_site.size() != 3)
+    return "--gnss-site: give LAT_DEG,LON_DEG,ELEVATION_M (the origin of the planet frame) with "
+           "--gnss-rate-hz";
+  if (!o.gnss_site.empty()) {
+    if (o.gnss_site.size() != 3) return "--gnss-site: give three numbers, LAT_DEG,LON_DEG,ELEVATION_M";
+    if (!(std::fabs(o.gnss_site[0]) <= 90.0)) return "--gnss-site: latitude outside [-90, 90] deg";
+    if (!(o.gnss_site[1] >= -180.0 && o.gnss_site[1] <= 360.0))
+      return "--gnss-site: longitude outside [-180, 360] deg";
+    if (!(std::fabs(o.gnss_site[2]) < 1e5)) return "--gnss-site: elevation beyond 100 km";
+  }
   for (const auto& [name, bias] : {std::pair{"--gyro-bias-deg-s", &o.gyro_bias_deg_s},
                                    std::pair{"--accel-bias-m-s2", &o.accel_bias_m_s2}}) {
     if (bias->size() != 3) return std::string(name) + ": give three numbers, BX,BY,BZ";
@@ -44,7 +61,9 @@ std::string CheckFlightDataOptions(const FlightDataOptions& o) {
   for (const auto& [name, sigma] : {std::pair{"--gyro-noise-deg-s", o.gyro_noise_deg_s},
                                     std::pair{"--accel-noise-m-s2", o.accel_noise_m_s2},
                                     std::pair{"--position-noise-m", o.position_noise_m},
-                                    std::pair{"--altitude-noise-m", o.altitude_noise_m}})
+                                    std::pair{"--altitude-noise-m", o.altitude_noise_m},
+                                    std::pair{"--pressure-noise-pa", o.pressure_noise_pa},
+                                    std::pair{"--gnss-noise-m", o.gnss_noise_m}})
     if (std::string bad = Finite(name, sigma); !bad.empty()) return bad;
   return "";
 }
@@ -55,7 +74,8 @@ std::string FlightDataPlan(const data::CaseFile& c, const FlightDataOptions& o,
   const double duration = c.plan.t_end_s - c.t0_s;
   for (const auto& [rate, bit] :
        {std::pair{o.imu_rate_hz, kImu}, std::pair{o.position_rate_hz, kPosition},
-        std::pair{o.altitude_rate_hz, kAltitude}}) {
+        std::pair{o.altitude_rate_hz, kAltitude}, std::pair{o.pressure_rate_hz, kPressure},
+        std::pair{o.gnss_rate_hz, kGnss}}) {
     if (rate == 0.0) continue;
     if (duration * rate + 1.0 > static_cast<double>(kMaxFlightDataRows))
       return "more than " + std::to_string(kMaxFlightDataRows) +
@@ -118,6 +138,24 @@ data::FlightData FlightDataFromSimulation(const dynamics::VehicleModel<double>& 
     if (mask & kPosition)
       for (int i = 0; i < 3; ++i) put(kFlightX + i, truth[kFlightX + i], o.position_noise_m);
     if (mask & kAltitude) put(kFlightAltitude, truth[kFlightAltitude], o.altitude_noise_m);
+    if (mask & kPressure) {
+      const estimation::StaticSourceModel source{};  // K constant, no lag
+      put(kFlightStaticPressure,
+          estimation::PredictStaticPressure(model, smp.x, source, &o.static_source_k),
+          o.pressure_noise_pa);
+    }
+    if (mask & kGnss) {
+      std::array<double, 3> ned{};
+      for (int i = 0; i < 3; ++i) ned[i] = smp.x[i] + o.gnss_noise_m * n01(rng);
+      const data::Geodetic site{o.gnss_site[0] * data::kRadPerDeg,
+                                o.gnss_site[1] * data::kRadPerDeg, o.gnss_site[2]};
+      const data::Geodetic g = data::NedToGeodetic(ned, site);
+      row.gnss.present = true;
+      row.gnss.latitude_rad = g.latitude_rad;
+      row.gnss.longitude_rad = g.longitude_rad;
+      row.gnss.has_height = true;
+      row.gnss.height_m = g.height_m;
+    }
     d.rows.push_back(row);
   }
   return d;
@@ -138,6 +176,13 @@ std::string FlightDataComment(const data::CaseFile& c, const FlightDataOptions& 
   if (o.altitude_rate_hz > 0.0)
     s += "altitude (h) at " + g(o.altitude_rate_hz) + " Hz, white noise " + g(o.altitude_noise_m) +
          " m\n";
+  if (o.pressure_rate_hz > 0.0)
+    s += "static pressure (p) at " + g(o.pressure_rate_hz) + " Hz, white noise " +
+         g(o.pressure_noise_pa) + " Pa\n";
+  if (o.gnss_rate_hz > 0.0)
+    s += "GNSS (lat, lon, WGS-84 height) at " + g(o.gnss_rate_hz) + " Hz, white noise " +
+         g(o.gnss_noise_m) + " m on north, east, down; site " + g(o.gnss_site[0]) + " deg, " +
+         g(o.gnss_site[1]) + " deg, " + g(o.gnss_site[2]) + " m\n";
   return s;
 }
 

@@ -27,6 +27,18 @@ struct FlightDataOptions {
   double accel_noise_m_s2 = 0.0;                          // on ax, ay, az
   double position_noise_m = 0.0;                          // on x, y, z
   double altitude_noise_m = 0.0;                          // on h
+  /// The static port (p_pa): rate (0: none), white noise, and its static-source
+  /// position error K (the reading is p + K q_c; estimation/static_source.hpp).
+  double pressure_rate_hz = 0.0;
+  double pressure_noise_pa = 0.0;
+  double static_source_k = 0.0;
+  /// GNSS fixes (lat_deg, lon_deg, gnss_h_m): rate (0: none), white noise on each
+  /// of north, east and down (m), and the site whose NED frame is the planet frame
+  /// (latitude deg, longitude deg, ellipsoidal height of the origin m; required with
+  /// a GNSS rate; the flight case's `site:` must be the same to read them back).
+  double gnss_rate_hz = 0.0;
+  double gnss_noise_m = 0.0;
+  std::vector<double> gnss_site = {};
 };
 
 /// An empty string if the options are usable, else the message for the one-line
@@ -37,7 +49,7 @@ std::string CheckFlightDataOptions(const FlightDataOptions& options);
 /// times: t0 + k / rate for every k >= 0 up to t_end_s, for each rate that is not 0,
 /// merged (equal times once). Stations and stop rules stay, so the flight ends as
 /// the case's does. Sets `masks` to one bit set per time: 1 IMU, 2 position, 4
-/// altitude. Fails (returns an error message) above kMaxFlightDataRows times.
+/// altitude, 8 static pressure, 16 GNSS. Fails (returns an error message) above kMaxFlightDataRows times.
 std::string FlightDataPlan(const data::CaseFile& c, const FlightDataOptions& options,
                            dynamics::OutputPlan* plan, std::vector<unsigned>* masks);
 
@@ -51,10 +63,15 @@ inline constexpr long kMaxFlightDataRows = 10'000'000;
 ///     / mass + accelerometer bias + noise: the specific force at the CM, gravity
 ///     excluded;
 ///   - position rows: x, y, z (planet frame, Z down) + noise; altitude rows: h = -z
-///     + its own noise.
+///     + its own noise;
+///   - pressure rows: p_pa = the atmosphere's p(h) + K q_c (static_source.hpp) +
+///     noise;
+///   - GNSS rows: the planet-frame position + noise (north, east, down), as
+///     lat_deg, lon_deg, gnss_h_m at the site (data::NedToGeodetic).
 /// Noise: std::normal_distribution<double> draws from std::mt19937_64 seeded with
 /// `seed`, row by row in time order, in each row in the order p, q, r, ax, ay, az
-/// (IMU rows), x, y, z (position rows), h (altitude rows), each draw times its
+/// (IMU rows), x, y, z (position rows), h (altitude rows), p (pressure rows), north,
+/// east, down (GNSS rows), each draw times its
 /// sigma (drawn also when the sigma is 0, so that one channel's noise does not
 /// depend on another's sigma). No sigma columns are written.
 data::FlightData FlightDataFromSimulation(const dynamics::VehicleModel<double>& model,

@@ -39,6 +39,12 @@ ReconstructInputs MakeReconstructInputs(const data::FlightCase& c, bool progress
   o.density_scale_initial = c.density_scale_initial;
   o.regularisation_weight = c.regularisation_weight;
   o.tie_yaw_to_pitch = c.tie_yaw_to_pitch;
+  o.static_k_mach_nodes = c.static_source.mach_nodes;
+  o.static_k_initial = c.static_source.k_initial;
+  o.static_k_free = c.static_source.k_free;
+  o.static_lag_s = c.static_source.lag_s;
+  o.gnss_latency_initial_s = c.gnss.latency_initial_s;
+  o.gnss_latency_free = c.gnss.latency_free;
   if (c.wind_estimate.given) {
     o.wind_altitude_m = c.wind_estimate.altitude_m;
     o.wind_free = c.wind_estimate.free;

@@ -12,6 +12,7 @@
 #include "jobs/json.hpp"
 #include "jobs/reference_json.hpp"
 #include "jobs/report_curves.hpp"
+#include "jobs/sensor_summary.hpp"
 
 namespace aerofit::jobs {
 namespace {
@@ -19,6 +20,13 @@ namespace {
 using estimation::kFlightChannels;
 using estimation::kFlightChannelSiNames;
 constexpr double kDeg = 180.0 / M_PI;
+
+/// The case's flight of that id (null for one made in code without a case flight).
+const data::FlightCaseFlight* FlightOf(const data::FlightCase& c, const std::string& id) {
+  for (const auto& f : c.flights)
+    if (f.id == id) return &f;
+  return nullptr;
+}
 
 Json Parameter(const estimation::ParameterEstimate& e, const estimation::FreeCoefficient& f,
                std::size_t k, const dynamics::AeroDatabase<double>& db, bool held) {
@@ -161,6 +169,7 @@ std::string ReconstructSummaryJson(const data::FlightCase& c, const ReconstructI
     Json fj = Json::Object();
     fj.Set("id", Json::String(fe.id));
     SetFlightEstimates(fe, o, &fj);
+    SetSensorEstimates(c, FlightOf(c, fe.id), fe, o, &fj);
     fj.Set("segment_start_s", Json::Numbers(fe.segment_start_s));
     fj.Set("trajectory", Json::String("trajectory_" + fe.id + ".csv"));
     Json stats = Json::Object();
@@ -248,6 +257,7 @@ std::string ReconstructReport(const data::FlightCase& c, const ReconstructInputs
     if (in.options.density_scale)
       out << "  " << fe.id
           << " density scale: " << pm(fe.density_scale, fe.density_scale_sigma, "%.5g") << "\n";
+    out << SensorReportLines(c, FlightOf(c, fe.id), fe, in.options);
     if (!fe.wind_altitude_m.empty()) {
       // The free components' nodes (held ones are the case's wind).
       const char* const names[3] = {"north", "east", "down"};

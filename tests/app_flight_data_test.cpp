@@ -17,6 +17,8 @@
 #include <sstream>
 
 #include "data/flight_data.hpp"
+#include "data/geodetic.hpp"
+#include "dynamics/atmosphere.hpp"
 #include "data/numbers.hpp"
 #include "dynamics/rotation.hpp"
 #include "tests/app_run.hpp"
@@ -333,6 +335,83 @@ TEST_F(AppFlightData, BadOptionsAreOneLineErrors) {
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
     EXPECT_FALSE(fs::exists(Path("x.csv")));
     EXPECT_FALSE(fs::exists(Path("sim_bad")));
+  }
+}
+
+
+// The static port and the GNSS as `simulate --flight-data` writes them, against a
+// separate path: the pressure is US 1976's at the trajectory's altitude (h_m) plus
+// K q_c, q_c by the isentropic or the general Rayleigh pitot formula (written out
+// here) at the trajectory's Mach, with K = 0.03 and no noise (to 1e-9 relative: trajectory.csv
+// has 15 significant digits, and the Mach's enter q_c to the 7th power); the GNSS
+// fix's latitude, longitude and height, converted back to the site's NED frame,
+// are the trajectory's x, y, z (to 1e-6 m: the geodetic round trip's rounding and
+// the 15 digits of 1e4 m); the rates give the rows, the columns are the new ones.
+TEST_F(AppFlightData, StaticPressureAndGnssColumns) {
+  const RunResult r =
+      Run("simulate check.yaml -o sim_p --flight-data sensors.csv --imu-rate-hz 0 "
+          "--position-rate-hz 0 --pressure-rate-hz 50 --static-source-k 0.03 --gnss-rate-hz 5 "
+          "--gnss-site=39.39,-75.5,0");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const data::FlightData f = data::ReadFlightData(Path("sensors.csv"));
+  const std::vector<std::string> expected = {"t_s", "p_pa", "lat_deg", "lon_deg", "gnss_h_m"};
+  EXPECT_EQ(f.columns, expected);
+  EXPECT_EQ(f.Count(data::kFlightStaticPressure), 101);
+  auto traj = ReadTrajectory(dir_ / "sim_p/trajectory.csv");
+  const std::vector<double>& t = traj["t_s"];
+  const dynamics::Atmosphere us = dynamics::Atmosphere::Us1976();
+  const data::Geodetic site{39.39 * kDeg, -75.5 * kDeg, 0.0};
+  const double gamma = 1.4;
+  int pressures = 0, fixes = 0, subsonic = 0, supersonic = 0;
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    const data::FlightDataRow* row = RowAt(f, t[i]);
+    if (!row) continue;
+    if (row->present[data::kFlightStaticPressure]) {
+      const double p = us.Pressure(traj["h_m"][i]), m2 = traj["mach"][i] * traj["mach"][i];
+      // The check flight slows from Mach 2 to below 1: both of q_c's regimes.
+      const double pitot =
+          m2 <= 1.0 ? std::pow(1 + (gamma - 1) / 2 * m2, gamma / (gamma - 1))
+                    : std::pow((gamma + 1) * (gamma + 1) * m2 / (4 * gamma * m2 - 2 * (gamma - 1)),
+                               gamma / (gamma - 1)) *
+                          (1 - gamma + 2 * gamma * m2) / (gamma + 1);
+      (m2 <= 1.0 ? subsonic : supersonic) += 1;
+      const double expected_pa = p + 0.03 * p * (pitot - 1);
+      EXPECT_NEAR(row->value[data::kFlightStaticPressure], expected_pa, 1e-9 * expected_pa)
+          << t[i];
+      ++pressures;
+    }
+    if (row->gnss.present) {
+      ASSERT_TRUE(row->gnss.has_height);
+      const auto ned = data::GeodeticToNed(
+          {row->gnss.latitude_rad, row->gnss.longitude_rad, row->gnss.height_m}, site);
+      EXPECT_NEAR(ned[0], traj["x_m"][i], 1e-6) << t[i];
+      EXPECT_NEAR(ned[1], traj["y_m"][i], 1e-6) << t[i];
+      EXPECT_NEAR(ned[2], traj["z_m"][i], 1e-6) << t[i];
+      ++fixes;
+    }
+  }
+  EXPECT_EQ(pressures, 101);
+  EXPECT_GT(subsonic, 0);
+  EXPECT_GT(supersonic, 0);
+  EXPECT_EQ(fixes, 11);
+  const std::string text = Read(Path("sensors.csv"));
+  EXPECT_NE(text.find("# static pressure (p) at 50 Hz"), std::string::npos);
+  EXPECT_NE(text.find("# GNSS (lat, lon, WGS-84 height) at 5 Hz"), std::string::npos);
+}
+
+TEST_F(AppFlightData, BadPressureAndGnssOptionsAreOneLineErrors) {
+  for (const auto& [args, message] : std::vector<std::pair<std::string, std::string>>{
+           {"--gnss-rate-hz 5", "--gnss-site: give LAT_DEG,LON_DEG,ELEVATION_M"},
+           {"--gnss-rate-hz 5 --gnss-site=91,0,0", "--gnss-site: latitude outside [-90, 90]"},
+           {"--pressure-rate-hz -1", "--pressure-rate-hz: must be finite and not negative"},
+           {"--pressure-noise-pa -1", "--pressure-noise-pa: must be finite"},
+           {"--static-source-k 1.5", "--static-source-k: |K| must be below 1"}}) {
+    SCOPED_TRACE(args);
+    const RunResult r = Run("simulate check.yaml -o sim_bad --flight-data x.csv " + args);
+    EXPECT_EQ(r.status, 2) << r.err;
+    EXPECT_NE(r.err.find(message), std::string::npos) << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    EXPECT_FALSE(fs::exists(Path("x.csv")));
   }
 }
 

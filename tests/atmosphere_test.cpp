@@ -2,11 +2,14 @@
 // Standard Atmosphere 1976 (NOAA-S/T 76-1562), the closed form of the exponential
 // model, the analytic lapse-rate derivative of a layer, and finite differences.
 #include "dynamics/atmosphere.hpp"
+#include "estimation/static_source.hpp"
 
 #include <ceres/jet.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <functional>
 #include <string>
 #include <vector>
@@ -234,6 +237,123 @@ TEST(Atmosphere, TableIsValidRejectsBadTables) {
   EXPECT_FALSE(Atmosphere::Table({0}, {1.2}, {340}).IsValid(&error)) << "one row accepted";
   EXPECT_TRUE(Atmosphere::Table({0, 1000, 2000}, {1.2, 1.1, 1.0}, {340, 339, 338}).IsValid(&error))
       << error;
+}
+
+// --- static pressure ----------------------------------------------------------------
+
+// The table form's hydrostatic pressure against US 1976's own: a table of US 1976's
+// density and speed of sound every 250 m from 0 to 40 km (no pressure column), its
+// pressure integrated by dp/dh = -rho g(h) from its first row's ideal-gas pressure
+// rho a^2 / gamma (= 101325 Pa to rounding, since a^2 = gamma R T). US 1976's
+// pressure is its closed form per layer (Us1976State), an independent path. The
+// bound: the integral of the relative density error is at most its maximum eps
+// (measured here on a 10 m grid) times the integral of rho g, so |dp| <= eps (p0 -
+// p(h)) + |dp0|; the 5-point Gauss-Legendre error (1 km pieces of a smooth
+// integrand) is far below it. eps itself must be small: below 1e-3 (measured 5e-4,
+// at the layers' kinks, where the C1 interpolant's error is first order in the
+// step: 2e-3 with 1 km rows, whose pressure is then 2.8 % low at 40 km; the
+// density's error low down carries upward as an absolute error of the pressure).
+TEST(AtmospherePressure, TableHydrostaticMatchesUs1976) {
+  const Atmosphere us = Atmosphere::Us1976();
+  std::vector<double> h, rho, a;
+  for (int k = 0; k <= 160; ++k) {
+    h.push_back(250.0 * k);
+    const auto s = us.Evaluate(h.back());
+    rho.push_back(s.density_kg_m3);
+    a.push_back(s.speed_of_sound_m_s);
+  }
+  const Atmosphere table = Atmosphere::Table(h, rho, a);
+  std::string error;
+  ASSERT_TRUE(table.IsValid(&error)) << error;
+  double eps = 0.0;
+  for (double z = 0.0; z <= 40000.0; z += 10.0)
+    eps = std::max(eps,
+                   std::fabs(table.Evaluate(z).density_kg_m3 / us.Evaluate(z).density_kg_m3 - 1));
+  EXPECT_LT(eps, 1e-3);
+  const double p0 = us.Pressure(0.0);
+  EXPECT_NEAR(p0, 101325.0, 1e-9);
+  const double dp0 = std::fabs(table.Pressure(0.0) - p0);
+  EXPECT_LT(dp0, 1e-9 * p0);
+  for (const double z : {500.0, 5500.0, 11000.0, 15250.0, 20000.0, 27300.0, 32000.0, 39900.0}) {
+    const double p_us = us.Pressure(z), p_table = table.Pressure(z);
+    EXPECT_LE(std::fabs(p_table - p_us), eps * (p0 - p_us) + dp0 + 1e-6) << z;
+    std::printf("h %7.0f m: US 1976 %.6g Pa, table %.6g Pa, relative difference %.2g\n", z,
+                p_us, p_table, p_table / p_us - 1);
+  }
+  std::printf("max relative density error of the table %.2g\n", eps);
+  // Held beyond the table, as its density is.
+  EXPECT_EQ(table.Pressure(45000.0), table.Pressure(40000.0));
+  EXPECT_EQ(table.Pressure(-100.0), table.Pressure(0.0));
+  // A stated first-row pressure shifts every node's (the integral is unchanged).
+  const Atmosphere stated = Atmosphere::Table(h, rho, a, {}, p0 + 1000.0);
+  EXPECT_NEAR(stated.Pressure(7000.0) - table.Pressure(7000.0), 1000.0, 1e-6);
+}
+
+// A pressure column is interpolated C1 in log p: the nodes exactly, between them the
+// exponential of the interpolant (here of an exactly exponential column, whose log
+// is linear, which the three-point slopes reproduce to rounding).
+TEST(AtmospherePressure, TablePressureColumn) {
+  std::vector<double> h, rho, a, p;
+  for (int k = 0; k <= 10; ++k) {
+    h.push_back(1000.0 * k);
+    rho.push_back(1.2 * std::exp(-h.back() / 8000.0));
+    a.push_back(340.0);
+    p.push_back(1e5 * std::exp(-h.back() / 7500.0));
+  }
+  const Atmosphere t = Atmosphere::Table(h, rho, a, p, std::nan(""));
+  std::string error;
+  ASSERT_TRUE(t.IsValid(&error)) << error;
+  for (int k = 0; k <= 10; ++k) EXPECT_NEAR(t.Pressure(h[k]), p[k], 1e-9 * p[k]);
+  EXPECT_NEAR(t.Pressure(4500.0), 1e5 * std::exp(-4500.0 / 7500.0), 1e-6 * 1e5);
+  std::vector<double> bad = p;
+  bad[3] = -1.0;
+  EXPECT_FALSE(Atmosphere::Table(h, rho, a, bad, std::nan("")).IsValid(&error));
+  EXPECT_EQ(error, "pressure must be positive");
+}
+
+// The constant and exponential models are hydrostatic with g0: dp/dh = -rho g0 by
+// central differences over +-1 m (the truncation error, a third derivative times
+// 1/6 m^2, is below 1e-6 of the slope), from base_pressure_pa at 0 m; US 1976 obeys
+// dp/dh = -rho g(h) with its geopotential's g (its definition), to the same error.
+TEST(AtmospherePressure, HydrostaticBalanceOfEveryModel) {
+  Atmosphere c = Atmosphere::Constant(1.225, 340.0);
+  Atmosphere e = Atmosphere::Exponential(1.225, 7200.0, 340.0);
+  e.base_pressure_pa = 95000.0;
+  EXPECT_EQ(c.Pressure(0.0), 101325.0);
+  EXPECT_EQ(e.Pressure(0.0), 95000.0);
+  const Atmosphere us = Atmosphere::Us1976();
+  for (const double z : {0.0, 3000.0, 15000.0, 40000.0, 60000.0}) {
+    auto slope = [&](const Atmosphere& m) {
+      return (m.Pressure(z + 1.0) - m.Pressure(z - 1.0)) / 2;
+    };
+    EXPECT_NEAR(slope(c), -1.225 * 9.80665, 1e-6) << z;
+    const double rho_e = e.Evaluate(z).density_kg_m3;
+    EXPECT_NEAR(slope(e), -rho_e * 9.80665, 1e-6 * rho_e * 9.80665 + 1e-9) << z;
+    const double rho_us = us.Evaluate(z).density_kg_m3;
+    EXPECT_NEAR(slope(us), -rho_us * Atmosphere::HydrostaticGravity(z), 1e-6 * rho_us * 9.80665)
+        << z;
+  }
+}
+
+// The impact pressure of the static-source model against the printed tables of
+// NACA Report 1135 (gamma = 1.4): isentropic p0/p = 1.1862 at M 0.5 and 1.8929 at
+// M 1 (the sonic point, where Rayleigh's formula must agree), Rayleigh's pitot
+// p02/p1 = 5.6404 at M 2 and 12.061 at M 3; each to its printed figures.
+TEST(AtmospherePressure, ImpactPressureAgainstNacaTables) {
+  const double p = 1000.0;
+  EXPECT_NEAR(estimation::ImpactPressure(p, 0.5) / p + 1, 1.1862, 1e-4);
+  EXPECT_NEAR(estimation::ImpactPressure(p, 1.0) / p + 1, 1.8929, 1e-4);
+  EXPECT_NEAR(estimation::ImpactPressure(p, 1.0 + 1e-12) / p + 1, 1.8929, 1e-4);
+  EXPECT_NEAR(estimation::ImpactPressure(p, 2.0) / p + 1, 5.6404, 1e-4);
+  EXPECT_NEAR(estimation::ImpactPressure(p, 3.0) / p + 1, 12.061, 1e-3);
+  // K between Mach nodes: linear, held beyond.
+  const std::vector<double> nodes = {0.5, 1.0, 2.0};
+  const double k[3] = {0.01, -0.02, 0.04};
+  EXPECT_EQ(estimation::StaticSourceK(nodes, k, 0.2), 0.01);
+  EXPECT_NEAR(estimation::StaticSourceK(nodes, k, 0.75), -0.005, 1e-15);
+  EXPECT_NEAR(estimation::StaticSourceK(nodes, k, 1.5), 0.01, 1e-15);
+  EXPECT_EQ(estimation::StaticSourceK(nodes, k, 3.0), 0.04);
+  EXPECT_EQ(estimation::StaticSourceK({}, k, 3.0), 0.01);
 }
 
 }  // namespace

@@ -606,5 +606,107 @@ TEST_F(FlightCaseTest, FewerSamplesThanParameters) {
   Expect(ReadError(), 12, "free", "the reconstruction has 39 parameters");
 }
 
+// --- static pressure and GNSS ------------------------------------------------------
+
+/// 40 rows at 10 Hz of q, ax, x, a static pressure and a GNSS fix in every row at
+/// the site (39.39 N, 75.5 W), 1e-5 deg of latitude apart, except: the fixes of
+/// rows 5 and 6 repeat row 4's (stale), rows 10-12 have 4 satellites (sparse below
+/// 6), row 20 no satellite count (kept), row 30 no height (no down).
+std::string SensorData(double t0) {
+  std::string s = "t_s,q_deg_s,ax_m_s2,x_m,p_pa,lat_deg,lon_deg,gnss_h_m,gnss_satellites\n";
+  for (int k = 0; k < 40; ++k) {
+    const int fix = (k == 5 || k == 6) ? 4 : k;
+    s += data::FormatExact(t0 + k / 10.0) + ",1.5,-12," +
+         (k % 10 == 0 ? std::to_string(k * 50) : "") + ",1200," +
+         data::FormatExact(39.39 + 1e-5 * fix) + ",-75.5," +
+         (k == 30 ? "" : data::FormatExact(30000.0 - fix)) + "," +
+         (k == 20 ? "" : (k >= 10 && k <= 12) ? "4" : "9") + "\n";
+  }
+  return s;
+}
+
+TEST_F(FlightCaseTest, GnssFixesConvertedAtTheSiteStaleAndSparseDroppedAndCounted) {
+  Write("one.csv", SensorData(0.0));
+  Write("two.csv", SensorData(1.0));
+  case_.Set(16, "site: {latitude_deg: 39.39, longitude_deg: -75.5, elevation_m: 0}");
+  case_.Set(18, "gnss: {min_satellites: 6, latency_s: {free: true, initial: 0.1}}");
+  case_.Set(22, "  gnss_n_m: 3");
+  const data::FlightCase c = Read();
+  EXPECT_TRUE(c.gnss.site_given);
+  EXPECT_EQ(c.gnss.min_satellites, 6);
+  EXPECT_TRUE(c.gnss.latency_free);
+  EXPECT_EQ(c.gnss.latency_initial_s, 0.1);
+  for (const auto& f : c.flights) {
+    EXPECT_EQ(f.gnss_counts.fixes, 40);
+    EXPECT_EQ(f.gnss_counts.stale, 2);   // rows 5, 6
+    EXPECT_EQ(f.gnss_counts.sparse, 3);  // rows 10, 11, 12
+    EXPECT_EQ(f.gnss_counts.used, 35);
+    EXPECT_EQ(f.data.Count(data::kFlightGnssNorth), 35);
+    EXPECT_EQ(f.data.Count(data::kFlightGnssDown), 34);  // row 30 has no height
+    // Row 0 is at the site, 30 km up: straight up along the normal, to rounding.
+    const auto& r0 = f.data.rows[0];
+    EXPECT_NEAR(r0.value[data::kFlightGnssNorth], 0.0, 1e-6);
+    EXPECT_NEAR(r0.value[data::kFlightGnssEast], 0.0, 1e-6);
+    EXPECT_NEAR(r0.value[data::kFlightGnssDown], -30000.0, 1e-6);
+    EXPECT_FALSE(f.data.rows[5].present[data::kFlightGnssNorth]);
+    EXPECT_FALSE(f.data.rows[11].present[data::kFlightGnssNorth]);
+    EXPECT_TRUE(f.data.rows[20].present[data::kFlightGnssNorth]);
+    // 7e-5 deg of latitude: 1850.39 m per arc-minute at 39.39 N (M = 6361163 m, the
+    // check in data_flight_data_test), 30 km up (M + h) / M = 1.00472 longer: 7.8084 m
+    // (the chord's projection shorter by 1e-9 of it), to 1 mm.
+    EXPECT_NEAR(f.data.rows[7].value[data::kFlightGnssNorth],
+                7e-5 * 60 * 1850.39 * (6361163.0 + 30000.0 - 7) / 6361163.0, 1e-3);
+    EXPECT_EQ(f.data.rows[7].sigma[data::kFlightGnssNorth], 3.0);  // the case's default
+    EXPECT_EQ(f.data.rows[1].value[data::kFlightStaticPressure], 1200.0);
+  }
+}
+
+TEST_F(FlightCaseTest, GnssWithoutASiteIsBadInput) {
+  Write("one.csv", SensorData(0.0));
+  Write("two.csv", SensorData(1.0));
+  // Fitted without a site: the case's sigmas.
+  case_.Set(22, "  gnss_n_m: 3");
+  Expect(ReadError(), 20, "sigmas", "GNSS channels are fitted but the case has no site:");
+  // Not fitted, but in the file: the file's lat_deg column.
+  case_.Set(22, "  z_m: 5");
+  const data::InputError e = ReadError();
+  EXPECT_EQ(e.file(), Path("one.csv"));
+  EXPECT_EQ(e.line(), 1);
+  EXPECT_EQ(e.key(), "lat_deg (column 6)");
+  EXPECT_NE(e.message().find("GNSS fixes need a site:"), std::string::npos) << e.what();
+  case_.Set(16, "site: {latitude_deg: 91, longitude_deg: 0}");
+  Expect(ReadError(), 16, "site.latitude_deg", "must be in [-90, 90] deg");
+  case_.Set(16, "site: {latitude_deg: 39, longitude_deg: 0}");
+  case_.Set(18, "gnss: {latency_s: {free: true}}");
+  Expect(ReadError(), 18, "gnss.latency_s", "a free latency needs a GNSS channel fitted");
+}
+
+TEST_F(FlightCaseTest, StaticSourceBlock) {
+  Write("one.csv", SensorData(0.0));
+  Write("two.csv", SensorData(1.0));
+  case_.Set(16, "site: {latitude_deg: 39.39, longitude_deg: -75.5}");
+  case_.Set(17,
+            "static_source: {k: {free: true, initial: [0.01, 0.02]}, mach_nodes: [0.5, 2], "
+            "lag_s: 0.05}");
+  Expect(ReadError(), 17, "static_source.k", "a free K needs the static pressure fitted");
+  case_.Set(22, "  p_hpa: 0.05");
+  data::FlightCase c = Read();
+  EXPECT_TRUE(c.static_source.k_free);
+  EXPECT_EQ(c.static_source.mach_nodes, (std::vector<double>{0.5, 2.0}));
+  EXPECT_EQ(c.static_source.k_initial, (std::vector<double>{0.01, 0.02}));
+  EXPECT_EQ(c.static_source.lag_s, 0.05);
+  EXPECT_EQ(c.default_sigma[data::kFlightStaticPressure], 5.0);  // hPa to Pa
+  case_.Set(17, "static_source: {k: 0.03}");  // held, one K
+  c = Read();
+  EXPECT_FALSE(c.static_source.k_free);
+  EXPECT_EQ(c.static_source.k_initial, (std::vector<double>{0.03}));
+  case_.Set(17, "static_source: {k: {initial: [0.01]}, mach_nodes: [0.5, 2]}");
+  Expect(ReadError(), 17, "static_source.k.initial", "give one K per Mach node (2)");
+  case_.Set(17, "static_source: {mach_nodes: [2, 0.5]}");
+  Expect(ReadError(), 17, "static_source.mach_nodes[1]", "strictly increasing");
+  case_.Set(17, "static_source: {lag_s: -1}");
+  Expect(ReadError(), 17, "static_source.lag_s", "must be from 0");
+}
+
 }  // namespace
 }  // namespace aerofit

@@ -11,6 +11,7 @@
 #include <random>
 
 #include "data/flight_data.hpp"
+#include "data/geodetic.hpp"
 #include "data/input_error.hpp"
 #include "data/numbers.hpp"
 #include "estimation/flight_measurements.hpp"
@@ -147,10 +148,13 @@ TEST_F(FlightDataTest, AcceptsEveryChannelInEveryUnit) {
   for (int c = 0; c < data::kFlightChannels; ++c)
     for (const std::string& name : data::FlightChannelColumnNames(c)) {
       SCOPED_TRACE(name);
+      if (c >= data::kFlightGnssNorth) continue;  // from lat_deg, lon_deg (GnssFixColumns)
       const FlightData f = data::ReadFlightData(
           Write("one.csv", "t_s," + name + ",sigma_" + name + "\n0,0.5,0.1\n1,0.25,\n"));
       ASSERT_EQ(f.rows.size(), 2u);
-      const double to_si = name.ends_with("_deg") || name.ends_with("_deg_s") ? kDeg : 1.0;
+      const double to_si = name.ends_with("_deg") || name.ends_with("_deg_s") ? kDeg
+                           : name.ends_with("_hpa")                         ? 100.0
+                                                                            : 1.0;
       EXPECT_EQ(f.rows[1].value[c], 0.25 * to_si);
       EXPECT_EQ(f.rows[0].sigma[c], 0.1 * to_si);
     }
@@ -172,13 +176,23 @@ TEST_F(FlightDataTest, WriteReadRoundTripIsExact) {
     FlightDataRow r;
     r.t_s = 12.5 + 0.01 * i;
     for (int c = 0; c < data::kFlightChannels; ++c) {
-      // Each channel at its own rate: channel c every (c % 4 + 1)-th row.
-      if (i % (c % 4 + 1) != 0) continue;
+      // Each channel at its own rate: channel c every (c % 4 + 1)-th row; the gnss_*
+      // channels are written as the fix they came from (below), never as columns.
+      if (i % (c % 4 + 1) != 0 || c >= data::kFlightGnssNorth) continue;
       r.present[c] = true;
       r.value[c] = u(rng) * (c == data::kFlightTheta || c == data::kFlightBeta ? 1.5 : 3.0);
       if (c == data::kFlightAirspeed) r.value[c] = 300.0 + 100.0 * u(rng);
       if (c == data::kFlightX) r.value[c] = 1e4 * u(rng);
+      if (c == data::kFlightStaticPressure) r.value[c] = 5e4 + 4e4 * u(rng);
       if (i % 7 == 0 && c % 3 == 0) r.sigma[c] = 0.01 + 0.001 * std::fabs(u(rng));
+    }
+    if (i % 3 == 0) {  // a GNSS fix every third row, a height and a count on some
+      r.gnss.present = true;
+      r.gnss.latitude_rad = 1.5 * u(rng);
+      r.gnss.longitude_rad = 3.0 * u(rng);
+      r.gnss.has_height = i % 2 == 0;
+      r.gnss.height_m = r.gnss.has_height ? 3e4 * u(rng) : 0.0;
+      r.gnss.satellites = i % 4 == 0 ? i % 13 : -1;
     }
     d.rows.push_back(r);
   }
@@ -198,6 +212,15 @@ TEST_F(FlightDataTest, WriteReadRoundTripIsExact) {
       const FlightDataRow& y = back.rows[i];
       EXPECT_EQ(x.t_s, y.t_s);
       EXPECT_EQ(x.present, y.present);
+      EXPECT_EQ(x.gnss.present, y.gnss.present);
+      EXPECT_EQ(x.gnss.has_height, y.gnss.has_height);
+      EXPECT_EQ(x.gnss.height_m, y.gnss.height_m);
+      EXPECT_EQ(x.gnss.satellites, y.gnss.satellites);
+      // Degrees: exact where a decimal reads back exactly, else 1 ulp.
+      EXPECT_LE(std::fabs(x.gnss.latitude_rad - y.gnss.latitude_rad),
+                4e-16 * std::fabs(x.gnss.latitude_rad));
+      EXPECT_LE(std::fabs(x.gnss.longitude_rad - y.gnss.longitude_rad),
+                4e-16 * std::fabs(x.gnss.longitude_rad));
       for (int c = 0; c < data::kFlightChannels; ++c) {
         if (c == data::kFlightTheta && i == 3 && degrees) {
           EXPECT_LE(std::fabs(y.value[c]), data::kPi / 2);
@@ -303,7 +326,8 @@ TEST_F(FlightDataTest, UnknownColumn) {
 
 TEST_F(FlightDataTest, ChannelWithoutItsUnit) {
   csv_.Set(2, "t_s,x_m,y_m,z_m,h_m,p,q_rad_s,r_deg_s,ax_m_s2,sigma_p_deg_s,sigma_x_m");
-  Expect(ReadError(), 2, "p (column 6)", "a unit is required, use p_deg_s or p_rad_s");
+  // (p_ is the roll rate or, with a pressure unit, the static pressure.)
+  Expect(ReadError(), 2, "p (column 6)", "a unit is required, use p_deg_s, p_rad_s or p_pa");
   csv_.Set(2, "t_s,x_m,y_m,z_m,h_m,phi,q_rad_s,r_deg_s,ax_m_s2,sigma_p_deg_s,sigma_x_m");
   Expect(ReadError(), 2, "phi (column 6)", "a unit is required, use phi_deg or phi_rad");
   csv_.Set(2, "t_s,x_m,y_m,z_m,h_m,p_deg_s,q_rad_s,r_deg_s,ax,sigma_p_deg_s,sigma_x_m");
@@ -419,6 +443,129 @@ TEST_F(FlightDataTest, UnreadableFile) {
   } catch (const data::InputError& e) {
     EXPECT_EQ(e.file(), Path("missing.csv"));
     EXPECT_NE(e.message().find("cannot read file"), std::string::npos);
+  }
+}
+
+}  // namespace
+}  // namespace aerofit
+
+namespace aerofit {
+namespace {
+
+// --- static pressure and GNSS fixes -----------------------------------------------
+
+TEST_F(FlightDataTest, StaticPressureInPaOrHpa) {
+  FlightData f = data::ReadFlightData(Write("p.csv", "t_s,p_hpa\n0,1013.25\n0.1,1013.2\n"));
+  EXPECT_EQ(f.rows[0].value[data::kFlightStaticPressure], 101325.0);
+  EXPECT_EQ(f.ColumnKey(data::kFlightStaticPressure), "p_hpa (column 2)");
+  f = data::ReadFlightData(Write("p.csv", "t_s,p_pa,p_deg_s\n0,101325,1\n0.1,101320,2\n"));
+  EXPECT_EQ(f.rows[1].value[data::kFlightStaticPressure], 101320.0);
+  EXPECT_EQ(f.rows[1].value[data::kFlightP], 2.0 * kDeg);  // p_ the roll rate, by unit
+}
+
+TEST_F(FlightDataTest, PressureNotPositive) {
+  csv_.Set(2, "t_s,p_pa");
+  csv_.Set(3, "0.0,101325");
+  csv_.Set(4, "0.1,0");
+  csv_.Set(6, "0.2,101300");
+  csv_.Set(7, "0.3,101290");
+  csv_.Set(8, "0.4,101280");
+  Expect(ReadError(), 4, "p_pa (column 2)", "must be positive");
+  csv_.Set(4, "0.1,-3");
+  Expect(ReadError(), 4, "p_pa (column 2)", "must be positive");
+  csv_.Set(2, "t_s,p_psi");
+  Expect(ReadError(), 2, "p_psi (column 2)", "p_hpa or p_pa");
+}
+
+TEST_F(FlightDataTest, GnssFixColumns) {
+  const FlightData f = data::ReadFlightData(
+      Write("g.csv",
+            "t_s,lat_deg,lon_deg,gnss_h_m,gnss_satellites,q_deg_s\n"
+            "0,39.39,-75.5,120.5,9,1\n0.1,,,,,2\n0.2,-90,359.5,,4,3\n"));
+  EXPECT_EQ(f.gnss_column[0], 1);
+  EXPECT_TRUE(f.rows[0].gnss.present);
+  EXPECT_EQ(f.rows[0].gnss.latitude_rad, 39.39 * kDeg);
+  EXPECT_EQ(f.rows[0].gnss.longitude_rad, -75.5 * kDeg);
+  EXPECT_TRUE(f.rows[0].gnss.has_height);
+  EXPECT_EQ(f.rows[0].gnss.height_m, 120.5);
+  EXPECT_EQ(f.rows[0].gnss.satellites, 9);
+  EXPECT_FALSE(f.rows[1].gnss.present);
+  EXPECT_FALSE(f.rows[2].gnss.has_height);
+  EXPECT_EQ(f.rows[2].gnss.satellites, 4);
+  // The gnss_* channels are the flight case's to fill (it knows the site).
+  EXPECT_EQ(f.Count(data::kFlightGnssNorth), 0);
+}
+
+TEST_F(FlightDataTest, GnssBadInput) {
+  csv_.Set(2, "t_s,lat_deg,lon_deg,gnss_satellites");
+  csv_.Set(3, "0.0,39,-75,8");
+  csv_.Set(4, "0.1,90.5,-75,8");
+  csv_.Set(6, "0.2,39.1,-75,8");
+  csv_.Set(7, "0.3,39.2,-75,8");
+  csv_.Set(8, "0.4,39.3,-75,8");
+  Expect(ReadError(), 4, "lat_deg (column 2)", "outside [-90, 90] deg");
+  csv_.Set(4, "0.1,-91,-75,8");
+  Expect(ReadError(), 4, "lat_deg (column 2)", "outside [-90, 90] deg");
+  csv_.Set(4, "0.1,39,-181,8");
+  Expect(ReadError(), 4, "lon_deg (column 3)", "outside [-180, 360] deg");
+  csv_.Set(4, "0.1,39,,8");
+  Expect(ReadError(), 4, "lon_deg (column 3)", "lat_deg and lon_deg are given together");
+  csv_.Set(4, "0.1,,,8");
+  Expect(ReadError(), 4, "lat_deg (column 2)", "lat_deg and lon_deg are given together");
+  csv_.Set(4, "0.1,39,-75,7.5");
+  Expect(ReadError(), 4, "gnss_satellites (column 4)", "whole number");
+  csv_.Set(2, "t_s,lat_deg,gnss_h_m,gnss_satellites");
+  Expect(ReadError(), 2, "lon_deg", "a GNSS fix has lat_deg and lon_deg");
+  csv_.Set(2, "t_s,gnss_n_m,lon_deg,gnss_satellites");
+  Expect(ReadError(), 2, "gnss_n_m (column 2)", "given as lat_deg, lon_deg");
+}
+
+// WGS-84 geodetic -> NED against a hand computation: one arc-minute of latitude
+// north of 39.39 N at height 0 is the meridian arc M(phi) dphi, M = a (1 - e^2) /
+// (1 - e^2 sin^2 phi)^1.5 at the mid latitude (the error of the midpoint rule,
+// M'' dphi^3 / 24, is below 1e-9 m): M = 6361163 m, 1850.39 m (not 1852: the
+// nautical mile is the arc-minute near 45 deg, where M = 6367381 m). In the site's NED frame its north is
+// that arc less the chord's sag (arc dphi^2 / 6 = 2.6e-5 m, plus the ellipse's
+// change of curvature along 1', 1e-5 m), its down the drop of the surface below the
+// tangent plane, arc^2 / (2 M) = 0.27 m: both to 1e-3 m.
+TEST(Geodetic, OneArcMinuteOfLatitudeAtTheSite) {
+  using data::wgs84::kEccentricitySquared;
+  using data::wgs84::kSemiMajorAxis_m;
+  const double phi0 = 39.39 * kDeg, dphi = kDeg / 60.0, mid = phi0 + dphi / 2;
+  const double s = std::sin(mid);
+  const double m = kSemiMajorAxis_m * (1 - kEccentricitySquared) /
+                   std::pow(1 - kEccentricitySquared * s * s, 1.5);
+  const double arc = m * dphi;
+  EXPECT_NEAR(arc, 1850.39, 0.01);
+  const data::Geodetic site{phi0, -75.0 * kDeg, 0.0};
+  const auto ned = data::GeodeticToNed({phi0 + dphi, -75.0 * kDeg, 0.0}, site);
+  EXPECT_NEAR(ned[0], arc, 1e-3);
+  EXPECT_NEAR(ned[1], 0.0, 1e-9);
+  EXPECT_NEAR(ned[2], arc * arc / (2 * m), 1e-3);
+  // Straight up by 1000 m: down -1000 m exactly (the normal is the down axis).
+  const auto up = data::GeodeticToNed({phi0, -75.0 * kDeg, 1000.0}, site);
+  EXPECT_NEAR(up[0], 0.0, 1e-9);
+  EXPECT_NEAR(up[1], 0.0, 1e-9);
+  EXPECT_NEAR(up[2], -1000.0, 1e-9);
+  // East along the parallel: 1' of longitude is N cos(phi) dlambda of arc.
+  const double n = kSemiMajorAxis_m / std::sqrt(1 - kEccentricitySquared * std::sin(phi0) *
+                                                        std::sin(phi0));
+  const auto east = data::GeodeticToNed({phi0, -75.0 * kDeg + dphi, 0.0}, site);
+  EXPECT_NEAR(east[1], n * std::cos(phi0) * dphi, 1e-3);
+}
+
+// NED -> geodetic -> NED is the identity to 1e-6 m for points up to 300 km from the
+// site and 100 km up (the ECEF rounding of 6.4e6 m is 1e-9 m; the geodetic
+// iteration converges to 1e-14 rad = 6e-8 m).
+TEST(Geodetic, RoundTrip) {
+  for (const double lat : {-89.0, -33.9, 0.0, 39.39, 67.0, 89.9}) {
+    const data::Geodetic site{lat * kDeg, 151.2 * kDeg, 35.0};
+    for (const auto& p : std::vector<std::array<double, 3>>{
+             {0, 0, 0}, {1000, -2000, -500}, {3e5, 2e5, -1e5}, {-2e5, 3e5, 2000}}) {
+      const data::Geodetic g = data::NedToGeodetic(p, site);
+      const auto back = data::GeodeticToNed(g, site);
+      for (int i = 0; i < 3; ++i) EXPECT_NEAR(back[i], p[i], 1e-6) << lat << " " << i;
+    }
   }
 }
 

@@ -228,5 +228,104 @@ TEST(Reconstruct, MachNodesBeyondTheFlightAreUndeterminedOrHeldByRegularisation)
   }
 }
 
+
+// The static port's position error K from a synthetic flight. The pressure samples
+// are made by a separate path: US 1976's closed-form pressure (Us1976State) at the
+// true trajectory's altitude, the Mach of the true airspeed over US 1976's speed of
+// sound, and the impact pressure by the general Rayleigh pitot formula written out
+// here (not the estimator's reduced constant), K = 0.02 and 3 Pa white noise at
+// 10 Hz. The 1 Hz position fixes after the first are GNSS fixes 0.15 s late: the
+// true position at t - 0.15 s from a second integration (not the estimator's
+// first-order x - L v, whose error L^2 |dV/dt| / 2 is 0.2 m beside 5 m of noise).
+// The reconstruction, K and the latency free from 0 (the aero held at the truth,
+// the biases free), recovers both within 3 sigma, each sigma below a tenth of its
+// truth (at Mach 3 and 30 km, q_c = 13 p: K q_c is 150 Pa against 3 Pa of noise; a
+// latency moves a fix by 1000 m/s x 0.15 s = 150 m against 5 m).
+TEST(Reconstruct, RecoversStaticSourceKAndGnssLatencyWithinThreeSigma) {
+  const auto truth = testing::EntryCapsule();
+  std::mt19937 rng(5);
+  testing::FlightSpec spec;
+  spec.duration_s = 10.0;
+  auto flight = testing::MakeFlight(truth, spec, &rng);
+  dynamics::OutputPlan plan;
+  plan.stop_at_ground = false;
+  for (const auto& s : flight.samples) plan.times_s.push_back(s.t_s);
+  plan.t_end_s = plan.times_s.back();
+  dynamics::SimulationSettings ss;
+  ss.integrator = dynamics::IntegratorKind::kDormandPrince;
+  ss.relative_tolerance = 1e-12;
+  ss.absolute_tolerance = 1e-12;
+  ss.max_steps = 10000000;
+  const auto traj = dynamics::Simulate(truth, 0.0, testing::EntryState(), plan, ss);
+  const double k_true = 0.02, noise_pa = 3.0, gamma = 1.4;
+  std::normal_distribution<double> n01(0.0, 1.0);
+  std::size_t i = 0;
+  for (const auto& smp : traj.samples) {
+    if (smp.kind != dynamics::SampleKind::kTime) continue;
+    const std::size_t k = i++;
+    if (k % 5 != 0) continue;  // 10 Hz of the 50 Hz IMU
+    double p = 0, temperature = 0;
+    truth.atmosphere.Us1976State(-smp.x[2], &p, &temperature);
+    const double mach = smp.x.segment<3>(3).norm() / truth.atmosphere.Evaluate(-smp.x[2]).speed_of_sound_m_s;
+    const double m2 = mach * mach;
+    const double pitot =
+        mach <= 1.0 ? std::pow(1 + (gamma - 1) / 2 * m2, gamma / (gamma - 1))
+                    : std::pow((gamma + 1) * (gamma + 1) * m2 / (4 * gamma * m2 - 2 * (gamma - 1)),
+                               gamma / (gamma - 1)) *
+                          (1 - gamma + 2 * gamma * m2) / (gamma + 1);
+    auto& m = flight.samples[k];
+    using enum dynamics::FlightChannel;
+    m.present[kFlightStaticPressure] = true;
+    m.sigma[kFlightStaticPressure] = noise_pa;
+    m.value[kFlightStaticPressure] = p + k_true * p * (pitot - 1) + noise_pa * n01(rng);
+  }
+  ASSERT_EQ(i, flight.samples.size());
+  const double latency_true = 0.15;
+  dynamics::OutputPlan late;
+  late.stop_at_ground = false;
+  std::vector<std::size_t> fix_samples;
+  for (std::size_t k = 1; k < flight.samples.size(); ++k)
+    if (flight.samples[k].present[dynamics::kFlightX]) {
+      late.times_s.push_back(flight.samples[k].t_s - latency_true);
+      fix_samples.push_back(k);
+    }
+  late.t_end_s = late.times_s.back();
+  const auto late_traj = dynamics::Simulate(truth, 0.0, testing::EntryState(), late, ss);
+  std::size_t j = 0;
+  for (const auto& smp : late_traj.samples) {
+    if (smp.kind != dynamics::SampleKind::kTime) continue;
+    auto& m = flight.samples[fix_samples.at(j++)];
+    for (int a = 0; a < 3; ++a) {
+      m.present[dynamics::kFlightX + a] = false;
+      m.present[dynamics::kFlightGnssNorth + a] = true;
+      m.sigma[dynamics::kFlightGnssNorth + a] = spec.position_noise_m;
+      m.value[dynamics::kFlightGnssNorth + a] = smp.x[a] + spec.position_noise_m * n01(rng);
+    }
+  }
+  ASSERT_EQ(j, fix_samples.size());
+  ASSERT_GE(j, 9u);
+  auto o = Options();
+  o.static_k_free = true;
+  o.static_k_initial = {0.0};
+  o.gnss_latency_free = true;
+  const auto r = estimation::Reconstruct({flight}, truth.aero, {}, o);
+  ASSERT_TRUE(r.converged) << r.termination;
+  const auto& fe = r.flights[0];
+  ASSERT_EQ(fe.static_k.size(), 1u);
+  std::printf("K = %.6f +- %.2g (truth %.3f), reduced chi-square %.3f\n", fe.static_k[0],
+              fe.static_k_sigma[0], k_true, r.reduced_chi_square);
+  ASSERT_TRUE(std::isfinite(fe.static_k_sigma[0]) && fe.static_k_sigma[0] > 0);
+  EXPECT_LT(std::abs(fe.static_k[0] - k_true), 3 * fe.static_k_sigma[0]);
+  EXPECT_LT(fe.static_k_sigma[0], 0.1 * k_true);
+  std::printf("GNSS latency = %.5f +- %.2g s (truth %.2f)\n", fe.gnss_latency_s,
+              fe.gnss_latency_sigma_s, latency_true);
+  ASSERT_TRUE(std::isfinite(fe.gnss_latency_sigma_s) && fe.gnss_latency_sigma_s > 0);
+  EXPECT_LT(std::abs(fe.gnss_latency_s - latency_true), 3 * fe.gnss_latency_sigma_s);
+  EXPECT_LT(fe.gnss_latency_sigma_s, 0.1 * latency_true);
+  EXPECT_NEAR(r.reduced_chi_square, 1.0, 0.15);
+  const auto& st = r.statistics[0][dynamics::kFlightStaticPressure];
+  EXPECT_EQ(st.count, static_cast<int>((flight.samples.size() + 4) / 5));
+}
+
 }  // namespace
 }  // namespace aerofit

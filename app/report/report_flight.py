@@ -15,7 +15,8 @@ FLIGHT_RESIDUAL_COLUMNS = ["flight", "line", "t_s", "channel", "measured", "simu
 # The channels of estimation/flight_measurements.hpp, in their order.
 FLIGHT_CHANNELS = ["x_m", "y_m", "z_m", "h_m", "vx_m_s", "vy_m_s", "vz_m_s", "phi_rad",
                    "theta_rad", "psi_rad", "p_rad_s", "q_rad_s", "r_rad_s", "ax_m_s2",
-                   "ay_m_s2", "az_m_s2", "airspeed_m_s", "alpha_rad", "beta_rad"]
+                   "ay_m_s2", "az_m_s2", "airspeed_m_s", "alpha_rad", "beta_rad", "p_pa",
+                   "gnss_n_m", "gnss_e_m", "gnss_d_m"]
 DEG_PER_RAD = 180.0 / math.pi
 
 
@@ -23,7 +24,7 @@ def channel_unit(ch):
     """(factor from SI, unit shown, name without the unit) of a flight channel."""
     for suffix, factor, unit in (("_rad_s", DEG_PER_RAD, "deg/s"), ("_rad", DEG_PER_RAD, "deg"),
                                  ("_m_s2", 1.0, "m/s^2"), ("_m_s", 1.0, "m/s"),
-                                 ("_m", 1.0, "m")):
+                                 ("_pa", 1.0, "Pa"), ("_m", 1.0, "m")):
         if ch.endswith(suffix):
             return factor, unit, ch[:-len(suffix)]
     return 1.0, "", ch
