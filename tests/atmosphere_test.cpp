@@ -356,5 +356,49 @@ TEST(AtmospherePressure, ImpactPressureAgainstNacaTables) {
   EXPECT_EQ(estimation::StaticSourceK({}, k, 3.0), 0.01);
 }
 
+// The static port's first-order lag against the lag itself: a port descending
+// straight down at 300 m/s through US 1976 from 12 km, its reading p_s obeying
+// dp_s/dt = (p(t) - p_s) / tau (tau = 0.05 s), integrated here by RK4 at 1e-4 s
+// (error far below 1e-6 Pa) from the lagged steady state. The model's
+// p - tau dp/dt must agree to the neglected terms of p_s = p - tau p' + tau^2 p'' -
+// ...: within 1.5 tau^2 |d2p/dt2| (d2p/dt2 by central differences of p(t) over
+// 0.01 s; 0.1 Pa here; the next term is smaller by tau over the time in which p''
+// changes, seconds), and the lag itself (tau dp/dt, 45 to 60 Pa) must be far above
+// that, so that the check sees it.
+TEST(AtmospherePressure, FirstOrderLagAgainstTheLaggedOde) {
+  dynamics::VehicleModel<double> model;
+  model.atmosphere = Atmosphere::Us1976();
+  const double tau = 0.05, v = 300.0, h0 = 12000.0;
+  const estimation::StaticSourceModel lagged{{}, tau}, plain{{}, 0.0};
+  const double k0 = 0.0;
+  auto state = [&](double t) {
+    dynamics::QuaternionState<double> x = dynamics::QuaternionState<double>::Zero();
+    x[2] = -(h0 - v * t);    // down
+    x[5] = v;                // w: body = planet axes, moving down
+    x[12] = 1.0;             // e4: T_BP = I
+    return x;
+  };
+  auto p_at = [&](double t) { return model.atmosphere.Pressure(h0 - v * t); };
+  const double dt = 1e-4;
+  double ps = estimation::PredictStaticPressure(model, state(0.0), lagged, &k0);
+  int compared = 0;
+  for (int step = 0; step < 50000; ++step) {  // 5 s, to 10.5 km
+    const double t = step * dt;
+    auto f = [&](double tt, double s) { return (p_at(tt) - s) / tau; };
+    const double a = f(t, ps), b = f(t + dt / 2, ps + dt / 2 * a),
+                 c = f(t + dt / 2, ps + dt / 2 * b), d = f(t + dt, ps + dt * c);
+    ps += dt / 6 * (a + 2 * b + 2 * c + d);
+    if ((step + 1) % 5000 != 0) continue;
+    const double t1 = t + dt;
+    const double model_ps = estimation::PredictStaticPressure(model, state(t1), lagged, &k0);
+    const double no_lag = estimation::PredictStaticPressure(model, state(t1), plain, &k0);
+    const double p2 = (p_at(t1 + 0.01) - 2 * p_at(t1) + p_at(t1 - 0.01)) / 1e-4;
+    EXPECT_NEAR(model_ps, ps, 1.5 * tau * tau * std::fabs(p2) + 1e-6) << t1;
+    EXPECT_GT(std::fabs(no_lag - ps), 100 * tau * tau * std::fabs(p2)) << t1;
+    ++compared;
+  }
+  EXPECT_EQ(compared, 10);
+}
+
 }  // namespace
 }  // namespace aerofit

@@ -2,7 +2,8 @@
 // differences move by 1e-3 between builds while the autodiff column is
 // bit-identical (below, the differences at h and 2h).
 // The Jacobian of a reconstruction segment's residuals (estimation::SegmentCost:
-// autodiff through DOP853 for the state, aero terms and density scale; constant
+// autodiff through DOP853 for the state, aero terms, density scale, static-source K
+// and GNSS latency; constant
 // columns for the sensor biases and the next segment's state) against central
 // differences of the same residuals, on a synthetic entry flight.
 #include <ceres/manifold.h>
@@ -24,6 +25,23 @@ TEST(SegmentCostJacobian, EqualsCentralDifferences) {
   spec.position_rate_hz = 2.0;
   auto flight = testing::MakeFlight(truth, spec, &rng);
   flight.model.scale_density = true;
+  // A static port (every 5th sample) and GNSS fixes (with the position): the
+  // static-source K (a Mach table around the flight's Mach 3.3, with a lag) and the
+  // GNSS latency are Jet lanes too. Their values do not matter to the Jacobian.
+  for (std::size_t s = 0; s < flight.samples.size(); ++s) {
+    auto& m = flight.samples[s];
+    using enum dynamics::FlightChannel;
+    if (s % 5 == 0) {
+      m.present[kFlightStaticPressure] = true;
+      m.value[kFlightStaticPressure] = 600.0;
+      m.sigma[kFlightStaticPressure] = 3.0;
+    }
+    for (int a = 0; a < 3 && m.present[kFlightX]; ++a) {
+      m.present[kFlightGnssNorth + a] = true;
+      m.value[kFlightGnssNorth + a] = m.value[kFlightX + a];
+      m.sigma[kFlightGnssNorth + a] = 5.0;
+    }
+  }
   const double inf = std::numeric_limits<double>::infinity();
   std::vector<estimation::FreeCoefficient> free = {
       {estimation::CurveId::kCAT, {5, 6}, {1.5, 1.6}, {-inf, -inf}, {inf, inf}},
@@ -33,6 +51,9 @@ TEST(SegmentCostJacobian, EqualsCentralDifferences) {
   m->free = &free;
   m->tie_yaw_to_pitch = true;
   m->density_free = true;
+  m->static_source = {{2.5, 4.0}, 0.05};
+  m->static_k_free = true;
+  m->gnss_latency_free = true;
   m->integration.relative_tolerance = 1e-12;  // FD of an adaptive integration needs it
   m->integration.absolute_tolerance = 1e-13;
   m->integration.max_steps = 1000000;
@@ -52,8 +73,9 @@ TEST(SegmentCostJacobian, EqualsCentralDifferences) {
   }
   estimation::SegmentCost cost(m, true, true);
 
-  // Parameters: state (slightly off the truth), aero, density, gyro and accel
-  // biases, the next state (a guess near the flight at 2 s).
+  // Parameters: state (slightly off the truth), aero, density, the static-source
+  // K at its two Mach nodes, the GNSS latency, gyro and accel biases, the next state
+  // (a guess near the flight at 2 s).
   std::vector<std::vector<double>> p;
   auto x0 = testing::EntryState();
   x0[7] += 0.01;
@@ -61,6 +83,8 @@ TEST(SegmentCostJacobian, EqualsCentralDifferences) {
   p.push_back(free[0].initial);
   p.push_back(free[1].initial);
   p.push_back({1.05});
+  p.push_back({0.01, 0.03});
+  p.push_back({0.12});
   p.push_back({1e-4, -2e-4, 3e-4});
   p.push_back({0.01, 0.02, -0.01});
   std::vector<double> next = p[0];
