@@ -708,5 +708,31 @@ TEST_F(FlightCaseTest, StaticSourceBlock) {
   Expect(ReadError(), 17, "static_source.lag_s", "must be from 0");
 }
 
+// The atmosphere table's optional pressure column and the stated base pressure
+// (docs/case-format.md, "Static pressure"): read into the model, and bad input at
+// the table's cell or the case's key.
+TEST_F(FlightCaseTest, AtmosphereTablePressure) {
+  Write("air.csv", "h_m,rho_kg_m3,a_m_s,p_pa\n0,1.225,340.3,101325\n20000,0.088,295.1,5529\n"
+                   "50000,0.001,329.8,80\n");
+  case_.Set(10, "  atmosphere: {model: table, file: air.csv}");
+  data::FlightCase c = Read();
+  EXPECT_NEAR(c.model.atmosphere.Pressure(20000.0), 5529.0, 1e-9);
+  EXPECT_NEAR(c.model.atmosphere.Pressure(0.0), 101325.0, 1e-9);
+  case_.Set(10, "  atmosphere: {model: table, file: air.csv, base_pressure_pa: 100000}");
+  Expect(ReadError(), 10, "environment.atmosphere.base_pressure_pa", "give one or the other");
+  Write("air.csv", "h_m,rho_kg_m3,a_m_s,p_pa\n0,1.225,340.3,101325\n20000,0.088,295.1,0\n");
+  case_.Set(10, "  atmosphere: {model: table, file: air.csv}");
+  Expect(ReadError(), 3, "p_pa (column 4)", "pressure must be positive", "air.csv");
+  // Without the column: the hydrostatic integral from the stated first-row pressure.
+  Write("air.csv", "h_m,rho_kg_m3,a_m_s\n0,1.225,340.3\n20000,0.088,295.1\n");
+  case_.Set(10, "  atmosphere: {model: table, file: air.csv, base_pressure_pa: 100000}");
+  c = Read();
+  EXPECT_EQ(c.model.atmosphere.Pressure(0.0), 100000.0);
+  EXPECT_LT(c.model.atmosphere.Pressure(10000.0), 100000.0);
+  case_.Set(10, "  atmosphere: {model: constant, rho_kg_m3: 1.2, speed_of_sound_m_s: 340, "
+                "base_pressure_pa: -5}");
+  Expect(ReadError(), 10, "environment.atmosphere.base_pressure_pa", "must be positive");
+}
+
 }  // namespace
 }  // namespace aerofit
