@@ -3,7 +3,7 @@
 // north-east-down from the case's site (data/geodetic.hpp converts the file's
 // latitude, longitude and ellipsoidal height), `latency_s` late: the fix logged at
 // time t is the position at t - latency, predicted to first order as
-// x(t) - latency v_P(t) (the error, latency^2 |dV/dt| / 2, is 5 mm for a 0.1 s
+// x(t) - latency v_P(t) (the error, latency^2 |dV/dt| / 2, is 5 cm for a 0.1 s
 // latency at 1 g).
 #pragma once
 
