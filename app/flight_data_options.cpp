@@ -37,8 +37,7 @@ void AddFlightDataOptions(CLI::App* cmd, FlightDataOptions* o) {
   number("--altitude-noise-m", &o->altitude_noise_m, "1-sigma white noise on h, m (default 0)");
   number("--pressure-rate-hz", &o->pressure_rate_hz,
          "Rate of the static pressure (p_pa) rows, Hz (default 0: none)");
-  number("--pressure-noise-pa", &o->pressure_noise_pa,
-         "1-sigma white noise on p, Pa (default 0)");
+  number("--pressure-noise-pa", &o->pressure_noise_pa, "1-sigma white noise on p, Pa (default 0)");
   number("--static-source-k", &o->static_source_k,
          "Static-source position error K: the port reads p + K q_c (default 0)");
   number("--gnss-rate-hz", &o->gnss_rate_hz,

@@ -129,11 +129,11 @@ Atmosphere ReadAtmosphere(const YamlMap& m) {
       return a;
     }
     case AtmosphereModel::kExponential: {
-      m.CheckKeys({"model", "rho0_kg_m3", "scale_height_m", "speed_of_sound_m_s", "base_pressure_pa"});
+      m.CheckKeys(
+          {"model", "rho0_kg_m3", "scale_height_m", "speed_of_sound_m_s", "base_pressure_pa"});
       const double rho0 = Positive(m, "rho0_kg_m3");
       const double scale_height = Positive(m, "scale_height_m");
-      Atmosphere a =
-          Atmosphere::Exponential(rho0, scale_height, Positive(m, "speed_of_sound_m_s"));
+      Atmosphere a = Atmosphere::Exponential(rho0, scale_height, Positive(m, "speed_of_sound_m_s"));
       if (m.Has("base_pressure_pa")) a.base_pressure_pa = Positive(m, "base_pressure_pa");
       return a;
     }

@@ -303,8 +303,9 @@ long FlightCaseParameterCount(const FlightCase& c) {
   n += c.accel_bias ? 3 : 0;
   n += c.density_scale_free ? 1 : 0;
   // The static-source K and the GNSS latency, per flight when free.
-  const long sensors = (c.static_source.k_free ? static_cast<long>(c.static_source.k_initial.size()) : 0) +
-                       (c.gnss.latency_free ? 1 : 0);
+  const long sensors =
+      (c.static_source.k_free ? static_cast<long>(c.static_source.k_initial.size()) : 0) +
+      (c.gnss.latency_free ? 1 : 0);
   n += sensors * static_cast<long>(c.flights.size());
   if (c.wind_estimate.given) {
     const long components = static_cast<long>(c.wind_estimate.free[0]) + c.wind_estimate.free[1] +
@@ -319,10 +320,11 @@ long FlightCaseParameterCount(const FlightCase& c) {
 
 FlightCase ReadFlightCase(const std::string& path) {
   const YamlMap root(path, LoadYamlFile(path), "", 1);
-  root.CheckKeys({"name", "description", "vehicle", "environment", "aero", "free",
-                  "tie_yaw_to_pitch", "regularisation", "biases", "density_scale", "segments",
-                  "wind_estimate", "sigmas", "initial_state", "settings", "flights",
-                  "dispersions", "static_source", "site", "gnss"});
+  root.CheckKeys(
+      {"name",     "description",      "vehicle",        "environment",   "aero",
+       "free",     "tie_yaw_to_pitch", "regularisation", "biases",        "density_scale",
+       "segments", "wind_estimate",    "sigmas",         "initial_state", "settings",
+       "flights",  "dispersions",      "static_source",  "site",          "gnss"});
   FlightCase c;
   c.path = path;
   case_sections::ReadNameAndDescription(root, &c.name, &c.description);

@@ -38,8 +38,8 @@ void ReadStaticSource(const YamlMap& root, FlightCase* c) {
   if (m->Has("mach_nodes")) {
     const NumberList nodes = m->Numbers("mach_nodes");
     if (nodes.values.size() < 2 || nodes.values.size() > kMaxMachNodes)
-      m->Fail("mach_nodes", "a K table needs 2 to 100 Mach nodes (leave mach_nodes out for one "
-                            "constant K)");
+      m->Fail("mach_nodes",
+              "a K table needs 2 to 100 Mach nodes (leave mach_nodes out for one constant K)");
     for (std::size_t i = 0; i < nodes.values.size(); ++i)
       if (nodes.values[i] < 0.0 || (i > 0 && !(nodes.values[i] > nodes.values[i - 1])))
         throw InputError(m->file(), nodes.lines[i],
@@ -58,8 +58,8 @@ void ReadStaticSource(const YamlMap& root, FlightCase* c) {
     if (initial && initial->IsSequence()) {
       const NumberList v = holder.Numbers(key);
       if (v.values.size() != n)
-        holder.Fail(key, "give one K per Mach node (" + std::to_string(n) + "), or one number "
-                         "for every node");
+        holder.Fail(key, "give one K per Mach node (" + std::to_string(n) +
+                             "), or one number for every node");
       s.k_initial = v.values;
     } else if (initial) {
       s.k_initial.assign(n, holder.Number(key));
@@ -69,8 +69,7 @@ void ReadStaticSource(const YamlMap& root, FlightCase* c) {
   }
   if (m->Has("lag_s")) {
     s.lag_s = m->Number("lag_s");
-    if (!(s.lag_s >= 0.0 && s.lag_s <= 10.0))
-      m->Fail("lag_s", "must be from 0 (no lag) to 10 s");
+    if (!(s.lag_s >= 0.0 && s.lag_s <= 10.0)) m->Fail("lag_s", "must be from 0 (no lag) to 10 s");
   }
 }
 

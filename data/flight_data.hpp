@@ -122,12 +122,13 @@ struct FlightWriteOptions {
 /// Writes `data.rows` as one CSV: `t_s`, then a column for every channel present in
 /// any row (in FlightChannel order; not the gnss_* channels), then lat_deg, lon_deg
 /// (and gnss_h_m, gnss_satellites where any row has them) of the rows' GNSS fixes,
-/// then `sigma_<column>` for every channel with a row sigma; empty cells where a row has no value or sigma; every number the
-/// shortest text that reads back exactly. Written to PATH.tmp and renamed into
-/// place. Throws std::invalid_argument for data the reader would refuse (no rows,
-/// a row with no value, a non-finite or out-of-range value, times not strictly
-/// increasing, a gap, a negative sigma) and std::runtime_error when the file cannot
-/// be written. `data.path`, `columns` and `column` are not used.
+/// then `sigma_<column>` for every channel with a row sigma; empty cells where a row
+/// has no value or sigma; every number the shortest text that reads back exactly.
+/// Written to PATH.tmp and renamed into place. Throws std::invalid_argument for data
+/// the reader would refuse (no rows, a row with no value, a non-finite or
+/// out-of-range value, times not strictly increasing, a gap, a negative sigma) and
+/// std::runtime_error when the file cannot be written. `data.path`, `columns` and
+/// `column` are not used.
 void WriteFlightData(const std::string& path, const FlightData& data,
                      const FlightWriteOptions& options = {});
 

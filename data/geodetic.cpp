@@ -44,8 +44,8 @@ Geodetic EcefToGeodetic(const std::array<double, 3>& e) {
   const double sl = std::sin(lat);
   const double n = kSemiMajorAxis_m / std::sqrt(1.0 - kEccentricitySquared * sl * sl);
   g.latitude_rad = lat;
-  g.height_m = std::fabs(lat) < 1.0 ? p / std::cos(lat) - n
-                                    : e[2] / sl - n * (1.0 - kEccentricitySquared);
+  g.height_m =
+      std::fabs(lat) < 1.0 ? p / std::cos(lat) - n : e[2] / sl - n * (1.0 - kEccentricitySquared);
   return g;
 }
 

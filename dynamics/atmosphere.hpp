@@ -326,8 +326,8 @@ inline void Atmosphere::FillHydrostaticPressure() {
   if (n == 0 || table_log_density.size() != n || table_speed_of_sound_m_s.size() != n) return;
   double p = base_pressure_pa;
   if (std::isnan(p))  // the ideal gas law on the first row: a^2 = gamma p / rho
-    p = std::exp(table_log_density[0]) * table_speed_of_sound_m_s[0] *
-        table_speed_of_sound_m_s[0] / us1976::kGamma;
+    p = std::exp(table_log_density[0]) * table_speed_of_sound_m_s[0] * table_speed_of_sound_m_s[0] /
+        us1976::kGamma;
   table_node_pressure_pa.push_back(p);
   for (std::size_t i = 0; i + 1 < n; ++i) {
     p -= HydrostaticIntegral(table_altitude_m[i], table_altitude_m[i + 1]);
@@ -362,7 +362,8 @@ inline bool Atmosphere::IsValid(std::string* error) const {
         if (!(table_speed_of_sound_m_s[i] > 0.0)) return fail("speed of sound must be positive");
       }
       if (!table_log_pressure.empty()) {
-        if (table_log_pressure.size() != n) return fail("atmosphere table columns differ in length");
+        if (table_log_pressure.size() != n)
+          return fail("atmosphere table columns differ in length");
         for (double lp : table_log_pressure)
           if (!std::isfinite(lp)) return fail("pressure must be positive");
       } else if (!(base_pressure_pa > 0.0) && !std::isnan(base_pressure_pa)) {

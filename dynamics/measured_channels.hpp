@@ -50,9 +50,9 @@ enum FlightChannel : int {
 inline constexpr int kFlightChannels = 23;
 /// Names in SI, as in residual files (a flight-data CSV may use deg, deg_s).
 inline constexpr std::array<const char*, kFlightChannels> kFlightChannelSiNames = {
-    "x_m",     "y_m",       "z_m",          "h_m",       "vx_m_s",  "vy_m_s",  "vz_m_s",
-    "phi_rad", "theta_rad", "psi_rad",      "p_rad_s",   "q_rad_s", "r_rad_s", "ax_m_s2",
-    "ay_m_s2", "az_m_s2",   "airspeed_m_s", "alpha_rad", "beta_rad", "p_pa",
-    "gnss_n_m", "gnss_e_m", "gnss_d_m"};
+    "x_m",      "y_m",     "z_m",       "h_m",      "vx_m_s",       "vy_m_s",
+    "vz_m_s",   "phi_rad", "theta_rad", "psi_rad",  "p_rad_s",      "q_rad_s",
+    "r_rad_s",  "ax_m_s2", "ay_m_s2",   "az_m_s2",  "airspeed_m_s", "alpha_rad",
+    "beta_rad", "p_pa",    "gnss_n_m",  "gnss_e_m", "gnss_d_m"};
 
 }  // namespace aerofit::dynamics

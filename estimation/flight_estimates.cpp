@@ -157,7 +157,8 @@ FlightCovariance FlightEstimates(FlightStart& s, const std::vector<FreeCoefficie
     e.static_k = fb[f].static_k;
     e.static_k_sigma.assign(e.static_k.size(), std::numeric_limits<double>::quiet_NaN());
     if (o.static_k_free)
-      for (std::size_t k = 0; k < e.static_k.size(); ++k, ++col) e.static_k_sigma[k] = bias_sigma(col);
+      for (std::size_t k = 0; k < e.static_k.size(); ++k, ++col)
+        e.static_k_sigma[k] = bias_sigma(col);
     e.gnss_latency_s = fb[f].gnss_latency;
     e.gnss_latency_sigma_s = std::numeric_limits<double>::quiet_NaN();
     if (o.gnss_latency_free) e.gnss_latency_sigma_s = bias_sigma(col++);

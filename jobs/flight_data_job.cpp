@@ -46,7 +46,8 @@ std::string CheckFlightDataOptions(const FlightDataOptions& o) {
     return "--gnss-site: give LAT_DEG,LON_DEG,ELEVATION_M (the origin of the planet frame) with "
            "--gnss-rate-hz";
   if (!o.gnss_site.empty()) {
-    if (o.gnss_site.size() != 3) return "--gnss-site: give three numbers, LAT_DEG,LON_DEG,ELEVATION_M";
+    if (o.gnss_site.size() != 3)
+      return "--gnss-site: give three numbers, LAT_DEG,LON_DEG,ELEVATION_M";
     if (!(std::fabs(o.gnss_site[0]) <= 90.0)) return "--gnss-site: latitude outside [-90, 90] deg";
     if (!(o.gnss_site[1] >= -180.0 && o.gnss_site[1] <= 360.0))
       return "--gnss-site: longitude outside [-180, 360] deg";

@@ -49,7 +49,8 @@ std::string CheckFlightDataOptions(const FlightDataOptions& options);
 /// times: t0 + k / rate for every k >= 0 up to t_end_s, for each rate that is not 0,
 /// merged (equal times once). Stations and stop rules stay, so the flight ends as
 /// the case's does. Sets `masks` to one bit set per time: 1 IMU, 2 position, 4
-/// altitude, 8 static pressure, 16 GNSS. Fails (returns an error message) above kMaxFlightDataRows times.
+/// altitude, 8 static pressure, 16 GNSS. Fails (returns an error message) above kMaxFlightDataRows
+/// times.
 std::string FlightDataPlan(const data::CaseFile& c, const FlightDataOptions& options,
                            dynamics::OutputPlan* plan, std::vector<unsigned>* masks);
 

@@ -18,8 +18,8 @@
 
 #include "data/flight_data.hpp"
 #include "data/geodetic.hpp"
-#include "dynamics/atmosphere.hpp"
 #include "data/numbers.hpp"
+#include "dynamics/atmosphere.hpp"
 #include "dynamics/rotation.hpp"
 #include "tests/app_run.hpp"
 
@@ -338,7 +338,6 @@ TEST_F(AppFlightData, BadOptionsAreOneLineErrors) {
   }
 }
 
-
 // The static port and the GNSS as `simulate --flight-data` writes them, against a
 // separate path: the pressure is US 1976's at the trajectory's altitude (h_m) plus
 // K q_c, q_c by the isentropic or the general Rayleigh pitot formula (written out
@@ -376,8 +375,7 @@ TEST_F(AppFlightData, StaticPressureAndGnssColumns) {
                           (1 - gamma + 2 * gamma * m2) / (gamma + 1);
       (m2 <= 1.0 ? subsonic : supersonic) += 1;
       const double expected_pa = p + 0.03 * p * (pitot - 1);
-      EXPECT_NEAR(row->value[data::kFlightStaticPressure], expected_pa, 1e-9 * expected_pa)
-          << t[i];
+      EXPECT_NEAR(row->value[data::kFlightStaticPressure], expected_pa, 1e-9 * expected_pa) << t[i];
       ++pressures;
     }
     if (row->gnss.present) {

@@ -2,7 +2,6 @@
 // Standard Atmosphere 1976 (NOAA-S/T 76-1562), the closed form of the exponential
 // model, the analytic lapse-rate derivative of a layer, and finite differences.
 #include "dynamics/atmosphere.hpp"
-#include "estimation/static_source.hpp"
 
 #include <ceres/jet.h>
 #include <gtest/gtest.h>
@@ -13,6 +12,8 @@
 #include <functional>
 #include <string>
 #include <vector>
+
+#include "estimation/static_source.hpp"
 
 namespace aerofit {
 namespace {
@@ -277,8 +278,8 @@ TEST(AtmospherePressure, TableHydrostaticMatchesUs1976) {
   for (const double z : {500.0, 5500.0, 11000.0, 15250.0, 20000.0, 27300.0, 32000.0, 39900.0}) {
     const double p_us = us.Pressure(z), p_table = table.Pressure(z);
     EXPECT_LE(std::fabs(p_table - p_us), eps * (p0 - p_us) + dp0 + 1e-6) << z;
-    std::printf("h %7.0f m: US 1976 %.6g Pa, table %.6g Pa, relative difference %.2g\n", z,
-                p_us, p_table, p_table / p_us - 1);
+    std::printf("h %7.0f m: US 1976 %.6g Pa, table %.6g Pa, relative difference %.2g\n", z, p_us,
+                p_table, p_table / p_us - 1);
   }
   std::printf("max relative density error of the table %.2g\n", eps);
   // Held beyond the table, as its density is.
@@ -373,9 +374,9 @@ TEST(AtmospherePressure, FirstOrderLagAgainstTheLaggedOde) {
   const double k0 = 0.0;
   auto state = [&](double t) {
     dynamics::QuaternionState<double> x = dynamics::QuaternionState<double>::Zero();
-    x[2] = -(h0 - v * t);    // down
-    x[5] = v;                // w: body = planet axes, moving down
-    x[12] = 1.0;             // e4: T_BP = I
+    x[2] = -(h0 - v * t);  // down
+    x[5] = v;              // w: body = planet axes, moving down
+    x[12] = 1.0;           // e4: T_BP = I
     return x;
   };
   auto p_at = [&](double t) { return model.atmosphere.Pressure(h0 - v * t); };

@@ -620,7 +620,10 @@ std::string SensorData(double t0) {
          (k % 10 == 0 ? std::to_string(k * 50) : "") + ",1200," +
          data::FormatExact(39.39 + 1e-5 * fix) + ",-75.5," +
          (k == 30 ? "" : data::FormatExact(30000.0 - fix)) + "," +
-         (k == 20 ? "" : (k >= 10 && k <= 12) ? "4" : "9") + "\n";
+         (k == 20                ? ""
+          : (k >= 10 && k <= 12) ? "4"
+                                 : "9") +
+         "\n";
   }
   return s;
 }
@@ -696,7 +699,7 @@ TEST_F(FlightCaseTest, StaticSourceBlock) {
   EXPECT_EQ(c.static_source.k_initial, (std::vector<double>{0.01, 0.02}));
   EXPECT_EQ(c.static_source.lag_s, 0.05);
   EXPECT_EQ(c.default_sigma[data::kFlightStaticPressure], 5.0);  // hPa to Pa
-  case_.Set(17, "static_source: {k: 0.03}");  // held, one K
+  case_.Set(17, "static_source: {k: 0.03}");                     // held, one K
   c = Read();
   EXPECT_FALSE(c.static_source.k_free);
   EXPECT_EQ(c.static_source.k_initial, (std::vector<double>{0.03}));
@@ -712,8 +715,9 @@ TEST_F(FlightCaseTest, StaticSourceBlock) {
 // (docs/case-format.md, "Static pressure"): read into the model, and bad input at
 // the table's cell or the case's key.
 TEST_F(FlightCaseTest, AtmosphereTablePressure) {
-  Write("air.csv", "h_m,rho_kg_m3,a_m_s,p_pa\n0,1.225,340.3,101325\n20000,0.088,295.1,5529\n"
-                   "50000,0.001,329.8,80\n");
+  Write("air.csv",
+        "h_m,rho_kg_m3,a_m_s,p_pa\n0,1.225,340.3,101325\n20000,0.088,295.1,5529\n"
+        "50000,0.001,329.8,80\n");
   case_.Set(10, "  atmosphere: {model: table, file: air.csv}");
   data::FlightCase c = Read();
   EXPECT_NEAR(c.model.atmosphere.Pressure(20000.0), 5529.0, 1e-9);
@@ -729,8 +733,9 @@ TEST_F(FlightCaseTest, AtmosphereTablePressure) {
   c = Read();
   EXPECT_EQ(c.model.atmosphere.Pressure(0.0), 100000.0);
   EXPECT_LT(c.model.atmosphere.Pressure(10000.0), 100000.0);
-  case_.Set(10, "  atmosphere: {model: constant, rho_kg_m3: 1.2, speed_of_sound_m_s: 340, "
-                "base_pressure_pa: -5}");
+  case_.Set(10,
+            "  atmosphere: {model: constant, rho_kg_m3: 1.2, speed_of_sound_m_s: 340, "
+            "base_pressure_pa: -5}");
   Expect(ReadError(), 10, "environment.atmosphere.base_pressure_pa", "must be positive");
 }
 

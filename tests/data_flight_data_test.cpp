@@ -153,8 +153,8 @@ TEST_F(FlightDataTest, AcceptsEveryChannelInEveryUnit) {
           Write("one.csv", "t_s," + name + ",sigma_" + name + "\n0,0.5,0.1\n1,0.25,\n"));
       ASSERT_EQ(f.rows.size(), 2u);
       const double to_si = name.ends_with("_deg") || name.ends_with("_deg_s") ? kDeg
-                           : name.ends_with("_hpa")                         ? 100.0
-                                                                            : 1.0;
+                           : name.ends_with("_hpa")                           ? 100.0
+                                                                              : 1.0;
       EXPECT_EQ(f.rows[1].value[c], 0.25 * to_si);
       EXPECT_EQ(f.rows[0].sigma[c], 0.1 * to_si);
     }
@@ -478,10 +478,10 @@ TEST_F(FlightDataTest, PressureNotPositive) {
 }
 
 TEST_F(FlightDataTest, GnssFixColumns) {
-  const FlightData f = data::ReadFlightData(
-      Write("g.csv",
-            "t_s,lat_deg,lon_deg,gnss_h_m,gnss_satellites,q_deg_s\n"
-            "0,39.39,-75.5,120.5,9,1\n0.1,,,,,2\n0.2,-90,359.5,,4,3\n"));
+  const FlightData f =
+      data::ReadFlightData(Write("g.csv",
+                                 "t_s,lat_deg,lon_deg,gnss_h_m,gnss_satellites,q_deg_s\n"
+                                 "0,39.39,-75.5,120.5,9,1\n0.1,,,,,2\n0.2,-90,359.5,,4,3\n"));
   EXPECT_EQ(f.gnss_column[0], 1);
   EXPECT_TRUE(f.rows[0].gnss.present);
   EXPECT_EQ(f.rows[0].gnss.latitude_rad, 39.39 * kDeg);
@@ -524,10 +524,10 @@ TEST_F(FlightDataTest, GnssBadInput) {
 // north of 39.39 N at height 0 is the meridian arc M(phi) dphi, M = a (1 - e^2) /
 // (1 - e^2 sin^2 phi)^1.5 at the mid latitude (the error of the midpoint rule,
 // M'' dphi^3 / 24, is below 1e-9 m): M = 6361163 m, 1850.39 m (not 1852: the
-// nautical mile is the arc-minute near 45 deg, where M = 6367381 m). In the site's NED frame its north is
-// that arc less the chord's sag (arc dphi^2 / 6 = 2.6e-5 m, plus the ellipse's
-// change of curvature along 1', 1e-5 m), its down the drop of the surface below the
-// tangent plane, arc^2 / (2 M) = 0.27 m: both to 1e-3 m.
+// nautical mile is the arc-minute near 45 deg, where M = 6367381 m). In the site's NED frame its
+// north is that arc less the chord's sag (arc dphi^2 / 6 = 2.6e-5 m, plus the ellipse's change of
+// curvature along 1', 1e-5 m), its down the drop of the surface below the tangent plane, arc^2 / (2
+// M) = 0.27 m: both to 1e-3 m.
 TEST(Geodetic, OneArcMinuteOfLatitudeAtTheSite) {
   using data::wgs84::kEccentricitySquared;
   using data::wgs84::kSemiMajorAxis_m;
@@ -548,8 +548,8 @@ TEST(Geodetic, OneArcMinuteOfLatitudeAtTheSite) {
   EXPECT_NEAR(up[1], 0.0, 1e-9);
   EXPECT_NEAR(up[2], -1000.0, 1e-9);
   // East along the parallel: 1' of longitude is N cos(phi) dlambda of arc.
-  const double n = kSemiMajorAxis_m / std::sqrt(1 - kEccentricitySquared * std::sin(phi0) *
-                                                        std::sin(phi0));
+  const double n =
+      kSemiMajorAxis_m / std::sqrt(1 - kEccentricitySquared * std::sin(phi0) * std::sin(phi0));
   const auto east = data::GeodeticToNed({phi0, -75.0 * kDeg + dphi, 0.0}, site);
   EXPECT_NEAR(east[1], n * std::cos(phi0) * dphi, 1e-3);
 }

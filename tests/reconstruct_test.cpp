@@ -228,7 +228,6 @@ TEST(Reconstruct, MachNodesBeyondTheFlightAreUndeterminedOrHeldByRegularisation)
   }
 }
 
-
 // The static port's position error K from a synthetic flight. The pressure samples
 // are made by a separate path: US 1976's closed-form pressure (Us1976State) at the
 // true trajectory's altitude, the Mach of the true airspeed over US 1976's speed of
@@ -266,7 +265,8 @@ TEST(Reconstruct, RecoversStaticSourceKAndGnssLatencyWithinThreeSigma) {
     if (k % 5 != 0) continue;  // 10 Hz of the 50 Hz IMU
     double p = 0, temperature = 0;
     truth.atmosphere.Us1976State(-smp.x[2], &p, &temperature);
-    const double mach = smp.x.segment<3>(3).norm() / truth.atmosphere.Evaluate(-smp.x[2]).speed_of_sound_m_s;
+    const double mach =
+        smp.x.segment<3>(3).norm() / truth.atmosphere.Evaluate(-smp.x[2]).speed_of_sound_m_s;
     const double m2 = mach * mach;
     const double pitot =
         mach <= 1.0 ? std::pow(1 + (gamma - 1) / 2 * m2, gamma / (gamma - 1))
