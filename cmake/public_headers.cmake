@@ -15,6 +15,7 @@ set(AEROFIT_PUBLIC_HEADERS
   data/flight_case.hpp
   data/flight_data.hpp
   data/imu_mounting.hpp
+  data/geodetic.hpp
   data/input_error.hpp
   data/numbers.hpp
   data/output_guard.hpp

@@ -25,7 +25,9 @@ add_library(aerofit_data
   file_identity.cpp
   flight_case.cpp
   flight_case_priors.cpp
+  flight_case_sensors.cpp
   flight_data.cpp
+  geodetic.cpp
   input_error.cpp
   input_record.cpp
   key_suggestion.cpp

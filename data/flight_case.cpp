@@ -11,6 +11,7 @@
 #include "data/echo_value.hpp"
 #include "data/fit_case_sections.hpp"
 #include "data/flight_case_priors.hpp"
+#include "data/flight_case_sensors.hpp"
 #include "data/input_error.hpp"
 #include "data/sensor_log.hpp"
 #include "data/numbers.hpp"
@@ -357,6 +358,7 @@ void ReadFlights(const YamlMap& root, FlightCase* c) {
                                     " in the window");
       }
     }
+    flight_case_sensors::ConvertGnssFixes(root, *c, &flight);
 
     for (int ch = 0; ch < kFlightChannels; ++ch) {
       if (!c->fitted[ch] || flight.data.Count(ch) > 0) continue;
@@ -438,6 +440,11 @@ long FlightCaseParameterCount(const FlightCase& c) {
   const long imu = 3 * (static_cast<long>(c.imu.gyro_scale) + c.imu.accel_scale) +
                    c.imu.gyro_time_offset.free + c.imu.accel_time_offset.free;
   n += imu * static_cast<long>(c.flights.size());
+  // The static-source K and the GNSS latency, per flight when free.
+  const long sensors =
+      (c.static_source.k_free ? static_cast<long>(c.static_source.k_initial.size()) : 0) +
+      (c.gnss.latency_free ? 1 : 0);
+  n += sensors * static_cast<long>(c.flights.size());
   if (c.wind_estimate.given) {
     const long components = static_cast<long>(c.wind_estimate.free[0]) + c.wind_estimate.free[1] +
                             c.wind_estimate.free[2];
@@ -455,8 +462,7 @@ FlightCase ReadFlightCase(const std::string& path) {
   root.CheckKeys({"name", "description", "vehicle", "environment", "aero", "free",
                   "tie_yaw_to_pitch", "regularisation", "biases", "density_scale", "segments",
                   "wind_estimate", "imu", "sigmas", "initial_state", "start", "settings",
-                  "flights", "priors",
-                  "dispersions"});
+                  "flights", "priors", "dispersions", "static_source", "site", "gnss"});
   FlightCase c;
   c.path = path;
   case_sections::ReadNameAndDescription(root, &c.name, &c.description);
@@ -481,6 +487,7 @@ FlightCase ReadFlightCase(const std::string& path) {
   ReadFlightCasePriors(root, &c);
   c.imu = ReadImuSpec(root, c.model.r_cm_m);
   CheckImuFitted(root, c);
+  flight_case_sensors::ReadSensorBlocks(root, &c);
   if (root.Has("initial_state")) {
     std::optional<double> t0_s;
     c.initial_state = ReadInitialGuess(root.Map("initial_state"), c, &t0_s);

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "data/csv_table.hpp"
+#include "data/numbers.hpp"
 #include "data/input_error.hpp"
 #include "data/key_suggestion.hpp"
 #include "data/text_file.hpp"
@@ -92,6 +93,17 @@ struct TimeUnit {
 };
 const TimeUnit kTimeUnits[] = {{"s", 1.0}, {"ms", 1e-3}, {"us", 1e-6}, {"ns", 1e-9}};
 
+/// The GNSS fix's cells (FlightDataRow::gnss, data/flight_data.hpp), which are no
+/// channels: the flight case turns them into gnss_n_m ... at its site.
+constexpr int kLatitude = -1, kLongitude = -2, kGnssHeight = -3, kSatellites = -4;
+int GnssCell(const std::string& channel) {
+  if (channel == "latitude") return kLatitude;
+  if (channel == "longitude") return kLongitude;
+  if (channel == "gnss_height") return kGnssHeight;
+  if (channel == "satellites") return kSatellites;
+  return 0;
+}
+
 /// One sample of one file, before the merge.
 struct Sample {
   double t_s;
@@ -141,9 +153,13 @@ SensorLogFile ReadFileEntry(const YamlMap& m, std::map<int, std::string>* channe
                          SensorLogUnits(col.channel));
     const std::string flight_column = std::string(ch->column_base) + choice->suffix;
     double to_si = 1.0;
-    if (!FlightChannelFromName(flight_column, &col.channel_index, &to_si))
+    if (const int cell = GnssCell(col.channel); cell != 0) {
+      col.channel_index = cell;  // latitude and longitude in radians, as the fix holds them
+      to_si = (cell == kLatitude || cell == kLongitude) ? kRadPerDeg : 1.0;
+    } else if (!FlightChannelFromName(flight_column, &col.channel_index, &to_si)) {
       c.Fail("channel", "the channel " + col.channel + " (flight-data column " + flight_column +
                             ") is not one this build of aerofit reads");
+    }
     col.to_si = choice->factor * to_si;
     col.sign = c.NumberOr("sign", 1.0);
     if (col.sign != 1.0 && col.sign != -1.0) c.Fail("sign", "must be 1 or -1");
@@ -188,6 +204,20 @@ FlightData ReadSensorLog(const YamlMap& flight, const std::string& key, double f
     files.push_back(ReadFileEntry(m, &channel_owner));
   }
 
+  // A fix's latitude and longitude come from one file (one row is one fix).
+  for (const SensorLogFile& f : files) {
+    const SensorLogColumn* lat = nullptr;
+    const SensorLogColumn* lon = nullptr;
+    for (const SensorLogColumn& c : f.columns) {
+      if (c.channel_index == kLatitude) lat = &c;
+      if (c.channel_index == kLongitude) lon = &c;
+    }
+    if ((lat == nullptr) != (lon == nullptr))
+      throw InputError(flight.file(), (lat ? lat : lon)->line, flight.KeyPath(key),
+                       "a GNSS fix's latitude and longitude come from the same file (" +
+                           f.path + " has only its " + (lat ? "latitude" : "longitude") + ")");
+  }
+
   std::vector<Sample> samples;
   std::vector<SensorLogStats> file_stats;
   for (std::size_t fi = 0; fi < files.size(); ++fi) {
@@ -222,9 +252,20 @@ FlightData ReadSensorLog(const YamlMap& flight, const std::string& key, double f
       previous_line = r.line;
       if (ts < from_s || ts > to_s) continue;
       Sample s{ts, static_cast<int>(fi), r.line, {}};
-      for (std::size_t k = 0; k < f.columns.size(); ++k)
-        s.values.emplace_back(f.columns[k].channel_index,
-                              f.columns[k].sign * f.columns[k].to_si * r.cells[index[k]]);
+      for (std::size_t k = 0; k < f.columns.size(); ++k) {
+        const SensorLogColumn& col = f.columns[k];
+        const double v = col.sign * col.to_si * r.cells[index[k]];
+        const std::string key = t.ColumnKey(index[k]);
+        if (col.channel_index == kLatitude && !(std::abs(v) <= std::numbers::pi / 2))
+          throw InputError(f.path, r.line, key, "a latitude must be in [-90, 90] deg");
+        if (col.channel_index == kLongitude && !(v >= -std::numbers::pi && v <= 2 * std::numbers::pi))
+          throw InputError(f.path, r.line, key, "a longitude must be in [-180, 360] deg");
+        if (col.channel_index == kSatellites && !(v >= 0 && v == std::floor(v) && v < 1e6))
+          throw InputError(f.path, r.line, key, "a satellite count is a whole number >= 0");
+        if (col.channel_index == dynamics::kFlightStaticPressure && !(v > 0))
+          throw InputError(f.path, r.line, key, "a pressure must be positive");
+        s.values.emplace_back(col.channel_index, v);
+      }
       if (!std::isnan(last_in_window)) {
         steps.push_back(ts - last_in_window);
         if (steps.back() > st.largest_step_s) {
@@ -249,7 +290,19 @@ FlightData ReadSensorLog(const YamlMap& flight, const std::string& key, double f
                    [](const Sample& a, const Sample& b) { return a.t_s < b.t_s; });
   FlightData data;
   data.path = files.front().path;
+  const bool latitude = channel_owner.count(kLatitude), longitude = channel_owner.count(kLongitude);
+  if (latitude != longitude || (!latitude && (channel_owner.count(kGnssHeight) ||
+                                              channel_owner.count(kSatellites))))
+    flight.Fail(key, "a GNSS fix needs both latitude and longitude (a height or a satellite "
+                     "count comes with them)");
   for (const auto& [channel, owner] : channel_owner) {
+    if (channel < 0) {
+      // lat_deg, lon_deg, gnss_h_m, gnss_satellites: the fix's columns.
+      static const char* const kNames[] = {"lat_deg", "lon_deg", "gnss_h_m", "gnss_satellites"};
+      data.gnss_column[-channel - 1] = static_cast<int>(data.columns.size());
+      data.columns.emplace_back(kNames[-channel - 1]);
+      continue;
+    }
     data.column[channel] = static_cast<int>(data.columns.size());
     data.columns.emplace_back(kFlightChannelSiNames[channel]);
   }
@@ -262,8 +315,25 @@ FlightData ReadSensorLog(const YamlMap& flight, const std::string& key, double f
     }
     FlightDataRow& row = data.rows.back();
     for (const auto& [channel, value] : s.values) {
-      row.value[channel] = value;
-      row.present[channel] = true;
+      switch (channel) {
+        case kLatitude:
+          row.gnss.present = true;  // with its longitude: one file gives both (checked)
+          row.gnss.latitude_rad = value;
+          break;
+        case kLongitude:
+          row.gnss.longitude_rad = value;
+          break;
+        case kGnssHeight:
+          row.gnss.has_height = true;
+          row.gnss.height_m = value;
+          break;
+        case kSatellites:
+          row.gnss.satellites = static_cast<int>(value);
+          break;
+        default:
+          row.value[channel] = value;
+          row.present[channel] = true;
+      }
     }
   }
   if (stats) *stats = std::move(file_stats);

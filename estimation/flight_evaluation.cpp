@@ -52,7 +52,8 @@ void EvaluateFlightsAtFit(const FlightStart& s, const std::vector<FreeCoefficien
   res.parameters = free_terms;
   for (std::size_t f = 0; f < flights.size(); ++f)
     res.parameters += 12 + (o.gyro_bias ? 3 : 0) + (o.accel_bias ? 3 : 0) +
-                      (o.density_scale ? 1 : 0) + WindParameters(o) + ImuParameters(o.imu);
+                      (o.density_scale ? 1 : 0) + WindParameters(o) + ImuParameters(o.imu) +
+                      StaticKParameters(o) + (o.gnss_latency_free ? 1 : 0);
   res.parameters -= p.held_count;  // held: fixed, not estimated (a prior is no data)
   res.dof = res.measurements - res.parameters;
   res.reduced_chi_square =

@@ -43,6 +43,18 @@ struct ReconstructOptions {
   /// factors and time offsets are estimated (per flight). The default is the ideal
   /// IMU in body axes at the centre of mass.
   ImuModel imu;
+  /// The static port of the p_pa channel (estimation/static_source.hpp,
+  /// docs/reconstruct.md "Static pressure"): K's Mach nodes (none: one constant K),
+  /// the starting (or held) K at each, free or held (free: a block per flight), and
+  /// the lag tau (s, held).
+  std::vector<double> static_k_mach_nodes;
+  std::vector<double> static_k_initial = {0.0};
+  bool static_k_free = false;
+  double static_lag_s = 0.0;
+  /// The GNSS latency (s) of the gnss_*_m channels (estimation/gnss_fix.hpp): its
+  /// starting (or held) value, free or held (free: a block per flight).
+  double gnss_latency_initial_s = 0.0;
+  bool gnss_latency_free = false;
   bool tie_yaw_to_pitch = false;
   bool sigmas_nominal = true;  // scale the covariance by the reduced chi-square
   /// Initial-state guess at the first sample (a case's initial_state); without one
@@ -133,6 +145,10 @@ struct FlightEstimate {
   std::array<double, 3> gyro_bias_sigma_coloured{}, accel_bias_sigma_coloured{};
   double density_scale_sigma_coloured = 0.0;
   std::array<std::vector<double>, 3> wind_sigma_coloured_m_s;
+  /// The static-source K at its Mach nodes (one value without nodes), and 1-sigma
+  /// (NaN held, undetermined or without covariance); the GNSS latency likewise.
+  std::vector<double> static_k, static_k_sigma;
+  double gnss_latency_s = 0.0, gnss_latency_sigma_s = 0.0;
   std::vector<double> segment_start_s;
   std::vector<dynamics::QuaternionState<double>> segment_states;
 };

@@ -54,6 +54,8 @@ class SegmentCost final : public ceres::CostFunction {
     if (model->density_free) ad->AddParameterBlock(1);
     for (int c = 0; c < model->FreeWindBlocks(); ++c) ad->AddParameterBlock(model->wind_nodes);
     for (int c = 0; c < ImuTimeOffsetBlocks(model->imu); ++c) ad->AddParameterBlock(1);
+    if (model->static_k_free) ad->AddParameterBlock(model->static_source.KCount());
+    if (model->gnss_latency_free) ad->AddParameterBlock(1);
     ad->SetNumResiduals(model->NumOutputs());
     autodiff_.reset(ad);
     *mutable_parameter_block_sizes() = ad->parameter_block_sizes();

@@ -8,7 +8,9 @@
 // coefficient blocks (shared by every segment and flight), then the density scale
 // factor (1) when it is estimated, then one block per free wind component (north,
 // east, down: its node values, `wind_nodes` each) when the wind is estimated, then
-// the IMU's free time offsets (gyro, accelerometer: 1 each; estimation/imu_model.hpp).
+// the IMU's free time offsets (gyro, accelerometer: 1 each; estimation/imu_model.hpp),
+// the static-source K (its Mach nodes' values) when free, then the GNSS latency (1)
+// when free.
 // Sensor biases, scale factors and the next segment's state enter
 // the residuals linearly and are handled by SegmentCost (segment_cost.hpp), so that
 // the Jets carry only the parameters the integration depends on.
@@ -23,7 +25,9 @@
 #include "estimation/flight_outputs.hpp"
 #include "estimation/free_coefficients.hpp"
 #include "estimation/imu_model.hpp"
+#include "estimation/gnss_fix.hpp"
 #include "estimation/shot_residual.hpp"
+#include "estimation/static_source.hpp"
 
 namespace aerofit::estimation {
 
@@ -39,6 +43,14 @@ struct SegmentModel {
   /// The IMU as mounted; null: the ideal IMU in body axes at the centre of mass
   /// (PredictFlightChannels alone).
   const ImuModel* imu = nullptr;
+  /// The static port (p_pa; estimation/static_source.hpp): K a parameter block when
+  /// static_k_free, else held at static_k_held (static_source.KCount() values).
+  StaticSourceModel static_source;
+  bool static_k_free = false;
+  std::vector<double> static_k_held = {0.0};
+  /// The GNSS latency (gnss_*_m; estimation/gnss_fix.hpp), s: a block when free.
+  bool gnss_latency_free = false;
+  double gnss_latency_held_s = 0.0;
   dynamics::RungeKuttaSettings integration;           // values (double)
   dynamics::RungeKuttaSettings jacobian_integration;  // Jets (rtol 0: `integration`)
   double t_start_s = 0.0;
@@ -56,7 +68,7 @@ struct SegmentModel {
   }
   int NumParameterBlocks() const {
     return 1 + static_cast<int>(free->size()) + (density_free ? 1 : 0) + FreeWindBlocks() +
-           ImuTimeOffsetBlocks(imu);
+           ImuTimeOffsetBlocks(imu) + (static_k_free ? 1 : 0) + (gnss_latency_free ? 1 : 0);
   }
 
   template <typename T>
@@ -83,6 +95,15 @@ struct SegmentModel {
     T dt_accel_s(imu ? imu->accel_time_offset.value_s : 0.0);
     if (imu && imu->gyro_time_offset.free) dt_gyro_s = p[block++][0];
     if (imu && imu->accel_time_offset.free) dt_accel_s = p[block++][0];
+    std::vector<T> k_held;
+    const T* static_k = nullptr;
+    if (static_k_free) {
+      static_k = p[block++];
+    } else {
+      for (double k : static_k_held) k_held.push_back(T(k));
+      static_k = k_held.data();
+    }
+    const T gnss_latency_s = gnss_latency_free ? p[block++][0] : T(gnss_latency_held_s);
     dynamics::QuaternionState<T> x0;
     for (int i = 0; i < dynamics::kQuaternionStateSize; ++i) x0[i] = p[0][i];
 
@@ -119,6 +140,13 @@ struct SegmentModel {
         PredictFlightChannels<T>(model, *at[k], wanted, &reading);
       } else {
         PredictMountedImu<T>(model, *at[k], *imu, dt_gyro_s, dt_accel_s, wanted, &reading);
+      }
+      if (wanted[kFlightStaticPressure])
+        reading[kFlightStaticPressure] =
+            PredictStaticPressure<T>(model, *at[k], static_source, static_k);
+      if (wanted[kFlightGnssNorth] || wanted[kFlightGnssEast] || wanted[kFlightGnssDown]) {
+        const std::array<T, 3> fix = PredictGnssFix<T>(*at[k], gnss_latency_s);
+        for (int i = 0; i < 3; ++i) reading[kFlightGnssNorth + i] = fix[i];
       }
       for (; o < end; ++o) y[o] = reading[outputs[o].second];
     }

@@ -11,7 +11,7 @@
 # Usage: bash tests/consumer/run.sh INSTALL_PREFIX WORK_DIR
 set -euo pipefail
 prefix=$(realpath "$1")
-work=$2
+work=$(realpath -m "$2")
 here=$(cd "$(dirname "$0")" && pwd)
 root=$(cd "$here/../.." && pwd)
 rm -rf "$work"
