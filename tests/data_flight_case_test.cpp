@@ -1047,10 +1047,15 @@ TEST(HedyCase, ReadsTheLogAsRecorded) {
       cells.push_back(k == 1 ? 0.0 : std::stod(cell));  // column 1 is the id, IMU0
     if (cells[0] <= 33.9) rows.push_back(cells);
   }
-  ASSERT_EQ(d.rows.size(), rows.size());
+  // The IMU's rows (the barometer shares their times; the GNSS rows fall between).
+  std::vector<const data::FlightDataRow*> imu_rows;
+  for (const data::FlightDataRow& r : d.rows)
+    if (r.present[data::kFlightAx]) imu_rows.push_back(&r);
+  ASSERT_EQ(imu_rows.size(), rows.size());
   ASSERT_EQ(c.flights[0].log_files.at(0).rows_in_window, static_cast<long>(rows.size()));
   for (std::size_t i = 0; i < rows.size(); i += 97) {
-    const data::FlightDataRow& r = d.rows[i];
+    const data::FlightDataRow& r = *imu_rows[i];
+    EXPECT_TRUE(r.present[data::kFlightStaticPressure]);
     EXPECT_EQ(r.t_s, rows[i][0]);
     EXPECT_EQ(r.value[data::kFlightAx], rows[i][2]);
     EXPECT_EQ(r.value[data::kFlightAy], rows[i][3]);
@@ -1061,7 +1066,13 @@ TEST(HedyCase, ReadsTheLogAsRecorded) {
   }
   // On the rail the accelerometer's -Y reads +g sin(84 deg) (README): the case's
   // mounting maps it to body x.
-  EXPECT_NEAR(-d.rows.front().value[data::kFlightAy], 9.80665 * std::sin(84 * kDeg), 0.4);
+  EXPECT_NEAR(-imu_rows.front()->value[data::kFlightAy], 9.80665 * std::sin(84 * kDeg), 0.4);
+  EXPECT_EQ(imu_rows.front()->value[data::kFlightStaticPressure], 99619.0);  // baro.csv, line 2
+  // GNSS: 123 rows in the file (to 36 s), fewer to 33.9 s; the repeated ones dropped.
+  const auto& n = c.flights[0].gnss_counts;
+  EXPECT_GT(n.fixes, 100);
+  EXPECT_GT(n.stale, 0);
+  EXPECT_EQ(n.used + n.stale + n.sparse, n.fixes);
   // The ERA5 atmosphere: a table on its 17 levels, the pad 164 m above sea level.
   ASSERT_EQ(c.model.atmosphere.table_altitude_m.size(), 17u);
   EXPECT_LT(c.model.atmosphere.table_altitude_m.front(), 0.0);  // 1000 hPa below the pad

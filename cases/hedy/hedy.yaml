@@ -7,7 +7,9 @@
 # at 9 s, -373 at 13 s, +270 at 23 s, on the sensor's Y axis), which a constant C_lp
 # and no rolling moment cannot fly: the roll gyro's residual is 415 sigma and the fit
 # stops at its iteration limit, "not converged", with every channel warned of.
-# The barometer and GNSS channels come with the static-pressure work.
+# The barometer (static pressure, K free) and the GNSS fixes (latitude and longitude
+# only, at the pad; stale repeats and fixes of fewer than 4 satellites dropped) are
+# read and fitted.
 name: hedy
 description: Hedy (EuRoC 2025) coast from burnout to apogee; C_A_T(Mach) free; the log as recorded, the day's ERA5 air
 vehicle:
@@ -25,6 +27,11 @@ environment:
                longitude_deg: -8.288534, time_utc: "2025-10-12T16:00:00Z", origin_elevation_m: 164}
   wind: {model: reanalysis, file: hedy_euroc_2025_weather_data.nc, latitude_deg: 39.390461,
          longitude_deg: -8.288534, time_utc: "2025-10-12T16:00:00Z", origin_elevation_m: 164}
+# The pad: the published site; its elevation as the atmosphere's origin (the fixes
+# have no height, so it enters their north and east by a few millimetres only).
+site: {latitude_deg: 39.390461, longitude_deg: -8.288534, elevation_m: 164}
+gnss: {min_satellites: 4}
+static_source: {k: {free: true, initial: 0}}
 aero: start.aero.yaml
 free:
   - {coefficient: C_A_T, terms: all}
@@ -45,6 +52,9 @@ sigmas:
   ax_m_s2: 0.3
   ay_m_s2: 0.3
   az_m_s2: 0.3
+  p_pa: 20
+  gnss_n_m: 10
+  gnss_e_m: 10
 settings:
   integrator: dop853
   relative_tolerance: 1.0e-9
@@ -63,3 +73,13 @@ flights:
           Gx: {channel: p, unit: deg/s}
           Gy: {channel: q, unit: deg/s}
           Gz: {channel: r, unit: deg/s}
+      - file: baro.csv
+        time: {column: ts, unit: s}
+        columns:
+          P: {channel: pressure, unit: Pa}
+      - file: gnssInfo.csv
+        time: {column: ts, unit: s}
+        columns:
+          latitude: {channel: latitude, unit: deg}
+          longitude: {channel: longitude, unit: deg}
+          satellites: {channel: satellites}
