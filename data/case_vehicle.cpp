@@ -115,10 +115,9 @@ ReanalysisProfile ReadReanalysisBlock(const YamlMap& m) {
 enum class WindModel { kSteady, kTable, kReanalysis };
 
 dynamics::Wind<double> ReadWind(const YamlMap& m) {
-  const WindModel model =
-      m.Choice<WindModel>("model", {{"steady", WindModel::kSteady},
-                                    {"table", WindModel::kTable},
-                                    {"reanalysis", WindModel::kReanalysis}});
+  const WindModel model = m.Choice<WindModel>("model", {{"steady", WindModel::kSteady},
+                                                        {"table", WindModel::kTable},
+                                                        {"reanalysis", WindModel::kReanalysis}});
   if (model == WindModel::kReanalysis) {
     // The analysis' horizontal wind (u east, v north) at its levels; no vertical wind.
     const ReanalysisProfile p = ReadReanalysisBlock(m);

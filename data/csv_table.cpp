@@ -56,8 +56,7 @@ CsvTable ReadCsvTable(const std::string& path, const CsvOptions& options) {
         table.columns.emplace_back(c);
       }
       for (const std::string& name : options.numeric_columns)
-        if (table.Find(name) < 0)
-          throw InputError(path, line_number, name, "missing column");
+        if (table.Find(name) < 0) throw InputError(path, line_number, name, "missing column");
       numeric.assign(table.columns.size(), options.numeric_columns.empty());
       for (const std::string& name : options.numeric_columns) numeric[table.Find(name)] = true;
       continue;

@@ -13,9 +13,9 @@
 #include "data/flight_case_priors.hpp"
 #include "data/flight_case_sensors.hpp"
 #include "data/input_error.hpp"
-#include "data/sensor_log.hpp"
 #include "data/numbers.hpp"
 #include "data/range_data.hpp"
+#include "data/sensor_log.hpp"
 #include "data/text_file.hpp"
 
 namespace aerofit::data {
@@ -281,7 +281,7 @@ void CheckImuFitted(const YamlMap& root, const FlightCase& c) {
 /// Returns its t0_s if it gives one.
 dynamics::QuaternionState<double> ReadInitialGuess(const YamlMap& m, const FlightCase& c,
                                                    std::optional<double>* t0_s) {
-  CaseFile holder;  // ReadInitialState fills a simulate case's fields
+  CaseFile holder;                   // ReadInitialState fills a simulate case's fields
   holder.model.wind = c.model.wind;  // an airspeed_m_s is the speed against it
   case_sections::ReadInitialState(m, &holder);
   *t0_s = m.Has("t0_s") ? std::optional<double>(holder.t0_s) : std::nullopt;
@@ -350,12 +350,11 @@ void ReadFlights(const YamlMap& root, FlightCase* c) {
       flight.data_path = ResolveRelativeTo(root.file(), item.String("data"));
       flight.data = ReadFlightData(flight.data_path);
       if (item.Has("window_s")) {
-        std::erase_if(flight.data.rows, [&](const FlightDataRow& r) {
-          return r.t_s < from_s || r.t_s > to_s;
-        });
+        std::erase_if(flight.data.rows,
+                      [&](const FlightDataRow& r) { return r.t_s < from_s || r.t_s > to_s; });
         if (flight.data.rows.empty())
-          item.Fail("window_s", "flight " + flight.id + ": no row of " + flight.data_path +
-                                    " in the window");
+          item.Fail("window_s",
+                    "flight " + flight.id + ": no row of " + flight.data_path + " in the window");
       }
     }
     flight_case_sensors::ConvertGnssFixes(root, *c, &flight);
@@ -459,10 +458,29 @@ long FlightCaseParameterCount(const FlightCase& c) {
 
 FlightCase ReadFlightCase(const std::string& path) {
   const YamlMap root(path, LoadYamlFile(path), "", 1);
-  root.CheckKeys({"name", "description", "vehicle", "environment", "aero", "free",
-                  "tie_yaw_to_pitch", "regularisation", "biases", "density_scale", "segments",
-                  "wind_estimate", "imu", "sigmas", "initial_state", "start", "settings",
-                  "flights", "priors", "dispersions", "static_source", "site", "gnss"});
+  root.CheckKeys({"name",
+                  "description",
+                  "vehicle",
+                  "environment",
+                  "aero",
+                  "free",
+                  "tie_yaw_to_pitch",
+                  "regularisation",
+                  "biases",
+                  "density_scale",
+                  "segments",
+                  "wind_estimate",
+                  "imu",
+                  "sigmas",
+                  "initial_state",
+                  "start",
+                  "settings",
+                  "flights",
+                  "priors",
+                  "dispersions",
+                  "static_source",
+                  "site",
+                  "gnss"});
   FlightCase c;
   c.path = path;
   case_sections::ReadNameAndDescription(root, &c.name, &c.description);

@@ -19,9 +19,9 @@
 #include "data/dispersions.hpp"
 #include "data/fit_case.hpp"
 #include "data/flight_data.hpp"
-#include "data/sensor_log.hpp"
-#include "data/imu_mounting.hpp"
 #include "data/geodetic.hpp"
+#include "data/imu_mounting.hpp"
+#include "data/sensor_log.hpp"
 #include "dynamics/state.hpp"
 #include "dynamics/vehicle_model.hpp"
 

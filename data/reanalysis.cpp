@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "data/input_error.hpp"
+#include "data/input_record.hpp"
 
 namespace aerofit::data {
 namespace {
@@ -65,10 +66,12 @@ bool ParseDateTime(const std::string& text, bool need_zone, double* seconds) {
 class NetcdfFile {
  public:
   NetcdfFile(const std::string& path, const std::string& key) : path_(path), key_(key) {
+    // An input of the run, as ReadTextFile notes its files: no output may replace it.
+    NoteInputFile(path);
     const int status = nc_open(path.c_str(), NC_NOWRITE, &id_);
     if (status != NC_NOERR)
-      throw InputError(path, 0, key, std::string("not a readable netCDF file (") +
-                                         nc_strerror(status) + ")");
+      throw InputError(path, 0, key,
+                       std::string("not a readable netCDF file (") + nc_strerror(status) + ")");
   }
   ~NetcdfFile() { nc_close(id_); }
   NetcdfFile(const NetcdfFile&) = delete;
@@ -292,15 +295,13 @@ ReanalysisProfile ReadReanalysisProfile(const std::string& path, const Reanalysi
     std::string name;
     const int var = nc.Variable(names, &name);
     const std::vector<std::string> dims = nc.DimensionNames(var);
-    const std::vector<std::string> want = {nc.DimensionNames(time_var).front(),
-                                           nc.DimensionNames(level_var).front(),
-                                           nc.DimensionNames(lat_var).front(),
-                                           nc.DimensionNames(lon_var).front()};
+    const std::vector<std::string> want = {
+        nc.DimensionNames(time_var).front(), nc.DimensionNames(level_var).front(),
+        nc.DimensionNames(lat_var).front(), nc.DimensionNames(lon_var).front()};
     if (dims != want)
       nc.Fail(name, "dimensions must be (" + want[0] + ", " + want[1] + ", " + want[2] + ", " +
                         want[3] + ")");
-    const std::vector<double> v =
-        nc.Slab(var, name, {it, 0, ilat, ilon}, {nt, nlev, nlat, nlon});
+    const std::vector<double> v = nc.Slab(var, name, {it, 0, ilat, ilon}, {nt, nlev, nlat, nlon});
     std::vector<double> out(nlev, 0.0);
     for (std::size_t a = 0; a < nt; ++a)
       for (std::size_t b = 0; b < nlat; ++b)
@@ -312,8 +313,7 @@ ReanalysisProfile ReadReanalysisProfile(const std::string& path, const Reanalysi
         }
     return out;
   };
-  const std::vector<double> z = field({"z"}), t = field({"t"}), u = field({"u"}),
-                            v = field({"v"});
+  const std::vector<double> z = field({"z"}), t = field({"t"}), u = field({"u"}), v = field({"v"});
 
   // Bottom up: pressure decreasing.
   std::vector<std::size_t> order(nlev);

@@ -10,9 +10,9 @@
 #include <vector>
 
 #include "data/csv_table.hpp"
-#include "data/numbers.hpp"
 #include "data/input_error.hpp"
 #include "data/key_suggestion.hpp"
+#include "data/numbers.hpp"
 #include "data/text_file.hpp"
 #include "data/yaml_map.hpp"
 
@@ -59,18 +59,30 @@ struct LogChannel {
 };
 const std::vector<LogChannel>& LogChannels() {
   static const std::vector<LogChannel> k = {
-      {"x", "x", &kLengthUnits},           {"y", "y", &kLengthUnits},
-      {"z", "z", &kLengthUnits},           {"h", "h", &kLengthUnits},
-      {"vx", "vx", &kSpeedUnits},          {"vy", "vy", &kSpeedUnits},
-      {"vz", "vz", &kSpeedUnits},          {"phi", "phi", &kAngleUnits},
-      {"theta", "theta", &kAngleUnits},    {"psi", "psi", &kAngleUnits},
-      {"p", "p", &kRateUnits},             {"q", "q", &kRateUnits},
-      {"r", "r", &kRateUnits},             {"ax", "ax", &kAccelerationUnits},
-      {"ay", "ay", &kAccelerationUnits},   {"az", "az", &kAccelerationUnits},
-      {"airspeed", "airspeed", &kSpeedUnits}, {"alpha", "alpha", &kAngleUnits},
-      {"beta", "beta", &kAngleUnits},      {"pressure", "p", &kPressureUnits},
-      {"latitude", "lat", &kGeodeticUnits}, {"longitude", "lon", &kGeodeticUnits},
-      {"gnss_height", "gnss_h", &kLengthUnits}, {"satellites", "gnss_satellites", &kCountUnits},
+      {"x", "x", &kLengthUnits},
+      {"y", "y", &kLengthUnits},
+      {"z", "z", &kLengthUnits},
+      {"h", "h", &kLengthUnits},
+      {"vx", "vx", &kSpeedUnits},
+      {"vy", "vy", &kSpeedUnits},
+      {"vz", "vz", &kSpeedUnits},
+      {"phi", "phi", &kAngleUnits},
+      {"theta", "theta", &kAngleUnits},
+      {"psi", "psi", &kAngleUnits},
+      {"p", "p", &kRateUnits},
+      {"q", "q", &kRateUnits},
+      {"r", "r", &kRateUnits},
+      {"ax", "ax", &kAccelerationUnits},
+      {"ay", "ay", &kAccelerationUnits},
+      {"az", "az", &kAccelerationUnits},
+      {"airspeed", "airspeed", &kSpeedUnits},
+      {"alpha", "alpha", &kAngleUnits},
+      {"beta", "beta", &kAngleUnits},
+      {"pressure", "p", &kPressureUnits},
+      {"latitude", "lat", &kGeodeticUnits},
+      {"longitude", "lon", &kGeodeticUnits},
+      {"gnss_height", "gnss_h", &kLengthUnits},
+      {"satellites", "gnss_satellites", &kCountUnits},
   };
   return k;
 }
@@ -124,7 +136,8 @@ SensorLogFile ReadFileEntry(const YamlMap& m, std::map<int, std::string>* channe
   f.time_to_s = 0.0;
   for (const TimeUnit& u : kTimeUnits)
     if (unit == u.unit) f.time_to_s = u.to_s;
-  if (f.time_to_s == 0.0) time.Fail("unit", "unknown time unit '" + unit + "': use s, ms, us or ns");
+  if (f.time_to_s == 0.0)
+    time.Fail("unit", "unknown time unit '" + unit + "': use s, ms, us or ns");
   f.time_offset_s = time.NumberOr("offset_s", 0.0);
 
   const YamlMap columns = m.Map("columns");
@@ -140,8 +153,8 @@ SensorLogFile ReadFileEntry(const YamlMap& m, std::map<int, std::string>* channe
     col.channel = c.String("channel");
     const LogChannel* ch = FindChannel(col.channel);
     if (ch == nullptr)
-      c.Fail("channel", "unknown channel '" + col.channel + "': " +
-                            UnknownKeyMessage(col.channel, ChannelNames()));
+      c.Fail("channel", "unknown channel '" + col.channel +
+                            "': " + UnknownKeyMessage(col.channel, ChannelNames()));
     const std::vector<UnitChoice>& units = *ch->units;
     const bool count = &units == &kCountUnits;
     col.unit = count ? c.OptionalString("unit").value_or("count") : c.String("unit");
@@ -163,8 +176,9 @@ SensorLogFile ReadFileEntry(const YamlMap& m, std::map<int, std::string>* channe
     col.to_si = choice->factor * to_si;
     col.sign = c.NumberOr("sign", 1.0);
     if (col.sign != 1.0 && col.sign != -1.0) c.Fail("sign", "must be 1 or -1");
-    const auto [it, inserted] = channel_owner->emplace(
-        col.channel_index, f.path + " column " + column + " (line " + std::to_string(col.line) + ")");
+    const auto [it, inserted] =
+        channel_owner->emplace(col.channel_index, f.path + " column " + column + " (line " +
+                                                      std::to_string(col.line) + ")");
     if (!inserted)
       c.Fail("channel", "the channel " + col.channel + " is already given by " + it->second +
                             "; each channel comes from one column");
@@ -190,12 +204,13 @@ std::string SensorLogUnits(const std::string& channel) {
   return s;
 }
 
-FlightData ReadSensorLog(const YamlMap& flight, const std::string& key, double from_s,
-                         double to_s, std::vector<SensorLogStats>* stats) {
+FlightData ReadSensorLog(const YamlMap& flight, const std::string& key, double from_s, double to_s,
+                         std::vector<SensorLogStats>* stats) {
   const YAML::Node list = flight.node()[key];
   if (!list.IsSequence() || list.size() == 0)
-    flight.Fail(key, "expected a list of log files (- file: F.csv, time: {...}, columns: {...}), "
-                     "at least one");
+    flight.Fail(key,
+                "expected a list of log files (- file: F.csv, time: {...}, columns: {...}), "
+                "at least one");
   std::map<int, std::string> channel_owner;
   std::vector<SensorLogFile> files;
   for (std::size_t i = 0; i < list.size(); ++i) {
@@ -214,8 +229,8 @@ FlightData ReadSensorLog(const YamlMap& flight, const std::string& key, double f
     }
     if ((lat == nullptr) != (lon == nullptr))
       throw InputError(flight.file(), (lat ? lat : lon)->line, flight.KeyPath(key),
-                       "a GNSS fix's latitude and longitude come from the same file (" +
-                           f.path + " has only its " + (lat ? "latitude" : "longitude") + ")");
+                       "a GNSS fix's latitude and longitude come from the same file (" + f.path +
+                           " has only its " + (lat ? "latitude" : "longitude") + ")");
   }
 
   std::vector<Sample> samples;
@@ -258,7 +273,8 @@ FlightData ReadSensorLog(const YamlMap& flight, const std::string& key, double f
         const std::string key = t.ColumnKey(index[k]);
         if (col.channel_index == kLatitude && !(std::abs(v) <= std::numbers::pi / 2))
           throw InputError(f.path, r.line, key, "a latitude must be in [-90, 90] deg");
-        if (col.channel_index == kLongitude && !(v >= -std::numbers::pi && v <= 2 * std::numbers::pi))
+        if (col.channel_index == kLongitude &&
+            !(v >= -std::numbers::pi && v <= 2 * std::numbers::pi))
           throw InputError(f.path, r.line, key, "a longitude must be in [-180, 360] deg");
         if (col.channel_index == kSatellites && !(v >= 0 && v == std::floor(v) && v < 1e6))
           throw InputError(f.path, r.line, key, "a satellite count is a whole number >= 0");
@@ -291,10 +307,11 @@ FlightData ReadSensorLog(const YamlMap& flight, const std::string& key, double f
   FlightData data;
   data.path = files.front().path;
   const bool latitude = channel_owner.count(kLatitude), longitude = channel_owner.count(kLongitude);
-  if (latitude != longitude || (!latitude && (channel_owner.count(kGnssHeight) ||
-                                              channel_owner.count(kSatellites))))
-    flight.Fail(key, "a GNSS fix needs both latitude and longitude (a height or a satellite "
-                     "count comes with them)");
+  if (latitude != longitude ||
+      (!latitude && (channel_owner.count(kGnssHeight) || channel_owner.count(kSatellites))))
+    flight.Fail(key,
+                "a GNSS fix needs both latitude and longitude (a height or a satellite "
+                "count comes with them)");
   for (const auto& [channel, owner] : channel_owner) {
     if (channel < 0) {
       // lat_deg, lon_deg, gnss_h_m, gnss_satellites: the fix's columns.

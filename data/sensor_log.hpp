@@ -17,21 +17,21 @@ class YamlMap;  // data/yaml_map.hpp (internal)
 
 /// One column of a log file and what it measures.
 struct SensorLogColumn {
-  std::string column;   // as in the file's header
-  std::string channel;  // as the case names it: "q", "ax", "pressure", ...
-  std::string unit;     // as the case names it: "deg/s", "g", "hPa", ...
-  int channel_index = -1;      // FlightChannel
-  double to_si = 1.0;          // value_SI = sign * to_si * cell
-  double sign = 1.0;           // +1 or -1
-  int line = 0;                // of its entry in the case
+  std::string column;      // as in the file's header
+  std::string channel;     // as the case names it: "q", "ax", "pressure", ...
+  std::string unit;        // as the case names it: "deg/s", "g", "hPa", ...
+  int channel_index = -1;  // FlightChannel
+  double to_si = 1.0;      // value_SI = sign * to_si * cell
+  double sign = 1.0;       // +1 or -1
+  int line = 0;            // of its entry in the case
 };
 
 /// One file of the log.
 struct SensorLogFile {
   std::string path;  // resolved against the case's folder
   std::string time_column;
-  double time_to_s = 1.0;     // s per unit of the time column (s, ms, us, ns)
-  double time_offset_s = 0.0; // added after the conversion: t = ts * time_to_s + offset
+  double time_to_s = 1.0;      // s per unit of the time column (s, ms, us, ns)
+  double time_offset_s = 0.0;  // added after the conversion: t = ts * time_to_s + offset
   std::vector<SensorLogColumn> columns;
   int line = 0;
 };
@@ -39,7 +39,7 @@ struct SensorLogFile {
 /// What the reader made of a log, besides its rows: for the summary.
 struct SensorLogStats {
   std::string path;
-  long rows_read = 0;     // data rows in the file
+  long rows_read = 0;  // data rows in the file
   long rows_in_window = 0;
   double median_step_s = 0.0;  // of the rows in the window
   double largest_step_s = 0.0;
@@ -56,7 +56,7 @@ std::string SensorLogUnits(const std::string& channel);
 /// column not in the file, a channel given by two columns, a sign other than +-1, a
 /// time that does not strictly increase within a file, a cell that is not a finite
 /// number, no row in the window.
-FlightData ReadSensorLog(const YamlMap& flight, const std::string& key, double from_s,
-                         double to_s, std::vector<SensorLogStats>* stats = nullptr);
+FlightData ReadSensorLog(const YamlMap& flight, const std::string& key, double from_s, double to_s,
+                         std::vector<SensorLogStats>* stats = nullptr);
 
 }  // namespace aerofit::data

@@ -19,8 +19,8 @@
 #include "estimation/flight_measurements.hpp"
 #include "estimation/flight_verdict.hpp"
 #include "estimation/free_coefficients.hpp"
-#include "estimation/parameter_priors.hpp"
 #include "estimation/imu_model.hpp"
+#include "estimation/parameter_priors.hpp"
 #include "estimation/range_fit.hpp"
 #include "estimation/strapdown.hpp"
 
