@@ -9,6 +9,7 @@
 #include "data/input_record.hpp"
 #include "data/output_guard.hpp"
 #include "jobs/job_error.hpp"
+#include "jobs/kinematic_job.hpp"
 #include "jobs/reconstruct_job.hpp"
 
 namespace aerofit::app {
@@ -43,6 +44,64 @@ CLI::App* AddReconstructCommand(CLI::App& app, ReconstructCommandOptions* option
   return cmd;
 }
 
+namespace {
+
+/// `mode: kinematic` (docs/kinematic.md): the IMU as the input, one flight.
+int RunKinematicReconstruct(const data::FlightCase& c, const ReconstructCommandOptions& options,
+                            const std::vector<std::string>& input_files, std::ostream& out,
+                            std::ostream& err) {
+  const fs::path dir = options.out_dir.empty() ? fs::path("out") / (c.name + "-reconstruct")
+                                               : fs::path(options.out_dir);
+  KinematicRun run;
+  try {
+    if (options.report)
+      throw data::InputError(c.path, c.mode_line, "--report",
+                             "the report reads 6-DOF reconstructions; the kinematic mode's "
+                             "tables are its trajectory and summary files");
+    // Checked before the fit as after it: nothing may replace an input.
+    data::OutputGuard guard(input_files);
+    guard.AddFile(dir / kReconstructSummaryFile, "-o");
+    guard.AddFile(dir / kReconstructResidualsFile, "-o");
+    guard.AddFile(dir / ("trajectory_" + c.flights.at(0).id + ".csv"), "-o");
+    guard.Check();
+    if (!options.quiet) {
+      out << "aerofit reconstruct: " << c.name << ": kinematic mode (the IMU as the input), flight "
+          << c.flights.at(0).id << "\n";
+      out.flush();
+    }
+    run = ReconstructKinematic(c, MakeKinematicInputs(c, !options.quiet));
+    run.input_files = input_files;
+  } catch (const data::InputError& e) {
+    err << "aerofit: error: " << e.what() << "\n";
+    return kExitBadInput;
+  } catch (const JobError& e) {
+    err << "aerofit: error: " << e.what() << "\n";
+    return e.kind() == JobError::Kind::kBadInput ? kExitBadInput : kExitFailure;
+  }
+  try {
+    WriteKinematicChecked(run, dir);
+  } catch (const data::InputError& e) {
+    err << "aerofit: error: " << e.what() << "\n";
+    return kExitBadInput;
+  } catch (const std::exception& e) {
+    err << "aerofit: error: cannot write the output: " << e.what() << "\n";
+    return kExitFailure;
+  }
+  if (!options.quiet) {
+    out << run.FullReport();
+    out << "  wrote " << (dir / kReconstructSummaryFile).string() << "\n";
+  }
+  if (!run.result.converged) {
+    err << "aerofit: error: " << c.path << ": the kinematic reconstruction did not converge after "
+        << run.result.iterations << " iterations: " << run.result.termination
+        << "; no database written\n";
+    return kExitFailure;
+  }
+  return kExitOk;
+}
+
+}  // namespace
+
 int RunReconstruct(const ReconstructCommandOptions& options, std::ostream& out, std::ostream& err) {
   data::FlightCase c;
   ReconstructInputs in;
@@ -51,6 +110,10 @@ int RunReconstruct(const ReconstructCommandOptions& options, std::ostream& out, 
   fs::path dir;
   try {
     c = data::ReadFlightCase(options.case_path);
+    if (c.mode == data::FlightMode::kKinematic) {
+      const std::vector<std::string> files = inputs.files();
+      return RunKinematicReconstruct(c, options, files, out, err);
+    }
     in = MakeReconstructInputs(c, !options.quiet);
     in.options.threads = options.threads;
     // No output may replace an input (docs/case-format.md), the database that a

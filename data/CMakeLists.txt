@@ -26,6 +26,7 @@ add_library(aerofit_data
   flight_case.cpp
   flight_case_priors.cpp
   flight_case_sensors.cpp
+  flight_case_kinematic.cpp
   flight_data.cpp
   geodetic.cpp
   input_error.cpp

@@ -11,6 +11,7 @@
 #include "data/echo_value.hpp"
 #include "data/fit_case_sections.hpp"
 #include "data/flight_case_priors.hpp"
+#include "data/flight_case_kinematic.hpp"
 #include "data/flight_case_sensors.hpp"
 #include "data/input_error.hpp"
 #include "data/numbers.hpp"
@@ -480,7 +481,9 @@ FlightCase ReadFlightCase(const std::string& path) {
                   "dispersions",
                   "static_source",
                   "site",
-                  "gnss"});
+                  "gnss",
+                  "mode",
+                  "kinematic"});
   FlightCase c;
   c.path = path;
   case_sections::ReadNameAndDescription(root, &c.name, &c.description);
@@ -518,6 +521,7 @@ FlightCase ReadFlightCase(const std::string& path) {
   std::string error;
   if (!c.model.IsValid(&error)) throw InputError(path, 0, "", error);  // a safety net
   ReadFlights(root, &c);
+  flight_case_kinematic::ReadKinematicMode(root, &c);
   CheckDegreesOfFreedom(root, c);
   c.dispersions = ReadDispersions(root);
   return c;

@@ -115,6 +115,21 @@ struct ParameterPriorSpec {
   double sigma = 0.0;  // SI: the prior's 1-sigma (> 0, finite); 0 when held
 };
 
+/// How `reconstruct` models the flight (docs/kinematic.md): the 6-DOF output-error
+/// fit with an aero database's moments, or the kinematic mode with the IMU as its
+/// input (estimation/kinematic_fit.hpp).
+enum class FlightMode { kSixDof, kKinematic };
+
+/// The optional `kinematic:` block (docs/kinematic.md).
+struct KinematicSpec {
+  int line = 0;
+  /// Equation-error rows on the body's side and normal axes too (default: when a
+  /// side- or normal-force curve is free).
+  bool normal_force = false;
+  /// Fly on from the window's end as a point mass to apogee.
+  bool predict_apogee = false;
+};
+
 struct FlightCase {
   std::string path;  // as given to ReadFlightCase
   std::string name;  // a file-name-safe identifier: [A-Za-z0-9_.-]+
@@ -170,6 +185,10 @@ struct FlightCase {
   /// The optional `priors:` list, in its order: the names are checked against the
   /// reconstruction's parameters by jobs::MakeReconstructInputs.
   std::vector<ParameterPriorSpec> priors;
+  /// `mode:` (six_dof by default) and its line (0: absent); `kinematic:`.
+  FlightMode mode = FlightMode::kSixDof;
+  int mode_line = 0;
+  KinematicSpec kinematic;
   /// The optional `dispersions:` block (docs/fit-case.md, "dispersions"), for
   /// `aerofit disperse`; the reconstruction ignores it.
   Dispersions dispersions;

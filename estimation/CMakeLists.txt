@@ -6,6 +6,7 @@ add_library(aerofit_estimation
   gaussian_draws.cpp
   flight_evaluation.cpp
   flight_fit.cpp
+  kinematic_fit.cpp
   flight_problem.cpp
   flight_trajectory.cpp
   flight_guess.cpp

@@ -12,6 +12,7 @@
 
 #include "estimation/coloured_residuals.hpp"
 #include "estimation/flight_stages.hpp"
+#include "estimation/free_term_mach.hpp"
 #include "estimation/parameter_estimates.hpp"
 
 namespace aerofit::estimation {
@@ -29,22 +30,7 @@ std::string Format(const char* format, double a, double b = 0.0, double c = 0.0)
 /// The Mach of a free term's node: a Mach table's node, the Mach row of a Mach
 /// table of angle tables or of polynomial coefficients; NaN for any other term.
 double NodeMach(const FreeCoefficient& f, std::size_t k, const dynamics::AeroDatabase<double>& db) {
-  using Form = dynamics::Curve<double>::Form;
-  if (IsMachSlopeTerm(f.terms[k])) return kNaN;
-  const dynamics::Curve<double>& c = CurveOf(db, f.curve);
-  const std::size_t t = static_cast<std::size_t>(f.terms[k]);
-  if (c.form == Form::kTable && c.argument == dynamics::CurveArgument::kMach)
-    return t < c.nodes.size() ? c.nodes[t] : kNaN;
-  if (c.form == Form::kTableMach && !c.nodes.empty()) {
-    const std::size_t m = t / c.nodes.size();
-    return m < c.mach_nodes.size() ? c.mach_nodes[m] : kNaN;
-  }
-  if (c.form == Form::kPolynomialMach && !c.mach_nodes.empty()) {
-    const std::size_t per = c.coefficients.size() / c.mach_nodes.size();
-    const std::size_t m = per > 0 ? t / per : c.mach_nodes.size();
-    return m < c.mach_nodes.size() ? c.mach_nodes[m] : kNaN;
-  }
-  return kNaN;
+  return FreeTermMach(f, k, db);
 }
 
 }  // namespace

@@ -18,6 +18,7 @@ add_library(aerofit_jobs
   lintheory_table.cpp
   reconstruct_inputs.cpp
   reconstruct_job.cpp
+  kinematic_job.cpp
   reconstruct_summary.cpp
   replay_job.cpp
   report_job.cpp

@@ -1,0 +1,63 @@
+#include "data/flight_case_kinematic.hpp"
+
+#include <string>
+
+#include "data/input_error.hpp"
+
+#include "dynamics/measured_channels.hpp"
+
+namespace aerofit::data::flight_case_kinematic {
+
+void ReadKinematicMode(const YamlMap& root, FlightCase* c) {
+  if (root.Has("mode")) {
+    c->mode_line = root.KeyLine("mode");
+    c->mode = root.Choice<FlightMode>(
+        "mode", {{"six_dof", FlightMode::kSixDof}, {"kinematic", FlightMode::kKinematic}});
+  }
+  const std::optional<YamlMap> k = root.OptionalMap("kinematic");
+  if (k && c->mode != FlightMode::kKinematic)
+    root.Fail("kinematic", "the kinematic block needs `mode: kinematic`");
+  if (c->mode != FlightMode::kKinematic) return;
+  // A side- or normal-force curve free: its rows are wanted.
+  bool lateral_free = false;
+  for (const FreeCoefficientSpec& f : c->free) {
+    const std::string& key = f.coefficient;
+    lateral_free = lateral_free || key == "C_N" || key == "C_Y" || key == "C_N_T" ||
+                   key == "C_Y_p_alpha";
+  }
+  c->kinematic.normal_force = lateral_free;
+  for (const FreeCoefficientSpec& f : c->free) {
+    const std::string& key = f.coefficient;
+    if (key != "C_A" && key != "C_Y" && key != "C_N" && key != "C_A_T" && key != "C_N_T" &&
+        key != "C_Y_p_alpha")
+      throw InputError(c->path, f.line, "free",
+                       key + " acts on the moments, which the kinematic mode does not model: free "
+                             "force terms only (C_A, C_Y, C_N, C_A_T, C_N_T, C_Y_p_alpha)");
+  }
+  if (k) {
+    k->CheckKeys({"normal_force", "predict_apogee"});
+    c->kinematic.line = root.KeyLine("kinematic");
+    c->kinematic.normal_force = k->Bool("normal_force", lateral_free);
+    c->kinematic.predict_apogee = k->Bool("predict_apogee", false);
+  }
+  auto refuse = [&](const char* key, const std::string& why) {
+    root.Fail(key, why + " (the kinematic mode, docs/kinematic.md)");
+  };
+  if (c->flights.size() != 1) refuse("flights", "give exactly one flight");
+  if (c->wind_estimate.given) refuse("wind_estimate", "the wind is held in the kinematic mode");
+  if (c->density_scale_free)
+    refuse("density_scale", "the density scale is held in the kinematic mode");
+  if (c->gnss.latency_free) refuse("gnss", "the GNSS latency is held in the kinematic mode");
+  if (c->static_source.lag_s != 0.0)
+    refuse("static_source", "a static-port lag is not modelled in the kinematic mode yet");
+  if (c->imu.gyro_time_offset.free != c->imu.accel_time_offset.free ||
+      c->imu.gyro_time_offset.value_s != c->imu.accel_time_offset.value_s)
+    refuse("imu", "the gyros and the accelerometer share one time offset here: give the same");
+  for (int ch = dynamics::kFlightP; ch <= dynamics::kFlightAz; ++ch)
+    if (!c->fitted[ch])
+      refuse("sigmas", std::string("the IMU is the input: ") + dynamics::kFlightChannelSiNames[ch] +
+                           " must be read (give its sigma; the accelerometer's is that of "
+                           "the force rows)");
+}
+
+}  // namespace aerofit::data::flight_case_kinematic

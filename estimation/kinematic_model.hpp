@@ -1,0 +1,250 @@
+// The kinematic (flight-path reconstruction) model (docs/kinematic.md): the IMU
+// drives the kinematic equations as their input, as in the field's standard first
+// step (Jategaonkar, Flight Vehicle System Identification, "flight path
+// reconstruction"; SIDPAC's compatibility check). No moment model: the attitude is
+// the gyros' integral, the velocity the specific force's, both with the IMU's error
+// parameters. In the flat planet frame (X north, Y east, Z down; eqs 22-27, 48):
+//
+//   r' = v_P,   v_P' = T_BP f_B + (0, 0, g),   eps' = Q(eps) omega_B   (eqs 24-27)
+//
+// with the body-axis rate and specific force at the centre of mass from the sensor's
+// readings (estimation/imu_model.hpp's error model, inverted):
+//
+//   omega_B = M ((omega_m - b_g) / (1 + s_g)),
+//   f_B     = M ((f_m - b_a) / (1 + s_a)) - omega_B' x r - omega_B x (omega_B x r),
+//
+// M the mounting (body from sensor), r the lever arm, the divisions per axis. The
+// readings logged at t_k are the quantities at t_k + dt (the IMU's time offset).
+//
+// One step between readings k and k+1 (h apart): the attitude turns by the mean rate
+// exactly (eps_{k+1} = cos(theta/2) eps_k + sin(theta/2)/|w| 2 Q(eps_k) w, w the mean
+// rate, theta = |w| h: the exponential of eqs 24-27 for a constant rate); the
+// velocity by the trapezoid of the planet-axis acceleration, and the position exactly
+// for an acceleration linear over the step, r + h v + h^2 (2 a_k + a_{k+1}) / 6. At
+// 100 Hz the coning error of the mean rate is (h |w|)^3 / 24, 1e-8 rad per step at
+// 5 rad/s; the velocity's error is h^3 |a''| / 12.
+#pragma once
+
+#include <Eigen/Core>
+#include <cmath>
+#include <vector>
+
+#include "dynamics/aerodynamics.hpp"
+#include "dynamics/rotation.hpp"
+#include "dynamics/state.hpp"
+#include "dynamics/vehicle_model.hpp"
+
+namespace aerofit::estimation {
+
+using dynamics::Mat3;
+using dynamics::Vec3;
+using dynamics::Vec4;
+
+/// One IMU reading as logged: sensor axes, SI.
+struct KinematicImuReading {
+  double t_s = 0.0;
+  int line = 0;
+  Eigen::Vector3d gyro_rad_s = Eigen::Vector3d::Zero();
+  Eigen::Vector3d accel_m_s2 = Eigen::Vector3d::Zero();
+};
+
+/// The IMU's error parameters (sensor axes), in the scalar of the fit.
+template <typename T>
+struct KinematicImuErrors {
+  Vec3<T> gyro_bias = Vec3<T>::Zero(), accel_bias = Vec3<T>::Zero();
+  Vec3<T> gyro_scale = Vec3<T>::Zero(), accel_scale = Vec3<T>::Zero();
+  T time_offset_s = T(0);
+};
+
+/// The state of the kinematic equations at one reading, with the corrected inputs.
+template <typename T>
+struct KinematicPoint {
+  T t_s = T(0);                   // the reading's time plus the time offset
+  Vec3<T> r_planet_m, v_planet_m_s;
+  Vec4<T> eps;                    // body to planet, scalar last (eqs 32-36)
+  Vec3<T> omega_body_rad_s;       // corrected rate
+  Vec3<T> f_body_m_s2;            // corrected specific force at the centre of mass
+  /// The lever arm's part, omega_B' x r + omega_B x (omega_B x r): what the sensor
+  /// reads beyond the centre of mass's specific force (body axes).
+  Vec3<T> lever_arm_m_s2;
+};
+
+/// The mounting and lever arm, fixed.
+struct KinematicMounting {
+  Eigen::Matrix3d body_from_sensor = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d lever_arm_body_m = Eigen::Vector3d::Zero();
+};
+
+/// exp of eqs (24)-(27) over one step at the constant rate w (body axes).
+template <typename T>
+Vec4<T> TurnedQuaternion(const Vec4<T>& eps, const Vec3<T>& w, double h_s) {
+  using std::cos;
+  using std::sin;
+  using std::sqrt;
+  const T theta2 = w.squaredNorm() * (h_s * h_s);
+  T c, s_over_w;  // cos(theta/2), sin(theta/2) / |w|
+  if (dynamics::ScalarPart(theta2) > 1e-12) {
+    const T theta = sqrt(theta2);
+    c = cos(theta / 2.0);
+    s_over_w = sin(theta / 2.0) * (h_s / theta);
+  } else {  // the series: no sqrt at zero for the Jets
+    c = 1.0 - theta2 / 8.0;
+    s_over_w = (h_s / 2.0) * (1.0 - theta2 / 24.0);
+  }
+  const Vec4<T> rate = dynamics::QuaternionRate<T>(eps, w[0], w[1], w[2]);  // Q(eps) w
+  Vec4<T> out = c * eps + (2.0 * s_over_w) * rate;
+  return out / out.norm();
+}
+
+/// The corrected body rates and specific forces of readings[first..last] (the lever
+/// arm's omega_dot by central differences, one-sided at the ends).
+template <typename T>
+void CorrectedImu(const std::vector<KinematicImuReading>& readings, std::size_t first,
+                  std::size_t last, const KinematicMounting& mount,
+                  const KinematicImuErrors<T>& e, std::vector<Vec3<T>>* omega,
+                  std::vector<Vec3<T>>* f, std::vector<Vec3<T>>* lever) {
+  const std::size_t n = last - first + 1;
+  omega->resize(n);
+  f->resize(n);
+  lever->assign(n, Vec3<T>::Zero());
+  const Mat3<T> m = mount.body_from_sensor.cast<T>();
+  for (std::size_t k = 0; k < n; ++k) {
+    const KinematicImuReading& in = readings[first + k];
+    Vec3<T> g, a;
+    for (int i = 0; i < 3; ++i) {
+      g[i] = (T(in.gyro_rad_s[i]) - e.gyro_bias[i]) / (1.0 + e.gyro_scale[i]);
+      a[i] = (T(in.accel_m_s2[i]) - e.accel_bias[i]) / (1.0 + e.accel_scale[i]);
+    }
+    (*omega)[k] = m * g;
+    (*f)[k] = m * a;
+  }
+  if (mount.lever_arm_body_m.isZero(0.0) || n < 2) return;
+  const Vec3<T> r = mount.lever_arm_body_m.cast<T>();
+  for (std::size_t k = 0; k < n; ++k) {
+    const std::size_t a = k == 0 ? 0 : k - 1, b = k + 1 == n ? n - 1 : k + 1;
+    const double dt = readings[first + b].t_s - readings[first + a].t_s;
+    const Vec3<T> w_dot = ((*omega)[b] - (*omega)[a]) / dt;
+    const Vec3<T>& w = (*omega)[k];
+    (*lever)[k] = w_dot.cross(r) + w.cross(w.cross(r));
+    (*f)[k] -= (*lever)[k];
+  }
+}
+
+/// Integrates the kinematic equations over readings[first..last] from the state at
+/// readings[first] (r0, v0, eps0); one point per reading.
+template <typename T>
+void IntegrateKinematic(const std::vector<KinematicImuReading>& readings, std::size_t first,
+                        std::size_t last, const KinematicMounting& mount,
+                        const KinematicImuErrors<T>& e, const Vec3<T>& r0, const Vec3<T>& v0,
+                        const Vec4<T>& eps0, double g_m_s2, std::vector<KinematicPoint<T>>* out) {
+  std::vector<Vec3<T>> omega, f, lever;
+  CorrectedImu(readings, first, last, mount, e, &omega, &f, &lever);
+  const std::size_t n = last - first + 1;
+  out->resize(n);
+  Vec3<T> gravity(T(0), T(0), T(g_m_s2));
+  KinematicPoint<T>& p0 = (*out)[0];
+  p0.t_s = T(readings[first].t_s) + e.time_offset_s;
+  p0.r_planet_m = r0;
+  p0.v_planet_m_s = v0;
+  p0.eps = eps0 / eps0.norm();
+  p0.omega_body_rad_s = omega[0];
+  p0.f_body_m_s2 = f[0];
+  p0.lever_arm_m_s2 = lever[0];
+  Vec3<T> a_prev = dynamics::BodyToPlanetFromQuaternion<T>(p0.eps) * f[0] + gravity;
+  for (std::size_t k = 1; k < n; ++k) {
+    const KinematicPoint<T>& a = (*out)[k - 1];
+    KinematicPoint<T>& b = (*out)[k];
+    const double h = readings[first + k].t_s - readings[first + k - 1].t_s;
+    b.t_s = T(readings[first + k].t_s) + e.time_offset_s;
+    b.omega_body_rad_s = omega[k];
+    b.f_body_m_s2 = f[k];
+    b.lever_arm_m_s2 = lever[k];
+    b.eps = TurnedQuaternion<T>(a.eps, 0.5 * (omega[k - 1] + omega[k]), h);
+    const Vec3<T> a_next = dynamics::BodyToPlanetFromQuaternion<T>(b.eps) * f[k] + gravity;
+    b.v_planet_m_s = a.v_planet_m_s + (0.5 * h) * (a_prev + a_next);
+    b.r_planet_m = a.r_planet_m + h * a.v_planet_m_s + (h * h / 6.0) * (2.0 * a_prev + a_next);
+    a_prev = a_next;
+  }
+}
+
+/// The kinematic point at time t (s) between the points k and k+1 of `path` (linear in
+/// position and velocity, a normalised linear blend of the quaternions): at 100 Hz the
+/// position's error is h^2 |a| / 8, 0.4 mm at 3 g.
+template <typename T>
+KinematicPoint<T> InterpolatedPoint(const std::vector<KinematicPoint<T>>& path, std::size_t k,
+                                    double t_s) {
+  if (k + 1 >= path.size()) return path.back();
+  const KinematicPoint<T>& a = path[k];
+  const KinematicPoint<T>& b = path[k + 1];
+  const T s = (T(t_s) - a.t_s) / (b.t_s - a.t_s);
+  KinematicPoint<T> p;
+  p.t_s = T(t_s);
+  p.r_planet_m = a.r_planet_m + s * (b.r_planet_m - a.r_planet_m);
+  p.v_planet_m_s = a.v_planet_m_s + s * (b.v_planet_m_s - a.v_planet_m_s);
+  Vec4<T> e = a.eps + s * (b.eps - a.eps);
+  p.eps = e / e.norm();
+  p.omega_body_rad_s = a.omega_body_rad_s + s * (b.omega_body_rad_s - a.omega_body_rad_s);
+  p.f_body_m_s2 = a.f_body_m_s2 + s * (b.f_body_m_s2 - a.f_body_m_s2);
+  p.lever_arm_m_s2 = a.lever_arm_m_s2 + s * (b.lever_arm_m_s2 - a.lever_arm_m_s2);
+  return p;
+}
+
+/// The index k of the point at or before t_s (by the points' scalar times; 0 before
+/// the first).
+template <typename T>
+std::size_t PointBefore(const std::vector<KinematicPoint<T>>& path, double t_s) {
+  std::size_t lo = 0, hi = path.size();
+  while (hi - lo > 1) {
+    const std::size_t mid = (lo + hi) / 2;
+    if (dynamics::ScalarPart(path[mid].t_s) <= t_s)
+      lo = mid;
+    else
+      hi = mid;
+  }
+  return lo;
+}
+
+/// The 13-state of a kinematic point (eq 22 inverted for the body velocity), for the
+/// sensor models that read one (the static port, estimation/static_source.hpp).
+template <typename T>
+dynamics::QuaternionState<T> StateOfPoint(const KinematicPoint<T>& p) {
+  dynamics::QuaternionState<T> x;
+  x.template segment<3>(dynamics::kPositionIndex) = p.r_planet_m;
+  x.template segment<3>(dynamics::kVelocityIndex) =
+      dynamics::BodyToPlanetFromQuaternion<T>(p.eps).transpose() * p.v_planet_m_s;
+  x.template segment<3>(dynamics::kRateIndex) = p.omega_body_rad_s;
+  x.template segment<4>(dynamics::kAttitudeIndex) = p.eps;
+  return x;
+}
+
+/// The air the vehicle flies through at a kinematic point: the aerodynamic force of
+/// the model's database (eqs 40-43, 64-65), Mach, dynamic pressure, total angle of
+/// attack and airspeed of the air-relative velocity v_P - W_P(h).
+template <typename T>
+struct KinematicAir {
+  Vec3<T> force_aero_body_n;
+  T mach, dynamic_pressure_pa, alpha_total_rad, airspeed_m_s;
+};
+
+template <typename T>
+KinematicAir<T> AirAtPoint(const dynamics::VehicleModel<T>& model, const KinematicPoint<T>& p) {
+  const T h = -p.r_planet_m[2];
+  dynamics::AtmosphereSample<T> air = model.atmosphere.Evaluate(h);
+  if (model.scale_density) air.density_kg_m3 *= model.density_scale;
+  Vec3<T> v_air_planet = p.v_planet_m_s;
+  if (!model.wind.IsZero()) v_air_planet -= model.wind.Evaluate(h).velocity_planet_m_s;
+  const Vec3<T> v_air = dynamics::BodyToPlanetFromQuaternion<T>(p.eps).transpose() * v_air_planet;
+  const dynamics::FlowState<T> flow =
+      dynamics::MakeFlowState(v_air, air.density_kg_m3, air.speed_of_sound_m_s, false);
+  const dynamics::StaticCoefficients<T> c =
+      dynamics::ComputeStaticCoefficients(model.aero, flow, model.r_cm_m);
+  KinematicAir<T> out;
+  out.force_aero_body_n = dynamics::AeroForceBody(model.aero, flow, c, v_air, p.omega_body_rad_s[0]);
+  out.mach = flow.mach;
+  out.dynamic_pressure_pa = flow.dynamic_pressure_pa;
+  out.alpha_total_rad = flow.angles.alpha_total_rad;
+  out.airspeed_m_s = v_air.norm();
+  return out;
+}
+
+}  // namespace aerofit::estimation

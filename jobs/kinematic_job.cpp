@@ -1,0 +1,274 @@
+#include "jobs/kinematic_job.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "data/aero_database_io.hpp"
+#include "data/atomic_file.hpp"
+#include "data/created_directories.hpp"
+#include "data/input_error.hpp"
+#include "data/input_record.hpp"
+#include "data/numbers.hpp"
+#include "data/output_guard.hpp"
+#include "jobs/fit_summary.hpp"
+#include "jobs/job_error.hpp"
+#include "jobs/json.hpp"
+#include "jobs/reconstruct_inputs.hpp"
+#include "jobs/reconstruct_job.hpp"
+
+namespace aerofit::jobs {
+
+namespace fs = std::filesystem;
+
+KinematicInputs MakeKinematicInputs(const data::FlightCase& c, bool progress) {
+  // The flights, free terms and sensor settings as the 6-DOF reconstruction reads
+  // them; then what the kinematic mode takes of them.
+  // The priors are checked against the kinematic mode's own names below.
+  data::FlightCase no_priors = c;
+  no_priors.priors.clear();
+  ReconstructInputs r = MakeReconstructInputs(no_priors, progress);
+  KinematicInputs in;
+  in.flight = std::move(r.flights.at(0));
+  in.free = std::move(r.free);
+  estimation::KinematicOptions& o = in.options;
+  const estimation::ReconstructOptions& ro = r.options;
+  o.mounting.body_from_sensor = ro.imu.body_from_sensor;
+  o.mounting.lever_arm_body_m = ro.imu.lever_arm_body_m;
+  o.gyro_bias = ro.gyro_bias;
+  o.accel_bias = ro.accel_bias;
+  o.gyro_scale = ro.imu.gyro_scale_free;
+  o.accel_scale = ro.imu.accel_scale_free;
+  o.time_offset_free = ro.imu.accel_time_offset.free;
+  o.time_offset_initial_s = ro.imu.accel_time_offset.value_s;
+  o.static_source.mach_nodes = ro.static_k_mach_nodes;
+  o.static_source.lag_s = ro.static_lag_s;
+  o.static_k_initial = ro.static_k_initial;
+  o.static_k_free = ro.static_k_free;
+  o.gnss_latency_s = ro.gnss_latency_initial_s;
+  o.normal_force_rows = c.kinematic.normal_force;
+  o.strapdown = ro.strapdown;
+  o.has_initial_guess = ro.has_initial_guess;
+  o.initial_guess = ro.initial_guess;
+  o.max_iterations = ro.max_iterations;
+  o.function_tolerance = ro.function_tolerance;
+  o.gradient_tolerance = ro.gradient_tolerance;
+  o.parameter_tolerance = ro.parameter_tolerance;
+  o.progress = progress;
+  o.predict_apogee = c.kinematic.predict_apogee;
+  const std::vector<std::string> names =
+      estimation::KinematicParameterNames(in.flight.id, in.free, o);
+  for (std::size_t i = 0; i < c.priors.size(); ++i) {
+    const data::ParameterPriorSpec& p = c.priors[i];
+    if (std::find(names.begin(), names.end(), p.name) == names.end()) {
+      std::string some;
+      for (std::size_t k = 0; k < std::min<std::size_t>(4, names.size()); ++k)
+        some += (k ? ", '" : "'") + names[k] + "'";
+      throw data::InputError(c.path, p.line, "priors[" + std::to_string(i) + "].parameter",
+                             "'" + p.given_name +
+                                 "' is no parameter of this kinematic reconstruction "
+                                 "(docs/kinematic.md, \"Priors and holds\"), e.g. " + some);
+    }
+    o.priors.push_back({p.name, p.held, p.value, p.sigma});
+  }
+  return in;
+}
+
+KinematicRun ReconstructKinematic(const data::FlightCase& c, KinematicInputs in) {
+  KinematicRun run;
+  run.flight_case = c;
+  run.time_utc = NowUtc();
+  try {
+    run.result = estimation::ReconstructKinematic(in.flight, c.model.aero, in.free, in.options);
+  } catch (const std::exception& e) {
+    throw JobError(JobError::Kind::kFailed,
+                   c.path + ": the kinematic reconstruction failed: " + std::string(e.what()));
+  }
+  run.inputs = std::move(in);
+  return run;
+}
+
+KinematicRun ReconstructKinematicCaseAt(const std::string& case_path, bool progress) {
+  data::InputRecord record;
+  const data::FlightCase c = data::ReadFlightCase(case_path);
+  if (c.mode != data::FlightMode::kKinematic)
+    throw data::InputError(case_path, c.mode_line, "mode",
+                           "the kinematic reconstruction reads a case with `mode: kinematic`");
+  KinematicRun run = ReconstructKinematic(c, MakeKinematicInputs(c, progress));
+  run.input_files = record.files();
+  return run;
+}
+
+namespace {
+
+Json EstimateJson(const estimation::KinematicResult& r, std::size_t i) {
+  const estimation::ParameterEstimate& e = r.estimates[i];
+  Json j = Json::Object();
+  j.Set("name", Json::String(e.name));
+  std::string outside;
+  for (const auto& o : r.outside_flown_range)
+    if (o.name == e.name) outside = o.reason;
+  const bool reported = e.determined && outside.empty();
+  // A number the data did not determine is never written as a result.
+  j.Set("value", reported ? Json::Number(e.value) : Json::Null());
+  j.Set("sigma", reported ? Json::Number(e.sigma) : Json::Null());
+  j.Set("sigma_coloured", reported ? Json::Number(r.coloured_sigmas[i].coloured) : Json::Null());
+  j.Set("dominant_channel", Json::String(r.coloured_sigmas[i].dominant_channel));
+  j.Set("determined", Json::Bool(e.determined));
+  j.Set("poorly_determined", Json::Bool(e.poorly_determined));
+  if (!e.why_undetermined.empty()) j.Set("why_undetermined", Json::String(e.why_undetermined));
+  if (!outside.empty()) j.Set("outside_flown_range", Json::String(outside));
+  return j;
+}
+
+}  // namespace
+
+std::string KinematicRun::SummaryJson() const {
+  const estimation::KinematicResult& r = result;
+  const data::FlightCase& c = flight_case;
+  Json j = Json::Object();
+  j.Set("case", Json::String(c.path));
+  j.Set("name", Json::String(c.name));
+  j.Set("mode", Json::String("kinematic"));
+  j.Set("time_utc", Json::String(time_utc));
+  j.Set("flight", Json::String(inputs.flight.id));
+  j.Set("converged", Json::Bool(r.converged));
+  j.Set("suspect", Json::Bool(r.suspect));
+  j.Set("usable", Json::Bool(r.usable));
+  j.Set("termination", Json::String(r.termination));
+  if (!r.covariance_not_computed.empty())
+    j.Set("covariance_not_computed", Json::String(r.covariance_not_computed));
+  j.Set("iterations", Json::Integer(r.iterations));
+  j.Set("chi_square", Json::Number(r.chi_square));
+  j.Set("rows", Json::Integer(r.measurements));
+  j.Set("parameters", Json::Integer(r.parameters));
+  j.Set("dof", Json::Integer(r.dof));
+  j.Set("reduced_chi_square", Json::Number(r.reduced_chi_square));
+  j.Set("sigmas_scaled_by_reduced_chi_square", Json::Bool(true));
+  j.Set("wall_time_s", Json::Number(r.wall_time_s));
+  j.Set("start_from", Json::String(r.start_from));
+  Json settings = Json::Object();
+  settings.Set("reference_area_m2", Json::Number(c.model.aero.reference_area_m2));
+  settings.Set("reference_length_m", Json::Number(c.model.aero.reference_length_m));
+  settings.Set("mass_kg", Json::Number(c.model.body.properties.mass_kg));
+  settings.Set("force_rows", Json::String(inputs.options.normal_force_rows
+                                              ? "axial, side and normal specific force"
+                                              : "axial specific force"));
+  settings.Set("c_a_definition",
+               Json::String("C_A = -m f_x / (q S), f_x the corrected body-axis specific force"));
+  j.Set("settings", settings);
+  Json range = Json::Object();
+  range.Set("mach_min", Json::Number(r.flown_range.mach_min));
+  range.Set("mach_max", Json::Number(r.flown_range.mach_max));
+  range.Set("altitude_min_m", Json::Number(r.flown_range.altitude_min_m));
+  range.Set("altitude_max_m", Json::Number(r.flown_range.altitude_max_m));
+  j.Set("flown_range", range);
+  Json channels = Json::Array();
+  for (const auto& ch : r.channels) {
+    Json o = Json::Object();
+    o.Set("channel", Json::String(ch.name));
+    o.Set("rows", Json::Integer(ch.statistics.count));
+    o.Set("rms_normalized", Json::Number(ch.statistics.rms_normalized));
+    o.Set("rms", Json::Number(ch.statistics.rms));
+    o.Set("lag1_autocorrelation", Json::Number(ch.verdict.lag1_autocorrelation));
+    o.Set("colour_sigma_ratio", Json::Number(ch.verdict.colour_sigma_ratio));
+    o.Set("verdict", Json::String(ch.verdict.verdict));
+    channels.Push(o);
+  }
+  j.Set("channels", channels);
+  Json est = Json::Array();
+  for (std::size_t i = 0; i < r.estimates.size(); ++i) est.Push(EstimateJson(r, i));
+  j.Set("estimates", est);
+  j.Set("undetermined", Json::Strings(r.undetermined));
+  j.Set("held", Json::Strings(r.held));
+  j.Set("held_by_prior", Json::Strings(r.held_by_prior));
+  Json priors = Json::Array();
+  for (const auto& p : r.priors) {
+    Json o = Json::Object();
+    o.Set("name", Json::String(p.name));
+    o.Set("prior_value", Json::Number(p.prior_value));
+    o.Set("prior_sigma", Json::Number(p.prior_sigma));
+    o.Set("value", Json::Number(p.value));
+    o.Set("sigma", Json::Number(p.sigma));
+    o.Set("sigma_ratio", Json::Number(p.sigma_ratio));
+    o.Set("determined_by", Json::String(p.determined_by));
+    priors.Push(o);
+  }
+  j.Set("priors", priors);
+  j.Set("channels_not_read", Json::Strings(r.channels_not_read));
+  j.Set("warnings", Json::Strings(r.warnings));
+  if (r.apogee.computed) {
+    Json a = Json::Object();
+    a.Set("from_t_s", Json::Number(r.apogee.from_t_s));
+    a.Set("t_s", Json::Number(r.apogee.t_s));
+    a.Set("altitude_m", Json::Number(r.apogee.altitude_m));
+    a.Set("altitude_sigma_m", Json::Number(r.apogee.altitude_sigma_m));
+    a.Set("note", Json::String(r.apogee.note));
+    j.Set("apogee_prediction", a);
+  }
+  return j.Text() + "\n";
+}
+
+std::string KinematicRun::ResidualsCsv() const {
+  std::string t = "flight,line,t_s,channel,measured,predicted,residual,sigma\n";
+  for (const auto& row : result.residuals)
+    t += inputs.flight.id + "," + std::to_string(row.line) + "," + data::CsvCell(row.t_s) + "," +
+         row.channel + "," + data::CsvCell(row.measured) + "," + data::CsvCell(row.predicted) + "," +
+         data::CsvCell(row.residual) + "," + data::CsvCell(row.sigma) + "\n";
+  return t;
+}
+
+std::string KinematicRun::TrajectoryCsv() const {
+  std::string t =
+      "t_s,x_m,y_m,z_m,v_north_m_s,v_east_m_s,v_down_m_s,phi_deg,theta_deg,psi_deg,altitude_m,"
+      "airspeed_m_s,mach,dynamic_pressure_pa,alpha_total_deg,C_A_measured,C_A_model,"
+      "C_N_measured,C_N_model\n";
+  const double deg = 180.0 / M_PI;
+  for (const auto& p : result.trajectory) {
+    t += data::CsvCell(p.t_s);
+    for (int i = 0; i < 3; ++i) t += "," + data::CsvCell(p.r_planet_m[i]);
+    for (int i = 0; i < 3; ++i) t += "," + data::CsvCell(p.v_planet_m_s[i]);
+    t += "," + data::CsvCell(p.phi_rad * deg) + "," + data::CsvCell(p.theta_rad * deg) + "," +
+         data::CsvCell(p.psi_rad * deg) + "," + data::CsvCell(p.altitude_m) + "," +
+         data::CsvCell(p.airspeed_m_s) + "," + data::CsvCell(p.mach) + "," +
+         data::CsvCell(p.dynamic_pressure_pa) + "," + data::CsvCell(p.alpha_total_rad * deg) + "," +
+         data::CsvCell(p.c_a_measured) + "," + data::CsvCell(p.c_a_model) + "," +
+         data::CsvCell(p.c_n_measured) + "," + data::CsvCell(p.c_n_model) + "\n";
+  }
+  return t;
+}
+
+void WriteKinematicChecked(const KinematicRun& run, const fs::path& dir) {
+  const data::FlightCase& c = run.flight_case;
+  data::OutputGuard guard(run.input_files);
+  const std::string trajectory = "trajectory_" + run.inputs.flight.id + ".csv";
+  guard.AddFile(dir / kReconstructResidualsFile, "dir");
+  guard.AddFile(dir / trajectory, "dir");
+  guard.AddFile(dir / kReconstructSummaryFile, "dir");
+  for (const std::string& f : data::AeroDatabaseFiles((dir / kReconstructedDatabaseFile).string()))
+    guard.AddFile(f, "dir");
+  guard.Check();
+  data::CreatedDirectories created(dir);
+  data::AtomicFileSet files;
+  files.Write((dir / kReconstructResidualsFile).string(), run.ResidualsCsv());
+  files.Write((dir / trajectory).string(), run.TrajectoryCsv());
+  files.Write((dir / kReconstructSummaryFile).string(), run.SummaryJson());
+  if (run.result.converged) {
+    data::AeroDatabaseMetadata meta;
+    meta.name = c.name + "-kinematic";
+    meta.description = "force terms reconstructed by aerofit reconstruct (kinematic mode) from case " +
+                       c.name + " (" + c.path + "), starting from " + c.aero_database_path + ", " +
+                       run.time_utc + "; the moments are the start's";
+    meta.source = "aerofit reconstruct " + c.path + " (reconstruct_summary.json beside this file)";
+    meta.centre_of_mass_m = c.aero_metadata.centre_of_mass_m;
+    data::WriteAeroDatabase((dir / kReconstructedDatabaseFile).string(), run.result.database, meta);
+  } else {
+    std::error_code ec;
+    if (!guard.IsInput(dir / kReconstructedDatabaseFile))
+      fs::remove(dir / kReconstructedDatabaseFile, ec);
+  }
+  files.Commit();
+  created.Keep();
+}
+
+}  // namespace aerofit::jobs
