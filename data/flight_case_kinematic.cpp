@@ -3,7 +3,6 @@
 #include <string>
 
 #include "data/input_error.hpp"
-
 #include "dynamics/measured_channels.hpp"
 
 namespace aerofit::data::flight_case_kinematic {
@@ -22,8 +21,8 @@ void ReadKinematicMode(const YamlMap& root, FlightCase* c) {
   bool lateral_free = false;
   for (const FreeCoefficientSpec& f : c->free) {
     const std::string& key = f.coefficient;
-    lateral_free = lateral_free || key == "C_N" || key == "C_Y" || key == "C_N_T" ||
-                   key == "C_Y_p_alpha";
+    lateral_free =
+        lateral_free || key == "C_N" || key == "C_Y" || key == "C_N_T" || key == "C_Y_p_alpha";
   }
   c->kinematic.normal_force = lateral_free;
   for (const FreeCoefficientSpec& f : c->free) {
@@ -31,8 +30,9 @@ void ReadKinematicMode(const YamlMap& root, FlightCase* c) {
     if (key != "C_A" && key != "C_Y" && key != "C_N" && key != "C_A_T" && key != "C_N_T" &&
         key != "C_Y_p_alpha")
       throw InputError(c->path, f.line, "free",
-                       key + " acts on the moments, which the kinematic mode does not model: free "
-                             "force terms only (C_A, C_Y, C_N, C_A_T, C_N_T, C_Y_p_alpha)");
+                       key +
+                           " acts on the moments, which the kinematic mode does not model: free "
+                           "force terms only (C_A, C_Y, C_N, C_A_T, C_N_T, C_Y_p_alpha)");
   }
   if (k) {
     k->CheckKeys({"normal_force", "predict_apogee"});
@@ -47,7 +47,6 @@ void ReadKinematicMode(const YamlMap& root, FlightCase* c) {
   if (c->wind_estimate.given) refuse("wind_estimate", "the wind is held in the kinematic mode");
   if (c->density_scale_free)
     refuse("density_scale", "the density scale is held in the kinematic mode");
-  if (c->gnss.latency_free) refuse("gnss", "the GNSS latency is held in the kinematic mode");
   if (c->static_source.lag_s != 0.0)
     refuse("static_source", "a static-port lag is not modelled in the kinematic mode yet");
   if (c->imu.gyro_time_offset.free != c->imu.accel_time_offset.free ||

@@ -11,7 +11,8 @@ namespace aerofit::estimation {
 
 /// The Mach number of a free term's node (a Mach table's node, or a Mach table of
 /// coefficients' node); NaN for any other term.
-inline double FreeTermMach(const FreeCoefficient& f, std::size_t k, const dynamics::AeroDatabase<double>& db) {
+inline double FreeTermMach(const FreeCoefficient& f, std::size_t k,
+                           const dynamics::AeroDatabase<double>& db) {
   using Form = dynamics::Curve<double>::Form;
   if (IsMachSlopeTerm(f.terms[k])) return std::numeric_limits<double>::quiet_NaN();
   const dynamics::Curve<double>& c = CurveOf(db, f.curve);

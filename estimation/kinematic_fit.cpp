@@ -68,9 +68,9 @@ struct KinematicData {
   const dynamics::VehicleModel<double>* model = nullptr;
   const std::vector<FreeCoefficient>* free = nullptr;
   std::vector<KinematicImuReading> readings;
-  std::vector<Measurement> measurements;     // grouped by channel, in time within each
-  std::array<bool, 3> force_axis{};          // body axes with equation-error rows
-  std::array<int, 3> force_sensor_axis{};    // the sensor axis along each body axis
+  std::vector<Measurement> measurements;           // grouped by channel, in time within each
+  std::array<bool, 3> force_axis{};                // body axes with equation-error rows
+  std::array<int, 3> force_sensor_axis{};          // the sensor axis along each body axis
   std::array<std::vector<double>, 3> force_sigma;  // per reading, per body axis
   KinematicOptions options;
   std::vector<double> static_k_held;
@@ -88,6 +88,7 @@ struct Unpacked {
   Vec4<T> eps0;
   KinematicImuErrors<T> errors;
   std::vector<T> k;
+  T gnss_latency_s = T(0);
   dynamics::VehicleModel<T> model;
 };
 
@@ -118,6 +119,7 @@ Unpacked<T> Unpack(const KinematicData& d, T const* const* p) {
     u.k[static_cast<std::size_t>(i)] =
         o.static_k_free ? p[b][i] : T(d.static_k_held[static_cast<std::size_t>(i)]);
   if (o.static_k_free) ++b;
+  u.gnss_latency_s = o.gnss_latency_free ? p[b++][0] : T(o.gnss_latency_s);
   u.model = d.model->template cast<T>();
   for (std::size_t f = 0; f < d.free->size(); ++f)
     ApplyFreeCoefficient((*d.free)[f], p[b + static_cast<int>(f)], &u.model.aero);
@@ -146,7 +148,7 @@ T Predict(const Unpacked<T>& u, const KinematicData& d, const KinematicPoint<T>&
     case kFlightGnssEast:
     case kFlightGnssDown: {
       const int i = ch - kFlightGnssNorth;
-      return pt.r_planet_m[i] - T(d.options.gnss_latency_s) * pt.v_planet_m_s[i];
+      return pt.r_planet_m[i] - u.gnss_latency_s * pt.v_planet_m_s[i];
     }
     default:
       return T(0);
@@ -215,6 +217,7 @@ enum class BlockKind {
   kAccelScale,
   kTimeOffset,
   kStaticK,
+  kGnssLatency,
   kAero
 };
 
@@ -271,6 +274,8 @@ Layout MakeLayout(const std::string& id, const dynamics::QuaternionState<double>
       n.push_back(StaticSourceKName(id, o.static_source, k));
     L.Add(BlockKind::kStaticK, o.static_k_initial, n);
   }
+  if (o.gnss_latency_free)
+    L.Add(BlockKind::kGnssLatency, {o.gnss_latency_s}, {id + " GNSS latency_s"});
   L.aero_first_block = static_cast<int>(L.blocks.size());
   for (const FreeCoefficient& f : free) {
     std::vector<std::string> n;
@@ -319,8 +324,8 @@ bool KinematicOptions::IsValid(std::string* error) const {
 }
 
 std::vector<std::string> KinematicParameterNames(const std::string& flight,
-                                                const std::vector<FreeCoefficient>& free,
-                                                const KinematicOptions& options) {
+                                                 const std::vector<FreeCoefficient>& free,
+                                                 const KinematicOptions& options) {
   dynamics::QuaternionState<double> x0 = dynamics::QuaternionState<double>::Zero();
   x0[dynamics::kAttitudeIndex + 3] = 1.0;
   const Layout L =
@@ -354,7 +359,8 @@ double PointMassApogee(const dynamics::VehicleModel<double>& model, const Eigen:
     const double speed = v_air.norm();
     // Body x along the airspeed: alpha_T = 0; the planet velocity keeps the wind.
     p.v_planet_m_s = v;
-    const Eigen::Vector3d x_body = speed > 0 ? Eigen::Vector3d(v_air / speed) : Eigen::Vector3d::UnitX();
+    const Eigen::Vector3d x_body =
+        speed > 0 ? Eigen::Vector3d(v_air / speed) : Eigen::Vector3d::UnitX();
     Eigen::Matrix3d t_bp;
     Eigen::Vector3d y = Eigen::Vector3d::UnitZ().cross(x_body);
     if (y.norm() < 1e-9) y = Eigen::Vector3d::UnitY();
@@ -374,8 +380,10 @@ double PointMassApogee(const dynamics::VehicleModel<double>& model, const Eigen:
   if (v[2] >= 0) return kNaN;
   for (int step = 0; step < 200000; ++step) {
     const Eigen::Vector3d k1v = accel(r, v), k1r = v;
-    const Eigen::Vector3d k2v = accel(r + 0.5 * h * k1r, v + 0.5 * h * k1v), k2r = v + 0.5 * h * k1v;
-    const Eigen::Vector3d k3v = accel(r + 0.5 * h * k2r, v + 0.5 * h * k2v), k3r = v + 0.5 * h * k2v;
+    const Eigen::Vector3d k2v = accel(r + 0.5 * h * k1r, v + 0.5 * h * k1v),
+                          k2r = v + 0.5 * h * k1v;
+    const Eigen::Vector3d k3v = accel(r + 0.5 * h * k2r, v + 0.5 * h * k2v),
+                          k3r = v + 0.5 * h * k2v;
     const Eigen::Vector3d k4v = accel(r + h * k3r, v + h * k3v), k4r = v + h * k3v;
     const Eigen::Vector3d r1 = r + h / 6 * (k1r + 2 * k2r + 2 * k3r + k4r);
     const Eigen::Vector3d v1 = v + h / 6 * (k1v + 2 * k2v + 2 * k3v + k4v);
@@ -419,8 +427,8 @@ KinematicResult ReconstructKinematic(const FlightMeasurements& flight,
   d.static_k_held = options.static_k_initial;
 
   const double t_from = flight.samples.front().t_s, t_to = flight.samples.back().t_s;
-  const std::vector<FlightSample>& all = flight.start_samples.empty() ? flight.samples
-                                                                      : flight.start_samples;
+  const std::vector<FlightSample>& all =
+      flight.start_samples.empty() ? flight.samples : flight.start_samples;
   // The IMU: every reading with all six channels in the fitted window.
   for (const FlightSample& s : all) {
     if (s.t_s < t_from || s.t_s > t_to) continue;
@@ -459,8 +467,9 @@ KinematicResult ReconstructKinematic(const FlightMeasurements& flight,
     }
   for (int ch = 0; ch < kFlightChannels; ++ch)
     if (not_read[ch]) res.channels_not_read.push_back(kFlightChannelSiNames[ch]);
-  std::stable_sort(d.measurements.begin(), d.measurements.end(),
-                   [](const Measurement& a, const Measurement& b) { return a.channel < b.channel; });
+  std::stable_sort(
+      d.measurements.begin(), d.measurements.end(),
+      [](const Measurement& a, const Measurement& b) { return a.channel < b.channel; });
   for (int axis = 0; axis < 3; ++axis)
     d.force_sensor_axis[static_cast<std::size_t>(axis)] =
         SensorAxisOf(options.mounting.body_from_sensor, axis);
@@ -485,8 +494,8 @@ KinematicResult ReconstructKinematic(const FlightMeasurements& flight,
     d.gyro_bias_held = sensor_from_body * strap.gyro_bias_rad_s;
     d.accel_bias_held = sensor_from_body * strap.accel_bias_m_s2;
     res.start_from = "a strapdown integration from the rail (rest " +
-                     Format("%.0f samples, lift-off %.3f s, rail exit %.3f s)",
-                            strap.rest_samples, strap.liftoff_s, strap.rail_exit_s);
+                     Format("%.0f samples, lift-off %.3f s, rail exit %.3f s)", strap.rest_samples,
+                            strap.liftoff_s, strap.rail_exit_s);
   } else if (options.has_initial_guess) {
     x0 = options.initial_guess;
     res.start_from = "the case's initial_state";
@@ -616,7 +625,7 @@ KinematicResult ReconstructKinematic(const FlightMeasurements& flight,
   ceres::Solve(so, &problem, &summary);
   int iterations = static_cast<int>(summary.iterations.size()) - 1;
   for (std::size_t b : attitude_blocks) problem.SetParameterBlockVariable(L.blocks[b].data());
-  if (!std::getenv("AEROFIT_KIN_STAGE1")) ceres::Solve(so, &problem, &summary);
+  ceres::Solve(so, &problem, &summary);
   iterations += static_cast<int>(summary.iterations.size()) - 1;
   res.converged = summary.termination_type == ceres::CONVERGENCE;
   res.termination = summary.message;
@@ -630,7 +639,8 @@ KinematicResult ReconstructKinematic(const FlightMeasurements& flight,
   ceres::CRSMatrix jac;
   problem.Evaluate(eo, &total_cost, &residuals, nullptr, &jac);
   const int m = static_cast<int>(residuals.size()), n = static_cast<int>(names.size());
-  if (jac.num_cols != n) throw std::logic_error("kinematic fit: the Jacobian's columns are not the tangent space's");
+  if (jac.num_cols != n)
+    throw std::logic_error("kinematic fit: the Jacobian's columns are not the tangent space's");
   res.chi_square = 2.0 * total_cost;
   res.measurements = m;
   Eigen::MatrixXd j = Eigen::MatrixXd::Zero(m, n);
@@ -723,8 +733,7 @@ KinematicResult ReconstructKinematic(const FlightMeasurements& flight,
                                      determined[ui], res.usable));
     if (!determined[ui]) {
       res.estimates.back().why_undetermined =
-          scale[i] > 0 ? "the information matrix is singular in it"
-                       : "no residual depends on it";
+          scale[i] > 0 ? "the information matrix is singular in it" : "no residual depends on it";
       res.undetermined.push_back(names[ui]);
     }
     ColouredSigma c;
@@ -736,10 +745,10 @@ KinematicResult ReconstructKinematic(const FlightMeasurements& flight,
     const int ds = coloured.dominant_series[ui];
     if (ds >= 0) {
       const int ch = series_channel[static_cast<std::size_t>(ds)];
-      c.dominant_channel = ch >= kKinematicForceChannel
-                               ? std::string(kAxisName[ch - kKinematicForceChannel]) +
-                                     " specific force"
-                               : kFlightChannelSiNames[ch];
+      c.dominant_channel =
+          ch >= kKinematicForceChannel
+              ? std::string(kAxisName[ch - kKinematicForceChannel]) + " specific force"
+              : kFlightChannelSiNames[ch];
       c.dominant_channel_index = ch;
       c.dominant_flight = 0;
     }
@@ -767,16 +776,16 @@ KinematicResult ReconstructKinematic(const FlightMeasurements& flight,
   const Unpacked<double> u = Unpack<double>(d, cp);
   d.model = &model;
   std::vector<KinematicPoint<double>> path;
-  IntegrateKinematic<double>(d.readings, 0, d.readings.size() - 1, options.mounting, u.errors,
-                             u.r0, u.v0, u.eps0, model.gravity.g_m_s2, &path);
+  IntegrateKinematic<double>(d.readings, 0, d.readings.size() - 1, options.mounting, u.errors, u.r0,
+                             u.v0, u.eps0, model.gravity.g_m_s2, &path);
   const double s_ref = res.database.reference_area_m2, mass = model.body.properties.mass_kg;
   for (const KinematicPoint<double>& pt : path) {
     KinematicTrajectoryRow row;
     row.t_s = pt.t_s;
     row.r_planet_m = pt.r_planet_m;
     row.v_planet_m_s = pt.v_planet_m_s;
-    const dynamics::EulerAngles<double> e =
-        dynamics::EulerFromBodyToPlanet<double>(dynamics::BodyToPlanetFromQuaternion<double>(pt.eps));
+    const dynamics::EulerAngles<double> e = dynamics::EulerFromBodyToPlanet<double>(
+        dynamics::BodyToPlanetFromQuaternion<double>(pt.eps));
     row.phi_rad = e.phi_rad;
     row.theta_rad = e.theta_rad;
     row.psi_rad = e.psi_rad;
@@ -795,10 +804,10 @@ KinematicResult ReconstructKinematic(const FlightMeasurements& flight,
     FlownRange& fr = res.flown_range;
     fr.mach_min = std::isnan(fr.mach_min) ? row.mach : std::min(fr.mach_min, row.mach);
     fr.mach_max = std::isnan(fr.mach_max) ? row.mach : std::max(fr.mach_max, row.mach);
-    fr.altitude_min_m =
-        std::isnan(fr.altitude_min_m) ? row.altitude_m : std::min(fr.altitude_min_m, row.altitude_m);
-    fr.altitude_max_m =
-        std::isnan(fr.altitude_max_m) ? row.altitude_m : std::max(fr.altitude_max_m, row.altitude_m);
+    fr.altitude_min_m = std::isnan(fr.altitude_min_m) ? row.altitude_m
+                                                      : std::min(fr.altitude_min_m, row.altitude_m);
+    fr.altitude_max_m = std::isnan(fr.altitude_max_m) ? row.altitude_m
+                                                      : std::max(fr.altitude_max_m, row.altitude_m);
   }
 
   // Residual rows and statistics per channel.
@@ -823,9 +832,11 @@ KinematicResult ReconstructKinematic(const FlightMeasurements& flight,
       for (std::size_t k = 0; k < d.readings.size(); ++k) {
         const double normalised = residuals[static_cast<std::size_t>(row++)];
         const double sigma = d.force_sigma[static_cast<std::size_t>(axis)][k];
-        const double measured = d.readings[k].accel_m_s2[d.force_sensor_axis[static_cast<std::size_t>(axis)]];
+        const double measured =
+            d.readings[k].accel_m_s2[d.force_sensor_axis[static_cast<std::size_t>(axis)]];
         const double predicted = measured + normalised * sigma;
-        c.statistics.Add(measured - predicted, -normalised, d.readings[k].t_s, d.readings[k].line, 0);
+        c.statistics.Add(measured - predicted, -normalised, d.readings[k].t_s, d.readings[k].line,
+                         0);
         res.residuals.push_back({d.readings[k].line, d.readings[k].t_s, c.name, measured, predicted,
                                  measured - predicted, sigma});
       }
@@ -834,7 +845,8 @@ KinematicResult ReconstructKinematic(const FlightMeasurements& flight,
     for (std::size_t s = 0; s < series.size(); ++s) {
       KinematicChannel& c = by_channel[series_channel[s]];
       c.verdict.lag1_autocorrelation = series[s].colour.lag1_autocorrelation;
-      c.verdict.colour_sigma_ratio = std::sqrt(std::max(0.0, series[s].colour.mean_variance_factor));
+      c.verdict.colour_sigma_ratio =
+          std::sqrt(std::max(0.0, series[s].colour.mean_variance_factor));
       c.verdict.lags = series[s].colour.lags;
       c.verdict.coloured = c.verdict.colour_sigma_ratio > kVerdictColourLimit;
       c.verdict.verdict = c.statistics.rms_normalized > kVerdictRmsLimit ? "misfit"
@@ -896,7 +908,8 @@ KinematicResult ReconstructKinematic(const FlightMeasurements& flight,
                                " > 1.5: the model does not fit this channel at its sigma");
       else if (c.verdict.coloured)
         res.warnings.push_back(c.name + ": residuals coloured (lag-1 autocorrelation " +
-                               Format("%.2f, the mean's sigma x %.1f)", c.verdict.lag1_autocorrelation,
+                               Format("%.2f, the mean's sigma x %.1f)",
+                                      c.verdict.lag1_autocorrelation,
                                       c.verdict.colour_sigma_ratio) +
                                ": use the coloured-residual sigmas");
     }
@@ -911,7 +924,8 @@ KinematicResult ReconstructKinematic(const FlightMeasurements& flight,
     if (wide > 0)
       res.warnings.push_back(std::to_string(wide) +
                              " parameters' sigmas corrected for coloured residuals exceed 3 times "
-                             "the white-noise ones (" + names + (wide > 4 ? ", ..." : "") + ")");
+                             "the white-noise ones (" +
+                             names + (wide > 4 ? ", ..." : "") + ")");
     res.suspect = !res.warnings.empty();
   }
 
@@ -958,15 +972,17 @@ KinematicResult ReconstructKinematic(const FlightMeasurements& flight,
                                      up.errors, up.r0, up.v0, up.eps0, model.gravity.g_m_s2,
                                      &moved_path);
           double t_unused = 0;
-          apo[side] = PointMassApogee(up.model, moved_path.back().r_planet_m,
-                                      moved_path.back().v_planet_m_s, moved_path.back().t_s, &t_unused);
+          apo[side] =
+              PointMassApogee(up.model, moved_path.back().r_planet_m,
+                              moved_path.back().v_planet_m_s, moved_path.back().t_s, &t_unused);
         }
         g[i] = (apo[0] - apo[1]) / (2 * h);
       }
       const Eigen::MatrixXd cov = p_unscaled * s2;
       ap.altitude_sigma_m = std::sqrt(std::max(0.0, g.dot(cov * g)));
-      ap.note = "point mass from the window's end: C_A of the fitted database at zero yaw along "
-                "the airspeed, gravity, the case's wind; 1-sigma from the white-noise covariance";
+      ap.note =
+          "point mass from the window's end: C_A of the fitted database at zero yaw along "
+          "the airspeed, gravity, the case's wind; 1-sigma from the white-noise covariance";
     }
   }
   res.wall_time_s =
@@ -977,14 +993,14 @@ KinematicResult ReconstructKinematic(const FlightMeasurements& flight,
 std::string KinematicResult::FullReport() const {
   std::string out;
   char line[512];
-  std::snprintf(line, sizeof line,
-                "kinematic reconstruction: %s (%s), %d iterations, %.2f s\n",
+  std::snprintf(line, sizeof line, "kinematic reconstruction: %s (%s), %d iterations, %.2f s\n",
                 converged ? (suspect ? "converged, SUSPECT" : "converged") : "NOT converged",
                 termination.c_str(), iterations, wall_time_s);
   out += line;
-  std::snprintf(line, sizeof line,
-                "  chi-square %.6g over %d rows, %d parameters (%d dof), reduced %.4g; start from %s\n",
-                chi_square, measurements, parameters, dof, reduced_chi_square, start_from.c_str());
+  std::snprintf(
+      line, sizeof line,
+      "  chi-square %.6g over %d rows, %d parameters (%d dof), reduced %.4g; start from %s\n",
+      chi_square, measurements, parameters, dof, reduced_chi_square, start_from.c_str());
   out += line;
   std::snprintf(line, sizeof line, "  flown Mach %.3f-%.3f, altitude %.1f-%.1f m\n",
                 flown_range.mach_min, flown_range.mach_max, flown_range.altitude_min_m,
@@ -1011,7 +1027,8 @@ std::string KinematicResult::FullReport() const {
                     outside.c_str());
     } else {
       std::snprintf(line, sizeof line, "  %-40s %13.6g %13.4g %13.4g%s\n", e.name.c_str(), e.value,
-                    e.sigma, coloured_sigmas[i].coloured, e.poorly_determined ? "  poorly determined" : "");
+                    e.sigma, coloured_sigmas[i].coloured,
+                    e.poorly_determined ? "  poorly determined" : "");
     }
     out += line;
   }

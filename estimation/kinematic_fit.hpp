@@ -47,7 +47,9 @@ struct KinematicOptions {
   StaticSourceModel static_source;
   std::vector<double> static_k_initial = {0.0};
   bool static_k_free = false;
-  double gnss_latency_s = 0.0;  // held
+  /// The GNSS latency (estimation/gnss_fix.hpp): held at `gnss_latency_s`, or free.
+  double gnss_latency_s = 0.0;
+  bool gnss_latency_free = false;
   /// Equation-error rows on the body's y and z accelerometer axes too (the normal
   /// and side force); the axial row is always fitted.
   bool normal_force_rows = false;
@@ -120,12 +122,12 @@ struct KinematicResult {
   std::vector<ParameterEstimate> estimates;
   std::vector<ColouredSigma> coloured_sigmas;  // one per estimate, same order
   std::vector<std::string> undetermined;
-  std::vector<std::string> held;           // fixed at their value (KinematicOptions::priors)
-  std::vector<std::string> held_by_prior;  // the data alone hardly; its prior does
-  std::vector<PriorOutcome> priors;        // one per prior that is not a hold
-  std::vector<FreeCoefficient> free;           // as fitted
-  std::vector<ParameterEstimate> aero;         // the force terms (subset of estimates)
-  dynamics::AeroDatabase<double> database;     // the start with the fitted terms
+  std::vector<std::string> held;            // fixed at their value (KinematicOptions::priors)
+  std::vector<std::string> held_by_prior;   // the data alone hardly; its prior does
+  std::vector<PriorOutcome> priors;         // one per prior that is not a hold
+  std::vector<FreeCoefficient> free;        // as fitted
+  std::vector<ParameterEstimate> aero;      // the force terms (subset of estimates)
+  dynamics::AeroDatabase<double> database;  // the start with the fitted terms
   std::vector<OutsideFlownRange> outside_flown_range;
   FlownRange flown_range;
   std::vector<KinematicChannel> channels;
@@ -145,8 +147,8 @@ struct KinematicResult {
 /// The parameters a prior or hold may name, as the summary names them (the 6-DOF
 /// reconstruction's names where the quantity is the same: "ID gyro bias p_rad_s").
 std::vector<std::string> KinematicParameterNames(const std::string& flight,
-                                                const std::vector<FreeCoefficient>& free,
-                                                const KinematicOptions& options);
+                                                 const std::vector<FreeCoefficient>& free,
+                                                 const KinematicOptions& options);
 
 /// The estimate of that name; null when there is none (held, or not a parameter).
 const ParameterEstimate* FindKinematicEstimate(const KinematicResult& r, const std::string& name);

@@ -59,11 +59,11 @@ struct KinematicImuErrors {
 /// The state of the kinematic equations at one reading, with the corrected inputs.
 template <typename T>
 struct KinematicPoint {
-  T t_s = T(0);                   // the reading's time plus the time offset
+  T t_s = T(0);  // the reading's time plus the time offset
   Vec3<T> r_planet_m, v_planet_m_s;
-  Vec4<T> eps;                    // body to planet, scalar last (eqs 32-36)
-  Vec3<T> omega_body_rad_s;       // corrected rate
-  Vec3<T> f_body_m_s2;            // corrected specific force at the centre of mass
+  Vec4<T> eps;               // body to planet, scalar last (eqs 32-36)
+  Vec3<T> omega_body_rad_s;  // corrected rate
+  Vec3<T> f_body_m_s2;       // corrected specific force at the centre of mass
   /// The lever arm's part, omega_B' x r + omega_B x (omega_B x r): what the sensor
   /// reads beyond the centre of mass's specific force (body axes).
   Vec3<T> lever_arm_m_s2;
@@ -100,9 +100,9 @@ Vec4<T> TurnedQuaternion(const Vec4<T>& eps, const Vec3<T>& w, double h_s) {
 /// arm's omega_dot by central differences, one-sided at the ends).
 template <typename T>
 void CorrectedImu(const std::vector<KinematicImuReading>& readings, std::size_t first,
-                  std::size_t last, const KinematicMounting& mount,
-                  const KinematicImuErrors<T>& e, std::vector<Vec3<T>>* omega,
-                  std::vector<Vec3<T>>* f, std::vector<Vec3<T>>* lever) {
+                  std::size_t last, const KinematicMounting& mount, const KinematicImuErrors<T>& e,
+                  std::vector<Vec3<T>>* omega, std::vector<Vec3<T>>* f,
+                  std::vector<Vec3<T>>* lever) {
   const std::size_t n = last - first + 1;
   omega->resize(n);
   f->resize(n);
@@ -239,7 +239,8 @@ KinematicAir<T> AirAtPoint(const dynamics::VehicleModel<T>& model, const Kinemat
   const dynamics::StaticCoefficients<T> c =
       dynamics::ComputeStaticCoefficients(model.aero, flow, model.r_cm_m);
   KinematicAir<T> out;
-  out.force_aero_body_n = dynamics::AeroForceBody(model.aero, flow, c, v_air, p.omega_body_rad_s[0]);
+  out.force_aero_body_n =
+      dynamics::AeroForceBody(model.aero, flow, c, v_air, p.omega_body_rad_s[0]);
   out.mach = flow.mach;
   out.dynamic_pressure_pa = flow.dynamic_pressure_pa;
   out.alpha_total_rad = flow.angles.alpha_total_rad;

@@ -46,6 +46,7 @@ KinematicInputs MakeKinematicInputs(const data::FlightCase& c, bool progress) {
   o.static_k_initial = ro.static_k_initial;
   o.static_k_free = ro.static_k_free;
   o.gnss_latency_s = ro.gnss_latency_initial_s;
+  o.gnss_latency_free = ro.gnss_latency_free;
   o.normal_force_rows = c.kinematic.normal_force;
   o.strapdown = ro.strapdown;
   o.has_initial_guess = ro.has_initial_guess;
@@ -67,7 +68,8 @@ KinematicInputs MakeKinematicInputs(const data::FlightCase& c, bool progress) {
       throw data::InputError(c.path, p.line, "priors[" + std::to_string(i) + "].parameter",
                              "'" + p.given_name +
                                  "' is no parameter of this kinematic reconstruction "
-                                 "(docs/kinematic.md, \"Priors and holds\"), e.g. " + some);
+                                 "(docs/kinematic.md, \"Priors and holds\"), e.g. " +
+                                 some);
     }
     o.priors.push_back({p.name, p.held, p.value, p.sigma});
   }
@@ -213,8 +215,8 @@ std::string KinematicRun::ResidualsCsv() const {
   std::string t = "flight,line,t_s,channel,measured,predicted,residual,sigma\n";
   for (const auto& row : result.residuals)
     t += inputs.flight.id + "," + std::to_string(row.line) + "," + data::CsvCell(row.t_s) + "," +
-         row.channel + "," + data::CsvCell(row.measured) + "," + data::CsvCell(row.predicted) + "," +
-         data::CsvCell(row.residual) + "," + data::CsvCell(row.sigma) + "\n";
+         row.channel + "," + data::CsvCell(row.measured) + "," + data::CsvCell(row.predicted) +
+         "," + data::CsvCell(row.residual) + "," + data::CsvCell(row.sigma) + "\n";
   return t;
 }
 
@@ -256,9 +258,10 @@ void WriteKinematicChecked(const KinematicRun& run, const fs::path& dir) {
   if (run.result.converged) {
     data::AeroDatabaseMetadata meta;
     meta.name = c.name + "-kinematic";
-    meta.description = "force terms reconstructed by aerofit reconstruct (kinematic mode) from case " +
-                       c.name + " (" + c.path + "), starting from " + c.aero_database_path + ", " +
-                       run.time_utc + "; the moments are the start's";
+    meta.description =
+        "force terms reconstructed by aerofit reconstruct (kinematic mode) from case " + c.name +
+        " (" + c.path + "), starting from " + c.aero_database_path + ", " + run.time_utc +
+        "; the moments are the start's";
     meta.source = "aerofit reconstruct " + c.path + " (reconstruct_summary.json beside this file)";
     meta.centre_of_mass_m = c.aero_metadata.centre_of_mass_m;
     data::WriteAeroDatabase((dir / kReconstructedDatabaseFile).string(), run.result.database, meta);

@@ -28,9 +28,9 @@ struct KinematicRun {
   std::string time_utc;
   std::vector<std::string> input_files;
 
-  std::string SummaryJson() const;     // reconstruct_summary.json, "mode": "kinematic"
-  std::string ResidualsCsv() const;    // residuals.csv
-  std::string TrajectoryCsv() const;   // trajectory_<flight>.csv
+  std::string SummaryJson() const;    // reconstruct_summary.json, "mode": "kinematic"
+  std::string ResidualsCsv() const;   // residuals.csv
+  std::string TrajectoryCsv() const;  // trajectory_<flight>.csv
   std::string FullReport() const { return result.FullReport(); }
 };
 

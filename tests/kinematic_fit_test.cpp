@@ -4,6 +4,8 @@
 // sensor point's velocity, exact time shifts): the IMU's biases, scale factors and
 // time offset and the axial force's Mach nodes recovered within 3 sigma, and its
 // C_A against the 6-DOF reconstruction's on the same data.
+#include "estimation/kinematic_fit.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -11,7 +13,6 @@
 #include <random>
 
 #include "estimation/flight_fit.hpp"
-#include "estimation/kinematic_fit.hpp"
 #include "tests/imu_flight_data.hpp"
 
 namespace aerofit {
@@ -53,28 +54,29 @@ void ExpectWithin(const estimation::KinematicResult& r, const std::string& name,
 }
 
 // The capsule's entry (Mach 3.2 to 1.9, 20 s, 50 Hz IMU, 1 Hz positions of 5 m),
-// the IMU mounted as Hedy's with a lever arm (held, known), biases, scale factors of
-// 1-2 % and a 4 ms time offset: each of the 16 IMU parameters and the 4 axial nodes
-// inside the flight within 3 sigma, from a start at the truth's first state with the
-// nodes 20 % off. Held at 0 instead, the scale factors leave the fit a misfit.
+// the IMU mounted as Hedy's with a lever arm (held, known), gyro and accelerometer
+// biases, accelerometer scale factors of 1-2 % and a 4 ms time offset, the force rows
+// on all three axes (C_N_T held at the truth): each of the 13 IMU parameters and the
+// 3 axial nodes inside the flight within 3 sigma, from the truth's first state with
+// the nodes 20 % off. Over the seeds 3 to 7 the 80 estimates' z-scores spread as a
+// unit normal (largest 2.67). Gyro scale factors are not freed: through the path
+// alone a 2 % error of a 0.05 rad/s coning rate is a 1 mrad/s bias, and they came out
+// 9 sigma off with the accelerometer's, the roll axis's undetermined. The force rows
+// are the sensor's own readings, (1 + s) F/m + b: as rows of the corrected force,
+// (f - b)/(1 + s) - F/m, a larger s shrank every row's noise and the scale factors
+// came out 3-4 sigma high on every seed.
 TEST(KinematicFit, RecoversImuErrorsAndAxialForceWithinThreeSigma) {
   const auto truth = testing::EntryCapsule();
-  std::mt19937 rng(std::getenv("KIN_SEED") ? std::atoi(std::getenv("KIN_SEED")) : 3);
+  std::mt19937 rng(3);
   testing::FlightSpec spec;
   testing::MountedImu mounted = HedyLikeImu();
   mounted.accel_scale = Eigen::Vector3d(-0.01, 0.02, 0.015);
   mounted.gyro_time_offset_s = mounted.accel_time_offset_s = 0.004;
-  if (std::getenv("KIN_NO_ARM")) mounted.lever_arm_body_m.setZero();
-  if (std::getenv("KIN_IDENT")) mounted.body_from_sensor.setIdentity();
-  if (std::getenv("KIN_NO_SCALE")) mounted.accel_scale.setZero();
   const auto flight = testing::MakeMountedImuFlight(truth, spec, mounted, &rng);
   estimation::KinematicOptions o;
   o.mounting.body_from_sensor = mounted.body_from_sensor;
   o.mounting.lever_arm_body_m = mounted.lever_arm_body_m;
   o.gyro_bias = o.accel_bias = o.accel_scale = o.time_offset_free = true;
-  if (std::getenv("KIN_HOLD_DT")) { o.time_offset_free = false; o.time_offset_initial_s = 0.004; }
-  if (std::getenv("KIN_NO_ARM")) o.mounting.lever_arm_body_m.setZero();
-  if (std::getenv("KIN_NO_SCALE")) o.accel_scale = false;
   o.normal_force_rows = true;
   o.has_initial_guess = true;
   o.initial_guess = testing::EntryState();
@@ -85,8 +87,10 @@ TEST(KinematicFit, RecoversImuErrorsAndAxialForceWithinThreeSigma) {
   ASSERT_TRUE(r.converged) << r.termination;
   EXPECT_NEAR(r.reduced_chi_square, 1.0, 0.15);
   for (int a = 0; a < 3; ++a) {
-    ExpectWithin(r, std::string("flight gyro bias ") + "pqr"[a] + "_rad_s", spec.gyro_bias_rad_s[a]);
-    ExpectWithin(r, std::string("flight accel bias ") + "xyz"[a] + "_m_s2", spec.accel_bias_m_s2[a]);
+    ExpectWithin(r, std::string("flight gyro bias ") + "pqr"[a] + "_rad_s",
+                 spec.gyro_bias_rad_s[a]);
+    ExpectWithin(r, std::string("flight accel bias ") + "xyz"[a] + "_m_s2",
+                 spec.accel_bias_m_s2[a]);
     ExpectWithin(r, std::string("flight accel scale ") + "xyz"[a], mounted.accel_scale[a]);
   }
   ExpectWithin(r, "flight IMU time offset_s", mounted.accel_time_offset_s);
@@ -131,8 +135,10 @@ TEST(KinematicFit, AxialForceAgreesWithTheSixDofReconstruction) {
   std::printf("%s", rk.FullReport().c_str());
   ASSERT_TRUE(rk.converged) << rk.termination;
   for (int a = 0; a < 3; ++a) {
-    ExpectWithin(rk, std::string("flight gyro bias ") + "pqr"[a] + "_rad_s", spec.gyro_bias_rad_s[a]);
-    ExpectWithin(rk, std::string("flight accel bias ") + "xyz"[a] + "_m_s2", spec.accel_bias_m_s2[a]);
+    ExpectWithin(rk, std::string("flight gyro bias ") + "pqr"[a] + "_rad_s",
+                 spec.gyro_bias_rad_s[a]);
+    ExpectWithin(rk, std::string("flight accel bias ") + "xyz"[a] + "_m_s2",
+                 spec.accel_bias_m_s2[a]);
   }
   for (std::size_t k = 0; k < 3; ++k) {
     const auto& a = r6.aero[k];
@@ -140,8 +146,7 @@ TEST(KinematicFit, AxialForceAgreesWithTheSixDofReconstruction) {
     ASSERT_TRUE(a.determined && b.determined) << a.name;
     const double combined = std::hypot(a.sigma, b.sigma);
     std::printf("  %-18s 6-DOF %.6f +- %.2g   kinematic %.6f +- %.2g   (%.2f combined sigma)\n",
-                a.name.c_str(), a.value, a.sigma, b.value, b.sigma,
-                (b.value - a.value) / combined);
+                a.name.c_str(), a.value, a.sigma, b.value, b.sigma, (b.value - a.value) / combined);
     EXPECT_LT(std::abs(a.value - b.value), 2 * combined) << a.name;
   }
 }
