@@ -27,6 +27,7 @@ add_library(aerofit_data
   flight_case_priors.cpp
   flight_case_sensors.cpp
   flight_case_kinematic.cpp
+  motor.cpp
   flight_data.cpp
   geodetic.cpp
   input_error.cpp

@@ -483,7 +483,8 @@ FlightCase ReadFlightCase(const std::string& path) {
                   "site",
                   "gnss",
                   "mode",
-                  "kinematic"});
+                  "kinematic",
+                  "motor"});
   FlightCase c;
   c.path = path;
   case_sections::ReadNameAndDescription(root, &c.name, &c.description);

@@ -21,6 +21,7 @@
 #include "data/flight_data.hpp"
 #include "data/geodetic.hpp"
 #include "data/imu_mounting.hpp"
+#include "data/motor.hpp"
 #include "data/sensor_log.hpp"
 #include "dynamics/state.hpp"
 #include "dynamics/vehicle_model.hpp"
@@ -189,6 +190,8 @@ struct FlightCase {
   FlightMode mode = FlightMode::kSixDof;
   int mode_line = 0;
   KinematicSpec kinematic;
+  /// The optional `motor:` block (data/motor.hpp; the kinematic mode reads it).
+  MotorSpec motor;
   /// The optional `dispersions:` block (docs/fit-case.md, "dispersions"), for
   /// `aerofit disperse`; the reconstruction ignores it.
   Dispersions dispersions;

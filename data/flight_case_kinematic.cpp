@@ -13,6 +13,9 @@ void ReadKinematicMode(const YamlMap& root, FlightCase* c) {
     c->mode = root.Choice<FlightMode>(
         "mode", {{"six_dof", FlightMode::kSixDof}, {"kinematic", FlightMode::kKinematic}});
   }
+  c->motor = ReadMotorSpec(root, c->path);
+  if (c->motor.given && c->mode != FlightMode::kKinematic)
+    root.Fail("motor", "a motor is flown by the kinematic mode only (`mode: kinematic`) yet");
   const std::optional<YamlMap> k = root.OptionalMap("kinematic");
   if (k && c->mode != FlightMode::kKinematic)
     root.Fail("kinematic", "the kinematic block needs `mode: kinematic`");

@@ -89,6 +89,7 @@ struct Unpacked {
   KinematicImuErrors<T> errors;
   std::vector<T> k;
   T gnss_latency_s = T(0);
+  T ignition_s = T(0), thrust_scale = T(1), power_on_c_a = T(0);
   dynamics::VehicleModel<T> model;
 };
 
@@ -120,6 +121,10 @@ Unpacked<T> Unpack(const KinematicData& d, T const* const* p) {
         o.static_k_free ? p[b][i] : T(d.static_k_held[static_cast<std::size_t>(i)]);
   if (o.static_k_free) ++b;
   u.gnss_latency_s = o.gnss_latency_free ? p[b++][0] : T(o.gnss_latency_s);
+  const bool motor = o.motor.has_value();
+  u.ignition_s = motor && o.ignition_free ? p[b++][0] : T(o.ignition_s);
+  u.thrust_scale = motor && o.thrust_scale_free ? p[b++][0] : T(o.thrust_scale);
+  u.power_on_c_a = motor && o.power_on_c_a_free ? p[b++][0] : T(o.power_on_c_a);
   u.model = d.model->template cast<T>();
   for (std::size_t f = 0; f < d.free->size(); ++f)
     ApplyFreeCoefficient((*d.free)[f], p[b + static_cast<int>(f)], &u.model.aero);
@@ -155,6 +160,21 @@ T Predict(const Unpacked<T>& u, const KinematicData& d, const KinematicPoint<T>&
   }
 }
 
+/// The motor's part of the force rows at time t: thrust s T(t - t_ign) along body x,
+/// the power-on C_A offset while it burns (-q S dC_A along x), and 1 / m(t).
+template <typename T>
+void MotorForce(const KinematicData& d, const Unpacked<T>& u, const T& t_s,
+                const KinematicAir<T>& air, Vec3<T>* force, T* inv_mass) {
+  const KinematicMotor& m = *d.options.motor;
+  const T tau = t_s - u.ignition_s;
+  T thrust, burned;
+  m.At(tau, &thrust, &burned);
+  (*force)[0] += u.thrust_scale * thrust;
+  if (m.Burning(dynamics::ScalarPart(tau)))
+    (*force)[0] -= air.dynamic_pressure_pa * d.model->aero.reference_area_m2 * u.power_on_c_a;
+  *inv_mass = 1.0 / (d.model->body.properties.mass_kg + m.propellant_mass_kg * (1.0 - burned));
+}
+
 /// The whole fit as one residual block: the path from the IMU, then every
 /// measurement row and every equation-error row. Rows are normalised (/ sigma).
 struct KinematicCost {
@@ -180,8 +200,10 @@ struct KinematicCost {
     std::vector<Vec3<T>> reading(path.size());
     for (std::size_t k = 0; k < path.size(); ++k) {
       const KinematicAir<T> air = AirAtPoint(u.model, path[k]);
-      const Vec3<T> sensor =
-          sensor_from_body * (air.force_aero_body_n * inv_mass + path[k].lever_arm_m_s2);
+      Vec3<T> force = air.force_aero_body_n;
+      T mass_inv = T(inv_mass);
+      if (d->options.motor) MotorForce(*d, u, path[k].t_s, air, &force, &mass_inv);
+      const Vec3<T> sensor = sensor_from_body * (force * mass_inv + path[k].lever_arm_m_s2);
       for (int i = 0; i < 3; ++i)
         reading[k][i] = (1.0 + u.errors.accel_scale[i]) * sensor[i] + u.errors.accel_bias[i];
     }
@@ -218,6 +240,9 @@ enum class BlockKind {
   kTimeOffset,
   kStaticK,
   kGnssLatency,
+  kIgnition,
+  kThrustScale,
+  kPowerOnCA,
   kAero
 };
 
@@ -276,6 +301,12 @@ Layout MakeLayout(const std::string& id, const dynamics::QuaternionState<double>
   }
   if (o.gnss_latency_free)
     L.Add(BlockKind::kGnssLatency, {o.gnss_latency_s}, {id + " GNSS latency_s"});
+  if (o.motor && o.ignition_free)
+    L.Add(BlockKind::kIgnition, {o.ignition_s}, {id + " motor ignition_s"});
+  if (o.motor && o.thrust_scale_free)
+    L.Add(BlockKind::kThrustScale, {o.thrust_scale}, {id + " motor thrust scale"});
+  if (o.motor && o.power_on_c_a_free)
+    L.Add(BlockKind::kPowerOnCA, {o.power_on_c_a}, {id + " power-on C_A offset"});
   L.aero_first_block = static_cast<int>(L.blocks.size());
   for (const FreeCoefficient& f : free) {
     std::vector<std::string> n;
@@ -756,6 +787,23 @@ KinematicResult ReconstructKinematic(const FlightMeasurements& flight,
   }
   // The attitude's tangent coordinates are offsets from the end point: 0 +- sigma.
 
+  // The thrust scale's correlations (docs/kinematic.md, "The boost").
+  if (const auto at = L.Find(flight.id + " motor thrust scale"); at) {
+    int cs = -1;
+    for (int c = 0; c < n; ++c)
+      if (column_of[static_cast<std::size_t>(c)] == *at) cs = c;
+    for (int c = 0; c < n; ++c) {
+      const double den = std::sqrt(p_unscaled(c, c) * p_unscaled(cs, cs));
+      const double r = cs >= 0 && res.usable && den > 0 ? p_unscaled(c, cs) / den : kNaN;
+      res.thrust_scale_correlation.push_back(r);
+      const auto [b, i] = column_of[static_cast<std::size_t>(c)];
+      if (c != cs && L.kind[b] != BlockKind::kAttitude && std::abs(r) > kThrustScaleDegenerate &&
+          (L.kind[b] == BlockKind::kAero || L.kind[b] == BlockKind::kPowerOnCA)) {
+        res.degenerate_with_thrust_scale.push_back(names[static_cast<std::size_t>(c)]);
+      }
+    }
+  }
+
   // The fitted database.
   res.database = start;
   for (std::size_t f = 0; f < res.free.size(); ++f) {
@@ -790,14 +838,25 @@ KinematicResult ReconstructKinematic(const FlightMeasurements& flight,
     row.theta_rad = e.theta_rad;
     row.psi_rad = e.psi_rad;
     const KinematicAir<double> air = AirAtPoint(u.model, pt);
+    // With a motor: C_A = (s T - m f_x) / (q S) at the burning mass.
+    double thrust_n = 0.0, mass_now = mass;
+    if (options.motor) {
+      Vec3<double> force = air.force_aero_body_n;
+      double inv = 1.0 / mass;
+      MotorForce(d, u, pt.t_s, air, &force, &inv);
+      mass_now = 1.0 / inv;
+      double burned = 0;
+      options.motor->At(pt.t_s - u.ignition_s, &thrust_n, &burned);
+      thrust_n *= u.thrust_scale;
+    }
     row.altitude_m = -pt.r_planet_m[2];
     row.airspeed_m_s = air.airspeed_m_s;
     row.mach = air.mach;
     row.dynamic_pressure_pa = air.dynamic_pressure_pa;
     row.alpha_total_rad = air.alpha_total_rad;
     const double qs = air.dynamic_pressure_pa * s_ref;
-    row.c_a_measured = qs > 0 ? -mass * pt.f_body_m_s2[0] / qs : kNaN;
-    row.c_n_measured = qs > 0 ? -mass * pt.f_body_m_s2[2] / qs : kNaN;
+    row.c_a_measured = qs > 0 ? (thrust_n - mass_now * pt.f_body_m_s2[0]) / qs : kNaN;
+    row.c_n_measured = qs > 0 ? -mass_now * pt.f_body_m_s2[2] / qs : kNaN;
     row.c_a_model = qs > 0 ? -air.force_aero_body_n[0] / qs : kNaN;
     row.c_n_model = qs > 0 ? -air.force_aero_body_n[2] / qs : kNaN;
     res.trajectory.push_back(row);
@@ -1032,6 +1091,16 @@ std::string KinematicResult::FullReport() const {
     }
     out += line;
   }
+  for (std::size_t i = 0; i < thrust_scale_correlation.size() && i < estimates.size(); ++i)
+    if (estimates[i].name.rfind("C_", 0) == 0 ||
+        estimates[i].name.find("power-on") != std::string::npos) {
+      std::snprintf(line, sizeof line, "  correlation with the thrust scale: %-28s %+.3f%s\n",
+                    estimates[i].name.c_str(), thrust_scale_correlation[i],
+                    std::abs(thrust_scale_correlation[i]) > kThrustScaleDegenerate
+                        ? "  not determined beyond it"
+                        : "");
+      out += line;
+    }
   for (const std::string& h : held) out += "  held: " + h + "\n";
   for (const PriorOutcome& p : priors) {
     std::snprintf(line, sizeof line,

@@ -34,6 +34,10 @@
 
 namespace aerofit::estimation {
 
+/// A force term whose correlation with a free thrust scale exceeds this is not
+/// determined beyond it (a 5 % thrust error is about half the drag in a burn).
+inline constexpr double kThrustScaleDegenerate = 0.95;
+
 struct KinematicOptions {
   KinematicMounting mounting;
   /// Sensor-axis error parameters estimated (else held at 0, or at the strapdown's
@@ -65,6 +69,12 @@ struct KinematicOptions {
   /// After the fit, fly on from the window's end as a point mass (drag C_A(Mach) of
   /// the fitted database along the airspeed, gravity, the case's wind) to apogee.
   bool predict_apogee = false;
+  /// A motor (the boost): thrust along body x and the burning mass in the force rows
+  /// (KinematicMotor; vehicle mass = the burnout mass). Its ignition (the log's time
+  /// of the table's zero), thrust scale and power-on C_A offset, each free or held.
+  std::optional<KinematicMotor> motor;
+  double ignition_s = 0.0, thrust_scale = 1.0, power_on_c_a = 0.0;
+  bool ignition_free = false, thrust_scale_free = false, power_on_c_a_free = false;
   /// Holds and Gaussian priors on named parameters (KinematicParameterNames; the
   /// attitude's tangent coordinates take none).
   std::vector<ParameterPrior> priors;
@@ -121,6 +131,11 @@ struct KinematicResult {
   /// order of the covariance, with the coloured-residual sigma beside.
   std::vector<ParameterEstimate> estimates;
   std::vector<ColouredSigma> coloured_sigmas;  // one per estimate, same order
+  /// With a free thrust scale: each estimate's correlation with it (NaN without
+  /// covariance), and the force terms whose |correlation| exceeds
+  /// kThrustScaleDegenerate (not determined beyond the thrust scale).
+  std::vector<double> thrust_scale_correlation;
+  std::vector<std::string> degenerate_with_thrust_scale;
   std::vector<std::string> undetermined;
   std::vector<std::string> held;            // fixed at their value (KinematicOptions::priors)
   std::vector<std::string> held_by_prior;   // the data alone hardly; its prior does

@@ -56,6 +56,49 @@ struct KinematicImuErrors {
   T time_offset_s = T(0);
 };
 
+/// A motor (data/motor.hpp) in the force rows: thrust along body x, s T(t - t_ign)
+/// with T linear between the table's points and 0 outside them, and the mass
+/// m(t) = m_burnout + m_p (1 - burned fraction), the fraction the impulse delivered
+/// over the total (a solid grain, RASP's assumption) or the time over the burn
+/// (constant flow). The path does not need it: the IMU reads the thrust.
+struct KinematicMotor {
+  std::vector<double> time_s, thrust_n;
+  double propellant_mass_kg = 0;
+  bool constant_flow = false;
+  /// The impulse delivered from the table's first time to each point (N s).
+  std::vector<double> impulse_ns;
+  void Prepare() {
+    impulse_ns.assign(time_s.size(), 0.0);
+    for (std::size_t i = 1; i < time_s.size(); ++i)
+      impulse_ns[i] =
+          impulse_ns[i - 1] + 0.5 * (thrust_n[i] + thrust_n[i - 1]) * (time_s[i] - time_s[i - 1]);
+  }
+  /// Thrust (N, unscaled) and the burned fraction at the table's time tau.
+  template <typename T>
+  void At(const T& tau, T* thrust, T* burned) const {
+    const double t = dynamics::ScalarPart(tau);
+    if (t <= time_s.front() || t >= time_s.back()) {
+      *thrust = T(0);
+      *burned = T(t >= time_s.back() ? 1.0 : 0.0);
+      return;
+    }
+    std::size_t i = 0;
+    while (i + 2 < time_s.size() && t >= time_s[i + 1]) ++i;
+    const double h = time_s[i + 1] - time_s[i];
+    const T s = (tau - time_s[i]) / h;
+    *thrust = thrust_n[i] + s * (thrust_n[i + 1] - thrust_n[i]);
+    if (constant_flow) {
+      *burned = (tau - time_s.front()) / (time_s.back() - time_s.front());
+    } else {
+      // The impulse to tau: the trapezoid of the linear thrust over [t_i, tau].
+      const T delivered = impulse_ns[i] + 0.5 * (T(thrust_n[i]) + *thrust) * (s * h);
+      *burned = delivered / impulse_ns.back();
+    }
+  }
+  /// Burning between the table's first and last time.
+  bool Burning(double tau) const { return tau > time_s.front() && tau < time_s.back(); }
+};
+
 /// The state of the kinematic equations at one reading, with the corrected inputs.
 template <typename T>
 struct KinematicPoint {

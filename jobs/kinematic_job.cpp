@@ -57,6 +57,21 @@ KinematicInputs MakeKinematicInputs(const data::FlightCase& c, bool progress) {
   o.parameter_tolerance = ro.parameter_tolerance;
   o.progress = progress;
   o.predict_apogee = c.kinematic.predict_apogee;
+  if (c.motor.given) {
+    estimation::KinematicMotor m;
+    m.time_s = c.motor.time_s;
+    m.thrust_n = c.motor.thrust_n;
+    m.propellant_mass_kg = c.motor.propellant_mass_kg;
+    m.constant_flow = c.motor.constant_flow;
+    m.Prepare();
+    o.motor = m;
+    o.ignition_s = c.motor.ignition_initial_s;
+    o.ignition_free = c.motor.ignition_free;
+    o.thrust_scale = c.motor.thrust_scale_initial;
+    o.thrust_scale_free = c.motor.thrust_scale_free;
+    o.power_on_c_a = c.motor.power_on_c_a_initial;
+    o.power_on_c_a_free = c.motor.power_on_c_a_free;
+  }
   const std::vector<std::string> names =
       estimation::KinematicParameterNames(in.flight.id, in.free, o);
   for (std::size_t i = 0; i < c.priors.size(); ++i) {
@@ -116,6 +131,8 @@ Json EstimateJson(const estimation::KinematicResult& r, std::size_t i) {
   j.Set("sigma", reported ? Json::Number(e.sigma) : Json::Null());
   j.Set("sigma_coloured", reported ? Json::Number(r.coloured_sigmas[i].coloured) : Json::Null());
   j.Set("dominant_channel", Json::String(r.coloured_sigmas[i].dominant_channel));
+  if (i < r.thrust_scale_correlation.size())
+    j.Set("thrust_scale_correlation", Json::Number(r.thrust_scale_correlation[i]));
   j.Set("determined", Json::Bool(e.determined));
   j.Set("poorly_determined", Json::Bool(e.poorly_determined));
   if (!e.why_undetermined.empty()) j.Set("why_undetermined", Json::String(e.why_undetermined));
@@ -183,6 +200,15 @@ std::string KinematicRun::SummaryJson() const {
   j.Set("estimates", est);
   j.Set("undetermined", Json::Strings(r.undetermined));
   j.Set("held", Json::Strings(r.held));
+  j.Set("degenerate_with_thrust_scale", Json::Strings(r.degenerate_with_thrust_scale));
+  if (c.motor.given) {
+    Json m = Json::Object();
+    m.Set("thrust_file", Json::String(c.motor.thrust_path));
+    m.Set("propellant_mass_kg", Json::Number(c.motor.propellant_mass_kg));
+    m.Set("burn", Json::String(c.motor.constant_flow ? "constant_flow" : "impulse"));
+    m.Set("burnout_mass_kg", Json::Number(c.model.body.properties.mass_kg));
+    j.Set("motor", m);
+  }
   j.Set("held_by_prior", Json::Strings(r.held_by_prior));
   Json priors = Json::Array();
   for (const auto& p : r.priors) {

@@ -12,4 +12,5 @@ for f in imu.csv baro.csv gnssInfo.csv; do
   mv "$here/$f.tmp" "$here/$f"
 done
 cp "$src/hedy_power_off_drag.csv" "$here/hedy_power_off_drag.csv"
+cp "$src/hedy_thrust_euroc_launch.csv" "$here/hedy_thrust_euroc_launch.csv"
 cp "$src/hedy_euroc_2025_weather_data.nc" "$here/hedy_euroc_2025_weather_data.nc"

@@ -1,0 +1,128 @@
+#include "data/motor.hpp"
+
+#include <cmath>
+#include <sstream>
+
+#include "data/csv_table.hpp"
+#include "data/input_error.hpp"
+#include "data/text_file.hpp"
+
+namespace aerofit::data {
+
+void ReadRaspEngine(const std::string& path, std::vector<double>* time_s,
+                    std::vector<double>* thrust_n, double* propellant_mass_kg) {
+  // RASP: ';' comments; a header "name diameter_mm length_mm delays propellant_kg
+  // total_kg maker"; then "time thrust" rows, the last with thrust 0.
+  std::istringstream in(ReadTextFile(path));
+  std::string line;
+  bool header = false;
+  for (int n = 1; std::getline(in, line); ++n) {
+    const std::size_t c = line.find(';');
+    if (c != std::string::npos) line.erase(c);
+    std::istringstream ls(line);
+    std::vector<std::string> words;
+    for (std::string w; ls >> w;) words.push_back(w);
+    if (words.empty()) continue;
+    if (!header) {
+      if (words.size() < 7)
+        throw InputError(path, n, "header",
+                         "a RASP header has 7 fields: name diameter_mm length_mm delays "
+                         "propellant_kg total_kg manufacturer");
+      try {
+        *propellant_mass_kg = std::stod(words[4]);
+      } catch (const std::exception&) {
+        throw InputError(path, n, "propellant_kg", "'" + words[4] + "' is not a number");
+      }
+      header = true;
+      continue;
+    }
+    if (words.size() != 2) throw InputError(path, n, "", "a thrust row is 'time_s thrust_n'");
+    double t = 0, f = 0;
+    try {
+      std::size_t a = 0, b = 0;
+      t = std::stod(words[0], &a);
+      f = std::stod(words[1], &b);
+      if (a != words[0].size() || b != words[1].size()) throw std::invalid_argument("");
+    } catch (const std::exception&) {
+      throw InputError(path, n, "", "'" + line + "' is not two numbers");
+    }
+    if (!std::isfinite(t) || !std::isfinite(f) || f < 0)
+      throw InputError(path, n, "thrust", "must be finite and >= 0");
+    if (!time_s->empty() && !(t > time_s->back()))
+      throw InputError(path, n, "time", "times must increase strictly");
+    time_s->push_back(t);
+    thrust_n->push_back(f);
+  }
+  if (!header) throw InputError(path, 0, "", "no RASP header (name diameter length ...)");
+}
+
+MotorSpec ReadMotorSpec(const YamlMap& root, const std::string& case_path) {
+  MotorSpec m;
+  const std::optional<YamlMap> block = root.OptionalMap("motor");
+  if (!block) return m;
+  const YamlMap& b = *block;
+  b.CheckKeys(
+      {"thrust", "propellant_mass_kg", "burn", "ignition_s", "thrust_scale", "power_on_c_a"});
+  m.given = true;
+  m.line = root.KeyLine("motor");
+  const YamlMap thrust = b.Map("thrust");
+  thrust.CheckKeys({"file", "time_column", "thrust_column"});
+  m.thrust_path = ResolveRelativeTo(case_path, thrust.String("file"));
+  double eng_propellant = 0;
+  const bool eng =
+      m.thrust_path.size() > 4 && m.thrust_path.substr(m.thrust_path.size() - 4) == ".eng";
+  if (eng) {
+    ReadRaspEngine(m.thrust_path, &m.time_s, &m.thrust_n, &eng_propellant);
+  } else {
+    const std::string tc = thrust.OptionalString("time_column").value_or("t_s");
+    const std::string fc = thrust.OptionalString("thrust_column").value_or("thrust_n");
+    CsvOptions o;
+    o.numeric_columns = {tc, fc};
+    const CsvTable t = ReadCsvTable(m.thrust_path, o);
+    const int it = t.Find(tc), ifc = t.Find(fc);
+    for (const CsvRow& r : t.rows) {
+      const double time = r.cells[static_cast<std::size_t>(it)];
+      const double f = r.cells[static_cast<std::size_t>(ifc)];
+      if (f < 0) throw InputError(m.thrust_path, r.line, t.ColumnKey(ifc), "thrust must be >= 0");
+      if (!m.time_s.empty() && !(time > m.time_s.back()))
+        throw InputError(m.thrust_path, r.line, t.ColumnKey(it), "times must increase strictly");
+      m.time_s.push_back(time);
+      m.thrust_n.push_back(f);
+    }
+  }
+  if (m.time_s.size() < 2)
+    throw InputError(m.thrust_path, 0, "", "a thrust table needs at least 2 rows");
+  if (b.Has("propellant_mass_kg")) {
+    m.propellant_mass_kg = b.Number("propellant_mass_kg");
+  } else if (eng) {
+    m.propellant_mass_kg = eng_propellant;
+  } else {
+    b.Fail("propellant_mass_kg", "missing (required with a CSV thrust table)");
+  }
+  if (!(m.propellant_mass_kg > 0) || !std::isfinite(m.propellant_mass_kg))
+    b.Fail("propellant_mass_kg", "must be positive and finite");
+  if (b.Has("burn")) {
+    const std::string burn = b.String("burn");
+    if (burn == "constant_flow")
+      m.constant_flow = true;
+    else if (burn != "impulse")
+      b.Fail("burn", "'" + burn +
+                         "': impulse (the propellant burns as the impulse is delivered) "
+                         "or constant_flow");
+  }
+  auto free_or_held = [&](const char* key, double* initial, bool* free_) {
+    if (!b.Has(key)) return;
+    const YamlMap k = b.Map(key);
+    k.CheckKeys({"free", "initial"});
+    *free_ = k.Bool("free", false);
+    *initial = k.NumberOr("initial", *initial);
+    if (!std::isfinite(*initial)) k.Fail("initial", "must be finite");
+  };
+  free_or_held("ignition_s", &m.ignition_initial_s, &m.ignition_free);
+  free_or_held("thrust_scale", &m.thrust_scale_initial, &m.thrust_scale_free);
+  if (!(m.thrust_scale_initial > 0)) b.Fail("thrust_scale", "its initial value must be positive");
+  free_or_held("power_on_c_a", &m.power_on_c_a_initial, &m.power_on_c_a_free);
+  return m;
+}
+
+}  // namespace aerofit::data

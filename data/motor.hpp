@@ -1,0 +1,46 @@
+// A rocket motor as the flight case gives it (docs/flight-case.md, "motor"): a thrust
+// table (a CSV of time and thrust, or RASP's .eng format that rocketry uses), the
+// propellant it burns and how (in proportion to the impulse delivered, RASP's and
+// OpenRocket's assumption for a solid grain, or at constant flow, a pressure-fed
+// liquid), the log's time of the table's zero (the ignition, free or held) and a
+// thrust scale (free or held). The kinematic mode's force rows read it
+// (estimation/kinematic_model.hpp, KinematicMotor).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "data/yaml_map.hpp"
+
+namespace aerofit::data {
+
+struct MotorSpec {
+  bool given = false;
+  int line = 0;
+  std::string thrust_path;        // resolved against the case file's folder
+  std::vector<double> time_s;     // the table's own time, strictly increasing
+  std::vector<double> thrust_n;   // >= 0
+  double propellant_mass_kg = 0;  // > 0: burned between the table's first and last time
+  bool constant_flow = false;     // else in proportion to the impulse delivered
+  double ignition_initial_s = 0;  // the log's time of the table's t = 0
+  bool ignition_free = false;
+  double thrust_scale_initial = 1.0;  // > 0
+  bool thrust_scale_free = false;
+  /// An offset of C_A while the motor burns (power-on against power-off drag: the
+  /// base drag the jet fills), free or held at `power_on_c_a_initial`.
+  bool power_on_c_a_free = false;
+  double power_on_c_a_initial = 0.0;
+};
+
+/// Reads the optional `motor:` block of a flight case at `case_path` (given = false
+/// when absent). Throws InputError at the key, or at the thrust file's line and
+/// column: a file not readable, fewer than 2 rows, a time not increasing, a negative
+/// or non-finite thrust, a propellant mass or thrust scale not positive.
+MotorSpec ReadMotorSpec(const YamlMap& root, const std::string& case_path);
+
+/// A RASP .eng file's rows (time s, thrust N) and the propellant mass of its header
+/// (kg); throws InputError at the line.
+void ReadRaspEngine(const std::string& path, std::vector<double>* time_s,
+                    std::vector<double>* thrust_n, double* propellant_mass_kg);
+
+}  // namespace aerofit::data

@@ -1,0 +1,188 @@
+// The boost in the kinematic mode (estimation/kinematic_fit.hpp, KinematicMotor)
+// against a vertical thrust-minus-drag flight made apart from it: the point-mass
+// equation m(t) h'' = s T(t) - q S C_A - m(t) g integrated by RK4 at 0.1 ms (the
+// kinematic mode steps at 10 ms with the IMU), a propellant burned at constant flow,
+// the accelerometer reading (s T - D) / m along the body axis, 10 Hz altitude fixes
+// and 1 Hz horizontal ones (without them the tilt and the horizontal speed trade at
+// second order in the altitude, and Levenberg-Marquardt crawls along that valley).
+//  - burn and coast: C_A and the thrust scale each within 3 sigma of the truth, their
+//    correlation reported;
+//  - 2 s of the burn alone (3-5 s: the table's thrust falls 3 %, the dynamic pressure
+//    grows 2.5 times): C_A is not determined beyond the thrust scale (correlation
+//    0.975 > 0.95, flagged). The whole burn separates them on these clean data (0.48: q grows from
+//    0 while the table's thrust is known in shape); a real log's table, vibration and
+//    pressure errors need not.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <random>
+
+#include "estimation/kinematic_fit.hpp"
+
+namespace aerofit {
+namespace {
+
+using estimation::CurveId;
+using estimation::FreeCoefficient;
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr double kBurnoutMass = 17.7, kPropellant = 8.0, kBurn = 8.0, kCa = 0.45, kArea = 0.01385;
+
+estimation::KinematicMotor Motor() {
+  estimation::KinematicMotor m;
+  m.time_s = {0.0, 0.2, 4.0, 7.8, 8.0};
+  m.thrust_n = {0.0, 1500.0, 1400.0, 1300.0, 0.0};
+  m.propellant_mass_kg = kPropellant;
+  m.constant_flow = true;
+  m.Prepare();
+  return m;
+}
+
+dynamics::VehicleModel<double> Rocket() {
+  dynamics::VehicleModel<double> v;
+  dynamics::MassProperties p;
+  p.mass_kg = kBurnoutMass;
+  p.ixx_kg_m2 = 0.03;
+  p.iyy_kg_m2 = p.izz_kg_m2 = 17.0;
+  v.body = dynamics::RigidBody(p);
+  v.gravity = dynamics::Gravity::Earth();
+  v.atmosphere = dynamics::Atmosphere::Us1976();
+  v.aero.static_model = dynamics::StaticModel::kAxisymmetric;
+  v.aero.reference_area_m2 = kArea;
+  v.aero.reference_length_m = 0.1328;
+  v.aero.c_a_t = dynamics::Curve<double>::Constant(kCa);
+  return v;
+}
+
+/// The vertical flight from the pad to 14 s: altitude and speed at 0.1 ms steps.
+struct Truth {
+  std::vector<double> t, h, v, f;  // f: specific force along the body (up)
+};
+
+Truth Fly(const dynamics::VehicleModel<double>& model, double thrust_scale) {
+  const estimation::KinematicMotor motor = Motor();
+  auto accel = [&](double t, double h, double v, double* f) {
+    double thrust = 0, burned = 0;
+    motor.At(t, &thrust, &burned);
+    const double m = kBurnoutMass + kPropellant * (1 - burned);
+    const double rho = model.atmosphere.Evaluate(h).density_kg_m3;
+    const double drag = 0.5 * rho * v * std::abs(v) * kArea * kCa;
+    *f = (thrust_scale * thrust - drag) / m;
+    return *f - model.gravity.g_m_s2;
+  };
+  Truth tr;
+  double h = 0, v = 0, f = 0;
+  const double dt = 1e-4;
+  for (int i = 0; i <= 140000; ++i) {
+    const double t = i * dt;
+    accel(t, h, v, &f);
+    tr.t.push_back(t);
+    tr.h.push_back(h);
+    tr.v.push_back(v);
+    tr.f.push_back(f);
+    double f1, f2, f3, f4;
+    const double a1 = accel(t, h, v, &f1),
+                 a2 = accel(t + dt / 2, h + dt / 2 * v, v + dt / 2 * a1, &f2);
+    const double a3 = accel(t + dt / 2, h + dt / 2 * (v + dt / 2 * a1), v + dt / 2 * a2, &f3);
+    const double a4 = accel(t + dt, h + dt * (v + dt / 2 * a2), v + dt * a3, &f4);
+    h += dt / 6 * (v + 2 * (v + dt / 2 * a1) + 2 * (v + dt / 2 * a2) + (v + dt * a3));
+    v += dt / 6 * (a1 + 2 * a2 + 2 * a3 + a4);
+  }
+  return tr;
+}
+
+/// Samples from t0 to t1: a 100 Hz IMU (the body's x axis up), altitude at 10 Hz.
+estimation::FlightMeasurements Samples(const dynamics::VehicleModel<double>& model, const Truth& tr,
+                                       double t0, double t1, std::mt19937* rng) {
+  std::normal_distribution<double> n01(0, 1);
+  estimation::FlightMeasurements f;
+  f.id = "boost";
+  f.model = model;
+  using enum dynamics::FlightChannel;
+  for (int k = static_cast<int>(std::lround(t0 * 100)); k <= std::lround(t1 * 100); ++k) {
+    const std::size_t i = static_cast<std::size_t>(k) * 100;  // 0.01 s / 1e-4 s
+    estimation::FlightSample s;
+    s.line = k + 2;
+    s.t_s = tr.t[i];
+    for (int a = 0; a < 3; ++a) {
+      s.present[kFlightP + a] = s.present[kFlightAx + a] = true;
+      s.sigma[kFlightP + a] = 1e-4;
+      s.value[kFlightP + a] = 1e-4 * n01(*rng);
+      s.sigma[kFlightAx + a] = 0.05;
+      s.value[kFlightAx + a] = (a == 0 ? tr.f[i] : 0.0) + 0.05 * n01(*rng);
+    }
+    if (k % 100 == 0)  // 1 Hz horizontal fixes of 5 m: the pad's north and east, 0
+      for (int a = 0; a < 2; ++a) {
+        s.present[kFlightX + a] = true;
+        s.sigma[kFlightX + a] = 5.0;
+        s.value[kFlightX + a] = 5.0 * n01(*rng);
+      }
+    if (k % 10 == 0) {
+      s.present[kFlightAltitude] = true;
+      s.sigma[kFlightAltitude] = 1.0;
+      s.value[kFlightAltitude] = tr.h[i] + n01(*rng);
+    }
+    f.samples.push_back(s);
+  }
+  return f;
+}
+
+estimation::KinematicOptions Options(const Truth& tr, double t0) {
+  estimation::KinematicOptions o;
+  o.motor = Motor();
+  o.thrust_scale_free = true;
+  o.thrust_scale = 1.04;  // start 4 % off
+  o.has_initial_guess = true;
+  const std::size_t i = static_cast<std::size_t>(std::lround(t0 * 1e4));
+  dynamics::QuaternionState<double> x = dynamics::QuaternionState<double>::Zero();
+  x[2] = -tr.h[i];
+  x[3] = tr.v[i];        // body x up: u = V
+  Eigen::Matrix3d t_bp;  // body x up (-Z_P), y east, z north
+  t_bp << 0, 0, 1,       //
+      0, 1, 0,           //
+      -1, 0, 0;
+  x.segment<4>(dynamics::kAttitudeIndex) = dynamics::QuaternionFromBodyToPlanet<double>(t_bp);
+  o.initial_guess = x;
+  return o;
+}
+
+TEST(KinematicBoost, ThrustScaleAndAxialForceFromBurnAndCoast) {
+  const auto model = Rocket();
+  const double scale = 0.97;  // the motor gives 3 % less than its table
+  const Truth tr = Fly(model, scale);
+  std::mt19937 rng(11);
+  const auto flight = Samples(model, tr, 0.5, 14.0, &rng);
+  const std::vector<FreeCoefficient> free = {{CurveId::kCAT, {0}, {kCa * 1.3}, {-kInf}, {kInf}}};
+  const auto r = estimation::ReconstructKinematic(flight, model.aero, free, Options(tr, 0.5));
+  std::printf("%s", r.FullReport().c_str());
+  ASSERT_TRUE(r.converged) << r.termination;
+  EXPECT_NEAR(r.reduced_chi_square, 1.0, 0.15);
+  const auto* s = estimation::FindKinematicEstimate(r, "boost motor thrust scale");
+  const auto* ca = estimation::FindKinematicEstimate(r, "C_A_T[0]");
+  ASSERT_TRUE(s && ca);
+  EXPECT_LT(std::abs(s->value - scale), 3 * s->sigma) << s->value << " +- " << s->sigma;
+  EXPECT_LT(std::abs(ca->value - kCa), 3 * ca->sigma) << ca->value << " +- " << ca->sigma;
+  ASSERT_EQ(r.thrust_scale_correlation.size(), r.estimates.size());
+  EXPECT_TRUE(r.degenerate_with_thrust_scale.empty());
+}
+
+TEST(KinematicBoost, AShortBurnDoesNotSeparateDragFromThrust) {
+  const auto model = Rocket();
+  const Truth tr = Fly(model, 1.0);
+  std::mt19937 rng(12);
+  const auto flight = Samples(model, tr, 3.0, 5.0, &rng);
+  const std::vector<FreeCoefficient> free = {{CurveId::kCAT, {0}, {kCa * 1.3}, {-kInf}, {kInf}}};
+  const auto r = estimation::ReconstructKinematic(flight, model.aero, free, Options(tr, 3.0));
+  ASSERT_TRUE(r.converged) << r.termination;
+  double corr = 0;
+  for (std::size_t i = 0; i < r.estimates.size(); ++i)
+    if (r.estimates[i].name == "C_A_T[0]") corr = r.thrust_scale_correlation[i];
+  std::printf("  burn only: C_A's correlation with the thrust scale %.4f\n", corr);
+  EXPECT_GT(std::abs(corr), estimation::kThrustScaleDegenerate);
+  ASSERT_EQ(r.degenerate_with_thrust_scale.size(), 1u);
+  EXPECT_EQ(r.degenerate_with_thrust_scale[0], "C_A_T[0]");
+}
+
+}  // namespace
+}  // namespace aerofit
