@@ -14,6 +14,8 @@ void ReadRaspEngine(const std::string& path, std::vector<double>* time_s,
   // RASP: ';' comments; a header "name diameter_mm length_mm delays propellant_kg
   // total_kg maker"; then "time thrust" rows, the last with thrust 0.
   std::istringstream in(ReadTextFile(path));
+  time_s->clear();
+  thrust_n->clear();
   std::string line;
   bool header = false;
   for (int n = 1; std::getline(in, line); ++n) {

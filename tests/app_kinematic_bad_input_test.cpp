@@ -11,6 +11,8 @@
 #include <utility>
 #include <vector>
 
+#include "data/input_error.hpp"
+#include "data/motor.hpp"
 #include "tests/app_run.hpp"
 
 namespace aerofit {
@@ -29,7 +31,8 @@ std::string Edited(const std::vector<std::pair<std::string, std::string>>& edits
   };
   for (const char* f : {"imu.csv", "baro.csv", "gnssInfo.csv", "start.aero.yaml"})
     replace(std::string(" ") + f, " " + (kDir / f).string());
-  for (int i = 0; i < 2; ++i) replace("file: hedy_euroc", "file: " + (kDir / "hedy_euroc").string());
+  for (int i = 0; i < 2; ++i)
+    replace("file: hedy_euroc", "file: " + (kDir / "hedy_euroc").string());
   for (const auto& [from, to] : edits) replace(from, to);
   return text;
 }
@@ -37,9 +40,17 @@ std::string Edited(const std::vector<std::pair<std::string, std::string>>& edits
 struct Case {
   const char* what;
   std::vector<std::pair<std::string, std::string>> edits;
-  const char* key;      // in the message, after "case.yaml:LINE: "
-  const char* because;  // part of the message
+  const char* key;                  // in the message, after "FILE:LINE: "
+  const char* because;              // part of the message
+  const char* file = "case.yaml:";  // the file the message names
+  const char* thrust_csv = "t_s,thrust_n\n0,0\n0.5,1500\n8,0\n";
 };
+
+/// A motor block before `biases:` with the thrust table thrust.csv of the case's folder.
+std::pair<std::string, std::string> Motor(const std::string& body) {
+  return {"biases: {gyro: true", "motor:\n" + body + "biases: {gyro: true"};
+}
+const std::string kThrust = "  thrust: {file: thrust.csv}\n";
 
 TEST(KinematicBadInput, EachIsRefusedAtItsKeyWithNothingWritten) {
   const std::vector<Case> cases = {
@@ -53,7 +64,8 @@ TEST(KinematicBadInput, EachIsRefusedAtItsKeyWithNothingWritten) {
        "needs `mode: kinematic`"},
       {"an unknown mode", {{"mode: kinematic", "mode: kinematics"}}, "mode", ""},
       {"a wind estimate",
-       {{"gnss: {min_satellites: 4}", "gnss: {min_satellites: 4}\nwind_estimate: {altitude_m: [0, 3000, 6000]}"}},
+       {{"gnss: {min_satellites: 4}",
+         "gnss: {min_satellites: 4}\nwind_estimate: {altitude_m: [0, 3000, 6000]}"}},
        "wind_estimate",
        "held in the kinematic mode"},
       {"a prior on no parameter of the mode",
@@ -61,27 +73,62 @@ TEST(KinematicBadInput, EachIsRefusedAtItsKeyWithNothingWritten) {
          "  - {parameter: hedy density scale, value: 1, sigma: 0.5}"}},
        "priors[0].parameter",
        "no parameter of this kinematic reconstruction"},
-      {"an IMU channel not read",
-       {{"  r_deg_s: 0.5\n", ""}},
-       "sigmas",
-       "the IMU is the input"},
+      {"a negative thrust",
+       {Motor(kThrust + "  propellant_mass_kg: 8\n")},
+       "thrust_n (column 2)",
+       "thrust must be >= 0",
+       "thrust.csv:",
+       "t_s,thrust_n\n0,0\n0.5,1500\n8,-3\n"},
+      {"a propellant mass not positive",
+       {Motor(kThrust + "  propellant_mass_kg: -1\n")},
+       "motor.propellant_mass_kg",
+       "positive"},
+      {"a burn not known",
+       {Motor(kThrust + "  propellant_mass_kg: 8\n  burn: sideways\n")},
+       "motor.burn",
+       "constant_flow"},
+      {"an IMU channel not read", {{"  r_deg_s: 0.5\n", ""}}, "sigmas", "the IMU is the input"},
   };
   for (const Case& c : cases) {
     const fs::path dir = testing::FreshTempDir("aerofit_kinematic_bad");
     {
       std::ofstream out(dir / "case.yaml");
       out << Edited(c.edits);
+      std::ofstream(dir / "thrust.csv") << c.thrust_csv;
     }
     const auto r = testing::RunAerofit(dir, "reconstruct case.yaml -o out -q");
     EXPECT_EQ(r.status, 2) << c.what << "\n" << r.err;
-    EXPECT_NE(r.err.find("case.yaml:"), std::string::npos) << c.what << "\n" << r.err;
-    EXPECT_NE(r.err.find(std::string(": ") + c.key + ":"), std::string::npos)
-        << c.what << "\n" << r.err;
+    EXPECT_NE(r.err.find(c.file), std::string::npos) << c.what << "\n" << r.err;
+    EXPECT_NE(r.err.find(std::string(": ") + c.key + ":"), std::string::npos) << c.what << "\n"
+                                                                              << r.err;
     EXPECT_NE(r.err.find(c.because), std::string::npos) << c.what << "\n" << r.err;
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << c.what << "\n" << r.err;
     EXPECT_FALSE(fs::exists(dir / "out")) << c.what;
     fs::remove_all(dir);
   }
+}
+
+// A RASP .eng file: its rows and the propellant of its header, comments skipped.
+TEST(KinematicBadInput, ReadsARaspEngineFile) {
+  const fs::path dir = testing::FreshTempDir("aerofit_rasp");
+  std::ofstream(dir / "m.eng")
+      << "; a test motor\nM1 75 500 0 3.2 6.1 Test\n0.0 0\n0.1 1200 ; peak\n"
+         "3.0 1000\n3.2 0\n";
+  std::vector<double> t, f;
+  double prop = 0;
+  data::ReadRaspEngine((dir / "m.eng").string(), &t, &f, &prop);
+  EXPECT_EQ(t, (std::vector<double>{0.0, 0.1, 3.0, 3.2}));
+  EXPECT_EQ(f, (std::vector<double>{0, 1200, 1000, 0}));
+  EXPECT_EQ(prop, 3.2);
+  std::ofstream(dir / "bad.eng") << "M1 75 500 0 3.2 6.1 Test\n0.0 0\n0.1 -5\n";
+  try {
+    data::ReadRaspEngine((dir / "bad.eng").string(), &t, &f, &prop);
+    ADD_FAILURE() << "a negative thrust was read";
+  } catch (const data::InputError& e) {
+    EXPECT_EQ(e.line(), 3);
+    EXPECT_EQ(e.key(), "thrust");
+  }
+  fs::remove_all(dir);
 }
 
 }  // namespace
