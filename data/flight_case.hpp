@@ -204,6 +204,10 @@ struct FlightCase {
 /// the manifold, rates) per segment per flight, less one per `held` prior.
 long FlightCaseParameterCount(const FlightCase& c);
 
+/// Throws InputError at `mode:` when the case is a kinematic one (docs/kinematic.md):
+/// `what` ("the flight validation") reads 6-DOF flight cases only.
+void RequireSixDofMode(const FlightCase& c, const std::string& what);
+
 /// Reads, converts and validates a flight case, its aero database and its flight-data
 /// files. Throws InputError naming file, line and key (or CSV column) on any bad
 /// input.

@@ -63,3 +63,15 @@ void ReadKinematicMode(const YamlMap& root, FlightCase* c) {
 }
 
 }  // namespace aerofit::data::flight_case_kinematic
+
+namespace aerofit::data {
+
+void RequireSixDofMode(const FlightCase& c, const std::string& what) {
+  if (c.mode != FlightMode::kKinematic) return;
+  throw InputError(c.path, c.mode_line, "mode",
+                   "a kinematic case (docs/kinematic.md): " + what +
+                       " reads 6-DOF flight cases only; `aerofit reconstruct` (or "
+                       "jobs::ReconstructKinematicCaseAt) reduces this one");
+}
+
+}  // namespace aerofit::data

@@ -224,6 +224,7 @@ void ReadFitRun(const std::string& case_path, const fs::path& dir, DisperseInput
 
 void ReadReconstructRun(const std::string& case_path, const fs::path& dir, DisperseInputs* in) {
   const data::FlightCase c = data::ReadFlightCase(case_path);
+  data::RequireSixDofMode(c, "disperse");
   in->kind = "reconstruct";
   in->case_path = c.path;
   in->case_name = c.name;

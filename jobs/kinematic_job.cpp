@@ -11,6 +11,7 @@
 #include "data/input_record.hpp"
 #include "data/numbers.hpp"
 #include "data/output_guard.hpp"
+#include "data/yaml_map.hpp"
 #include "jobs/fit_summary.hpp"
 #include "jobs/job_error.hpp"
 #include "jobs/json.hpp"
@@ -103,6 +104,12 @@ KinematicRun ReconstructKinematic(const data::FlightCase& c, KinematicInputs in)
   }
   run.inputs = std::move(in);
   return run;
+}
+
+bool IsKinematicCaseFile(const std::string& path) {
+  const YAML::Node root = data::LoadYamlFile(path);
+  return root.IsMap() && root["mode"] && root["mode"].IsScalar() &&
+         root["mode"].Scalar() == "kinematic";
 }
 
 KinematicRun ReconstructKinematicCaseAt(const std::string& case_path, bool progress) {

@@ -38,6 +38,11 @@ struct KinematicRun {
 /// estimator throws; a fit that does not converge is a result.
 KinematicRun ReconstructKinematic(const data::FlightCase& c, KinematicInputs in);
 
+/// Whether the flight case at `path` says `mode: kinematic` (its YAML read, nothing
+/// else: for a caller that dispatches, as the Python module's aerofit.reconstruct).
+/// Throws InputError as the YAML reader does.
+bool IsKinematicCaseFile(const std::string& path);
+
 /// Reads the case and reconstructs it (it must say `mode: kinematic`).
 KinematicRun ReconstructKinematicCaseAt(const std::string& case_path, bool progress = false);
 

@@ -72,6 +72,7 @@ ReconstructRun Reconstruct(const data::FlightCase& c, ReconstructInputs in) {
 ReconstructRun ReconstructCaseAt(const std::string& case_path, bool progress, int threads) {
   data::InputRecord record;  // the case, its database and tables, the flight data
   const data::FlightCase c = data::ReadFlightCase(case_path);
+  data::RequireSixDofMode(c, "the 6-DOF reconstruction (jobs::ReconstructCaseAt)");
   ReconstructInputs in = MakeReconstructInputs(c, progress);
   in.options.threads = threads;
   ReconstructRun run = Reconstruct(c, std::move(in));

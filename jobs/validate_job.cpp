@@ -82,6 +82,7 @@ ValidateInputs ReadValidateInputs(const std::string& case_path, const std::strin
     in.flown = CheckRangeDatabase(in.database, aero_path, *in.range_case);
   } else {
     in.flight_case = data::ReadFlightCase(case_path);
+    data::RequireSixDofMode(*in.flight_case, "validate");
     in.case_name = in.flight_case->name;
     if (!data::InputExists(aero_path))
       throw data::InputError(aero_path, 0, "--aero", "no such file");

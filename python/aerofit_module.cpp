@@ -25,6 +25,7 @@
 #include "jobs/disperse_job.hpp"
 #include "jobs/fit_job.hpp"
 #include "jobs/job_error.hpp"
+#include "jobs/kinematic_job.hpp"
 #include "jobs/lintheory_job.hpp"
 #include "jobs/reconstruct_job.hpp"
 #include "jobs/replay_job.hpp"
@@ -546,16 +547,66 @@ PYBIND11_MODULE(aerofit, m) {
       .def("write", WriteMethod<jobs::ReconstructRun>(&jobs::WriteReconstructChecked),
            py::arg("dir"), "write the files `aerofit reconstruct -o DIR` writes");
 
+  py::class_<jobs::KinematicRun>(
+      m, "KinematicResult",
+      "A flight reconstructed in the kinematic mode, the IMU as the input (aerofit.reconstruct "
+      "of a case with mode: kinematic; docs/kinematic.md)")
+      .def_property_readonly("converged",
+                             [](const jobs::KinematicRun& r) { return r.result.converged; })
+      .def_property_readonly(
+          "suspect", [](const jobs::KinematicRun& r) { return r.result.suspect; },
+          "converged, with a warning of the verdict (warnings)")
+      .def_property_readonly("termination",
+                             [](const jobs::KinematicRun& r) { return r.result.termination; })
+      .def_property_readonly("iterations",
+                             [](const jobs::KinematicRun& r) { return r.result.iterations; })
+      .def_property_readonly(
+          "reduced_chi_square",
+          [](const jobs::KinematicRun& r) { return r.result.reduced_chi_square; })
+      .def_property_readonly(
+          "parameters", [](const jobs::KinematicRun& r) { return EstimateList(r.result.aero); },
+          "the free force terms: name, value, sigma, determined")
+      .def_property_readonly(
+          "estimates", [](const jobs::KinematicRun& r) { return EstimateList(r.result.estimates); },
+          "every parameter (start, IMU errors, K, motor, force terms), the covariance's order")
+      .def_property_readonly("warnings",
+                             [](const jobs::KinematicRun& r) { return r.result.warnings; })
+      .def_property_readonly("held_by_prior",
+                             [](const jobs::KinematicRun& r) { return r.result.held_by_prior; })
+      .def_property_readonly("held", [](const jobs::KinematicRun& r) { return r.result.held; })
+      .def_property_readonly(
+          "trajectory", [](const jobs::KinematicRun& r) { return CsvColumns(r.TrajectoryCsv()); },
+          "trajectory_<flight>.csv as columns (with C_A and C_N as measured and as fitted)")
+      .def("to_json", &jobs::KinematicRun::SummaryJson, "reconstruct_summary.json, as text")
+      .def("residuals_csv", &jobs::KinematicRun::ResidualsCsv, "residuals.csv, as text")
+      .def("report", &jobs::KinematicRun::FullReport, "the report `aerofit reconstruct` prints")
+      .def("write", WriteMethod<jobs::KinematicRun>(&jobs::WriteKinematicChecked), py::arg("dir"),
+           "write the files `aerofit reconstruct -o DIR` writes");
+
   m.def(
       "reconstruct",
-      [](const py::object& case_arg, int threads) {
+      [](const py::object& case_arg, int threads) -> py::object {
         const FileArgument c(case_arg, "case dict");
-        py::gil_scoped_release release;
-        return jobs::ReconstructCaseAt(c.path(), false, threads);
+        if (jobs::IsKinematicCaseFile(c.path())) {
+          jobs::KinematicRun run;
+          {
+            py::gil_scoped_release release;
+            run = jobs::ReconstructKinematicCaseAt(c.path(), false);
+          }
+          return py::cast(std::move(run));
+        }
+        jobs::ReconstructRun run;
+        {
+          py::gil_scoped_release release;
+          run = jobs::ReconstructCaseAt(c.path(), false, threads);
+        }
+        return py::cast(std::move(run));
       },
       py::arg("case"), py::arg("threads") = 0,
       "Reconstruct the flight case at path CASE (docs/flight-case.md) on THREADS threads "
-      "(0: every core; the result does not depend on it beyond rounding).");
+      "(0: every core; the result does not depend on it beyond rounding): a "
+      "ReconstructResult, or a KinematicResult for a case with mode: kinematic "
+      "(docs/kinematic.md).");
 
   py::class_<jobs::ValidateRun>(m, "ValidateResult",
                                 "A database judged against a case's data (aerofit.validate)")
