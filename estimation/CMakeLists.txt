@@ -7,6 +7,7 @@ add_library(aerofit_estimation
   flight_evaluation.cpp
   flight_fit.cpp
   kinematic_fit.cpp
+  job_control.cpp
   flight_problem.cpp
   flight_trajectory.cpp
   flight_guess.cpp

@@ -7,6 +7,7 @@
 
 #include "dynamics/simulate.hpp"
 #include "estimation/flight_stages.hpp"
+#include "estimation/job_control.hpp"
 #include "estimation/named_scalars.hpp"
 #include "estimation/parallel_for.hpp"
 #include "estimation/prior_residual.hpp"
@@ -240,9 +241,11 @@ FlightStart StartFlights(const std::vector<FlightMeasurements>& flights_in,
       for (double t : fb[f].segment_start_s) guesses.push_back(sd.StateAt(t));
       // The strapdown's biases are in body axes; the fit's in the sensor's.
       const Eigen::Vector3d gyro_sensor =
-          o.imu.body_from_sensor.transpose() * Eigen::Vector3d(sd.gyro_bias_rad_s[0], sd.gyro_bias_rad_s[1], sd.gyro_bias_rad_s[2]);
+          o.imu.body_from_sensor.transpose() *
+          Eigen::Vector3d(sd.gyro_bias_rad_s[0], sd.gyro_bias_rad_s[1], sd.gyro_bias_rad_s[2]);
       const Eigen::Vector3d accel_sensor =
-          o.imu.body_from_sensor.transpose() * Eigen::Vector3d(sd.accel_bias_m_s2[0], sd.accel_bias_m_s2[1], sd.accel_bias_m_s2[2]);
+          o.imu.body_from_sensor.transpose() *
+          Eigen::Vector3d(sd.accel_bias_m_s2[0], sd.accel_bias_m_s2[1], sd.accel_bias_m_s2[2]);
       for (int a = 0; a < 3; ++a) {
         if (o.gyro_bias) fb[f].gyro[a] = gyro_sensor[a];
         if (o.accel_bias) fb[f].accel[a] = accel_sensor[a];
@@ -340,7 +343,10 @@ FlightProblem SolveFlights(const std::vector<FreeCoefficient>& free,
     ApplyTrustRegion(o.trust_region, &so);
     ProgressPrinter printer(aero_free ? "all" : "states");
     if (o.progress) so.callbacks.push_back(&printer);
+    JobControlCallback control(aero_free ? "all" : "states");
+    so.callbacks.push_back(&control);
     ceres::Solve(so, p.problem.get(), summary);
+    ThrowIfCancelled();
     AddSolverSummary(*summary, res);
     if (summary->termination_type == ceres::FAILURE) break;
   }

@@ -18,6 +18,7 @@
 #include "estimation/free_term_mach.hpp"
 #include "estimation/gnss_fix.hpp"
 #include "estimation/imu_model.hpp"
+#include "estimation/job_control.hpp"
 #include "estimation/parameter_estimates.hpp"
 #include "estimation/progress_printer.hpp"
 
@@ -651,12 +652,16 @@ KinematicResult ReconstructKinematic(const FlightMeasurements& flight,
   // 3 m/s of velocity at 300 m/s) let Levenberg-Marquardt's first steps turn the
   // attitude to wrong basins on the Hedy coast (gyro biases of 1 rad/s absorbed by
   // an accelerometer bias of 10 m/s^2).
+  JobControlCallback control("kinematic");
+  so.callbacks.push_back(&control);
   ceres::Solver::Summary summary;
   for (std::size_t b : attitude_blocks) problem.SetParameterBlockConstant(L.blocks[b].data());
   ceres::Solve(so, &problem, &summary);
   int iterations = static_cast<int>(summary.iterations.size()) - 1;
+  ThrowIfCancelled();
   for (std::size_t b : attitude_blocks) problem.SetParameterBlockVariable(L.blocks[b].data());
   ceres::Solve(so, &problem, &summary);
+  ThrowIfCancelled();
   iterations += static_cast<int>(summary.iterations.size()) - 1;
   res.converged = summary.termination_type == ceres::CONVERGENCE;
   res.termination = summary.message;

@@ -5,6 +5,7 @@
 
 #include <cstdio>
 
+#include "estimation/job_control.hpp"
 #include "estimation/parallel_for.hpp"
 #include "estimation/progress_printer.hpp"
 #include "estimation/range_stages.hpp"
@@ -173,7 +174,10 @@ StageProblem RunContinuation(const std::vector<ShotMeasurements>& shots,
       so.callbacks.push_back(&printer);
       so.update_state_every_iteration = false;
     }
+    JobControlCallback control(label);
+    so.callbacks.push_back(&control);
     ceres::Solve(so, sp.problem.get(), summary);
+    ThrowIfCancelled();
     AddSolverSummary(*summary, res);
     if (summary->termination_type == ceres::FAILURE) {
       const bool at_start = summary->iterations.size() <= 1;

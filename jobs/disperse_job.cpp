@@ -15,6 +15,7 @@
 #include "dynamics/derived.hpp"
 #include "dynamics/simulate.hpp"
 #include "estimation/gaussian_draws.hpp"
+#include "estimation/job_control.hpp"
 #include "estimation/parallel_for.hpp"
 #include "estimation/state_chart.hpp"
 #include "jobs/disperse_envelope.hpp"
@@ -286,6 +287,7 @@ DisperseRun Disperse(const DisperseInputs& in, const DisperseOptions& o) {
 
   std::vector<std::string> why(static_cast<std::size_t>(count) * shots);
   estimation::ParallelFor(count, estimation::ThreadCount(o.threads), [&](int s) {
+    if (estimation::Cancelled()) return;  // Ctrl-C from Python: the rest are skipped
     const dynamics::AeroDatabase<double> db = SampleDatabase(in, run.aero_draws.row(s).transpose());
     for (std::size_t j = 0; j < shots; ++j) {
       const DispersedFlight& shot = in.flights[j];
@@ -315,6 +317,7 @@ DisperseRun Disperse(const DisperseInputs& in, const DisperseOptions& o) {
       out.alpha_t_max_deg[s] = peak;
     }
   });
+  estimation::ThrowIfCancelled();
   for (int s = 0; s < count; ++s)
     for (std::size_t j = 0; j < shots; ++j)
       if (!why[s * shots + j].empty())

@@ -33,6 +33,7 @@
 #include "jobs/simulate_job.hpp"
 #include "jobs/validate_job.hpp"
 #include "python/file_argument.hpp"
+#include "python/run_job.hpp"
 
 namespace py = pybind11;
 namespace jobs = aerofit::jobs;
@@ -218,6 +219,7 @@ std::string PathOf(const py::object& path) {
 }
 
 using aerofit::python::FileArgument;
+using aerofit::python::RunJob;
 
 // A result's write(dir): its job's Write...Checked, into the path DIR, without the GIL.
 template <typename Run>
@@ -344,31 +346,26 @@ PYBIND11_MODULE(aerofit, m) {
 
   m.def(
       "fit",
-      [](const py::object& case_arg, std::optional<int> threads) -> py::object {
+      [](const py::object& case_arg, std::optional<int> threads,
+         const py::object& progress) -> py::object {
         const FileArgument c(case_arg, "case dict");
         bool campaign = false;
         {
           py::gil_scoped_release release;
           campaign = jobs::HasGroups(data::ReadFitCase(c.path()));
         }
-        if (campaign) {
-          std::optional<jobs::CampaignRun> run;
-          {
-            py::gil_scoped_release release;
-            run = jobs::FitCampaignAt(c.path(), threads.value_or(-1));
-          }
-          return py::cast(std::move(*run));
-        }
-        std::optional<jobs::FitRun> run;
-        {
-          py::gil_scoped_release release;
-          run = jobs::FitCaseAt(c.path(), threads.value_or(-1));
-        }
-        return py::cast(std::move(*run));
+        const std::string path = c.path();
+        const int t = threads.value_or(-1);
+        if (campaign)
+          return py::cast(RunJob(progress, [&] { return jobs::FitCampaignAt(path, t); }));
+        return py::cast(RunJob(progress, [&] { return jobs::FitCaseAt(path, t); }));
       },
-      py::arg("case"), py::arg("threads") = py::none(),
+      py::arg("case"), py::arg("threads") = py::none(), py::arg("progress") = py::none(),
+      "fit(case, threads=None, progress=None)\n\n"
       "Fit the range-data case CASE (docs/fit-case.md): a FitResult, or for a campaign "
-      "(shots with a `group`) a CampaignResult of one fit per group.");
+      "(shots with a `group`) a CampaignResult of one fit per group. PROGRESS, a callable, "
+      "is called with stage=, iteration=, cost=, gradient= after each solver iteration; "
+      "Ctrl-C stops the fit within a second and raises KeyboardInterrupt.");
 
   py::class_<jobs::LinearTheoryRun>(m, "LinearTheoryResult",
                                     "Each shot reduced by linear theory (aerofit.lintheory)")
@@ -487,14 +484,15 @@ PYBIND11_MODULE(aerofit, m) {
         o.seed = seed;
         o.threads = threads;
         o.sample_files = sample_files;
-        py::gil_scoped_release release;
-        return jobs::DisperseAt(c.path(), from_dir, o);
+        const std::string path = c.path();
+        return RunJob(py::none(), [&] { return jobs::DisperseAt(path, from_dir, o); });
       },
       py::arg("case"), py::arg("from_dir"), py::arg("samples") = 1000, py::arg("seed") = 1,
       py::arg("threads") = 0, py::arg("sample_files") = false,
       "Monte Carlo replays of the fit case CASE: the aero terms drawn from the covariance of "
       "the fit in FROM_DIR, with the case's dispersions: block (docs/disperse.md). The same "
-      "seed gives the same result on any number of threads.");
+      "seed gives the same result on any number of threads. Ctrl-C stops it between "
+      "samples and raises KeyboardInterrupt.");
 
   py::class_<jobs::ReconstructRun>(
       m, "ReconstructResult", "Flights reconstructed by multiple shooting (aerofit.reconstruct)")
@@ -585,28 +583,21 @@ PYBIND11_MODULE(aerofit, m) {
 
   m.def(
       "reconstruct",
-      [](const py::object& case_arg, int threads) -> py::object {
+      [](const py::object& case_arg, int threads, const py::object& progress) -> py::object {
         const FileArgument c(case_arg, "case dict");
-        if (jobs::IsKinematicCaseFile(c.path())) {
-          jobs::KinematicRun run;
-          {
-            py::gil_scoped_release release;
-            run = jobs::ReconstructKinematicCaseAt(c.path(), false);
-          }
-          return py::cast(std::move(run));
-        }
-        jobs::ReconstructRun run;
-        {
-          py::gil_scoped_release release;
-          run = jobs::ReconstructCaseAt(c.path(), false, threads);
-        }
-        return py::cast(std::move(run));
+        const std::string path = c.path();
+        if (jobs::IsKinematicCaseFile(path))
+          return py::cast(
+              RunJob(progress, [&] { return jobs::ReconstructKinematicCaseAt(path, false); }));
+        return py::cast(
+            RunJob(progress, [&] { return jobs::ReconstructCaseAt(path, false, threads); }));
       },
-      py::arg("case"), py::arg("threads") = 0,
+      py::arg("case"), py::arg("threads") = 0, py::arg("progress") = py::none(),
+      "reconstruct(case, threads=0, progress=None)\n\n"
       "Reconstruct the flight case at path CASE (docs/flight-case.md) on THREADS threads "
       "(0: every core; the result does not depend on it beyond rounding): a "
       "ReconstructResult, or a KinematicResult for a case with mode: kinematic "
-      "(docs/kinematic.md).");
+      "(docs/kinematic.md). PROGRESS and Ctrl-C as for fit().");
 
   py::class_<jobs::ValidateRun>(m, "ValidateResult",
                                 "A database judged against a case's data (aerofit.validate)")
