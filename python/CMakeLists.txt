@@ -10,6 +10,7 @@ find_package(pybind11 2.10 CONFIG REQUIRED)
 
 pybind11_add_module(aerofit_python aerofit_module.cpp file_argument.cpp)
 target_include_directories(aerofit_python PRIVATE ${PROJECT_SOURCE_DIR})
+target_compile_definitions(aerofit_python PRIVATE AEROFIT_VERSION="${PROJECT_VERSION}")
 set_target_properties(aerofit_python PROPERTIES OUTPUT_NAME aerofit
                       LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 target_link_libraries(aerofit_python PRIVATE aerofit::jobs aerofit::data aerofit::dynamics

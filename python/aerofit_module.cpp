@@ -5,6 +5,7 @@
 // the file, line and key of the command's error line, a failed run aerofit.JobError. The jobs run
 // without the GIL, so other Python threads go on meanwhile.
 #include <pybind11/eigen.h>
+#include <pybind11/eval.h>
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
@@ -654,4 +655,25 @@ PYBIND11_MODULE(aerofit, m) {
       py::arg("run_dir"),
       "Write RUN_DIR/report.html and its figures from the files of a run (a fit, replay, "
       "reconstruction, validation, linear-theory reduction or campaign written there).");
+
+  m.attr("__version__") = AEROFIT_VERSION;
+  // One __repr__ for every result: its class and the attributes that say what it is.
+  py::exec(R"(
+def _result_repr(self):
+    keys = ("kind", "converged", "suspect", "all_converged", "all_reduced", "consistent",
+            "iterations", "reduced_chi_square", "chi_square", "samples", "failed_samples",
+            "termination", "html")
+    parts = []
+    for k in keys:
+        if hasattr(type(self), k):
+            v = getattr(self, k)
+            parts.append(f"{k}={v:.6g}" if isinstance(v, float) else f"{k}={v!r}")
+    return f"<aerofit.{type(self).__name__} " + " ".join(parts) + ">"
+for _name in ("SimulateResult", "FitResult", "CampaignResult", "LinearTheoryResult",
+              "ReplayResult", "DisperseResult", "ReconstructResult", "KinematicResult",
+              "ValidateResult", "ReportResult"):
+    globals()[_name].__repr__ = _result_repr
+del _name, _result_repr
+)",
+           m.attr("__dict__"));
 }

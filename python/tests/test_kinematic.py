@@ -34,3 +34,11 @@ def test_a_kinematic_case_gives_the_commands_kinematic_result(tmp_path):
 def test_validate_refuses_a_kinematic_case(tmp_path):
     with pytest.raises(aerofit.InputError, match="mode: a kinematic case"):
         aerofit.validate(CASE, CASES / "hedy" / "start.aero.yaml")
+
+
+def test_repr_and_version():
+    r = aerofit.reconstruct(CASE)
+    text = repr(r)
+    assert text.startswith("<aerofit.KinematicResult converged=True suspect=")
+    assert "reduced_chi_square=" in text and "iterations=" in text
+    assert isinstance(aerofit.__version__, str) and aerofit.__version__.count(".") == 2
