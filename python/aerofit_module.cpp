@@ -477,8 +477,8 @@ PYBIND11_MODULE(aerofit, m) {
 
   m.def(
       "disperse",
-      [](const py::object& case_arg, const std::string& from_dir, int samples, std::uint64_t seed,
-         int threads, bool sample_files) {
+      [](const py::object& case_arg, const py::object& from_dir_arg, int samples,
+         std::uint64_t seed, int threads, bool sample_files) {
         const FileArgument c(case_arg, "case dict");
         jobs::DisperseOptions o;
         o.samples = samples;
@@ -486,6 +486,7 @@ PYBIND11_MODULE(aerofit, m) {
         o.threads = threads;
         o.sample_files = sample_files;
         const std::string path = c.path();
+        const std::string from_dir = PathOf(from_dir_arg);  // str or os.PathLike
         return RunJob(py::none(), [&] { return jobs::DisperseAt(path, from_dir, o); });
       },
       py::arg("case"), py::arg("from_dir"), py::arg("samples") = 1000, py::arg("seed") = 1,

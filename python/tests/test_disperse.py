@@ -21,7 +21,7 @@ def fit_dir(default_fit, tmp_path_factory):
 
 
 def test_the_study_is_the_commands(fit_dir, tmp_path):
-    study = aerofit.disperse(CASE, str(fit_dir), samples=64, seed=5)
+    study = aerofit.disperse(CASE, fit_dir, samples=64, seed=5)  # a pathlib.Path
     assert study.samples == 64 and study.failed_samples == 0 and study.seed == 5
     subprocess.run([str(AEROFIT), "disperse", str(CASE), "--from", str(fit_dir), "-o",
                     str(tmp_path / "cmd"), "--samples", "64", "--seed", "5", "--threads", "1"],
