@@ -15,6 +15,7 @@ set(AEROFIT_PUBLIC_HEADERS
   data/flight_case.hpp
   data/flight_data.hpp
   data/imu_mounting.hpp
+  data/motor.hpp
   data/geodetic.hpp
   data/input_error.hpp
   data/numbers.hpp
@@ -52,6 +53,9 @@ set(AEROFIT_PUBLIC_HEADERS
   estimation/free_coefficients.hpp
   estimation/flight_outputs.hpp
   estimation/imu_model.hpp
+  estimation/kinematic_fit.hpp
+  estimation/kinematic_model.hpp
+  estimation/static_source.hpp
   estimation/linear_reduction.hpp
   estimation/loss_kind.hpp
   estimation/trust_region.hpp
@@ -69,6 +73,7 @@ set(AEROFIT_PUBLIC_HEADERS
   jobs/flight_estimates_json.hpp
   jobs/group_table.hpp
   jobs/job_error.hpp
+  jobs/kinematic_job.hpp
   jobs/json.hpp
   jobs/lintheory_job.hpp
   jobs/lintheory_table.hpp

@@ -6,6 +6,7 @@
 #include "data/csv_table.hpp"
 #include "data/input_error.hpp"
 #include "data/text_file.hpp"
+#include "data/yaml_map.hpp"
 
 namespace aerofit::data {
 

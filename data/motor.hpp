@@ -10,9 +10,9 @@
 #include <string>
 #include <vector>
 
-#include "data/yaml_map.hpp"
-
 namespace aerofit::data {
+
+class YamlMap;  // data/yaml_map.hpp (internal: the installed headers carry no yaml-cpp)
 
 struct MotorSpec {
   bool given = false;

@@ -343,6 +343,7 @@ FlightProblem SolveFlights(const std::vector<FreeCoefficient>& free,
     ApplyTrustRegion(o.trust_region, &so);
     ProgressPrinter printer(aero_free ? "all" : "states");
     if (o.progress) so.callbacks.push_back(&printer);
+    ThrowIfCancelled();  // before a stage, not only after it
     JobControlCallback control(aero_free ? "all" : "states");
     so.callbacks.push_back(&control);
     ceres::Solve(so, p.problem.get(), summary);

@@ -174,6 +174,7 @@ StageProblem RunContinuation(const std::vector<ShotMeasurements>& shots,
       so.callbacks.push_back(&printer);
       so.update_state_every_iteration = false;
     }
+    ThrowIfCancelled();  // before a stage, not only after it
     JobControlCallback control(label);
     so.callbacks.push_back(&control);
     ceres::Solve(so, sp.problem.get(), summary);
