@@ -22,6 +22,7 @@ add_library(aerofit_data
   imu_mounting.cpp
   fit_case_free.cpp
   fit_case_shots.cpp
+  fit_case_spin.cpp
   file_identity.cpp
   flight_case.cpp
   flight_case_priors.cpp

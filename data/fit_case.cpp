@@ -200,7 +200,7 @@ FitCase ReadFitCase(const std::string& path) {
   const YamlMap root(path, LoadYamlFile(path), "", 1);
   root.CheckKeys({"name", "description", "vehicle", "environment", "aero", "free",
                   "tie_yaw_to_pitch", "sigmas", "sigmas_nominal", "loss", "settings", "shots",
-                  "dispersions"});
+                  "dispersions", "spin"});
   FitCase c;
   c.path = path;
   case_sections::ReadNameAndDescription(root, &c.name, &c.description);
@@ -220,6 +220,10 @@ FitCase ReadFitCase(const std::string& path) {
       settings ? *settings : YamlMap(path, YAML::Node(), "settings", 0), &c.settings);
   std::string error;
   if (!c.model.IsValid(&error)) throw InputError(path, 0, "", error);  // a safety net
+  if (const std::optional<YamlMap> spin = root.OptionalMap("spin")) {
+    std::string direction;
+    c.spin = fit_case_sections::ReadSpin(*spin, c.model.aero.reference_length_m, &direction);
+  }
   fit_case_sections::ReadShots(root, &c);
   CheckDegreesOfFreedom(root, c);
   CheckGroups(root, c);

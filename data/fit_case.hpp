@@ -79,6 +79,20 @@ struct FitSettings {
   std::string trust_region;
 };
 
+/// The spin of a shot whose range data carry no roll (a shell's; docs/fit-case.md,
+/// "Spin"): the barrel's twist, p0 = 2 pi V0 / twist at the first station's speed V0,
+/// or p0 itself; held, or a Gaussian prior. Signed: p > 0 is a right-hand spin (the
+/// body x axis forward, clockwise seen from behind), a right-hand twist positive.
+struct SpinSpec {
+  enum class Source { kNone, kTwist, kP0 };
+  Source source = Source::kNone;
+  double twist_m_per_turn = 0.0;  // kTwist: metres of travel per turn, signed
+  double p0_rad_s = 0.0;          // kP0
+  double sigma_fraction = 0.0;    // the prior's 1-sigma as a fraction of p0; 0: held
+  std::string direction;          // "right", "left" or empty (any sign)
+  int line = 0;                   // line of the `spin:` mapping, for messages
+};
+
 /// One shot of the fit: its model (the case's, with this shot's conditions) and its
 /// measurements, every present value's sigma resolved (the row's override, or the
 /// case's default); a value not present has sigma 0.
@@ -91,6 +105,7 @@ struct FitShot {
   int group_line = 0;
   dynamics::VehicleModel<double> model;
   RangeShotData data;
+  SpinSpec spin;  // the shot's `spin:`, else the case's
 };
 
 struct FitCase {
@@ -116,6 +131,7 @@ struct FitCase {
   std::string loss = "none";  // none, huber or cauchy
   double loss_scale = 0.0;    // in units of sigma; 3 by default for huber and cauchy
   FitSettings settings;
+  SpinSpec spin;               // the case's `spin:` (every shot's unless it gives its own)
   std::vector<FitShot> shots;  // in the order of the case
   /// The optional `dispersions:` block, for `aerofit disperse`; the fit ignores it.
   Dispersions dispersions;

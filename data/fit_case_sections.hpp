@@ -33,6 +33,13 @@ std::vector<FreeCoefficientSpec> ReadFreeList(const YamlMap& root, const FreeLis
 /// flight case's. `m` may be an empty mapping (all defaults).
 void ReadFitSettings(const YamlMap& m, FitSettings* s);
 
+/// A `spin:` mapping (the case's or a shot's; docs/fit-case.md, "Spin"): one of
+/// twist_calibres_per_turn (calibres of `calibre_m`), twist_m_per_turn or p0_rad_s
+/// (p0_deg_s), optionally sigma_percent or (with p0) sigma_p0_rad_s for a prior
+/// instead of a hold, and direction: right | left. `direction` is the case's
+/// direction for a shot's mapping (empty: any sign). Throws InputError at the key.
+SpinSpec ReadSpin(const YamlMap& m, double calibre_m, std::string* direction);
+
 /// `shots:` (required list): reads every data file, checks that each shot has enough
 /// rows and that every row belongs to a shot, resolves sigmas (needs
 /// c->default_sigma) and builds each shot's model from c->model and its conditions.

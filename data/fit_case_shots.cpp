@@ -130,7 +130,7 @@ void ReadShots(const YamlMap& root, FitCase* c) {
   for (std::size_t i = 0; i < list.size(); ++i) {
     const YamlMap item(root.file(), list[i], "shots[" + std::to_string(i) + "]",
                        root.LineOf("shots"));
-    item.CheckKeys({"id", "data", "conditions", "group"});
+    item.CheckKeys({"id", "data", "conditions", "group", "spin"});
     const std::string id = item.String("id");
     if (!IsValidShotId(id))
       item.Fail("id",
@@ -185,6 +185,11 @@ void ReadShots(const YamlMap& root, FitCase* c) {
     }
     shot.data = *group;
     ResolveSigmas(root, *c, &shot.data);
+    shot.spin = c->spin;
+    if (const std::optional<YamlMap> spin = e.item.OptionalMap("spin")) {
+      std::string direction = c->spin.direction;
+      shot.spin = ReadSpin(*spin, c->model.aero.reference_length_m, &direction);
+    }
     shot.model = c->model;
     if (const std::optional<YamlMap> conditions = e.item.OptionalMap("conditions"))
       ApplyConditions(*conditions, *c, &shot.model);

@@ -55,6 +55,17 @@ FitInputs MakeFitInputs(const data::FitCase& c, bool progress) {
       st.sigma = r.sigma;  // resolved by the reader: the row's or the case's default
       m.stations.push_back(st);
     }
+    // The twist's spin per metre, 2 pi / twist: p0 = 2 pi V0 / twist at the first
+    // station's speed V0, which the estimator knows (docs/fit-case.md, "Spin").
+    using Given = estimation::GivenSpin::Source;
+    if (s.spin.source == data::SpinSpec::Source::kTwist) {
+      m.spin.source = Given::kTwist;
+      m.spin.spin_per_m = 2.0 * M_PI / s.spin.twist_m_per_turn;
+    } else if (s.spin.source == data::SpinSpec::Source::kP0) {
+      m.spin.source = Given::kP0;
+      m.spin.p0_rad_s = s.spin.p0_rad_s;
+    }
+    m.spin.sigma_fraction = s.spin.sigma_fraction;
     in.shots.push_back(std::move(m));
   }
   for (const data::FreeCoefficientSpec& f : c.free)

@@ -760,5 +760,55 @@ TEST_F(FitCaseTest, DocumentedExampleReads) {
   EXPECT_EQ(c.shots[1].data.stations[3].sigma[data::kRangeTheta], 0.1 * kDeg);
 }
 
+// --- spin (docs/fit-case.md, "spin") ---
+
+TEST_F(FitCaseTest, SpinFromTheTwistForEveryShot) {
+  fit_.Insert(44, "spin: {twist_calibres_per_turn: 29.4, direction: right}");
+  const data::FitCase c = Read();
+  ASSERT_EQ(c.shots.size(), 2u);
+  for (const auto& s : c.shots) {
+    EXPECT_EQ(s.spin.source, data::SpinSpec::Source::kTwist);
+    EXPECT_DOUBLE_EQ(s.spin.twist_m_per_turn, 29.4 * 0.1);  // calibres of the database's D
+    EXPECT_EQ(s.spin.sigma_fraction, 0.0);                  // held
+  }
+}
+
+TEST_F(FitCaseTest, AShotsOwnSpinWithAPrior) {
+  fit_.Insert(44, "spin: {twist_m_per_turn: 3.0, sigma_percent: 2}");
+  fit_.Insert(36, "    spin: {p0_rad_s: 500, sigma_p0_rad_s: 5}");
+  const data::FitCase c = Read();
+  EXPECT_EQ(c.shots[0].spin.source, data::SpinSpec::Source::kP0);
+  EXPECT_DOUBLE_EQ(c.shots[0].spin.p0_rad_s, 500.0);
+  EXPECT_DOUBLE_EQ(c.shots[0].spin.sigma_fraction, 0.01);
+  EXPECT_EQ(c.shots[1].spin.source, data::SpinSpec::Source::kTwist);
+  EXPECT_DOUBLE_EQ(c.shots[1].spin.sigma_fraction, 0.02);
+}
+
+TEST_F(FitCaseTest, TwistOfZero) {
+  fit_.Insert(44, "spin: {twist_calibres_per_turn: 0}");
+  Expect(ReadError(), "fit.yaml", 44, "spin.twist_calibres_per_turn", "must not be zero");
+}
+
+TEST_F(FitCaseTest, TwistOfTheWrongSignForTheSpinDirection) {
+  fit_.Insert(44, "spin: {twist_m_per_turn: -0.38, direction: right}");
+  Expect(ReadError(), "fit.yaml", 44, "spin.twist_m_per_turn", "wrong sign");
+}
+
+TEST_F(FitCaseTest, AShotsP0AgainstTheCasesDirection) {
+  fit_.Insert(44, "spin:").Insert(45, "  direction: left");
+  fit_.Insert(36, "    spin: {p0_rad_s: 500}");
+  Expect(ReadError(), "fit.yaml", 36, "shots[0].spin.p0_rad_s", "wrong sign");
+}
+
+TEST_F(FitCaseTest, SpinPriorSigmaNotPositive) {
+  fit_.Insert(44, "spin: {p0_rad_s: 500, sigma_p0_rad_s: 0}");
+  Expect(ReadError(), "fit.yaml", 44, "spin.sigma_p0_rad_s", "must be positive");
+}
+
+TEST_F(FitCaseTest, TwistAndP0Together) {
+  fit_.Insert(44, "spin: {twist_m_per_turn: 0.38, p0_rad_s: 500}");
+  Expect(ReadError(), "fit.yaml", 44, "spin.p0_rad_s", "give one of");
+}
+
 }  // namespace
 }  // namespace aerofit
