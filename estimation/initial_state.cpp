@@ -69,7 +69,10 @@ dynamics::QuaternionState<double> InitialStateFromData(const ShotMeasurements& s
   const Eigen::Matrix3d t_bp = dynamics::BodyToPlanetFromEuler<double>(psi, theta, phi);
   const Eigen::Vector3d v_body = t_bp.transpose() * Eigen::Vector3d(vel[0], vel[1], vel[2]);
   // Inverse of eqs (19)-(21).
-  const double p = dphi - dpsi * std::sin(theta);
+  // A roll-less shot with a given spin (a twist or p0): that spin, at this speed.
+  const double p = !measured[0] && shot.spin.Given()
+                       ? shot.spin.P0(Eigen::Vector3d(vel[0], vel[1], vel[2]).norm())
+                       : dphi - dpsi * std::sin(theta);
   const double q = dtheta * std::cos(phi) + dpsi * std::cos(theta) * std::sin(phi);
   const double r = -dtheta * std::sin(phi) + dpsi * std::cos(theta) * std::cos(phi);
   dynamics::QuaternionState<double> x;

@@ -2,7 +2,8 @@
 // position and velocity from a quadratic fit of X_P(t), Y_P(t), Z_P(t) over the
 // first stations (at least 1/200 of the record apart), the attitude and Euler-angle rates likewise,
 // and the body rates from the Euler-angle rates (inverse of eqs 19-21). A channel not measured in
-// the first stations is taken as 0; without phi, the roll rate p is taken as 0 (no spin).
+// the first stations is taken as 0; without phi, the roll rate p is the
+// shot's given spin (a twist or p0, ShotMeasurements::spin), else 0 (no spin).
 #pragma once
 
 #include "dynamics/state.hpp"

@@ -27,12 +27,36 @@ struct StationMeasurement {
   std::array<double, kRangeChannels> sigma{};  // m or rad; > 0 where present
 };
 
+/// The spin a shot's data may not carry (a shell's range data have no roll): from the
+/// barrel's twist or a stated p0 (docs/fit-case.md, "Spin"). It is the spin of a shot
+/// that measures no phi; where phi is measured, the roll gives the spin and this is
+/// only checked against it (docs/linear-theory.md, "Spin").
+struct GivenSpin {
+  enum class Source { kNone, kTwist, kP0 };
+  Source source = Source::kNone;
+  /// kTwist: the spin per metre at the first station, p/V = 2 pi / twist (rad/m):
+  /// the shell leaves the muzzle turning once per twist length, and a range's first
+  /// stations are close enough to the muzzle that p/V has not changed measurably.
+  double spin_per_m = 0.0;
+  double p0_rad_s = 0.0;  // kP0: the roll rate at the first station
+  /// The prior's 1-sigma as a fraction of p0; 0: the spin is held.
+  double sigma_fraction = 0.0;
+
+  bool Given() const { return source != Source::kNone; }
+  bool Held() const { return Given() && sigma_fraction == 0.0; }
+  /// p at the first station for a first-station speed v0.
+  double P0(double v0_m_s) const {
+    return source == Source::kTwist ? spin_per_m * v0_m_s : p0_rad_s;
+  }
+};
+
 /// One shot: its own conditions (atmosphere, mass properties) and its stations, in
 /// increasing time.
 struct ShotMeasurements {
   std::string id;
   dynamics::VehicleModel<double> model;
   std::vector<StationMeasurement> stations;
+  GivenSpin spin;  // none unless the case or the shot gives a twist or p0
 
   int MeasuredValueCount() const {
     int n = 0;

@@ -1,6 +1,7 @@
 // The range fit's continuation over the arc: stage by stage, every shot on a
 // growing first part of its stations, the aero terms released as the arc
 // determines them (docs/estimation.md, "Arc continuation").
+#include <ceres/autodiff_cost_function.h>
 #include <ceres/autodiff_manifold.h>
 
 #include <cstdio>
@@ -73,7 +74,14 @@ StageProblem BuildProblem(const std::vector<ShotMeasurements>& shots,
     sp.problem->SetManifold(
         b->states[s].data(),
         new ceres::AutoDiffManifold<StateChart, kRangeStateSize, kRangeStateTangent>(
-            new StateChart{!MeasuresRoll(shots[s])}));
+            new StateChart{!MeasuresRoll(shots[s]), SpinHeld(shots[s])}));
+    if (SpinPrior(shots[s])) {
+      const GivenSpin& spin = shots[s].spin;
+      sp.problem->AddResidualBlock(
+          new ceres::AutoDiffCostFunction<SpinPriorResidual, 1, kRangeStateSize>(
+              new SpinPriorResidual{spin.p0_rad_s, spin.sigma_fraction * std::abs(spin.p0_rad_s)}),
+          nullptr, b->states[s].data());
+    }
     sp.state_blocks.push_back(b->states[s].data());
   }
   for (std::size_t f = 0; f < free.size(); ++f) {

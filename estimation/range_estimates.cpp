@@ -166,6 +166,11 @@ void EstimatesWithCovariance(const std::vector<ShotMeasurements>& shots,
             "the roll angle about the shot's axis: no phi measured, so no roll reference; held "
             "at its starting value";
       }
+      if (k == 6 && structure.shot_spin_held[s]) {
+        pe.determined = false;
+        pe.why_undetermined =
+            "the spin: no phi measured, held at the given twist's or p0's value (spin:)";
+      }
       pe.sigma = pe.determined && cov_ok ? std::sqrt(std::max(0.0, cs(k, k))) * sigma_scale
                                          : std::numeric_limits<double>::quiet_NaN();
       if (!pe.determined) res->undetermined.push_back(pe.name);

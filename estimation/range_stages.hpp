@@ -44,6 +44,26 @@ inline bool MeasuresRoll(const ShotMeasurements& shot) {
   return false;
 }
 
+/// A roll-less shot's spin held, or with a prior: the given spin (ShotMeasurements::
+/// spin, resolved to p0 by StartShots) is used only where no phi is measured (where
+/// phi is, the roll determines p).
+inline bool SpinHeld(const ShotMeasurements& shot) {
+  return shot.spin.Held() && !MeasuresRoll(shot);
+}
+inline bool SpinPrior(const ShotMeasurements& shot) {
+  return shot.spin.Given() && !shot.spin.Held() && !MeasuresRoll(shot);
+}
+
+/// The spin prior's residual, (p - p0) / sigma, on a shot's state block.
+struct SpinPriorResidual {
+  double p0_rad_s, sigma_rad_s;
+  template <typename T>
+  bool operator()(const T* const x, T* r) const {
+    r[0] = (x[6] - T(p0_rad_s)) / T(sigma_rad_s);
+    return true;
+  }
+};
+
 /// The parameter blocks: each shot's state, each free curve's terms.
 struct RangeBlocks {
   std::vector<std::array<double, kRangeStateSize>> states;
@@ -79,6 +99,8 @@ struct RangeStructure {
   /// shot's 12 state columns first, then the curves not held structurally.
   std::vector<int> aero_column;
   std::vector<bool> shot_measures_roll;
+  /// Per shot: no phi measured and its given spin held (ShotMeasurements::spin).
+  std::vector<bool> shot_spin_held;
 };
 RangeStructure StructureOf(const std::vector<ShotMeasurements>& shots,
                            const std::vector<FreeCoefficient>& free);

@@ -75,7 +75,16 @@ RangeStart StartShots(const std::vector<ShotMeasurements>& shots_in,
   for (const auto& f : s.free) s.blocks.aero.push_back(f.initial);
   s.blocks.states.resize(s.shots.size());
   ParallelFor(static_cast<int>(s.shots.size()), threads, [&](int i) {
-    const auto x0 = StartingState(s.shots[i], reductions[i], s.free, o);
+    auto x0 = StartingState(s.shots[i], reductions[i], s.free, o);
+    // A roll-less shot's given spin becomes one number here, at the starting state's
+    // speed (a twist's p0 = 2 pi V0 / twist), so that its hold or prior is fixed.
+    GivenSpin& spin = s.shots[i].spin;
+    if (spin.Given() && !MeasuresRoll(s.shots[i])) {
+      const double p0 = spin.P0(x0.segment<3>(3).norm());
+      spin.source = GivenSpin::Source::kP0;
+      spin.p0_rad_s = p0;
+      x0[6] = p0;
+    }
     for (int k = 0; k < kRangeStateSize; ++k) s.blocks.states[i][k] = x0[k];
   });
   res->linear_theory = std::move(reductions);
@@ -88,6 +97,7 @@ RangeStructure StructureOf(const std::vector<ShotMeasurements>& shots,
   bool roll_measured = false;
   for (const auto& s : shots) {
     st.shot_measures_roll.push_back(MeasuresRoll(s));
+    st.shot_spin_held.push_back(!st.shot_measures_roll.back() && s.spin.Held());
     roll_measured = roll_measured || st.shot_measures_roll.back();
   }
   st.structural.assign(free.size(), false);

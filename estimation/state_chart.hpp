@@ -33,8 +33,14 @@ namespace aerofit::estimation {
 /// it drifts to wherever a weak asymmetry of the model puts it (a centre-of-mass
 /// offset; a pitch damping of alpha beside a yaw damping of beta): 80 deg off the
 /// truth in tests/range_fit_noise_test.cpp, dragging the pitch damping along.
+///
+/// hold_spin: dp does nothing (a roll-less shot whose spin is given and held, from
+/// the barrel's twist or a stated p0: the data do not see p well enough to free it,
+/// docs/fit-case.md, "Spin"). A turn of the axes still carries omega along, so p
+/// stays the given spin to first order in the turn.
 struct StateChart {
   bool hold_roll = false;
+  bool hold_spin = false;
 
   template <typename T>
   static Eigen::Quaternion<T> Increment(const T* a) {
@@ -59,9 +65,10 @@ struct StateChart {
     const Eigen::Quaternion<T> q = Eigen::Quaternion<T>(x[a + 3], x[a], x[a + 1], x[a + 2]) * dq;
     const Eigen::Matrix<T, 3, 3> rt = dq.toRotationMatrix().transpose();
     for (int i = 0; i < 3; ++i) y[i] = x[i] + d[i];
+    const T dp = hold_spin ? T(0.0) : d[6];
     for (int block = 3; block <= 6; block += 3) {
-      const Eigen::Matrix<T, 3, 1> u(x[block] + d[block], x[block + 1] + d[block + 1],
-                                     x[block + 2] + d[block + 2]);
+      const Eigen::Matrix<T, 3, 1> u(x[block] + (block == 6 ? dp : d[block]),
+                                     x[block + 1] + d[block + 1], x[block + 2] + d[block + 2]);
       const Eigen::Matrix<T, 3, 1> turned = rt * u;
       for (int i = 0; i < 3; ++i) y[block + i] = turned[i];
     }
@@ -97,6 +104,7 @@ struct StateChart {
       const Eigen::Matrix<T, 3, 1> back = r * u;
       for (int i = 0; i < 3; ++i) d[block + i] = back[i] - x[block + i];
     }
+    if (hold_spin) d[6] = T(0.0);
     return true;
   }
 };
