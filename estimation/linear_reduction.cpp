@@ -91,6 +91,34 @@ double ValueAtZero(const dynamics::Curve<double>& c, double mach) {
 
 }  // namespace
 
+const char* SpinSourceName(SpinSource s) {
+  switch (s) {
+    case SpinSource::kRoll:
+      return "roll";
+    case SpinSource::kTwist:
+      return "twist";
+    case SpinSource::kP0:
+      return "p0";
+    case SpinSource::kArms:
+      return "arms";
+    default:
+      return "none";
+  }
+}
+
+const char* SpinCheckName(SpinCheck c) {
+  switch (c) {
+    case SpinCheck::kArmsSameWayOnStableBody:
+      return "arms_same_way_stable";
+    case SpinCheck::kArmsContradictSpin:
+      return "arms_contradict_spin";
+    case SpinCheck::kRollContradictsTwist:
+      return "roll_contradicts_twist";
+    default:
+      return "ok";
+  }
+}
+
 LinearReduction ReduceShot(const ShotMeasurements& shot, const LinearReductionOptions& o) {
   LinearReduction out;
   out.shot = shot.id;
@@ -211,24 +239,54 @@ LinearReduction ReduceShot(const ShotMeasurements& shot, const LinearReductionOp
     out.notes.push_back(line);
   }
 
-  // 3. Roll: the spin and its decay, when phi is measured.
+  // 3. Spin: from the roll where phi is measured, else from the twist or a stated p0,
+  // else from the arms (docs/linear-theory.md, "Spin"). nu = p/V changes along the
+  // arc (p decays by C_lp, V by drag: d ln nu/ds = k_a + C_lp/roll_gain), and the
+  // arms and the velocity decay average over the arc, so the moment coefficients
+  // are solved with nu at the arc's mid-point; the first station's p is reported too.
   const double ix_over_i = model.body.properties.ixx_kg_m2 / model.body.properties.iyy_kg_m2;
-  const double nu_arms = (tri.fast.turning_rate_rad_per_m + tri.slow.turning_rate_rad_per_m) /
-                         ix_over_i;  // P = phi'_F + phi'_S = (I_x/I) nu
-  double nu = nu_arms, nu_sigma = std::sqrt(tri.covariance(kOmegaFast, kOmegaFast) +
-                                            tri.covariance(kOmegaSlow, kOmegaSlow) +
-                                            2 * tri.covariance(kOmegaFast, kOmegaSlow)) /
-                                  ix_over_i;
+  const double omega_f = tri.fast.turning_rate_rad_per_m, omega_s = tri.slow.turning_rate_rad_per_m;
+  const double nu_arms = (omega_f + omega_s) / ix_over_i;  // P = phi'_F + phi'_S = (I_x/I) nu
+  const double nu_arms_sigma =
+      std::sqrt(tri.covariance(kOmegaFast, kOmegaFast) + tri.covariance(kOmegaSlow, kOmegaSlow) +
+                2 * tri.covariance(kOmegaFast, kOmegaSlow)) /
+      ix_over_i;
+  // phi'_F phi'_S = -M (M = kappa_m C_m_alpha): on a statically stable body the arms
+  // turn opposite ways; both the same way there is a fit that took noise for an arm.
+  const bool arms_suspect =
+      out.epicyclic && omega_f * omega_s > 0.0 && SlopeAtZero(db.c_m0_t, out.mach) < 0.0;
+  const GivenSpin& given = shot.spin;
+  const double v0 = p_drag[1];
+  const double nu_given = given.Given() ? given.P0(v0) / v0 : 0.0;
+  double nu_given_sigma = std::abs(nu_given) * given.sigma_fraction;
+  if (given.source == GivenSpin::Source::kP0)  // p0 / V0: the speed's sigma too
+    nu_given_sigma = std::hypot(nu_given_sigma, nu_given * out.speed_m_s.sigma / v0);
+  const double k_a = k_per_cd * p_drag[2];
+  const double roll_gain =
+      2 * db.RateDivisor() * model.body.properties.ixx_kg_m2 / (rho * area * d * d);
+  const double nu_growth_db = k_a + ValueAtZero(db.c_lp, out.mach) / roll_gain;
+  const double s_mid = 0.5 * out.arc_m;
+  double nu0 = 0.0, nu0_sigma = 0.0, nu_mid = 0.0, nu_mid_sigma = 0.0;
   double phi0 = 0.0;
   bool roll_measured = false;
   int with_phi = 0;
   for (const auto& m : st) with_phi += m.present[kRangePhi] ? 1 : 0;
-  const double k_a = k_per_cd * p_drag[2];
-  const double roll_gain =
-      2 * db.RateDivisor() * model.body.properties.ixx_kg_m2 / (rho * area * d * d);
+  if (arms_suspect) {
+    char line[300];
+    std::snprintf(line, sizeof line,
+                  "the arms turn the same way (%.4g and %.4g rad/m) on a body the database makes "
+                  "statically stable (C_m_alpha < 0): the spin they imply (%.4g rad/s) is not "
+                  "the body's and is not used",
+                  omega_f, omega_s, nu_arms * v0);
+    out.notes.push_back(line);
+    out.spin_check = SpinCheck::kArmsSameWayOnStableBody;
+  }
   if (with_phi >= 4) {
     std::vector<std::pair<double, double>> trace;  // (s, unwrapped phi)
-    const bool fast_roll = std::abs(nu_arms) * (out.arc_m / std::max(1, with_phi - 1)) > M_PI / 2;
+    // The rate that predicts the next station's roll, to unwrap a fast roll.
+    const double nu_predict = given.Given() ? nu_given : (arms_suspect ? 0.0 : nu_arms);
+    const bool fast_roll =
+        std::abs(nu_predict) * (out.arc_m / std::max(1, with_phi - 1)) > M_PI / 2;
     for (std::size_t k = 0; k < st.size(); ++k) {
       if (!st[k].present[kRangePhi]) continue;
       const double s = att[k].s_m;
@@ -237,7 +295,7 @@ LinearReduction ReduceShot(const ShotMeasurements& shot, const LinearReductionOp
         v = WrappedAngleDifference(v);
       } else {
         const double predicted =
-            trace.back().second + (fast_roll ? nu_arms * (s - trace.back().first) : 0.0);
+            trace.back().second + (fast_roll ? nu_predict * (s - trace.back().first) : 0.0);
         v = predicted + WrappedAngleDifference(v - predicted);
       }
       trace.push_back({s, v});
@@ -266,23 +324,115 @@ LinearReduction ReduceShot(const ShotMeasurements& shot, const LinearReductionOp
     ceres::Solve(QuietOptions(), &roll_problem, &summary);
     const Eigen::MatrixXd roll_cov = SmallCovariance(&roll_problem, 3, &chi2, &dof);
     if (summary.IsSolutionUsable() && roll_cov.size() > 0) {
-      // Back to the first station (s_first may lie beyond it).
-      nu = pr[1] * std::exp(-pr[2] * s_first);
-      nu_sigma = std::sqrt(roll_cov(1, 1));
+      // nu(s) = pr1 exp(pr2 (s - s_first)), at the first station and at mid-arc, each
+      // with its sigma from the roll fit's covariance.
+      auto nu_at = [&](double s, double* sigma) {
+        const double value = pr[1] * std::exp(pr[2] * (s - s_first));
+        const Eigen::Vector3d j(0.0, value / pr[1], value * (s - s_first));
+        *sigma = std::sqrt(std::max(0.0, j.dot(roll_cov * j)));
+        return value;
+      };
+      nu0 = nu_at(0.0, &nu0_sigma);
+      nu_mid = nu_at(s_mid, &nu_mid_sigma);
       out.spin_decay_per_m = {pr[2], std::sqrt(roll_cov(2, 2)), ""};
       out.c_lp = {(pr[2] - k_a) * roll_gain,
                   std::sqrt(roll_cov(2, 2) + std::pow(k_per_cd * out.c_drag.sigma, 2)) * roll_gain,
                   ""};
       phi0 = pr[0] + pr[1] * std::expm1(-pr[2] * s_first) / pr[2];  // at s = 0
       roll_measured = true;
+      out.spin_source = SpinSource::kRoll;
+      if (given.Given() &&
+          (nu0 * nu_given <= 0.0 ||
+           std::abs(nu0 - nu_given) >
+               std::max(3 * std::hypot(nu0_sigma, nu_given_sigma), 0.05 * std::abs(nu_given)))) {
+        char line[300];
+        std::snprintf(line, sizeof line,
+                      "the measured roll (p %.5g rad/s at the first station) contradicts the %s "
+                      "(%.5g rad/s); the roll's spin is used",
+                      nu0 * v0, given.source == GivenSpin::Source::kTwist ? "twist" : "stated p0",
+                      nu_given * v0);
+        out.notes.push_back(line);
+        if (out.spin_check == SpinCheck::kOk) out.spin_check = SpinCheck::kRollContradictsTwist;
+      }
     } else {
-      out.notes.push_back("the roll fit failed; spin taken from the arms");
+      out.notes.push_back("the roll fit failed");
     }
   } else {
-    out.notes.push_back("roll not measured: the spin is taken from the arms (P = (I_x/I) nu)");
     out.c_lp.note = "not determined: roll not measured";
   }
-  out.spin_rad_s = {nu * p_drag[1], std::abs(nu_sigma * p_drag[1]), ""};
+  if (!roll_measured) {
+    if (given.Given()) {
+      nu0 = nu_given;
+      nu0_sigma = nu_given_sigma;
+      out.spin_source =
+          given.source == GivenSpin::Source::kTwist ? SpinSource::kTwist : SpinSource::kP0;
+      out.notes.push_back(std::string("roll not measured: the spin is the ") +
+                          (given.source == GivenSpin::Source::kTwist ? "twist's" : "stated p0's") +
+                          ", carried to mid-arc with the database's C_lp");
+    } else if (!arms_suspect) {
+      // The arms see the arc's mean spin: nu_arms is the mid-point's.
+      nu0 = nu_arms * std::exp(-nu_growth_db * s_mid);
+      nu0_sigma = std::abs(nu_arms_sigma * std::exp(-nu_growth_db * s_mid));
+      out.spin_source = SpinSource::kArms;
+      out.notes.push_back("roll not measured: the spin is taken from the arms (P = (I_x/I) nu)");
+    } else {
+      out.notes.push_back(
+          "roll not measured and no twist or p0 given: the spin, and with it the moment "
+          "coefficients, not determined");
+    }
+    if (out.spin_source == SpinSource::kArms) {
+      nu_mid = nu_arms;
+      nu_mid_sigma = nu_arms_sigma;
+    } else {
+      nu_mid = nu0 * std::exp(nu_growth_db * s_mid);
+      nu_mid_sigma = nu0_sigma * std::exp(nu_growth_db * s_mid);
+    }
+  }
+  // The arms' own spin against the one used (the roll's, the twist's or p0's).
+  if (out.epicyclic && !arms_suspect && out.spin_source != SpinSource::kArms &&
+      out.spin_source != SpinSource::kNone &&
+      std::abs(nu_arms - nu_mid) >
+          std::max(3 * std::hypot(nu_arms_sigma, nu_mid_sigma), 0.1 * std::abs(nu_mid))) {
+    char line[300];
+    std::snprintf(line, sizeof line,
+                  "the spin the arms imply (%.5g rad/s at mid-arc) contradicts the %s's "
+                  "(%.5g rad/s); the %s's is used",
+                  nu_arms * speed_at(s_mid), SpinSourceName(out.spin_source),
+                  nu_mid * speed_at(s_mid), SpinSourceName(out.spin_source));
+    out.notes.push_back(line);
+    if (out.spin_check == SpinCheck::kOk) out.spin_check = SpinCheck::kArmsContradictSpin;
+  }
+  out.mid_speed_m_s = speed_at(s_mid);
+  out.mid_mach = out.mid_speed_m_s / air.speed_of_sound_m_s;
+  if (out.spin_source != SpinSource::kNone) {
+    out.spin_rad_s = {nu0 * v0, std::abs(nu0_sigma * v0), ""};
+    out.mid_spin_rad_s = {nu_mid * out.mid_speed_m_s, std::abs(nu_mid_sigma * out.mid_speed_m_s),
+                          ""};
+  } else {
+    out.spin_rad_s.note = out.mid_spin_rad_s.note = "not determined: see the notes";
+  }
+  // The spin the moment coefficients are solved with. The inverse problem is
+  // ill-conditioned in nu for a gyroscopic body: the body-axis determinant carries
+  // nu^2 terms that cancel down to M, so 0.4 % on nu moved a .50 calibre shell's
+  // C_m_alpha by 30 % (cases/m33_50cal). The arms' own sum, omega_F + omega_S =
+  // (I_x/I) nu (the imaginary part of the trace), is the nu consistent with them and
+  // sits 0.4 % from the flight's true mid-arc p/V there (a constant-coefficient arc's
+  // model error), so the solve takes the inverse-variance mean of the arms' nu and
+  // the external one (roll, twist or p0 at mid-arc), the latter's sigma floored at
+  // kSpinModelError of its value: a shell's arms then decide, a slowly rolling
+  // finner's roll does (its arms' sum is noise divided by I_x/I ~ 0.02).
+  constexpr double kSpinModelError = 0.02;
+  const bool external =
+      out.spin_source != SpinSource::kArms && out.spin_source != SpinSource::kNone;
+  const bool arms_usable = out.epicyclic && !arms_suspect && nu_arms_sigma > 0;
+  const double external_var =
+      std::pow(std::max(nu_mid_sigma, kSpinModelError * std::abs(nu_mid)), 2);
+  double w_arms = 0.0;  // the arms' weight in the solve's nu
+  if (arms_usable && !external)
+    w_arms = 1.0;
+  else if (arms_usable && external)
+    w_arms = external_var / (external_var + nu_arms_sigma * nu_arms_sigma);
+  const double nu = w_arms * nu_arms + (1 - w_arms) * nu_mid;  // the moment coefficients' spin
 
   // 4. Swerve: C_L_alpha from the lateral positions.
   double c_l_alpha = SlopeAtZero(db.c_n_t, out.mach) - ValueAtZero(db.c_a_t, out.mach);
@@ -348,6 +498,7 @@ LinearReduction ReduceShot(const ShotMeasurements& shot, const LinearReductionOp
     c_l_alpha = SlopeAtZero(db.c_n_t, out.mach) - p_drag[2];
     out.c_n_alpha = {c_l_alpha + p_drag[2], std::numeric_limits<double>::quiet_NaN(),
                      "held at the database's value (no swerve fit)"};
+    out.c_n_alpha.held = true;
   }
 
   // 5. The moment coefficients from the arms, with sigmas by first-order propagation.
@@ -365,52 +516,77 @@ LinearReduction ReduceShot(const ShotMeasurements& shot, const LinearReductionOp
   known.body_axes_damping_rates = db.damping_rates == dynamics::DampingRates::kBodyAxes;
   MomentUnknowns unknowns;
   unknowns.magnus_moment = std::abs(nu) * out.arc_m > o.min_roll_for_magnus_rad;
-  // u = lambda_F, omega_F, lambda_S, omega_S, C_D, C_N_alpha, nu
+  // u = lambda_F, omega_F, lambda_S, omega_S, C_D, C_N_alpha, nu (the external one at
+  // mid-arc). The arms' share of the solve's nu is a function of omega_F and omega_S,
+  // not a number beside them: it moves with them in the propagation (held fixed, with
+  // variance 0, it made the sigmas of C_m_alpha and S_g 9-17 times too large).
   Eigen::Matrix<double, 7, 1> u;
-  u << tri.fast.damping_per_m, tri.fast.turning_rate_rad_per_m, tri.slow.damping_per_m,
-      tri.slow.turning_rate_rad_per_m, p_drag[2], out.c_n_alpha.value, nu;
+  u << tri.fast.damping_per_m, omega_f, tri.slow.damping_per_m, omega_s, p_drag[2],
+      out.c_n_alpha.value, nu_mid;
   Eigen::Matrix<double, 7, 7> cov_u = Eigen::Matrix<double, 7, 7>::Zero();
   const int idx[4] = {kLambdaFast, kOmegaFast, kLambdaSlow, kOmegaSlow};
   for (int a = 0; a < 4; ++a)
     for (int b = 0; b < 4; ++b) cov_u(a, b) = tri.covariance(idx[a], idx[b]);
   cov_u(4, 4) = std::pow(out.c_drag.sigma, 2);
   cov_u(5, 5) = swerve_fitted ? std::pow(out.c_n_alpha.sigma, 2) : 0.0;
-  cov_u(6, 6) = with_phi >= 4 ? nu_sigma * nu_sigma : 0.0;  // from the arms: in cov of omegas
-  auto solve = [&](const Eigen::Matrix<double, 7, 1>& v, Eigen::Vector4d* y) {
+  cov_u(6, 6) = external ? external_var : 0.0;
+  // McCoy's S_d takes his rates per p D/V: ours are per p D/(kV).
+  const double k_rate = db.RateDivisor();
+  const double kx2_inv = mass * d * d / model.body.properties.ixx_kg_m2;
+  const double ky2_inv = mass * d * d / model.body.properties.iyy_kg_m2;
+  using Outputs = Eigen::Matrix<double, 6, 1>;
+  auto solve = [&](const Eigen::Matrix<double, 7, 1>& v, Outputs* y) {
     EpicyclicCoefficients k = known, c;
     k.c_drag = v[4];
     k.c_n_alpha = v[5];
-    if (!EstimateMomentCoefficients(body, k, v[6], {v[0], v[1]}, {v[2], v[3]}, unknowns, &c))
+    const double spin = w_arms * (v[1] + v[3]) / ix_over_i + (1 - w_arms) * v[6];
+    if (!EstimateMomentCoefficients(body, k, spin, {v[0], v[1]}, {v[2], v[3]}, unknowns, &c))
       return false;
-    const double p_gyro = ix_over_i * v[6];
+    const double p_gyro = ix_over_i * spin;
     const double m_static = rho * area * d * c.c_m_alpha / (2 * body.iyy_kg_m2);
-    *y << c.c_m_alpha, c.c_mq_alpha_dot, c.c_n_p_alpha, p_gyro * p_gyro / (4 * m_static);
+    const double s_g = p_gyro * p_gyro / (4 * m_static);
+    const double c_l_a = v[5] - v[4];
+    const double s_d = 2 * (c_l_a + kx2_inv * c.c_n_p_alpha / k_rate) /
+                       (c_l_a - v[4] - ky2_inv * c.c_mq_alpha_dot / k_rate);
+    *y << c.c_m_alpha, c.c_mq_alpha_dot, c.c_n_p_alpha, s_g, s_d, s_d * (2 - s_d) - 1 / s_g;
     return true;
   };
-  Eigen::Vector4d y0;
-  if (out.epicyclic && solve(u, &y0)) {
-    Eigen::Matrix<double, 4, 7> jac = Eigen::Matrix<double, 4, 7>::Zero();
+  Outputs y0;
+  const bool spin_known = out.spin_source != SpinSource::kNone;
+  if (out.epicyclic && spin_known && solve(u, &y0)) {
+    Eigen::Matrix<double, 6, 7> jac = Eigen::Matrix<double, 6, 7>::Zero();
     for (int j = 0; j < 7; ++j) {
       const double h = 1e-6 * std::max(std::abs(u[j]), 1e-3);
       Eigen::Matrix<double, 7, 1> up = u, dn = u;
       up[j] += h;
       dn[j] -= h;
-      Eigen::Vector4d yp, yn;
+      Outputs yp, yn;
       if (solve(up, &yp) && solve(dn, &yn)) jac.col(j) = (yp - yn) / (2 * h);
     }
-    const Eigen::Matrix4d cov_y = jac * cov_u * jac.transpose();
-    out.c_m_alpha = {y0[0], std::sqrt(cov_y(0, 0)), ""};
-    out.c_mq_alpha_dot = {y0[1], std::sqrt(cov_y(1, 1)), ""};
-    if (unknowns.magnus_moment)
-      out.c_n_p_alpha = {y0[2], std::sqrt(cov_y(2, 2)), ""};
-    else
+    const Eigen::Matrix<double, 6, 6> cov_y = jac * cov_u * jac.transpose();
+    auto sigma = [&](int i) { return std::sqrt(std::max(0.0, cov_y(i, i))); };
+    out.c_m_alpha = {y0[0], sigma(0), ""};
+    out.c_mq_alpha_dot = {y0[1], sigma(1), ""};
+    if (unknowns.magnus_moment) {
+      out.c_n_p_alpha = {y0[2], sigma(2), ""};
+    } else {
       out.c_n_p_alpha.note = "not determined: too little roll over the arc for the Magnus moment";
-    out.gyroscopic_stability = {y0[3], std::sqrt(cov_y(3, 3)), ""};
+    }
+    out.gyroscopic_stability = {y0[3], sigma(3), ""};
+    if (!swerve_fitted || !unknowns.magnus_moment) {
+      const char* why = !swerve_fitted ? "not determined: C_N_alpha held (no swerve fit)"
+                                       : "not determined: the Magnus moment is not";
+      out.dynamic_stability.note = out.dynamic_margin.note = why;
+    } else {
+      out.dynamic_stability = {y0[4], sigma(4), ""};
+      out.dynamic_margin = {y0[5], sigma(5), ""};
+    }
   } else {
-    const char* why = out.epicyclic ? "not determined: the arms give a singular system"
-                                    : "not determined: no epicyclic motion";
+    const char* why = !out.epicyclic ? "not determined: no epicyclic motion"
+                      : !spin_known  ? "not determined: the spin is not"
+                                     : "not determined: the arms give a singular system";
     out.c_m_alpha.note = out.c_mq_alpha_dot.note = out.c_n_p_alpha.note = why;
-    out.gyroscopic_stability.note = why;
+    out.gyroscopic_stability.note = out.dynamic_stability.note = out.dynamic_margin.note = why;
   }
 
   // 6. Mean squared yaw and the yaw of repose.
@@ -424,7 +600,6 @@ LinearReduction ReduceShot(const ShotMeasurements& shot, const LinearReductionOp
     sum += std::norm(kf * std::exp(e_f * s) + ks * std::exp(e_s * s));
   }
   out.mean_squared_yaw_rad2 = sum / (n_grid + 1);
-  const double s_mid = 0.5 * out.arc_m;
   // The velocity's direction D_vel(s) = -(d/ds)(y + i z): its slow part (the lateral
   // polynomial and gravity) and its swerve arms.
   auto tau_at = [&](double s) {
@@ -453,13 +628,12 @@ LinearReduction ReduceShot(const ShotMeasurements& shot, const LinearReductionOp
     const Complex d_axis = tri.At(tri.s0_m + s);
     const Complex d_axis_s =
         tri.k_fast * e_f * std::exp(e_f * s) + tri.k_slow * e_s * std::exp(e_s * s) + tri.c1;
-    const double v0 = p_drag[1];
     const Complex dvel = velocity_direction(0.0);
     const double psi = -d_axis.real(), theta = d_axis.imag(), phi = phi0;
     const double dpsi = -d_axis_s.real() * v0, dtheta = d_axis_s.imag() * v0;
     // Euler rates to body rates, inverse of eqs (19)-(21): p = phi_dot - psi_dot sin
     // theta. The roll fit measures phi_dot (nu V); the arms measure p/V itself.
-    const double p = roll_measured ? nu * v0 - dpsi * std::sin(theta) : nu * v0;
+    const double p = roll_measured ? nu0 * v0 - dpsi * std::sin(theta) : nu0 * v0;
     const double q = dtheta * std::cos(phi) + dpsi * std::cos(theta) * std::sin(phi);
     const double r = -dtheta * std::sin(phi) + dpsi * std::cos(theta) * std::cos(phi);
     const Eigen::Matrix3d t_bp = dynamics::BodyToPlanetFromEuler<double>(psi, theta, phi);

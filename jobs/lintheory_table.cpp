@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 #include <initializer_list>
+#include <limits>
 #include <string_view>
 
 #include "data/numbers.hpp"
@@ -45,13 +46,27 @@ const EstimateColumn kEstimates[] = {
     {"C_n_p_alpha", &LinearReduction::c_n_p_alpha, 1.0},
     {"C_lp", &LinearReduction::c_lp, 1.0},
     {"p_rad_s", &LinearReduction::spin_rad_s, 1.0},
+    {"p_mid_rad_s", &LinearReduction::mid_spin_rad_s, 1.0},
     {"S_g", &LinearReduction::gyroscopic_stability, 1.0},
+    {"S_d", &LinearReduction::dynamic_stability, 1.0},
+    {"dynamic_margin", &LinearReduction::dynamic_margin, 1.0},
 };
+
+// A probable error is 0.6745 sigma (the half-width of the central 50 % of a normal
+// distribution), as DREV-TM-9703 and McCoy print them.
+constexpr double kProbableErrorPerSigma = 0.6745;
+
+// The value written: none where it was held (taken from the database, not measured).
+double Written(const Estimate& e, double scale) {
+  return e.held ? std::numeric_limits<double>::quiet_NaN() : e.value * scale;
+}
 
 Json EstimateJson(const Estimate& e, double scale) {
   Json j = Json::Object();
-  j.Set("value", Json::Number(e.value * scale));
+  j.Set("value", Json::Number(Written(e, scale)));
+  if (e.held) j.Set("held_value", Json::Number(e.value * scale));
   j.Set("sigma", Json::Number(e.sigma * scale));
+  j.Set("probable_error", Json::Number(kProbableErrorPerSigma * e.sigma * scale));
   j.Set("poorly_determined",
         Json::Bool(std::isfinite(e.sigma) && e.sigma > 0.5 * std::abs(e.value)));
   if (!e.note.empty()) j.Set("note", Json::String(e.note));
@@ -77,18 +92,27 @@ Json ArmJson(const estimation::Arm& arm, estimation::Complex k, int lambda, int 
 std::string LintheoryCsv(const std::vector<LinearReduction>& shots) {
   std::string out =
       "# aerofit lintheory: linear-theory reduction per shot (docs/linear-theory.md); "
-      "empty cells: not determined (see lintheory.json notes)\n";
-  out += "shot,mach,arc_m,dbsq_deg2";
-  for (const auto& c : kEstimates) Append(&out, {",", c.name, ",sigma_", c.name});
+      "empty cells: not determined or held (see lintheory.json notes); pe_: probable error "
+      "0.6745 sigma, pe_pct_: in % of the value; mach at the first station, mid_mach at "
+      "mid-arc (where the arc's coefficients belong)\n";
+  out += "shot,mach,mid_mach,arc_m,dbsq_deg2,spin_source,spin_check";
+  for (const auto& c : kEstimates)
+    Append(&out, {",", c.name, ",sigma_", c.name, ",pe_", c.name, ",pe_pct_", c.name});
   out +=
       ",lambda_fast_per_m,omega_fast_rad_per_m,lambda_slow_per_m,omega_slow_rad_per_m,"
       "k_fast_deg,k_slow_deg,repose_deg,angle_rms_deg,epicyclic\n";
   for (const auto& r : shots) {
-    Append(&out, {r.shot, ",", data::CsvCell(r.mach), ",", data::CsvCell(r.arc_m), ",",
-                  data::CsvCell(r.mean_squared_yaw_rad2 * kDeg * kDeg)});
+    Append(&out, {r.shot, ",", data::CsvCell(r.mach), ",", data::CsvCell(r.mid_mach), ",",
+                  data::CsvCell(r.arc_m), ",", data::CsvCell(r.mean_squared_yaw_rad2 * kDeg * kDeg),
+                  ",", estimation::SpinSourceName(r.spin_source), ",",
+                  estimation::SpinCheckName(r.spin_check)});
     for (const auto& c : kEstimates) {
       const Estimate& e = r.*c.member;
-      Append(&out, {",", data::CsvCell(e.value * c.scale), ",", data::CsvCell(e.sigma * c.scale)});
+      const double value = Written(e, c.scale);
+      const double sigma = e.held ? std::numeric_limits<double>::quiet_NaN() : e.sigma * c.scale;
+      const double pe = kProbableErrorPerSigma * sigma;
+      Append(&out, {",", data::CsvCell(value), ",", data::CsvCell(sigma), ",", data::CsvCell(pe),
+                    ",", data::CsvCell(100.0 * pe / std::abs(value))});
     }
     const auto& t = r.tricyclic;
     const bool arms = t.ok;
@@ -123,6 +147,10 @@ std::string LintheoryJson(const data::FitCase& c, const std::vector<LinearReduct
     j.Set("epicyclic", Json::Bool(r.epicyclic));
     j.Set("t0_s", Json::Number(r.t0_s));
     j.Set("mach", Json::Number(r.mach));
+    j.Set("mid_mach", Json::Number(r.mid_mach));
+    j.Set("mid_speed_m_s", Json::Number(r.mid_speed_m_s));
+    j.Set("spin_source", Json::String(estimation::SpinSourceName(r.spin_source)));
+    j.Set("spin_check", Json::String(estimation::SpinCheckName(r.spin_check)));
     j.Set("density_kg_m3", Json::Number(r.density_kg_m3));
     j.Set("arc_m", Json::Number(r.arc_m));
     j.Set("mean_squared_yaw_deg2", Json::Number(r.mean_squared_yaw_rad2 * kDeg * kDeg));
@@ -149,13 +177,13 @@ std::string LintheoryJson(const data::FitCase& c, const std::vector<LinearReduct
 std::string LintheoryText(const std::vector<LinearReduction>& shots) {
   std::string out;
   char line[512];
-  std::snprintf(line, sizeof line, "  %-12s %6s %7s %16s %16s %16s %18s %16s %10s\n", "shot",
-                "Mach", "dbsq", "C_D", "C_N_alpha", "C_m_alpha", "C_mq+C_m_alpha_dot",
-                "C_n_p_alpha", "S_g");
+  std::snprintf(line, sizeof line, "  %-12s %6s %7s %16s %16s %16s %18s %16s %10s %10s %6s %s\n",
+                "shot", "Mach", "dbsq", "C_D", "C_N_alpha", "C_m_alpha", "C_mq+C_m_alpha_dot",
+                "C_n_p_alpha", "S_g", "S_d", "spin", "spin check");
   out += line;
   auto pm = [](const Estimate& e) {
     char b[64];
-    if (!e.Determined())
+    if (!e.Measured())
       std::snprintf(b, sizeof b, "%s", "-");
     else if (std::isfinite(e.sigma))
       std::snprintf(b, sizeof b, "%.4g±%.2g", e.value, e.sigma);
@@ -164,11 +192,13 @@ std::string LintheoryText(const std::vector<LinearReduction>& shots) {
     return std::string(b);
   };
   for (const auto& r : shots) {
-    std::snprintf(line, sizeof line, "  %-12s %6.3f %7.2f %16s %16s %16s %18s %16s %10s\n",
-                  r.shot.c_str(), r.mach, r.mean_squared_yaw_rad2 * kDeg * kDeg,
-                  pm(r.c_drag).c_str(), pm(r.c_n_alpha).c_str(), pm(r.c_m_alpha).c_str(),
-                  pm(r.c_mq_alpha_dot).c_str(), pm(r.c_n_p_alpha).c_str(),
-                  pm(r.gyroscopic_stability).c_str());
+    std::snprintf(line, sizeof line,
+                  "  %-12s %6.3f %7.2f %16s %16s %16s %18s %16s %10s %10s %6s %s\n", r.shot.c_str(),
+                  r.mach, r.mean_squared_yaw_rad2 * kDeg * kDeg, pm(r.c_drag).c_str(),
+                  pm(r.c_n_alpha).c_str(), pm(r.c_m_alpha).c_str(), pm(r.c_mq_alpha_dot).c_str(),
+                  pm(r.c_n_p_alpha).c_str(), pm(r.gyroscopic_stability).c_str(),
+                  pm(r.dynamic_stability).c_str(), estimation::SpinSourceName(r.spin_source),
+                  estimation::SpinCheckName(r.spin_check));
     out += line;
     for (const auto& n : r.notes) out += "    " + r.shot + ": " + n + "\n";
   }
