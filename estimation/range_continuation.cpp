@@ -71,15 +71,21 @@ StageProblem BuildProblem(const std::vector<ShotMeasurements>& shots,
         ShotResidual::Create(&shots[s], &free, o.tie_yaw_to_pitch, integration, last,
                              o.numeric_jacobian, MakeLoss(o), jacobian_integration),
         nullptr, blocks);
+    const GivenSpin& spin = shots[s].spin;
+    const bool twist = spin.source == GivenSpin::Source::kTwist;
     sp.problem->SetManifold(
         b->states[s].data(),
         new ceres::AutoDiffManifold<StateChart, kRangeStateSize, kRangeStateTangent>(
-            new StateChart{!MeasuresRoll(shots[s]), SpinHeld(shots[s])}));
+            new StateChart{!MeasuresRoll(shots[s]), SpinHeld(shots[s]) && !twist,
+                           SpinHeld(shots[s]) && twist ? spin.spin_per_m : 0.0}));
     if (SpinPrior(shots[s])) {
-      const GivenSpin& spin = shots[s].spin;
+      // The prior's sigma a fraction of p0 at the starting speed.
+      const double p0 =
+          std::abs(spin.P0(Eigen::Map<const Eigen::Vector3d>(&b->states[s][3]).norm()));
       sp.problem->AddResidualBlock(
           new ceres::AutoDiffCostFunction<SpinPriorResidual, 1, kRangeStateSize>(
-              new SpinPriorResidual{spin.p0_rad_s, spin.sigma_fraction * std::abs(spin.p0_rad_s)}),
+              new SpinPriorResidual{twist ? spin.spin_per_m : 0.0, spin.p0_rad_s,
+                                    spin.sigma_fraction * p0}),
           nullptr, b->states[s].data());
     }
     sp.state_blocks.push_back(b->states[s].data());

@@ -54,12 +54,15 @@ inline bool SpinPrior(const ShotMeasurements& shot) {
   return shot.spin.Given() && !shot.spin.Held() && !MeasuresRoll(shot);
 }
 
-/// The spin prior's residual, (p - p0) / sigma, on a shot's state block.
+/// The spin prior's residual on a shot's state block: (p - p0) / sigma, or for a
+/// twist (p - spin_per_m |v|) / sigma.
 struct SpinPriorResidual {
-  double p0_rad_s, sigma_rad_s;
+  double spin_per_m, p0_rad_s, sigma_rad_s;
   template <typename T>
   bool operator()(const T* const x, T* r) const {
-    r[0] = (x[6] - T(p0_rad_s)) / T(sigma_rad_s);
+    const T p0 = spin_per_m != 0.0 ? T(spin_per_m) * sqrt(x[3] * x[3] + x[4] * x[4] + x[5] * x[5])
+                                   : T(p0_rad_s);
+    r[0] = (x[6] - p0) / T(sigma_rad_s);
     return true;
   }
 };

@@ -76,15 +76,10 @@ RangeStart StartShots(const std::vector<ShotMeasurements>& shots_in,
   s.blocks.states.resize(s.shots.size());
   ParallelFor(static_cast<int>(s.shots.size()), threads, [&](int i) {
     auto x0 = StartingState(s.shots[i], reductions[i], s.free, o);
-    // A roll-less shot's given spin becomes one number here, at the starting state's
-    // speed (a twist's p0 = 2 pi V0 / twist), so that its hold or prior is fixed.
-    GivenSpin& spin = s.shots[i].spin;
-    if (spin.Given() && !MeasuresRoll(s.shots[i])) {
-      const double p0 = spin.P0(x0.segment<3>(3).norm());
-      spin.source = GivenSpin::Source::kP0;
-      spin.p0_rad_s = p0;
-      x0[6] = p0;
-    }
+    // A roll-less shot starts at its given spin (a twist's p0 = 2 pi V0 / twist at
+    // the starting speed; the hold or prior keeps p/V so while V0 is fitted).
+    const GivenSpin& spin = s.shots[i].spin;
+    if (spin.Given() && !MeasuresRoll(s.shots[i])) x0[6] = spin.P0(x0.segment<3>(3).norm());
     for (int k = 0; k < kRangeStateSize; ++k) s.blocks.states[i][k] = x0[k];
   });
   res->linear_theory = std::move(reductions);

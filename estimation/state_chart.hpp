@@ -34,13 +34,17 @@ namespace aerofit::estimation {
 /// offset; a pitch damping of alpha beside a yaw damping of beta): 80 deg off the
 /// truth in tests/range_fit_noise_test.cpp, dragging the pitch damping along.
 ///
-/// hold_spin: dp does nothing (a roll-less shot whose spin is given and held, from
-/// the barrel's twist or a stated p0: the data do not see p well enough to free it,
-/// docs/fit-case.md, "Spin"). A turn of the axes still carries omega along, so p
-/// stays the given spin to first order in the turn.
+/// hold_spin: dp does nothing (a roll-less shot whose spin is given and held as p0,
+/// docs/fit-case.md, "spin"). A turn of the axes still carries omega along, so p
+/// stays the given spin to second order in the turn.
+/// spin_per_m (not 0): p is tied to the speed, p = spin_per_m |v| (a held twist: p/V
+/// = 2 pi / twist, whatever V0 the fit finds); dp does nothing either. Holding p
+/// itself at the starting state's V0 instead carried that start's speed error into
+/// p, and a shell's C_m_alpha is 75 times as sensitive to the spin as that.
 struct StateChart {
   bool hold_roll = false;
   bool hold_spin = false;
+  double spin_per_m = 0.0;
 
   template <typename T>
   static Eigen::Quaternion<T> Increment(const T* a) {
@@ -65,13 +69,14 @@ struct StateChart {
     const Eigen::Quaternion<T> q = Eigen::Quaternion<T>(x[a + 3], x[a], x[a + 1], x[a + 2]) * dq;
     const Eigen::Matrix<T, 3, 3> rt = dq.toRotationMatrix().transpose();
     for (int i = 0; i < 3; ++i) y[i] = x[i] + d[i];
-    const T dp = hold_spin ? T(0.0) : d[6];
+    const T dp = hold_spin || spin_per_m != 0.0 ? T(0.0) : d[6];
     for (int block = 3; block <= 6; block += 3) {
       const Eigen::Matrix<T, 3, 1> u(x[block] + (block == 6 ? dp : d[block]),
                                      x[block + 1] + d[block + 1], x[block + 2] + d[block + 2]);
       const Eigen::Matrix<T, 3, 1> turned = rt * u;
       for (int i = 0; i < 3; ++i) y[block + i] = turned[i];
     }
+    if (spin_per_m != 0.0) y[6] = T(spin_per_m) * sqrt(y[3] * y[3] + y[4] * y[4] + y[5] * y[5]);
     y[a] = q.x();
     y[a + 1] = q.y();
     y[a + 2] = q.z();
@@ -104,7 +109,7 @@ struct StateChart {
       const Eigen::Matrix<T, 3, 1> back = r * u;
       for (int i = 0; i < 3; ++i) d[block + i] = back[i] - x[block + i];
     }
-    if (hold_spin) d[6] = T(0.0);
+    if (hold_spin || spin_per_m != 0.0) d[6] = T(0.0);
     return true;
   }
 };
