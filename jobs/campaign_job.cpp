@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <exception>
+#include <mutex>
 #include <sstream>
 
 #include "data/atomic_file.hpp"
@@ -9,6 +11,7 @@
 #include "data/input_record.hpp"
 #include "data/output_guard.hpp"
 #include "estimation/memory_estimate.hpp"
+#include "estimation/parallel_for.hpp"
 #include "jobs/fit_inputs.hpp"
 #include "jobs/fit_summary.hpp"
 #include "jobs/job_error.hpp"
@@ -130,6 +133,8 @@ CampaignRun FitCampaign(const data::FitCase& c, int threads,
   const std::vector<std::string> names = GroupNames(c);
   // The groups are fitted one after the other: the largest must fit in memory, and
   // is refused before any is fitted (docs/decisions.md, "Memory estimate before a fit").
+  std::uint64_t largest_bytes = 0;
+  std::size_t largest_shots = 1;
   for (const auto& n : names) {
     double mach = 0;
     FitInputs in = MakeFitInputs(GroupCaseAtItsMach(c, n, &mach), false);
@@ -139,26 +144,57 @@ CampaignRun FitCampaign(const data::FitCase& c, int threads,
     if (const std::string refusal = estimation::MemoryRefusal(memory, "fit of group " + n);
         !refusal.empty())
       throw JobError(JobError::Kind::kBadInput, c.path + ": " + refusal);
+    largest_bytes = std::max(largest_bytes, memory.bytes);
+    largest_shots = std::max(largest_shots, in.shots.size());
   }
+  // A group's fit is parallel over its shots only, so groups of fewer shots than
+  // threads (a shell's rounds, each reduced on its own) left cores idle one after the
+  // other: then several are fitted at once, each on its share of the threads, as
+  // long as that many of the largest fit in memory too. The results do not depend on
+  // it (estimation/parallel_for.hpp; tests/range_fit_threads_test.cpp).
+  const int total_threads = estimation::ThreadCount(threads >= 0 ? threads : c.settings.threads);
+  int workers = std::max(
+      1, std::min(static_cast<int>(names.size()), total_threads / static_cast<int>(largest_shots)));
+  while (workers > 1) {
+    estimation::MemoryEstimate all;
+    all.bytes = largest_bytes * static_cast<std::uint64_t>(workers);
+    if (estimation::MemoryRefusal(all, "fit").empty()) break;
+    --workers;
+  }
+  const int group_threads = std::max(1, total_threads / workers);
   CampaignRun run;
   run.fit_case = c;
   run.time_utc = NowUtc();
-  for (const auto& n : names) {
-    GroupFit group;
-    group.name = n;
-    const data::FitCase g = GroupCaseAtItsMach(c, n, &group.mach);
-    FitInputs in = MakeFitInputs(g, false);
-    if (threads >= 0) in.options.threads = threads;
-    if (progress)
-      progress("aerofit fit: group " + n + ": " + std::to_string(g.shots.size()) + " shot" +
-               (g.shots.size() == 1 ? "" : "s") + "\n");
-    group.run = Fit(g, std::move(in));
-    group.run.info.time_utc = run.time_utc;  // one time for the campaign's files
-    group.mean_squared_yaw_rad2 = MeanSquaredYaw(group.run.result);
-    if (progress)
-      for (const auto& note : group.run.result.start_notes) progress("  " + note + "\n");
-    run.groups.push_back(std::move(group));
-  }
+  run.groups.resize(names.size());
+  std::vector<std::exception_ptr> failed(names.size());
+  std::mutex progress_mutex;
+  estimation::ParallelFor(static_cast<int>(names.size()), workers, [&](int i) {
+    try {
+      const std::string& n = names[i];
+      GroupFit& group = run.groups[i];
+      group.name = n;
+      const data::FitCase g = GroupCaseAtItsMach(c, n, &group.mach);
+      FitInputs in = MakeFitInputs(g, false);
+      if (threads >= 0) in.options.threads = threads;
+      if (workers > 1) in.options.threads = group_threads;
+      if (progress) {
+        const std::lock_guard<std::mutex> lock(progress_mutex);
+        progress("aerofit fit: group " + n + ": " + std::to_string(g.shots.size()) + " shot" +
+                 (g.shots.size() == 1 ? "" : "s") + "\n");
+      }
+      group.run = Fit(g, std::move(in));
+      group.run.info.time_utc = run.time_utc;  // one time for the campaign's files
+      group.mean_squared_yaw_rad2 = MeanSquaredYaw(group.run.result);
+      if (progress) {
+        const std::lock_guard<std::mutex> lock(progress_mutex);
+        for (const auto& note : group.run.result.start_notes) progress("  " + note + "\n");
+      }
+    } catch (...) {
+      failed[i] = std::current_exception();
+    }
+  });
+  for (const auto& e : failed)
+    if (e) std::rethrow_exception(e);
   return run;
 }
 
