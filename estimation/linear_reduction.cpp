@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <tuple>
 
 #include "dynamics/rotation.hpp"
 #include "estimation/angle_wrap.hpp"
@@ -238,6 +239,21 @@ LinearReduction ReduceShot(const ShotMeasurements& shot, const LinearReductionOp
                   arm_max * 180 / M_PI, o.min_arm_to_noise, angle_sigma * 180 / M_PI);
     out.notes.push_back(line);
   }
+
+  // A growing arm (McCoy's dynamic instability: 1/S_g > S_d (2 - S_d)) is what the
+  // data show before any coefficient says so: named where its growth is 3 sigma.
+  if (out.epicyclic)
+    for (const auto& [name, lambda, index] :
+         {std::tuple{"fast", tri.fast.damping_per_m, kLambdaFast},
+          std::tuple{"slow", tri.slow.damping_per_m, kLambdaSlow}})
+      if (lambda > 3 * tri.Sigma(index)) {
+        char line[200];
+        std::snprintf(line, sizeof line,
+                      "the %s arm grows (lambda %.3g +- %.2g per m): dynamically unstable over "
+                      "this arc",
+                      name, lambda, tri.Sigma(index));
+        out.notes.push_back(line);
+      }
 
   // 3. Spin: from the roll where phi is measured, else from the twist or a stated p0,
   // else from the arms (docs/linear-theory.md, "Spin"). nu = p/V changes along the
