@@ -13,6 +13,8 @@ namespace aerofit::jobs {
 namespace {
 
 constexpr double kDeg = 180.0 / M_PI;
+// A probable error is 0.6745 sigma, as DREV-TM-9703 and McCoy print them.
+constexpr double kProbableErrorPerSigma = 0.6745;
 const char* const kChannelColumns[] = {"rms_x_m",     "rms_y_m",       "rms_z_m",
                                        "rms_phi_deg", "rms_theta_deg", "rms_psi_deg"};
 
@@ -48,11 +50,13 @@ std::string Joined(const std::vector<std::string>& v) {
 std::string GroupTableCsv(const std::vector<GroupRow>& groups) {
   std::string out =
       "# aerofit fit: one multiple fit per Mach group (docs/fit-case.md, \"Groups\"); empty "
-      "cells: not computed or undetermined\n";
+      "cells: not computed or undetermined; pe_: probable error 0.6745 sigma, pe_pct_: in % "
+      "of the value\n";
   out += "group,shots,mach,dbsq_deg2,converged,reduced_chi_square";
   for (const auto& p : groups.front().fit->free)
     for (std::size_t k = 0; k < p.terms.size(); ++k)
-      Append(&out, {",", p.Name(k), ",sigma_", p.Name(k)});
+      Append(&out,
+             {",", p.Name(k), ",sigma_", p.Name(k), ",pe_", p.Name(k), ",pe_pct_", p.Name(k)});
   for (const char* c : kChannelColumns) out += std::string(",") + c;
   out += "\n";
   for (const auto& g : groups) {
@@ -60,8 +64,12 @@ std::string GroupTableCsv(const std::vector<GroupRow>& groups) {
                   data::CsvCell(g.mean_squared_yaw_rad2 * kDeg * kDeg), ",",
                   g.fit->converged ? "true" : "false", ",",
                   data::CsvCell(g.fit->converged ? g.fit->reduced_chi_square : NAN)});
-    for (const auto& p : g.fit->aero)
-      Append(&out, {",", data::CsvCell(p.value), ",", data::CsvCell(p.determined ? p.sigma : NAN)});
+    for (const auto& p : g.fit->aero) {
+      const double sigma = p.determined ? p.sigma : NAN;
+      const double pe = kProbableErrorPerSigma * sigma;
+      Append(&out, {",", data::CsvCell(p.value), ",", data::CsvCell(sigma), ",", data::CsvCell(pe),
+                    ",", data::CsvCell(100.0 * pe / std::abs(p.value))});
+    }
     for (double v : ChannelRms(*g.fit)) Append(&out, {",", data::CsvCell(v)});
     out += "\n";
   }
@@ -93,6 +101,8 @@ std::string GroupTableJson(const data::FitCase& c, const std::vector<GroupRow>& 
       q.Set("name", Json::String(p.name));
       q.Set("value", Json::Number(p.value));
       q.Set("sigma", p.determined ? Json::Number(p.sigma) : Json::Null());
+      q.Set("probable_error",
+            p.determined ? Json::Number(kProbableErrorPerSigma * p.sigma) : Json::Null());
       q.Set("determined", Json::Bool(p.determined));
       q.Set("poorly_determined", Json::Bool(p.poorly_determined));
       params.Push(std::move(q));
