@@ -267,8 +267,9 @@ LinearReduction ReduceShot(const ShotMeasurements& shot, const LinearReductionOp
       std::sqrt(tri.covariance(kOmegaFast, kOmegaFast) + tri.covariance(kOmegaSlow, kOmegaSlow) +
                 2 * tri.covariance(kOmegaFast, kOmegaSlow)) /
       ix_over_i;
-  // phi'_F phi'_S = -M (M = kappa_m C_m_alpha): on a statically stable body the arms
-  // turn opposite ways; both the same way there is a fit that took noise for an arm.
+  // phi'_F phi'_S = M (M = kappa_m C_m_alpha, < 0 statically stable): on a statically
+  // stable body the arms turn opposite ways; both the same way there is a fit that
+  // took noise for an arm.
   const bool arms_suspect =
       out.epicyclic && omega_f * omega_s > 0.0 && SlopeAtZero(db.c_m0_t, out.mach) < 0.0;
   const GivenSpin& given = shot.spin;
@@ -282,7 +283,9 @@ LinearReduction ReduceShot(const ShotMeasurements& shot, const LinearReductionOp
       2 * db.RateDivisor() * model.body.properties.ixx_kg_m2 / (rho * area * d * d);
   const double nu_growth_db = k_a + ValueAtZero(db.c_lp, out.mach) / roll_gain;
   const double s_mid = 0.5 * out.arc_m;
+  // nu at the first station, at mid-arc and its mean over the arc, with sigmas.
   double nu0 = 0.0, nu0_sigma = 0.0, nu_mid = 0.0, nu_mid_sigma = 0.0;
+  double nu_mean = 0.0, nu_mean_sigma = 0.0;
   double phi0 = 0.0;
   bool roll_measured = false;
   int with_phi = 0;
@@ -342,14 +345,29 @@ LinearReduction ReduceShot(const ShotMeasurements& shot, const LinearReductionOp
     if (summary.IsSolutionUsable() && roll_cov.size() > 0) {
       // nu(s) = pr1 exp(pr2 (s - s_first)), at the first station and at mid-arc, each
       // with its sigma from the roll fit's covariance.
-      auto nu_at = [&](double s, double* sigma) {
+      auto nu_at = [&](double s, Eigen::Vector3d* j) {
         const double value = pr[1] * std::exp(pr[2] * (s - s_first));
-        const Eigen::Vector3d j(0.0, value / pr[1], value * (s - s_first));
-        *sigma = std::sqrt(std::max(0.0, j.dot(roll_cov * j)));
+        *j = Eigen::Vector3d(0.0, value / pr[1], value * (s - s_first));
         return value;
       };
-      nu0 = nu_at(0.0, &nu0_sigma);
-      nu_mid = nu_at(s_mid, &nu_mid_sigma);
+      auto sigma_of = [&](const Eigen::Vector3d& j) {
+        return std::sqrt(std::max(0.0, j.dot(roll_cov * j)));
+      };
+      Eigen::Vector3d j;
+      nu0 = nu_at(0.0, &j);
+      nu0_sigma = sigma_of(j);
+      nu_mid = nu_at(s_mid, &j);
+      nu_mid_sigma = sigma_of(j);
+      // The arc's mean (the arms average over the arc), by the trapezoidal rule.
+      Eigen::Vector3d j_mean = Eigen::Vector3d::Zero();
+      nu_mean = 0.0;
+      const int n = 40;
+      for (int k = 0; k <= n; ++k) {
+        const double w = (k == 0 || k == n) ? 0.5 / n : 1.0 / n;
+        nu_mean += w * nu_at(out.arc_m * k / n, &j);
+        j_mean += w * j;
+      }
+      nu_mean_sigma = sigma_of(j_mean);
       out.spin_decay_per_m = {pr[2], std::sqrt(roll_cov(2, 2)), ""};
       out.c_lp = {(pr[2] - k_a) * roll_gain,
                   std::sqrt(roll_cov(2, 2) + std::pow(k_per_cd * out.c_drag.sigma, 2)) * roll_gain,
@@ -397,24 +415,28 @@ LinearReduction ReduceShot(const ShotMeasurements& shot, const LinearReductionOp
           "coefficients, not determined");
     }
     if (out.spin_source == SpinSource::kArms) {
-      nu_mid = nu_arms;
-      nu_mid_sigma = nu_arms_sigma;
+      nu_mid = nu_mean = nu_arms;
+      nu_mid_sigma = nu_mean_sigma = nu_arms_sigma;
     } else {
       nu_mid = nu0 * std::exp(nu_growth_db * s_mid);
       nu_mid_sigma = nu0_sigma * std::exp(nu_growth_db * s_mid);
+      const double g_l = nu_growth_db * out.arc_m;  // mean of exp(g s) over the arc
+      const double mean_factor = std::abs(g_l) < 1e-9 ? 1.0 : std::expm1(g_l) / g_l;
+      nu_mean = nu0 * mean_factor;
+      nu_mean_sigma = nu0_sigma * mean_factor;
     }
   }
-  // The arms' own spin against the one used (the roll's, the twist's or p0's).
+  // The arms' own spin against the external one (the roll's, the twist's or p0's),
+  // both as the arc's mean p/V.
   if (out.epicyclic && !arms_suspect && out.spin_source != SpinSource::kArms &&
       out.spin_source != SpinSource::kNone &&
-      std::abs(nu_arms - nu_mid) >
-          std::max(3 * std::hypot(nu_arms_sigma, nu_mid_sigma), 0.1 * std::abs(nu_mid))) {
+      std::abs(nu_arms - nu_mean) >
+          std::max(3 * std::hypot(nu_arms_sigma, nu_mean_sigma), 0.1 * std::abs(nu_mean))) {
     char line[300];
     std::snprintf(line, sizeof line,
-                  "the spin the arms imply (%.5g rad/s at mid-arc) contradicts the %s's "
-                  "(%.5g rad/s); the %s's is used",
-                  nu_arms * speed_at(s_mid), SpinSourceName(out.spin_source),
-                  nu_mid * speed_at(s_mid), SpinSourceName(out.spin_source));
+                  "the spin the arms imply (p/V %.5g rad/m over the arc) contradicts the %s's "
+                  "(%.5g rad/m)",
+                  nu_arms, SpinSourceName(out.spin_source), nu_mean);
     out.notes.push_back(line);
     if (out.spin_check == SpinCheck::kOk) out.spin_check = SpinCheck::kArmsContradictSpin;
   }
@@ -427,28 +449,26 @@ LinearReduction ReduceShot(const ShotMeasurements& shot, const LinearReductionOp
   } else {
     out.spin_rad_s.note = out.mid_spin_rad_s.note = "not determined: see the notes";
   }
-  // The spin the moment coefficients are solved with. The inverse problem is
-  // ill-conditioned in nu for a gyroscopic body: the body-axis determinant carries
-  // nu^2 terms that cancel down to M, so 0.4 % on nu moved a .50 calibre shell's
-  // C_m_alpha by 30 % (cases/m33_50cal). The arms' own sum, omega_F + omega_S =
-  // (I_x/I) nu (the imaginary part of the trace), is the nu consistent with them and
-  // sits 0.4 % from the flight's true mid-arc p/V there (a constant-coefficient arc's
-  // model error), so the solve takes the inverse-variance mean of the arms' nu and
-  // the external one (roll, twist or p0 at mid-arc), the latter's sigma floored at
-  // kSpinModelError of its value: a shell's arms then decide, a slowly rolling
-  // finner's roll does (its arms' sum is noise divided by I_x/I ~ 0.02).
-  constexpr double kSpinModelError = 0.02;
+  // The spin the moment coefficients are solved with. For a gyroscopic body the
+  // inverse problem is ill-conditioned in nu: the body-axis determinant carries nu^2
+  // terms that cancel down to M, so 0.4 % on nu moved a .50 calibre shell's C_m_alpha
+  // by 30 % (cases/m33_50cal). The arms' own sum, omega_F + omega_S = (I_x/I) nu (the
+  // trace's imaginary part), is the nu consistent with them, and sits 0.4 % from the
+  // flight's true mid-arc p/V there (a constant-coefficient arc's model error). So
+  // where the spin matters to the arms, P^2 above kGyroscopic |M| (|S_g| > 1/4 with
+  // P from the external spin and M = omega_F omega_S), the arms' nu is used and the
+  // external one (roll, twist, p0) is the check; elsewhere (a slowly rolling finner,
+  // whose arms' sum is the noise divided by I_x/I ~ 0.02, and whose moment solve
+  // hardly sees nu) the external one is used.
+  constexpr double kGyroscopic = 1.0;
   const bool external =
       out.spin_source != SpinSource::kArms && out.spin_source != SpinSource::kNone;
   const bool arms_usable = out.epicyclic && !arms_suspect && nu_arms_sigma > 0;
-  const double external_var =
-      std::pow(std::max(nu_mid_sigma, kSpinModelError * std::abs(nu_mid)), 2);
-  double w_arms = 0.0;  // the arms' weight in the solve's nu
-  if (arms_usable && !external)
-    w_arms = 1.0;
-  else if (arms_usable && external)
-    w_arms = external_var / (external_var + nu_arms_sigma * nu_arms_sigma);
-  const double nu = w_arms * nu_arms + (1 - w_arms) * nu_mid;  // the moment coefficients' spin
+  const double p_external = ix_over_i * nu_mean;
+  const bool gyroscopic = p_external * p_external > kGyroscopic * std::abs(omega_f * omega_s);
+  const double external_var = nu_mean_sigma * nu_mean_sigma;
+  const double w_arms = arms_usable && (!external || gyroscopic) ? 1.0 : 0.0;
+  const double nu = w_arms * nu_arms + (1 - w_arms) * nu_mean;  // the moment coefficients' spin
 
   // 4. Swerve: C_L_alpha from the lateral positions.
   double c_l_alpha = SlopeAtZero(db.c_n_t, out.mach) - ValueAtZero(db.c_a_t, out.mach);
@@ -538,14 +558,14 @@ LinearReduction ReduceShot(const ShotMeasurements& shot, const LinearReductionOp
   // variance 0, it made the sigmas of C_m_alpha and S_g 9-17 times too large).
   Eigen::Matrix<double, 7, 1> u;
   u << tri.fast.damping_per_m, omega_f, tri.slow.damping_per_m, omega_s, p_drag[2],
-      out.c_n_alpha.value, nu_mid;
+      out.c_n_alpha.value, nu_mean;
   Eigen::Matrix<double, 7, 7> cov_u = Eigen::Matrix<double, 7, 7>::Zero();
   const int idx[4] = {kLambdaFast, kOmegaFast, kLambdaSlow, kOmegaSlow};
   for (int a = 0; a < 4; ++a)
     for (int b = 0; b < 4; ++b) cov_u(a, b) = tri.covariance(idx[a], idx[b]);
   cov_u(4, 4) = std::pow(out.c_drag.sigma, 2);
   cov_u(5, 5) = swerve_fitted ? std::pow(out.c_n_alpha.sigma, 2) : 0.0;
-  cov_u(6, 6) = external ? external_var : 0.0;
+  cov_u(6, 6) = w_arms < 1.0 ? external_var : 0.0;
   // McCoy's S_d takes his rates per p D/V: ours are per p D/(kV).
   const double k_rate = db.RateDivisor();
   const double kx2_inv = mass * d * d / model.body.properties.ixx_kg_m2;

@@ -205,10 +205,9 @@ TEST(LinearReductionSpin, SigmasCoverTheScatterOverFiftySeeds) {
       // shell): printed, left to the model-error item, not asserted.
       if (i == 4) continue;
       EXPECT_GE(fraction, 0.55) << names[i];
-      // With the twist the solve's spin takes 8 % of its weight from the twist, whose
-      // sigma is floored at 2 % (linear theory's model error): C_m_alpha's and S_g's
-      // sigmas are then conservative (RMS z 0.2 here), so only the lower bound holds.
-      if (!twist) EXPECT_LE(fraction, 0.80) << names[i];
+      // With the twist too: a gyroscopic body's moment solve takes the arms' own spin
+      // (docs/linear-theory.md, "Spin"), the twist being the check.
+      EXPECT_LE(fraction, 0.80) << names[i];
     }
   }
 }
