@@ -207,5 +207,34 @@ TEST(M33Case, EveryRoundsFitWithinThreeSigmaOfTheTable) {
   fs::remove_all(work);
 }
 
+// Round 18892 at half its spin (a 58.8-calibre twist): S_g about 0.45 < 1, so the
+// statically unstable shell tumbles: its yaw, launched at 2.1 deg, must diverge.
+TEST(M33Case, BelowGyroscopicStabilityTheYawDiverges) {
+  const fs::path work = testing::FreshTempDir("aerofit_m33_unstable");
+  const auto run = testing::RunAerofit(
+      work, "simulate '" + (kDir / "truth/18892_sg_below_1.yaml").string() + "' -o sim");
+  // Either the flight tumbles until the integrator stops (alpha_T named), or it ends
+  // at a yaw far above the launch's.
+  double alpha_t_deg = 0.0;
+  const std::string text = run.out + run.err;
+  const auto at = text.find("alpha_T = ");
+  if (at != std::string::npos) alpha_t_deg = std::stod(text.substr(at + 10));
+  if (run.status == 0) {
+    std::ifstream in(work / "sim/trajectory.csv");
+    std::string line;
+    std::getline(in, line);  // header: ...,alpha_t_deg is column 21
+    while (std::getline(in, line)) {
+      std::stringstream ss(line);
+      std::string c;
+      for (int k = 0; k < 21 && std::getline(ss, c, ','); ++k) {
+      }
+      alpha_t_deg = std::max(alpha_t_deg, std::stod(c));
+    }
+  }
+  std::printf("S_g < 1 variant: alpha_T reaches %.1f deg (launched at 2.1 deg)\n", alpha_t_deg);
+  EXPECT_GT(alpha_t_deg, 30.0) << text;
+  fs::remove_all(work);
+}
+
 }  // namespace
 }  // namespace aerofit

@@ -203,6 +203,21 @@ settings:
             f'"$AEROFIT" simulate truth/{rd}.yaml -o "$sim/{rd}" --range-data R{rd}.csv '
             f'--shot-id R{rd} --noise-seed {501 + n} --sigma-position-m {SIGMA_POS_M} '
             f'--sigma-angle-deg {SIGMA_ANGLE_DEG} --no-roll')
+    # The S_g < 1 variant: round 18892 (Mach 2.65, S_g 1.8 at the M2's twist) from a
+    # barrel of twice the twist length, half the spin: S_g 0.45. Gyroscopically
+    # unstable, its yaw must diverge in `aerofit simulate` (m33_case_long_test).
+    top = max(rs, key=lambda r: r["MACH"])
+    with open(os.path.join(HERE, "truth", f"{top['RD']}.yaml")) as f:
+        text = f.read()
+    speed = top["MACH"] * A_SOUND
+    p_slow = 2.0 * math.pi * speed / (2 * TWIST_CAL * D)
+    text = text.replace(f"name: m33_{top['RD']}", f"name: m33_{top['RD']}_sg_below_1")
+    text = text.replace(f"description: truth of M33 round {top['RD']}",
+                        f"description: round {top['RD']} at half its spin, S_g about 0.45 below 1, its yaw diverges")
+    import re
+    text = re.sub(r"  p_rad_s: .*", f"  p_rad_s: {p_slow:.6f}   # a {2 * TWIST_CAL:g}-calibre twist: half the spin", text)
+    with open(os.path.join(HERE, "truth", f"{top['RD']}_sg_below_1.yaml"), "w") as f:
+        f.write("# The S_g < 1 variant (make_case.py): not range data, a check that the model diverges.\n" + text)
     with open(os.path.join(HERE, "make_data.sh"), "w") as f:
         f.write(f"""#!/bin/sh
 # Regenerates the range data of the .50 Ball M33 case from truth/ (written by
