@@ -236,5 +236,47 @@ TEST(M33Case, BelowGyroscopicStabilityTheYawDiverges) {
   fs::remove_all(work);
 }
 
+// The twist as a prior instead of a hold (`sigma_percent`): round 18892 alone. The
+// arms determine p far better than a 1 % prior, so the coefficients stay within 3
+// sigma of the table with p free under its prior.
+TEST(M33Case, TheTwistAsAPrior) {
+  const auto table = ReadTable();
+  const fs::path work = testing::FreshTempDir("aerofit_m33_prior");
+  std::ifstream in(kDir / "m33_50cal.yaml");
+  std::string text, line;
+  while (std::getline(in, line)) {
+    if (line.find("- {id: R") != std::string::npos && line.find("R18892") == std::string::npos)
+      continue;  // one round
+    if (line.find("twist_calibres_per_turn:") != std::string::npos)
+      line = "  twist_calibres_per_turn: 29.4\n  sigma_percent: 1";
+    for (const std::string file : {"start.aero.yaml", "R18892.csv"})
+      if (const auto at = line.find(file); at != std::string::npos)
+        line.replace(at, file.size(), (kDir / file).string());
+    text += line + "\n";
+  }
+  std::ofstream(work / "prior.yaml") << text;
+  const auto run = testing::RunAerofit(work, "fit prior.yaml -o out --quiet");
+  ASSERT_EQ(run.status, 0) << run.out << run.err;
+  const Json groups = Parse(work / "out/groups.json");
+  ASSERT_EQ(groups["groups"].items.size(), 1u);
+  const Json& fit = groups["groups"].items[0];
+  const Round& r = table.at("R18892");
+  const std::map<std::string, double> truth = {{"C_A_T[0]", r.CA()},
+                                               {"C_N_T[1]", r.CNAlpha()},
+                                               {"C_m0_T[1]", r.cma},
+                                               {"C_m_q_plus_alpha_dot[0]", r.cmq},
+                                               {"C_n_p_alpha[0]", r.cmpa}};
+  int compared = 0;
+  for (const Json& p : fit["parameters"].items) {
+    const std::string name = p["name"].string;
+    if (!truth.count(name)) continue;
+    ASSERT_EQ(p["sigma"].kind, Json::Kind::kNumber) << name;
+    EXPECT_LT(std::abs(p["value"].number - truth.at(name)), 3 * p["sigma"].number) << name;
+    ++compared;
+  }
+  EXPECT_EQ(compared, 5);
+  fs::remove_all(work);
+}
+
 }  // namespace
 }  // namespace aerofit
