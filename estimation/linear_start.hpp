@@ -16,8 +16,9 @@ namespace aerofit::estimation {
 /// Adjusts `free[*].initial` in place; returns one line per term it changed. The
 /// terms linear theory gives: C_A_T[0] (the drag C_D at small yaw), C_N_T[1]
 /// (C_N_alpha), C_m0_T[1] (C_m_alpha), C_m_q_plus_alpha_dot[0], C_n_p_alpha[0] and
-/// C_lp[0], for constant or polynomial curves in alpha_T (or alpha); each the
-/// 1/sigma^2-weighted mean over the shots that determine it.
+/// C_lp[0], for constant or polynomial curves in alpha_T (or alpha); each a robust
+/// weighted mean over the shots that measure it (linear_start.cpp: outliers named in
+/// the line and left out, no shot above half the weight).
 std::vector<std::string> StartFromLinearTheory(const dynamics::AeroDatabase<double>& start,
                                                const std::vector<LinearReduction>& shots,
                                                std::vector<FreeCoefficient>* free);
