@@ -44,8 +44,8 @@ Flight Fly(const dynamics::VehicleModel<double>& truth, double yaw_deg) {
 }
 
 // The flight's stations with Gaussian noise (0.5 mm, 0.1 deg; none for seed 0), roll
-// not measured.
-ShotMeasurements Measure(const Flight& f, unsigned seed) {
+// not measured unless `roll`.
+ShotMeasurements Measure(const Flight& f, unsigned seed, bool roll = false) {
   std::mt19937 rng(seed);
   std::normal_distribution<double> n01;
   const double sigma[2] = {0.5e-3, 0.1 * kDeg};
@@ -62,7 +62,7 @@ ShotMeasurements Measure(const Flight& f, unsigned seed) {
     for (int c = 0; c < 6; ++c) {
       m.sigma[c] = sigma[c < 3 ? 0 : 1];
       m.value[c] = v[c] + (seed ? m.sigma[c] * n01(rng) : 0.0);
-      m.present[c] = c != estimation::kRangePhi;
+      m.present[c] = roll || c != estimation::kRangePhi;
     }
     shot.stations.push_back(m);
   }
@@ -139,6 +139,26 @@ TEST(LinearReductionSpin, ArmsTurningTheSameWayOnAStableBodyAreFlagged) {
   EXPECT_EQ(t.spin_check, SpinCheck::kArmsSameWayOnStableBody);
   EXPECT_EQ(t.spin_source, SpinSource::kTwist);
   EXPECT_TRUE(t.c_m_alpha.Determined());
+}
+
+// A fast roll (4 rad between stations) is unwrapped with a predicted spin. Where the
+// arms cannot give it (they turn the same way on a body the database makes stable),
+// the twist does: the roll's spin is then the flight's.
+TEST(LinearReductionSpin, TheTwistUnwrapsARollTheArmsCannot) {
+  const Flight f = Fly(testing::ShellModel(4.0, 0.6), 1.0);
+  ShotMeasurements shot = Measure(f, 0, true);
+  shot.model.aero.c_m0_t.coefficients[1] = -4.0;  // the database: statically stable
+  const LinearReduction without = estimation::ReduceShot(shot);
+  EXPECT_EQ(without.spin_check, SpinCheck::kArmsSameWayOnStableBody);
+  shot.spin = TwistOf(f);
+  const LinearReduction with = estimation::ReduceShot(shot);
+  EXPECT_EQ(with.spin_source, SpinSource::kRoll);
+  EXPECT_NEAR(with.spin_rad_s.value, f.x.front()[6], 1e-3 * kSpin);
+  std::printf(
+      "p at the first station: flight %.2f, roll unwrapped without a twist %.2f, with "
+      "it %.2f rad/s\n",
+      f.x.front()[6], without.spin_rad_s.value, with.spin_rad_s.value);
+  EXPECT_GT(std::abs(without.spin_rad_s.value - f.x.front()[6]), 0.1 * kSpin);
 }
 
 TEST(LinearReductionSpin, ATwistTheArmsContradictIsSaid) {
