@@ -74,10 +74,11 @@ struct LinearReduction {
   Estimate c_drag;                     // at the shot's mean squared yaw
   Estimate spin_rad_s;                 // p at the first station
   /// The arc's mid-point: where the constant-coefficient arc's C_D, C_m_alpha, ...
-  /// belong (the arms and the velocity decay average over the arc), and the spin
-  /// per metre the moment coefficients and S_g are solved with.
+  /// belong (the arms and the velocity decay average over the arc). The moment
+  /// coefficients and S_g are solved with the arc's mean p/V: the arms' own for a
+  /// gyroscopic body, else the external spin's (docs/linear-theory.md, "Spin").
   double mid_speed_m_s = 0.0, mid_mach = 0.0;
-  Estimate mid_spin_rad_s;  // p at the mid-point
+  Estimate mid_spin_rad_s;  // p at the mid-point (from the roll, twist, p0 or arms)
   SpinSource spin_source = SpinSource::kNone;
   SpinCheck spin_check = SpinCheck::kOk;
   Estimate spin_decay_per_m;  // d ln(p/V)/ds
