@@ -44,6 +44,29 @@ inline bool MeasuresRoll(const ShotMeasurements& shot) {
   return false;
 }
 
+/// A roll-less shot's spin held, or with a prior: the given spin (ShotMeasurements::
+/// spin, resolved to p0 by StartShots) is used only where no phi is measured (where
+/// phi is, the roll determines p).
+inline bool SpinHeld(const ShotMeasurements& shot) {
+  return shot.spin.Held() && !MeasuresRoll(shot);
+}
+inline bool SpinPrior(const ShotMeasurements& shot) {
+  return shot.spin.Given() && !shot.spin.Held() && !MeasuresRoll(shot);
+}
+
+/// The spin prior's residual on a shot's state block: (p - p0) / sigma, or for a
+/// twist (p - spin_per_m |v|) / sigma.
+struct SpinPriorResidual {
+  double spin_per_m, p0_rad_s, sigma_rad_s;
+  template <typename T>
+  bool operator()(const T* const x, T* r) const {
+    const T p0 = spin_per_m != 0.0 ? T(spin_per_m) * sqrt(x[3] * x[3] + x[4] * x[4] + x[5] * x[5])
+                                   : T(p0_rad_s);
+    r[0] = (x[6] - p0) / T(sigma_rad_s);
+    return true;
+  }
+};
+
 /// The parameter blocks: each shot's state, each free curve's terms.
 struct RangeBlocks {
   std::vector<std::array<double, kRangeStateSize>> states;
@@ -79,6 +102,8 @@ struct RangeStructure {
   /// shot's 12 state columns first, then the curves not held structurally.
   std::vector<int> aero_column;
   std::vector<bool> shot_measures_roll;
+  /// Per shot: no phi measured and its given spin held (ShotMeasurements::spin).
+  std::vector<bool> shot_spin_held;
 };
 RangeStructure StructureOf(const std::vector<ShotMeasurements>& shots,
                            const std::vector<FreeCoefficient>& free);

@@ -75,7 +75,11 @@ RangeStart StartShots(const std::vector<ShotMeasurements>& shots_in,
   for (const auto& f : s.free) s.blocks.aero.push_back(f.initial);
   s.blocks.states.resize(s.shots.size());
   ParallelFor(static_cast<int>(s.shots.size()), threads, [&](int i) {
-    const auto x0 = StartingState(s.shots[i], reductions[i], s.free, o);
+    auto x0 = StartingState(s.shots[i], reductions[i], s.free, o);
+    // A roll-less shot starts at its given spin (a twist's p0 = 2 pi V0 / twist at
+    // the starting speed; the hold or prior keeps p/V so while V0 is fitted).
+    const GivenSpin& spin = s.shots[i].spin;
+    if (spin.Given() && !MeasuresRoll(s.shots[i])) x0[6] = spin.P0(x0.segment<3>(3).norm());
     for (int k = 0; k < kRangeStateSize; ++k) s.blocks.states[i][k] = x0[k];
   });
   res->linear_theory = std::move(reductions);
@@ -88,6 +92,7 @@ RangeStructure StructureOf(const std::vector<ShotMeasurements>& shots,
   bool roll_measured = false;
   for (const auto& s : shots) {
     st.shot_measures_roll.push_back(MeasuresRoll(s));
+    st.shot_spin_held.push_back(!st.shot_measures_roll.back() && s.spin.Held());
     roll_measured = roll_measured || st.shot_measures_roll.back();
   }
   st.structural.assign(free.size(), false);
