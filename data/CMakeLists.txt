@@ -34,6 +34,7 @@ add_library(aerofit_data
   numbers.cpp
   output_guard.cpp
   range_data.cpp
+  result_manifest.cpp
   reanalysis.cpp
   sensor_log.cpp
   settings_names.cpp

@@ -153,13 +153,20 @@ dynamics::AeroDatabase<double> ReadAeroDatabase(const std::string& path) {
 
 void WriteAeroDatabase(const std::string& path, const AeroDatabase<double>& db,
                        const AeroDatabaseMetadata& metadata) {
+  AtomicFileSet files;
+  WriteAeroDatabase(path, db, metadata, &files);
+  files.Commit();
+}
+
+void WriteAeroDatabase(const std::string& path, const AeroDatabase<double>& db,
+                       const AeroDatabaseMetadata& metadata, AtomicFileSet* set) {
+  AtomicFileSet& files = *set;
   std::string error;
   if (!db.IsValid(&error)) throw std::invalid_argument("invalid aero database: " + error);
   CheckOnlyModelCurves(db);
   const std::filesystem::path yaml_path(path);
   const std::string stem = TableStem(yaml_path);
 
-  AtomicFileSet files;
   auto curve_line = [&](const std::string& key, const Curve<double>& c) {
     const std::string table_name = stem + "." + key + ".csv";
     const std::string table_path = (yaml_path.parent_path() / table_name).string();
@@ -204,7 +211,6 @@ void WriteAeroDatabase(const std::string& path, const AeroDatabase<double>& db,
          kDynamicLengths[i] + per_v + "\n";
   }
   files.Write(path, y);
-  files.Commit();
 }
 
 std::vector<std::string> AeroDatabaseFiles(const std::string& path) {

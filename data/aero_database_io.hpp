@@ -12,6 +12,8 @@
 
 namespace aerofit::data {
 
+class AtomicFileSet;  // data/atomic_file.hpp
+
 /// What the file says besides the dynamics::AeroDatabase itself.
 struct AeroDatabaseMetadata {
   std::string name;         // optional in the file
@@ -38,6 +40,10 @@ dynamics::AeroDatabase<double> ReadAeroDatabase(const std::string& path);
 /// not use), std::runtime_error when a file cannot be written.
 void WriteAeroDatabase(const std::string& path, const dynamics::AeroDatabase<double>& database,
                        const AeroDatabaseMetadata& metadata);
+
+/// The same, staged in `files` (committed with the rest of a result set).
+void WriteAeroDatabase(const std::string& path, const dynamics::AeroDatabase<double>& database,
+                       const AeroDatabaseMetadata& metadata, AtomicFileSet* files);
 
 /// Every file WriteAeroDatabase(path, ...) may write, whatever the database: `path`
 /// and PATHSTEM.KEY.csv beside it for every curve key (static, either model, and

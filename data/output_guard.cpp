@@ -1,5 +1,7 @@
 #include "data/output_guard.hpp"
 
+#include <sys/stat.h>
+
 #include "data/input_error.hpp"
 
 namespace aerofit::data {
@@ -21,6 +23,9 @@ void OutputGuard::AddFile(const fs::path& path, const std::string& key, bool thr
   if (through_temporary) {
     const std::string tmp = path.string() + ".tmp";
     targets_.push_back({tmp, "its temporary " + tmp, k, false, IdentityOf(tmp)});
+    // Where the file it replaces waits while the set is committed (atomic_file.hpp).
+    const std::string old = path.string() + ".old";
+    targets_.push_back({old, "its backup " + old, k, false, IdentityOf(old)});
   }
 }
 
@@ -57,6 +62,26 @@ void OutputGuard::Check() const {
                        subject + " is also " + other + " (" + oa.key +
                            "), another output of this run; give each output its own file");
     }
+  CheckKinds();
+}
+
+void OutputGuard::CheckKinds() const {
+  for (const Target& t : targets_) {
+    if (t.folder) continue;
+    struct stat st {};
+    if (::lstat(t.path.c_str(), &st) != 0 || S_ISREG(st.st_mode)) continue;
+    const Output& o = outputs_[t.output];
+    const std::string subject = t.path == o.path ? "this output" : t.what;
+    const std::string kind = S_ISLNK(st.st_mode)    ? "a symbolic link"
+                             : S_ISDIR(st.st_mode)  ? "a directory"
+                             : S_ISFIFO(st.st_mode) ? "a FIFO (named pipe)"
+                             : S_ISSOCK(st.st_mode) ? "a socket"
+                                                    : "a device";
+    throw InputError(o.path, 0, o.key,
+                     subject + " is " + kind +
+                         ": an output is written only as a regular file, never through or over "
+                         "anything else; remove it, or write the output elsewhere");
+  }
 }
 
 bool OutputGuard::IsInput(const fs::path& path) const {

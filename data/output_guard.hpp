@@ -34,8 +34,15 @@ class OutputGuard {
 
   /// Throws InputError(OUTPUT, 0, KEY, message naming the input) for the first
   /// output (or its temporary) that is an input, a folder that holds an input, or an
-  /// output that is (or whose temporary is) another output or its temporary.
+  /// output that is (or whose temporary is) another output or its temporary; then
+  /// for the first output, temporary or backup name (PATH.old) where something other
+  /// than a regular file stands: a symbolic link, a directory, a FIFO, a socket or a
+  /// device (an output is never written through one, and a rename over a directory
+  /// would fail half-way through a commit).
   void Check() const;
+
+  /// The second half of Check(): what stands at each file name.
+  void CheckKinds() const;
 
   /// Whether `path` is one of the inputs (a clean-up of stale results spares it).
   bool IsInput(const std::filesystem::path& path) const;
