@@ -10,6 +10,7 @@
 #include "data/input_error.hpp"
 #include "data/input_record.hpp"
 #include "data/output_guard.hpp"
+#include "data/result_manifest.hpp"
 #include "jobs/fit_inputs.hpp"
 #include "jobs/fit_summary.hpp"
 #include "jobs/lintheory_job.hpp"
@@ -54,6 +55,7 @@ int RunLintheory(const LintheoryOptions& options, std::ostream& out, std::ostrea
     data::OutputGuard guard(inputs.files());
     guard.AddFile(dir / kCsvFile, "-o");
     guard.AddFile(dir / kJsonFile, "-o");
+    guard.AddFile(dir / data::ManifestFileName("lintheory"), "-o");
     if (options.report) AddReportOutputs(dir, "--report", &guard);
     guard.Check();
   } catch (const data::InputError& e) {
@@ -71,6 +73,7 @@ int RunLintheory(const LintheoryOptions& options, std::ostream& out, std::ostrea
     data::AtomicFileSet files;
     files.Write((dir / kCsvFile).string(), run.TableCsv());
     files.Write((dir / kJsonFile).string(), run.SummaryJson());
+    files.Seal(dir / data::ManifestFileName("lintheory"), "lintheory");
     files.Commit();
     created.Keep();
   } catch (const std::exception& e) {

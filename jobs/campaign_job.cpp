@@ -8,6 +8,7 @@
 #include "data/created_directories.hpp"
 #include "data/input_record.hpp"
 #include "data/output_guard.hpp"
+#include "data/result_manifest.hpp"
 #include "estimation/memory_estimate.hpp"
 #include "jobs/fit_inputs.hpp"
 #include "jobs/fit_summary.hpp"
@@ -174,7 +175,8 @@ CampaignRun FitCampaignAt(const std::string& case_path, int threads) {
 }
 
 std::vector<fs::path> CampaignOutputPaths(const fs::path& dir, const data::FitCase& c) {
-  std::vector<fs::path> paths{dir / kGroupTableCsvFile, dir / kGroupTableJsonFile};
+  std::vector<fs::path> paths{dir / kGroupTableCsvFile, dir / kGroupTableJsonFile,
+                              dir / data::ManifestFileName("groups")};
   for (const auto& n : GroupNames(c))
     for (const fs::path& f : FitOutputPaths(dir / ("group_" + n), GroupCase(c, n)))
       paths.push_back(f);
@@ -188,11 +190,13 @@ void WriteCampaign(const CampaignRun& run, const fs::path& dir, const data::Outp
     const fs::path gdir = dir / ("group_" + g.name);
     fs::create_directories(gdir);
     StageFit(g.run, gdir, &files);
+    RemoveStaleFitFiles(g.run, gdir, guard, &files);
   }
   files.Write((dir / kGroupTableCsvFile).string(), run.TableCsv());
   files.Write((dir / kGroupTableJsonFile).string(), run.TableJson());
+  // One manifest for the whole campaign, its groups' files included.
+  files.Seal(dir / data::ManifestFileName("groups"), "groups");
   files.Commit();
-  for (const GroupFit& g : run.groups) RemoveStaleFitFiles(g.run, dir / ("group_" + g.name), guard);
   created.Keep();
 }
 

@@ -9,6 +9,7 @@
 #include "data/flight_case.hpp"
 #include "data/input_error.hpp"
 #include "data/input_record.hpp"
+#include "data/result_manifest.hpp"
 #include "data/text_file.hpp"
 #include "data/yaml_map.hpp"
 #include "estimation/gaussian_draws.hpp"
@@ -277,7 +278,10 @@ DisperseInputs ReadDisperseInputs(const std::string& case_path, const std::strin
   if (!fs::is_directory(dir))
     throw data::InputError(from_dir, 0, "--from",
                            "not a folder (the -o folder of aerofit fit or aerofit reconstruct)");
-  if (fs::exists(dir / "reconstruct_summary.json"))
+  const bool reconstruct = fs::exists(dir / "reconstruct_summary.json");
+  // Only a whole set, as its manifest names it (data/result_manifest.hpp).
+  data::CheckResultSet(dir, reconstruct ? "reconstruct" : "fit");
+  if (reconstruct)
     ReadReconstructRun(case_path, dir, &in);
   else
     ReadFitRun(case_path, dir, &in);

@@ -12,6 +12,7 @@
 #include "data/created_directories.hpp"
 #include "data/numbers.hpp"
 #include "data/output_guard.hpp"
+#include "data/result_manifest.hpp"
 #include "dynamics/derived.hpp"
 #include "dynamics/simulate.hpp"
 #include "estimation/gaussian_draws.hpp"
@@ -476,6 +477,7 @@ std::vector<fs::path> DisperseOutputPaths(const fs::path& dir, const DisperseInp
         paths.push_back(dir / "samples" / ("sample_" + std::to_string(i) + "_" + s.id + ".csv"));
   }
   paths.push_back(dir / kDisperseSummaryFile);
+  paths.push_back(dir / data::ManifestFileName("disperse"));
   return paths;
 }
 
@@ -508,6 +510,7 @@ void WriteDisperse(const DisperseRun& run, const fs::path& dir) {
                 .string(),
             run.SampleCsv(s, j));
   files.Write((dir / kDisperseSummaryFile).string(), run.SummaryJson());
+  files.Seal(dir / data::ManifestFileName("disperse"), "disperse");
   files.Commit();
   if (samples) samples->Keep();
   created.Keep();

@@ -8,6 +8,7 @@
 #include "data/atomic_file.hpp"
 #include "data/created_directories.hpp"
 #include "data/input_record.hpp"
+#include "data/result_manifest.hpp"
 #include "estimation/memory_estimate.hpp"
 #include "jobs/job_error.hpp"
 
@@ -25,11 +26,11 @@ std::vector<fs::path> DatabaseFiles(const fs::path& dir) {
   return files;
 }
 
-// Removes `files`, except any that `guard` says the run read.
-void RemoveFiles(const std::vector<fs::path>& files, const data::OutputGuard& guard) {
-  std::error_code ec;
-  for (const auto& f : files)
-    if (!guard.IsInput(f)) fs::remove(f, ec);
+// Stages the removal of `stale`, except any that `guard` says the run read.
+void RemoveFiles(const std::vector<fs::path>& stale, const data::OutputGuard& guard,
+                 data::AtomicFileSet* files) {
+  for (const auto& f : stale)
+    if (!guard.IsInput(f)) files->Remove(f.string());
 }
 
 }  // namespace
@@ -53,6 +54,7 @@ std::vector<fs::path> FitOutputPaths(const fs::path& dir, const data::FitCase& c
                                  dir / kFittedStatesFile};
   for (const fs::path& p : ShotTrajectoryPaths(dir, "fit", c)) paths.push_back(p);
   for (const fs::path& p : DatabaseFiles(dir)) paths.push_back(p);
+  paths.push_back(dir / data::ManifestFileName("fit"));
   return paths;
 }
 
@@ -131,31 +133,27 @@ void StageFit(const FitRun& run, const fs::path& dir, data::AtomicFileSet* files
   meta.source = "aerofit fit " + c.path + " (" + std::to_string(c.shots.size()) +
                 " shots; fit_summary.json beside this file)";
   meta.centre_of_mass_m = c.aero_metadata.centre_of_mass_m;
-  fs::create_directories(dir);
-  data::WriteAeroDatabase((dir / kFittedDatabaseFile).string(), r.database, meta);
+  data::WriteAeroDatabase((dir / kFittedDatabaseFile).string(), r.database, meta, files);
 }
 
-void RemoveStaleFitFiles(const FitRun& run, const fs::path& dir, const data::OutputGuard& guard) {
+void RemoveStaleFitFiles(const FitRun& run, const fs::path& dir, const data::OutputGuard& guard,
+                         data::AtomicFileSet* files) {
   if (run.result.converged) return;
   // A database (and states) left by an earlier run would look like this run's
   // result beside a summary that says it did not converge.
   std::vector<fs::path> stale = DatabaseFiles(dir);
   stale.push_back(dir / kFittedStatesFile);
   for (const fs::path& p : ShotTrajectoryPaths(dir, "fit", run.fit_case)) stale.push_back(p);
-  RemoveFiles(stale, guard);  // never a file this run read
+  RemoveFiles(stale, guard, files);  // never a file this run read
 }
 
 void WriteFit(const FitRun& run, const fs::path& dir, const data::OutputGuard& guard) {
   data::CreatedDirectories created(dir);
   data::AtomicFileSet files;
   StageFit(run, dir, &files);
-  try {
-    files.Commit();
-  } catch (...) {
-    if (run.result.converged) RemoveFiles(DatabaseFiles(dir), guard);
-    throw;
-  }
-  RemoveStaleFitFiles(run, dir, guard);
+  RemoveStaleFitFiles(run, dir, guard, &files);
+  files.Seal(dir / data::ManifestFileName("fit"), "fit");
+  files.Commit();
   created.Keep();
 }
 

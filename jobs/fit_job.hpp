@@ -67,19 +67,20 @@ void WriteFitChecked(const FitRun& run, const std::filesystem::path& dir);
 /// Writes the run into `dir` (created if need be): fit_summary.json and
 /// residuals.csv always; the database, fitted_states.yaml and the trajectories when
 /// it converged, and otherwise removes those an earlier run left, never one that
-/// `guard` says this run read. All files appear together or none. Throws
+/// `guard` says this run read; then fit_manifest.json, last. All files appear
+/// together or none, and on failure the previous set stays as it was. Throws
 /// std::runtime_error when an output cannot be written.
 void WriteFit(const FitRun& run, const std::filesystem::path& dir, const data::OutputGuard& guard);
 
-/// What WriteFit writes, for a writer of several fits at once (the campaign): the
-/// text files go into `files` (written on its Commit); the database, when the fit
-/// converged, is written now (data::WriteAeroDatabase, itself through a temporary).
+/// What WriteFit writes, for a writer of several fits at once (the campaign): every
+/// file goes into `files` (renamed into place on its Commit).
 void StageFit(const FitRun& run, const std::filesystem::path& dir, data::AtomicFileSet* files);
 
-/// After a fit that did not converge: removes the database, states and trajectories
-/// an earlier run left in `dir`, never one that `guard` says this run read.
+/// After a fit that did not converge: stages in `files` the removal of the database,
+/// states and trajectories an earlier run left in `dir`, never one that `guard` says
+/// this run read (removed on Commit, with the rest of the set).
 void RemoveStaleFitFiles(const FitRun& run, const std::filesystem::path& dir,
-                         const data::OutputGuard& guard);
+                         const data::OutputGuard& guard, data::AtomicFileSet* files);
 
 /// The names of a fit's files in its folder (docs/fit-case.md, "Output files").
 inline constexpr char kFittedDatabaseFile[] = "fitted.aero.yaml";

@@ -7,6 +7,7 @@
 #include "data/created_directories.hpp"
 #include "data/input_record.hpp"
 #include "data/numbers.hpp"
+#include "data/result_manifest.hpp"
 #include "estimation/memory_estimate.hpp"
 #include "jobs/fit_summary.hpp"
 #include "jobs/job_error.hpp"
@@ -89,6 +90,7 @@ std::vector<fs::path> ReconstructOutputPaths(const fs::path& dir, const data::Fl
   paths.push_back(dir / kReconstructSummaryFile);
   for (const std::string& f : data::AeroDatabaseFiles((dir / kReconstructedDatabaseFile).string()))
     paths.emplace_back(f);
+  paths.push_back(dir / data::ManifestFileName("reconstruct"));
   return paths;
 }
 
@@ -119,13 +121,13 @@ void WriteReconstruct(const ReconstructRun& run, const fs::path& dir,
                        "), starting from " + c.aero_database_path + ", " + run.time_utc;
     meta.source = "aerofit reconstruct " + c.path + " (reconstruct_summary.json beside this file)";
     meta.centre_of_mass_m = c.aero_metadata.centre_of_mass_m;
-    data::WriteAeroDatabase((dir / kReconstructedDatabaseFile).string(), r.database, meta);
+    data::WriteAeroDatabase((dir / kReconstructedDatabaseFile).string(), r.database, meta, &files);
   } else {
     // An earlier run's would look like this one's; never a file this run read.
-    std::error_code ec;
     if (!guard.IsInput(dir / kReconstructedDatabaseFile))
-      fs::remove(dir / kReconstructedDatabaseFile, ec);
+      files.Remove((dir / kReconstructedDatabaseFile).string());
   }
+  files.Seal(dir / data::ManifestFileName("reconstruct"), "reconstruct");
   files.Commit();
   created.Keep();
 }

@@ -10,6 +10,7 @@
 #include "data/input_record.hpp"
 #include "data/numbers.hpp"
 #include "data/output_guard.hpp"
+#include "data/result_manifest.hpp"
 #include "data/text_file.hpp"
 #include "data/trajectory_writer.hpp"
 #include "dynamics/rotation.hpp"
@@ -188,6 +189,14 @@ ReplayInputs ReadReplayInputs(const std::string& case_path, const std::string& a
                            "no such file: replay starts each shot from the fitted_states.yaml "
                            "that aerofit fit writes beside fitted.aero.yaml (or give --states)");
   in.states = data::ReadFittedStates(states_file, in.fit_case);
+  // A database or states file of a result set is read only as the set's manifest
+  // names it (data/result_manifest.hpp): not one of two runs mixed in one folder.
+  for (const std::string& f : {aero_path, states_file}) {
+    const fs::path p(f);
+    const fs::path folder = p.parent_path().empty() ? fs::path(".") : p.parent_path();
+    for (const char* command : {"fit", "reconstruct"})
+      data::CheckResultSet(folder, command, p.filename().string());
+  }
   in.files = record.files();
   return in;
 }
@@ -205,6 +214,7 @@ std::vector<fs::path> ReplayOutputPaths(const fs::path& dir, const data::FitCase
   for (const data::FitShot& shot : c.shots) paths.push_back(dir / ("replay_" + shot.id + ".csv"));
   for (const fs::path& p : ShotTrajectoryPaths(dir, "replay", c)) paths.push_back(p);
   paths.push_back(dir / kReplayResidualsFile);
+  paths.push_back(dir / data::ManifestFileName("replay"));
   return paths;
 }
 
@@ -224,6 +234,7 @@ void WriteReplay(const ReplayRun& run, const fs::path& dir) {
   for (const ReplayShot& s : run.shots) trajectories.push_back(s.trajectory);
   WriteShotTrajectories(dir, "replay", trajectories, &files);
   files.Write((dir / kReplayResidualsFile).string(), run.ResidualsCsv());
+  files.Seal(dir / data::ManifestFileName("replay"), "replay");
   files.Commit();
   created.Keep();
 }

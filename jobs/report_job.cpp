@@ -21,6 +21,7 @@
 #include "data/aero_database_io.hpp"
 #include "data/atomic_file.hpp"
 #include "data/input_error.hpp"
+#include "data/result_manifest.hpp"
 #include "data/text_file.hpp"
 #include "estimation/free_coefficients.hpp"
 #include "jobs/disperse_job.hpp"
@@ -325,6 +326,9 @@ ReportRun Report(const std::string& run_dir, const std::string& kind_given, bool
   // The report reads the run's files (all of RUN_DIR but its own report.html, the
   // script reads them by name): none of its outputs may replace one.
   try {
+    // A set the manifest does not vouch for (a commit cut short, parts of two runs)
+    // is not read (data/result_manifest.hpp).
+    data::CheckResultSet(dir, kind);
     data::OutputGuard guard({});
     for (const auto& e : fs::directory_iterator(dir))
       if (e.is_regular_file() && e.path().filename() != "report.html") guard.AddInput(e.path());

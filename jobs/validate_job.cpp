@@ -9,6 +9,7 @@
 #include "data/input_record.hpp"
 #include "data/numbers.hpp"
 #include "data/output_guard.hpp"
+#include "data/result_manifest.hpp"
 #include "data/text_file.hpp"
 #include "data/yaml_map.hpp"
 #include "estimation/free_coefficients.hpp"
@@ -115,7 +116,8 @@ ValidateRun ValidateAt(const std::string& case_path, const std::string& aero_pat
 }
 
 std::vector<fs::path> ValidateOutputPaths(const fs::path& dir) {
-  return {dir / kValidateSummaryFile, dir / kValidateResidualsFile};
+  return {dir / kValidateSummaryFile, dir / kValidateResidualsFile,
+          dir / data::ManifestFileName("validate")};
 }
 
 void WriteValidateChecked(const ValidateRun& run, const fs::path& dir) {
@@ -130,6 +132,7 @@ void WriteValidate(const ValidateRun& run, const fs::path& dir) {
   data::AtomicFileSet files;
   files.Write((dir / kValidateResidualsFile).string(), run.ResidualsCsv());
   files.Write((dir / kValidateSummaryFile).string(), run.SummaryJson());
+  files.Seal(dir / data::ManifestFileName("validate"), "validate");
   files.Commit();
   created.Keep();
 }
