@@ -49,7 +49,11 @@ int CreateTemporary(const std::string& tmp) {
   throw std::runtime_error("cannot write " + tmp + ": it reappears as it is removed");
 }
 
-// Writes all of `contents` to `fd`, flushes it to the disk and closes it; throws.
+// Writes all of `contents` to `fd` and closes it; throws. No fsync: a set whose
+// files a power cut left short no longer matches its manifest's sizes and hashes,
+// and readers refuse it (data/result_manifest.hpp), so the manifest, not the disk's
+// ordering, is what keeps a mix from being read; and a study of 10^4 sample files
+// would pay for 10^4 flushes.
 void WriteAll(int fd, const std::string& tmp, const std::string& contents) {
   std::size_t done = 0;
   while (done < contents.size()) {
@@ -62,12 +66,7 @@ void WriteAll(int fd, const std::string& tmp, const std::string& contents) {
     }
     done += static_cast<std::size_t>(n);
   }
-  // On the disk before the rename, so that the manifest, renamed last, never names a
-  // file a crash would leave empty.
-  const bool synced = ::fdatasync(fd) == 0 || errno == EINVAL;
-  const int err = errno;
-  if (::close(fd) != 0 || !synced)
-    throw std::runtime_error("cannot write " + tmp + ": " + Reason(synced ? errno : err));
+  if (::close(fd) != 0) throw std::runtime_error("cannot write " + tmp + ": " + Reason(errno));
 }
 
 bool Exists(const std::string& path) {

@@ -10,6 +10,7 @@
 #include "data/echo_value.hpp"
 #include "data/input_error.hpp"
 #include "data/text_file.hpp"
+#include "data/yaml_map.hpp"
 
 namespace aerofit::data {
 
@@ -69,13 +70,7 @@ void CheckResultSet(const fs::path& dir, const std::string& command, const std::
   const std::string file = path.string();
   if (!S_ISREG(st.st_mode))
     throw InputError(file, 0, "", "not a regular file: the manifest of a result set is one");
-  const std::string text = ReadTextFile(file);
-  YAML::Node root;
-  try {
-    root = YAML::Load(text);
-  } catch (const YAML::Exception& e) {
-    throw InputError(file, e.mark.line + 1, "", "not valid JSON: " + e.msg);
-  }
+  const YAML::Node root = LoadYamlFile(file);  // JSON is YAML; size-capped
   const auto line = [](const YAML::Node& n) { return n.Mark().line + 1; };
   const auto refuse = [&](const YAML::Node& n, const std::string& key, const std::string& why) {
     throw InputError(file, n.IsDefined() ? line(n) : 0, key, why);

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <set>
 
 #include "data/echo_value.hpp"
@@ -38,7 +39,20 @@ int LineOf(const YAML::Node& node) {
 }
 
 YAML::Node LoadYamlFile(const std::string& path) {
+  const auto refuse = [&](std::uintmax_t bytes) {
+    throw InputError(path, 0, "",
+                     std::to_string(bytes) +
+                         " bytes: a YAML file is parsed whole, at up to "
+                         "some 50 times its size in memory, so at most " +
+                         std::to_string(kMaxYamlBytes) +
+                         " bytes (16 MiB) are read; put long tables in the CSV files it names");
+  };
+  std::error_code ec;  // a file on disk is refused before it is read (not an InMemoryFile)
+  if (const std::uintmax_t bytes = std::filesystem::file_size(path, ec);
+      !ec && bytes > kMaxYamlBytes)
+    refuse(bytes);
   const std::string text = ReadTextFile(path);
+  if (text.size() > kMaxYamlBytes) refuse(text.size());
   try {
     return YAML::Load(text);
   } catch (const YAML::Exception& e) {

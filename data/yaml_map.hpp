@@ -9,6 +9,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -20,7 +21,14 @@ namespace aerofit::data {
 /// 1-based line of a node, 0 when it has none (a node that is not in the file).
 int LineOf(const YAML::Node& node);
 
-/// Parses a YAML file. Throws InputError for an unreadable file or bad YAML syntax.
+/// The largest YAML (or JSON) file parsed: yaml-cpp builds the whole document, at up
+/// to some 53 times the file's size in memory (an 89 MB case took 4.7 GB and 103 s),
+/// so a file under the input limit could need tens of GB. Cases, databases and
+/// summaries are pages of settings; long tables belong in the CSV files they name.
+inline constexpr std::uintmax_t kMaxYamlBytes = 16u << 20;  // 16 MiB
+
+/// Parses a YAML file. Throws InputError for an unreadable file, one larger than
+/// kMaxYamlBytes (refused before it is read), or bad YAML syntax.
 YAML::Node LoadYamlFile(const std::string& path);
 
 /// A list of numbers with the line of each, for checks that point at one element.
