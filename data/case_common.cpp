@@ -30,10 +30,41 @@ std::string VectorText(const Eigen::Vector3d& v) {
 
 }  // namespace
 
+void CheckCaseKind(const YamlMap& root, CaseKind wanted) {
+  struct Kind {
+    CaseKind kind;
+    const char* key;
+    const char* what;  // "a fit case (shots:), ..."
+  };
+  static const Kind kKinds[] = {
+      {CaseKind::kFit, "shots",
+       "a fit case (range shots, `shots:`, docs/fit-case.md), which aerofit fit, lintheory, "
+       "replay, validate and disperse --from a fit's folder read"},
+      {CaseKind::kFlight, "flights",
+       "a flight case (flight data, `flights:`, docs/reconstruct.md), which aerofit "
+       "reconstruct, validate and disperse --from a reconstruction's folder read"},
+      {CaseKind::kSimulation, "output",
+       "a simulation case (`output:`, docs/case-format.md), which aerofit simulate reads"},
+  };
+  const char* wanted_what = "";
+  for (const Kind& k : kKinds)
+    if (k.kind == wanted) wanted_what = k.what;
+  for (const Kind& k : kKinds) {
+    if (k.kind == wanted || !root.Has(k.key)) continue;
+    bool also_wanted = false;  // a case that has the wanted kind's block too is that kind
+    for (const Kind& w : kKinds) also_wanted = also_wanted || (w.kind == wanted && root.Has(w.key));
+    if (also_wanted) continue;
+    const std::string wanted_text(wanted_what);
+    root.Fail(k.key, std::string("this is ") + k.what + "; this command wants " +
+                         wanted_text.substr(0, wanted_text.find(", which")));
+  }
+}
+
 void ReadNameAndDescription(const YamlMap& root, std::string* name, std::string* description) {
   *name = root.String("name");
   if (!IsSafeName(*name))
     root.Fail("name", "use letters, digits, '_', '-' and '.' only (it names the output folder)");
+  CheckNameLength(root, "name", *name);
   *description = root.OptionalString("description").value_or("");
 }
 

@@ -11,6 +11,7 @@ namespace aerofit::data {
 
 CaseFile ReadCase(const std::string& path) {
   const YamlMap root(path, LoadYamlFile(path), "", 1);
+  case_sections::CheckCaseKind(root, case_sections::CaseKind::kSimulation);
   root.CheckKeys({"name", "description", "vehicle", "environment", "aero", "initial_state",
                   "output", "settings"});
   CaseFile c;

@@ -76,14 +76,37 @@ void ReadSettings(const YamlMap& m, dynamics::SimulationSettings* s) {
     *value = m.NumberOr(key, *value);
     if (!(*value > 0.0)) m.Fail(key, "must be positive");
   };
-  positive("relative_tolerance", &s->relative_tolerance);
-  s->absolute_tolerance = m.NumberOr("absolute_tolerance", s->absolute_tolerance);
-  if (s->absolute_tolerance < 0.0) m.Fail("absolute_tolerance", "must not be negative");
+  ReadTolerances(m, &s->relative_tolerance, &s->absolute_tolerance);
   positive("fixed_step_s", &s->fixed_step_s);
   positive("max_step_s", &s->max_step_s);
   s->max_steps = ReadMaxSteps(m, s->max_steps);
   std::string error;
   if (!s->IsValid(&error)) throw InputError(m.file(), m.line(), m.path(), error);
+}
+
+void ReadTolerances(const YamlMap& m, double* relative, double* absolute) {
+  constexpr double kMinRelative = 1e-15, kMaxRelative = 1e-3, kMaxAbsolute = 1e-3;
+  *relative = m.NumberOr("relative_tolerance", *relative);
+  if (!(*relative > 0.0)) m.Fail("relative_tolerance", "must be positive");
+  if (*relative < kMinRelative || *relative > kMaxRelative)
+    m.Fail("relative_tolerance",
+           FormatExact(*relative) +
+               " is out of range: from 1e-15 (a double's rounding is 2.2e-16) to 1e-3 (0.1 % "
+               "of the state per step); 1e-10 is the default");
+  *absolute = m.NumberOr("absolute_tolerance", *absolute);
+  if (*absolute < 0.0) m.Fail("absolute_tolerance", "must not be negative");
+  if (!(*absolute <= kMaxAbsolute))
+    m.Fail("absolute_tolerance",
+           FormatExact(*absolute) +
+               " is too large: at most 1e-3 (the state holds a unit quaternion, whose error a "
+               "larger one leaves unchecked); 1e-12 is the default");
+}
+
+void CheckNameLength(const YamlMap& m, const std::string& key, const std::string& name) {
+  if (name.size() > kMaxNameBytes)
+    m.Fail(key, std::to_string(name.size()) + " bytes long: at most " +
+                    std::to_string(kMaxNameBytes) +
+                    " (it names output files, and a file name is at most 255 bytes)");
 }
 
 long ReadMaxSteps(const YamlMap& m, long fallback) {

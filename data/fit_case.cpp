@@ -153,8 +153,7 @@ void ReadFitSettings(const YamlMap& m, FitSettings* s) {
     *value = m.NumberOr(key, *value);
     if (*value < 0.0) m.Fail(key, "must not be negative");
   };
-  positive("relative_tolerance", &sim.relative_tolerance);
-  non_negative("absolute_tolerance", &sim.absolute_tolerance);
+  case_sections::ReadTolerances(m, &sim.relative_tolerance, &sim.absolute_tolerance);
   positive("fixed_step_s", &sim.fixed_step_s);
   positive("max_step_s", &sim.max_step_s);
   sim.max_steps = case_sections::ReadMaxSteps(m, sim.max_steps);
@@ -198,6 +197,7 @@ void ReadFitSettings(const YamlMap& m, FitSettings* s) {
 
 FitCase ReadFitCase(const std::string& path) {
   const YamlMap root(path, LoadYamlFile(path), "", 1);
+  case_sections::CheckCaseKind(root, case_sections::CaseKind::kFit);
   root.CheckKeys({"name", "description", "vehicle", "environment", "aero", "free",
                   "tie_yaw_to_pitch", "sigmas", "sigmas_nominal", "loss", "settings", "shots",
                   "dispersions"});

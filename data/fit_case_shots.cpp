@@ -136,6 +136,7 @@ void ReadShots(const YamlMap& root, FitCase* c) {
       item.Fail("id",
                 "use letters, digits, '_', '-' and '.' only (it is matched against the "
                 "shot column and names output files)");
+    case_sections::CheckNameLength(item, "id", id);
     const auto [it, inserted] = id_lines.emplace(id, item.KeyLine("id"));
     if (!inserted) item.Fail("id", "repeated (first at line " + std::to_string(it->second) + ")");
     entries.push_back({item, id, ResolveRelativeTo(root.file(), item.String("data"))});
@@ -181,6 +182,7 @@ void ReadShots(const YamlMap& root, FitCase* c) {
       shot.group = e.item.String("group");
       if (!IsValidShotId(shot.group))
         e.item.Fail("group", "use letters, digits, '_', '-' and '.' only (it names output files)");
+      case_sections::CheckNameLength(e.item, "group", shot.group);
       shot.group_line = e.item.KeyLine("group");
     }
     shot.data = *group;

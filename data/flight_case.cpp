@@ -327,6 +327,7 @@ void ReadFlights(const YamlMap& root, FlightCase* c) {
     flight.id = item.String("id");
     if (!IsValidShotId(flight.id))
       item.Fail("id", "use letters, digits, '_', '-' and '.' only (it names output files)");
+    case_sections::CheckNameLength(item, "id", flight.id);
     const auto [it, inserted] = id_lines.emplace(flight.id, item.KeyLine("id"));
     if (!inserted) item.Fail("id", "repeated (first at line " + std::to_string(it->second) + ")");
     if (item.Has("data") == item.Has("sensors"))
@@ -458,6 +459,7 @@ long FlightCaseParameterCount(const FlightCase& c) {
 
 FlightCase ReadFlightCase(const std::string& path) {
   const YamlMap root(path, LoadYamlFile(path), "", 1);
+  case_sections::CheckCaseKind(root, case_sections::CaseKind::kFlight);
   root.CheckKeys({"name",
                   "description",
                   "vehicle",
