@@ -2,6 +2,7 @@
 
 #include <filesystem>
 
+#include "app/option_checks.hpp"
 #include "app/report_command.hpp"
 #include "app/simulate_command.hpp"
 #include "data/input_error.hpp"
@@ -34,10 +35,13 @@ CLI::App* AddDisperseCommand(CLI::App& app, DisperseCommandOptions* options) {
       ->type_name("FIT_DIR");
   cmd->add_option("--samples", options->samples, "Number of samples (default 1000)")
       ->type_name("N");
-  cmd->add_option("--seed", options->seed, "Seed of the draws (default 1)")->type_name("S");
+  cmd->add_option("--seed", options->seed, "Seed of the draws (default 1)")
+      ->type_name("S")
+      ->check(UnsignedSeed());
   cmd->add_option("--threads", options->threads,
                   "Threads (default 0: every core); the result does not depend on it")
-      ->type_name("K");
+      ->type_name("K")
+      ->check(CLI::Range(0, 1024));
   cmd->add_flag("--sample-files", options->sample_files,
                 "Also write OUT_DIR/samples/sample_<i>_<shot>.csv for every sample");
   cmd->add_option("-o,--output", options->out_dir,
@@ -103,6 +107,7 @@ int RunDisperse(const DisperseCommandOptions& options, std::ostream& out, std::o
   const auto prepare = [&](const DisperseInputs& in) {
     dir = options.out_dir.empty() ? fs::path("out") / (in.case_name + "-disperse")
                                   : fs::path(options.out_dir);
+    CheckDisperseMemory(in, o);  // before its outputs are listed (one per sample file)
     data::OutputGuard guard(in.files);
     for (const fs::path& p : DisperseOutputPaths(dir, in, o)) guard.AddFile(p, "-o");
     if (options.report) AddReportOutputs(dir, "--report", &guard);
@@ -120,6 +125,9 @@ int RunDisperse(const DisperseCommandOptions& options, std::ostream& out, std::o
   } catch (const data::InputError& e) {
     err << "aerofit: error: " << e.what() << "\n";
     return kExitBadInput;
+  } catch (const JobError& e) {  // the memory estimate: names --samples
+    err << "aerofit: error: " << e.what() << "\n";
+    return e.kind() == JobError::Kind::kBadInput ? kExitBadInput : kExitFailure;
   } catch (const std::exception& e) {
     err << "aerofit: error: " << options.case_path << ": " << e.what() << "\n";
     return kExitFailure;

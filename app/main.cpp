@@ -11,6 +11,7 @@
 #include <iostream>
 #include <optional>
 #include <string>
+#include <tuple>
 
 #include "app/disperse_command.hpp"
 #include "app/fit_command.hpp"
@@ -37,15 +38,17 @@ std::optional<std::uintmax_t> ParseByteCount(const std::string& text) {
 
 /// Applies a byte limit given by environment variable `env` and by an option's
 /// `option_text` (the option wins): false, with the error printed, when either is not a
-/// byte count.
+/// byte count. An option given empty (`--max-input-bytes ''`) is one that is not a
+/// byte count, not one left out; an empty variable is one not set.
 template <typename Apply>
-bool ApplyByteLimit(const char* env, const std::string& option_text, const char* option,
+bool ApplyByteLimit(const char* env, const std::string& option_text, const CLI::Option* option,
                     Apply apply) {
   const char* env_text = std::getenv(env);
-  for (const auto& [text, what] :
-       {std::pair<std::string, const char*>{env_text ? env_text : "", env},
-        {option_text, option}}) {
-    if (text.empty()) continue;
+  const std::string name = option->get_name();
+  for (const auto& [text, what, given] :
+       {std::tuple<std::string, const char*, bool>{env_text ? env_text : "", env, false},
+        {option_text, name.c_str(), option->count() > 0}}) {
+    if (text.empty() && !given) continue;
     const std::optional<std::uintmax_t> n = ParseByteCount(text);
     if (!n) {
       std::cerr << "aerofit: error: " << what << ": '" << aerofit::data::EchoValue(text)
@@ -70,17 +73,19 @@ int main(int argc, char** argv) {
   // input files"); given before or after the command's name.
   app.fallthrough();
   std::string max_input_bytes;
-  app.add_option("--max-input-bytes", max_input_bytes,
-                 "largest input file read, in bytes (default 1073741824 = 1 GiB, or "
-                 "AEROFIT_MAX_INPUT_BYTES)")
-      ->type_name("N");
+  CLI::Option* max_input_option =
+      app.add_option("--max-input-bytes", max_input_bytes,
+                     "largest input file read, in bytes (default 1073741824 = 1 GiB, or "
+                     "AEROFIT_MAX_INPUT_BYTES)")
+          ->type_name("N");
   // A fit or reconstruction whose estimated peak memory exceeds this is refused
   // before it runs (docs/decisions.md, "Memory estimate before a fit").
   std::string max_memory_bytes;
-  app.add_option("--max-memory-bytes", max_memory_bytes,
-                 "most memory a fit or reconstruction may take, in bytes (default 80 % of "
-                 "this machine's, or AEROFIT_MAX_MEMORY_BYTES)")
-      ->type_name("N");
+  CLI::Option* max_memory_option =
+      app.add_option("--max-memory-bytes", max_memory_bytes,
+                     "most memory a fit, reconstruction or disperse may take, in bytes "
+                     "(default half of this machine's, or AEROFIT_MAX_MEMORY_BYTES)")
+          ->type_name("N");
   aerofit::app::SimulateOptions simulate;
   CLI::App* simulate_cmd = aerofit::app::AddSimulateCommand(app, &simulate);
   aerofit::app::FitCommandOptions fit;
@@ -105,9 +110,9 @@ int main(int argc, char** argv) {
     std::cerr << "aerofit: error: " << e.what() << " (see aerofit --help)\n";
     return aerofit::app::kExitBadInput;
   }
-  if (!ApplyByteLimit("AEROFIT_MAX_INPUT_BYTES", max_input_bytes, "--max-input-bytes",
+  if (!ApplyByteLimit("AEROFIT_MAX_INPUT_BYTES", max_input_bytes, max_input_option,
                       [](std::uintmax_t n) { aerofit::data::SetInputSizeLimit(n); }) ||
-      !ApplyByteLimit("AEROFIT_MAX_MEMORY_BYTES", max_memory_bytes, "--max-memory-bytes",
+      !ApplyByteLimit("AEROFIT_MAX_MEMORY_BYTES", max_memory_bytes, max_memory_option,
                       [](std::uintmax_t n) { aerofit::estimation::SetMemoryLimit(n); }))
     return aerofit::app::kExitBadInput;
   if (simulate_cmd->parsed()) return aerofit::app::RunSimulate(simulate, std::cout, std::cerr);

@@ -1,5 +1,7 @@
 #include "app/range_data_command.hpp"
 
+#include "app/option_checks.hpp"
+
 namespace aerofit::app {
 
 void AddRangeDataOptions(CLI::App* cmd, RangeDataOptions* o) {
@@ -12,6 +14,7 @@ void AddRangeDataOptions(CLI::App* cmd, RangeDataOptions* o) {
       ->needs(path);
   cmd->add_option("--noise-seed", o->noise_seed, "Seed of the noise (std::mt19937_64; default 1)")
       ->type_name("S")
+      ->check(UnsignedSeed())
       ->needs(path);
   cmd->add_option("--sigma-position-m", o->sigma_position_m,
                   "1-sigma Gaussian noise on x, y, z, m (default 0)")

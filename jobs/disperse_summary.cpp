@@ -43,7 +43,7 @@ std::string DisperseRun::SummaryJson() const {
   top.Set("case_file", Json::String(inputs.case_path));
   top.Set("from_kind", Json::String(inputs.kind));
   top.Set("from", Json::String(inputs.from_dir));
-  top.Set("seed", Json::Integer(static_cast<long>(options.seed)));
+  top.Set("seed", Json::Unsigned(options.seed));
   top.Set("samples", Json::Integer(options.samples));
   top.Set("first_sample", Json::Integer(first_sample));
   top.Set("samples_run", Json::Integer(Samples()));

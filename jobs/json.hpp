@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <string>
 #include <utility>
@@ -15,7 +16,7 @@ namespace aerofit::jobs {
 
 class Json {
  public:
-  enum class Kind { kNull, kBool, kNumber, kInteger, kString, kArray, kObject };
+  enum class Kind { kNull, kBool, kNumber, kInteger, kUnsigned, kString, kArray, kObject };
 
   Json() = default;
   static Json Null() { return Json(); }
@@ -33,6 +34,11 @@ class Json {
   static Json Integer(long v) {
     Json j(Kind::kInteger);
     j.integer_ = v;
+    return j;
+  }
+  static Json Unsigned(std::uint64_t v) {  // a seed: all 64 bits, never negative
+    Json j(Kind::kUnsigned);
+    j.unsigned_ = v;
     return j;
   }
   static Json String(std::string s) {
@@ -72,6 +78,8 @@ class Json {
         return data::FormatExact(number_);
       case Kind::kInteger:
         return std::to_string(integer_);
+      case Kind::kUnsigned:
+        return std::to_string(unsigned_);
       case Kind::kString:
         return Quoted(string_);
       case Kind::kArray: {
@@ -140,6 +148,7 @@ class Json {
   bool bool_ = false;
   double number_ = 0.0;
   long integer_ = 0;
+  std::uint64_t unsigned_ = 0;
   std::string string_;
   std::vector<Json> items_;
   std::vector<std::pair<std::string, Json>> members_;
