@@ -164,7 +164,15 @@ MemoryEstimate EstimateReconstructMemory(const std::vector<FlightMeasurements>& 
 std::uint64_t MemoryLimit() {
   if (g_limit > 0) return g_limit;
   const std::uint64_t physical = PhysicalMemory();
-  return physical > 0 ? physical / 5 * 4 : ~0ull;
+  return physical > 0 ? physical / 2 : ~0ull;
+}
+
+std::string MemoryLimitText() {
+  const std::uint64_t physical = PhysicalMemory();
+  return FormatBytes(MemoryLimit()) +
+         (MemoryLimitIsDefault() && physical > 0
+              ? " (half of this machine's " + FormatBytes(physical) + ")"
+              : std::string());
 }
 
 void SetMemoryLimit(std::uint64_t bytes) { g_limit = bytes; }
@@ -175,8 +183,7 @@ std::string MemoryRefusal(const MemoryEstimate& e, const std::string& job) {
   const std::uint64_t limit = MemoryLimit();
   if (e.bytes <= limit) return {};
   return "the " + job + " needs about " + FormatBytes(e.bytes) + " of memory (" + e.Describe() +
-         "), more than the limit of " + FormatBytes(limit) +
-         (MemoryLimitIsDefault() ? " (80 % of this machine's memory)" : "") +
+         "), more than the limit of " + MemoryLimitText() +
          ": give fewer stations or samples, fewer shots or free terms, or raise the limit with "
          "aerofit --max-memory-bytes N (or "
          "AEROFIT_MAX_MEMORY_BYTES) on a machine that has it";

@@ -42,13 +42,17 @@ MemoryEstimate EstimateReconstructMemory(const std::vector<FlightMeasurements>& 
                                          const std::vector<FreeCoefficient>& free,
                                          const ReconstructOptions& options);
 
-/// The most a fit or reconstruction may take: 80 % of this machine's physical memory
-/// unless SetMemoryLimit set it (the command's --max-memory-bytes or
+/// The most a fit, reconstruction or disperse may take: half of this machine's
+/// physical memory (the rest is the machine's: its system, its other work) unless
+/// SetMemoryLimit set it (the command's --max-memory-bytes or
 /// AEROFIT_MAX_MEMORY_BYTES).
 std::uint64_t MemoryLimit();
 void SetMemoryLimit(std::uint64_t bytes);
-/// True when the limit is the default (80 % of physical memory), for messages.
+/// True when the limit is the default (half of physical memory), for messages.
 bool MemoryLimitIsDefault();
+/// The limit for a message: "12 GiB (half of this machine's 24 GiB)", or just the
+/// figure when it was set.
+std::string MemoryLimitText();
 
 /// Empty when `e` is within the limit; else one line for the user: the estimate,
 /// what it is made of, the limit, and the settings that change either ("the fit

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <system_error>
 #include <thread>
 #include <vector>
 
@@ -26,11 +27,22 @@ void ParallelFor(int n, int threads, const F& f) {
     return;
   }
   std::atomic<int> next{0};
+  const auto work = [&] {
+    for (int i = next++; i < n; i = next++) f(i);
+  };
   std::vector<std::thread> pool;
-  for (int w = 0; w < workers; ++w)
-    pool.emplace_back([&] {
-      for (int i = next++; i < n; i = next++) f(i);
-    });
+  pool.reserve(static_cast<std::size_t>(workers));
+  // As many threads as can start: a thread the system refuses (std::system_error, at
+  // an address-space or process limit) caps the pool there instead of aborting the
+  // run, and the calling thread works too, so the work is done even with none.
+  for (int w = 1; w < workers; ++w) {
+    try {
+      pool.emplace_back(work);
+    } catch (const std::system_error&) {
+      break;
+    }
+  }
+  work();
   for (auto& t : pool) t.join();
 }
 

@@ -16,6 +16,7 @@
 #include "dynamics/derived.hpp"
 #include "dynamics/simulate.hpp"
 #include "estimation/gaussian_draws.hpp"
+#include "estimation/memory_estimate.hpp"
 #include "estimation/parallel_for.hpp"
 #include "estimation/state_chart.hpp"
 #include "jobs/disperse_envelope.hpp"
@@ -209,9 +210,42 @@ int DisperseRun::FailedSamples() const {
   return failed;
 }
 
+std::uint64_t EstimateDisperseMemory(const DisperseInputs& in, const DisperseOptions& o) {
+  const std::uint64_t count = static_cast<std::uint64_t>(std::max(0, o.Count()));
+  const std::uint64_t p = in.terms.size();
+  constexpr std::uint64_t kCellText = 2 * 25;  // a cell of text, in the stream and its copy
+  const std::uint64_t scatter_cells = kDispersedQuantities + 2 + p + std::size(kDeviationColumns);
+  std::uint64_t per_sample = 8 * p + sizeof(std::vector<ShotDeviation>);
+  for (const DispersedFlight& f : in.flights) {
+    per_sample += sizeof(ShotDeviation) + sizeof(std::string) + 8 + 8;  // + alpha, column
+    per_sample += 8ull * kDispersedQuantities * f.times_s.size();
+    per_sample += kCellText * scatter_cells;
+    if (o.sample_files) per_sample += 256;  // a pending file of the set, its name
+  }
+  constexpr std::uint64_t kFixed = 64ull << 20;  // the program, the inputs, the flights
+  return kFixed + count * per_sample;
+}
+
+void CheckDisperseMemory(const DisperseInputs& in, const DisperseOptions& o) {
+  const std::uint64_t bytes = EstimateDisperseMemory(in, o);
+  if (bytes <= estimation::MemoryLimit()) return;
+  std::size_t times = 0;
+  for (const DispersedFlight& f : in.flights) times += f.times_s.size();
+  throw JobError(JobError::Kind::kBadInput,
+                 "--samples: the disperse needs about " + estimation::FormatBytes(bytes) +
+                     " of memory (" + std::to_string(o.Count()) + " samples x " +
+                     std::to_string(in.flights.size()) + " shots, " + std::to_string(times) +
+                     " station times in all), more than the limit of " +
+                     estimation::MemoryLimitText() +
+                     ": give fewer samples, or raise the limit with aerofit "
+                     "--max-memory-bytes N (or AEROFIT_MAX_MEMORY_BYTES) on a machine that has "
+                     "it");
+}
+
 DisperseRun Disperse(const DisperseInputs& in, const DisperseOptions& o) {
   const auto start = std::chrono::steady_clock::now();
   if (o.samples < 1) throw JobError(JobError::Kind::kBadInput, "--samples: must be at least 1");
+  CheckDisperseMemory(in, o);  // before anything is drawn
   const int first = o.First(), count = o.Count();
   DisperseRun run;
   run.inputs = in;

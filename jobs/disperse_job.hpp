@@ -113,10 +113,19 @@ struct DisperseRun {
   std::string FullReport() const;
 };
 
+/// What the study will hold at its peak, in bytes, estimated before anything is
+/// drawn: per sample its aero draws and deviations, every quantity at every station
+/// time of every shot, and the scatter's text (docs/disperse.md, "Memory").
+std::uint64_t EstimateDisperseMemory(const DisperseInputs& in, const DisperseOptions& options);
+
+/// Throws JobError kBadInput, naming --samples, the estimate and the limit
+/// (estimation::MemoryLimitText), when the estimate exceeds the memory limit.
+void CheckDisperseMemory(const DisperseInputs& in, const DisperseOptions& options);
+
 /// Draws and flies the samples. Throws JobError kBadInput when the covariance is not
-/// positive semi-definite (naming fit_summary.json), kFailed when the fitted
-/// (nominal) flight of a shot fails. A sample that fails is kept as NaN and named
-/// in `failures`.
+/// positive semi-definite (naming fit_summary.json) or the study would not fit in
+/// memory (CheckDisperseMemory), kFailed when the fitted (nominal) flight of a shot
+/// fails. A sample that fails is kept as NaN and named in `failures`.
 DisperseRun Disperse(const DisperseInputs& in, const DisperseOptions& options);
 
 /// The samples of `run` as numbers, for gathering a study run in parts (MPI ranks):
