@@ -11,6 +11,7 @@ import html
 import json
 import math
 import os
+import re
 
 import matplotlib
 
@@ -81,15 +82,47 @@ def read_columns(path, columns, hint):
     return {c: [number(path, line, c, r[c], optional=True) for line, r in rows] for c in columns}
 
 
+def _non_finite(obj, where=""):
+    """The key path of the first number in `obj` that is not finite, or None."""
+    if isinstance(obj, float) and not math.isfinite(obj):
+        return where or "(the top value)"
+    items = obj.items() if isinstance(obj, dict) else enumerate(obj) if isinstance(obj, list) else ()
+    for k, v in items:
+        sub = f"{where}[{k}]" if isinstance(k, int) else (f"{where}.{k}" if where else k)
+        found = _non_finite(v, sub)
+        if found:
+            return found
+    return None
+
+
+def _non_finite_line(text):
+    """The line of the first number token that is not finite (1e999, NaN, Infinity)."""
+    token = re.compile(r"-?(?:Infinity|NaN)|-?\d+(?:\.\d*)?(?:[eE][+-]?\d+)?")
+    for n, line in enumerate(text.splitlines(), start=1):
+        for m in token.finditer(re.sub(r'"(?:[^"\\]|\\.)*"', '""', line)):
+            if not math.isfinite(float(m.group(0).replace("Infinity", "inf"))):
+                return n
+    return None
+
+
 def read_json(path, hint):
+    """The JSON file at `path`. aerofit writes a number that is not finite as null,
+    so one that is (1e999 overflows to inf; NaN and Infinity are not JSON) is bad
+    input, refused at its key rather than drawn as "inf"."""
     need_file(path, hint)
     try:
         with open(path, encoding="utf-8") as f:
-            return json.load(f)
+            text = f.read()
+        value = json.loads(text)
     except json.JSONDecodeError as e:
         bad(path, f"not valid JSON: {e.msg}", e.lineno)
     except UnicodeDecodeError as e:
         bad(path, f"not UTF-8 text: {e}")
+    key = _non_finite(value)
+    if key:
+        bad(path, f"{key}: not a finite number (aerofit writes a value it has not got as null)",
+            _non_finite_line(text))
+    return value
 
 
 def field(obj, path, key, kind=None, where="", what="a fit_summary.json of aerofit fit"):
