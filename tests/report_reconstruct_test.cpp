@@ -197,6 +197,9 @@ TEST_F(ReconstructReport, RebuildsFromTheRunsFilesAlone) {
   EXPECT_EQ(r.err.rfind("aerofit: error: ", 0), 0u) << r.err;
   EXPECT_NE(r.err.find("rebuild/trajectory_descent.csv: no such file"), std::string::npos) << r.err;
   fs::rename(Path("trajectory.csv"), Path("rebuild/trajectory_descent.csv"));
+  // The files below are changed by hand: without its manifest the folder is a
+  // hand-made set, read file by file (with it, each change is a mix, refused first).
+  fs::remove(Path("rebuild/reconstruct_manifest.json"));
   // A malformed summary: FILE:LINE: message.
   const std::string summary = Read(Path("rebuild/reconstruct_summary.json"));
   std::ofstream(Path("rebuild/reconstruct_summary.json"))

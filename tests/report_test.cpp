@@ -199,6 +199,9 @@ TEST_F(Report, FitWritesTrajectoriesAndAReport) {
   EXPECT_EQ(r.err.rfind("aerofit: error: ", 0), 0u) << r.err;
   EXPECT_NE(r.err.find("rebuild/fit_stations_shot3.csv: no such file"), std::string::npos) << r.err;
   fs::rename(Path("stations3.csv"), Path("rebuild/fit_stations_shot3.csv"));
+  // The files below are changed by hand: without its manifest the folder is a
+  // hand-made set, read file by file (with it, each change is a mix, refused first).
+  fs::remove(Path("rebuild/fit_manifest.json"));
   // Malformed files: FILE:LINE: message.
   const std::string summary_text = Read(Path("rebuild/fit_summary.json"));
   std::ofstream(Path("rebuild/fit_summary.json")) << "{\n  \"format\": \"aerofit-fit-summary\",\n";
@@ -357,6 +360,9 @@ TEST_F(Report, DisperseReportRebuildsAndNamesAMalformedSummary) {
   EXPECT_EQ(FigureNames(Path("disperse-rebuild")), FigureNames(Path("disperse")));
 
   const std::string old_page = Read(Path("disperse-rebuild/report.html"));
+  // The files below are changed by hand: without its manifest the folder is a
+  // hand-made set, read file by file (with it, each change is a mix, refused first).
+  fs::remove(Path("disperse-rebuild/disperse_manifest.json"));
   const std::string summary = Read(Path("disperse-rebuild/disperse_summary.json"));
   std::ofstream(Path("disperse-rebuild/disperse_summary.json"))
       << "{\n  \"format\": \"aerofit-disperse-summary\",\n";

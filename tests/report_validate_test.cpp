@@ -194,6 +194,9 @@ TEST_F(ValidateReport, RebuildsFromTheRunsFilesAlone) {
   EXPECT_EQ(Lines(r.err).size(), 1u) << r.err;
   EXPECT_NE(r.err.find("rebuild/validate_residuals.csv: no such file"), std::string::npos) << r.err;
   fs::rename(Path("residuals.csv"), Path("rebuild/validate_residuals.csv"));
+  // The files below are changed by hand: without its manifest the folder is a
+  // hand-made set, read file by file (with it, each change is a mix, refused first).
+  fs::remove(Path("rebuild/validate_manifest.json"));
   const std::string summary = Read(Path("rebuild/validate_summary.json"));
   std::string bad = summary;
   bad.replace(bad.find("\"kind\": \"range\""), 15, "\"kind\": \"rangy\"");
