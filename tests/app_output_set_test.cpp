@@ -182,6 +182,34 @@ TEST_F(AppOutputSet, ReadersRefuseASetTheManifestDoesNotVouchFor) {
   }
 }
 
+// A full disk (writes beyond RLIMIT_FSIZE fail with EFBIG once SIGXFSZ is ignored)
+// and a signal mid-write (SIGXFSZ's default action kills the run as it writes):
+// either way the converged set in out/res stays whole and readable, and the next
+// fit replaces what a killed run left at the temporary names.
+TEST_F(AppOutputSet, AFullDiskOrASignalMidWriteLeavesTheOldSetValid) {
+  const auto before = Snapshot(Path("out/res"));
+  const std::string fit = "fit fit.yaml -o out/res --quiet";
+  const RunResult full = Run(fit, "trap '' XFSZ; ulimit -f 2;");
+  EXPECT_EQ(full.status, 1) << full.err;
+  EXPECT_NE(full.err.find("cannot write"), std::string::npos) << full.err;
+  EXPECT_TRUE(Snapshot(Path("out/res")) == before) << "the folder changed";
+  const RunResult killed = Run(fit, "ulimit -c 0; ulimit -f 2;");
+  EXPECT_NE(killed.status, 0) << killed.err;
+  EXPECT_NO_THROW(data::CheckResultSet(Path("out/res"), "fit"));
+  int left = 0;  // the temporary it was writing when it was killed
+  for (const auto& [name, what] : Snapshot(Path("out/res")))
+    if (name.ends_with(".tmp"))
+      ++left;
+    else
+      EXPECT_EQ(what, before.at(name)) << name;
+  EXPECT_GT(left, 0);
+  const RunResult again = Run(fit);
+  EXPECT_EQ(again.status, 0) << again.err;
+  EXPECT_NO_THROW(data::CheckResultSet(Path("out/res"), "fit"));
+  for (const auto& [name, what] : Snapshot(Path("out/res")))
+    EXPECT_FALSE(name.ends_with(".tmp") || name.ends_with(".old")) << name;
+}
+
 // AtomicFileSet itself: what stands at a temporary's name is never written through.
 TEST(AtomicFileSet, NeverWritesThroughWhatStandsAtATemporaryName) {
   const fs::path dir = testing::FreshTempDir("aerofit_atomic_file_set");

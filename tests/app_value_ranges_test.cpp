@@ -145,6 +145,20 @@ TEST_F(AppValueRanges, ADisperseTooLargeForTheMemoryLimitIsRefusedBeforeItStarts
                 {"--threads"});
 }
 
+// `--threads 5000` under an address-space limit: an uncaught std::system_error,
+// abort. Now the threads that start do the work. 1000 threads' stacks (2 to 8 MiB
+// each) do not fit in 2 GB of address space.
+TEST_F(AppValueRanges, ThreadsThatCannotStartCapThePoolInsteadOfAborting) {
+#if defined(__SANITIZE_ADDRESS__)
+  GTEST_SKIP() << "AddressSanitizer reserves more address space than the limit";
+#endif
+  const RunResult r = testing::RunAerofit(
+      dir_, "disperse fit.yaml --from out/res -o out/t --samples 300 --threads 1000",
+      "ulimit -v 2000000;");
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_TRUE(fs::exists(Path("out/t/disperse_manifest.json")));
+}
+
 // A YAML file is parsed whole (53 times its size in memory): capped before parsing.
 TEST_F(AppValueRanges, AYamlCaseLargerThanTheCapIsRefusedBeforeItIsParsed) {
   {
