@@ -21,6 +21,7 @@ set(AEROFIT_PUBLIC_HEADERS
   data/output_guard.hpp
   data/range_data.hpp
   data/reanalysis.hpp
+  data/result_manifest.hpp
   data/sensor_log.hpp
   data/trajectory_writer.hpp
   dynamics/adaptive_stepper.hpp
