@@ -23,6 +23,7 @@
 #include "data/input_error.hpp"
 #include "data/result_manifest.hpp"
 #include "data/text_file.hpp"
+#include "data/yaml_map.hpp"
 #include "estimation/free_coefficients.hpp"
 #include "jobs/disperse_job.hpp"
 #include "jobs/report_curves.hpp"
@@ -81,8 +82,9 @@ std::map<std::string, double> FreeTableAngles(const fs::path& summary,
                                               const dynamics::AeroDatabase<double>& db) {
   std::map<std::string, std::map<double, int>> votes;
   try {
-    // JSON is YAML; read as every input is (a regular file, bounded: data/text_file.hpp).
-    const YAML::Node root = YAML::Load(data::ReadTextFile(summary.string()));
+    // JSON is YAML; read as every input is (a regular file, bounded: data/text_file.hpp,
+    // and parsed only under the YAML cap: data/yaml_map.hpp).
+    const YAML::Node root = data::LoadYamlFile(summary.string());
     for (const YAML::Node& p : root["parameters"]) {
       const std::string name = p["name"].as<std::string>();
       const std::size_t open = name.find('[');
