@@ -20,6 +20,7 @@
 #include "app/replay_command.hpp"
 #include "app/report_command.hpp"
 #include "app/simulate_command.hpp"
+#include "app/terminal_stream.hpp"
 #include "app/validate_command.hpp"
 #include "data/echo_value.hpp"
 #include "data/text_file.hpp"
@@ -63,6 +64,18 @@ bool ApplyByteLimit(const char* env, const std::string& option_text, const CLI::
 }  // namespace
 
 int main(int argc, char** argv) {
+  // Everything printed reaches the terminal escaped (app/terminal_stream.hpp); the
+  // streams get their own buffers back before these go.
+  aerofit::app::TerminalSafeBuffer safe_out(std::cout.rdbuf()), safe_err(std::cerr.rdbuf());
+  struct Restore {
+    std::streambuf *out, *err;
+    ~Restore() {
+      std::cout.flush();
+      std::cerr.flush();
+      std::cout.rdbuf(out);
+      std::cerr.rdbuf(err);
+    }
+  } restore{std::cout.rdbuf(&safe_out), std::cerr.rdbuf(&safe_err)};
   // Ceres logs through glog; aerofit reports solver outcomes itself (termination
   // reason, cost), so glog's own messages below FATAL are silenced.
   google::InitGoogleLogging("aerofit");

@@ -22,4 +22,9 @@ inline constexpr std::size_t kEchoMaxChars = 80;
 /// input_error.cpp, beside the one-line form that also escapes what it is given.)
 std::string EchoValue(std::string_view text);
 
+/// `text` escaped as EchoValue escapes it, but whole and with its line breaks and
+/// tabs kept: what aerofit's own output streams pass to the terminal (app/main.cpp),
+/// so that a path or a message that holds such bytes is shown, never obeyed.
+std::string TerminalSafe(std::string_view text);
+
 }  // namespace aerofit::data

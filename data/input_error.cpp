@@ -45,13 +45,17 @@ std::size_t Utf8Length(std::string_view s) {
 // Appends `text` as a terminal may show it: control bytes as \xNN, and every byte
 // that is not part of well-formed UTF-8 too (a lone 0x9b is CSI to an 8-bit
 // terminal), as well as the C1 controls U+0080..U+009F (two bytes each) that
-// well-formed UTF-8 can carry. `newlines`: '\n' and '\r' become spaces.
-void AppendSafe(std::string* out, std::string_view text, bool newlines) {
+// well-formed UTF-8 can carry. '\n' and '\r' become spaces (kSpaces: one line),
+// are escaped (kEscape) or, '\n' and '\t' only, kept (kKeep: many lines).
+enum class Newlines { kSpaces, kEscape, kKeep };
+void AppendSafe(std::string* out, std::string_view text, Newlines newlines) {
   for (std::size_t i = 0; i < text.size();) {
     const auto c = static_cast<unsigned char>(text[i]);
     if (c < 0x80) {
-      if (newlines && (c == '\n' || c == '\r'))
+      if (newlines == Newlines::kSpaces && (c == '\n' || c == '\r'))
         out->push_back(' ');
+      else if (newlines == Newlines::kKeep && c == '\n')
+        out->push_back('\n');
       else if (IsControlByte(c))
         AppendEscaped(out, c);
       else
@@ -91,7 +95,7 @@ std::string Format(const std::string& file, int line, const std::string& key,
   // EchoValue; this catches a file name or key that holds one).
   std::string out;
   out.reserve(s.size());
-  AppendSafe(&out, s, true);
+  AppendSafe(&out, s, Newlines::kSpaces);
   return out;
 }
 
@@ -105,12 +109,19 @@ std::string EchoValue(std::string_view text) {
   const std::string_view shown = text.substr(0, keep);
   std::string s;
   s.reserve(shown.size() + 32);
-  AppendSafe(&s, shown, false);
+  AppendSafe(&s, shown, Newlines::kEscape);
   if (cut) {
     s.append("... (");
     s.append(std::to_string(text.size()));
     s.append(" bytes in all)");
   }
+  return s;
+}
+
+std::string TerminalSafe(std::string_view text) {
+  std::string s;
+  s.reserve(text.size());
+  AppendSafe(&s, text, Newlines::kKeep);
   return s;
 }
 

@@ -192,6 +192,15 @@ TEST_F(AppValueRanges, BytesThatAreNotUtf8TextAreEscapedInMessages) {
   EXPECT_EQ(r.status, 2) << r.err;
   EXPECT_NE(r.err.find("k\\x9b[31m\\xff\\xc2\\x85"), std::string::npos) << r.err;
   for (const char c : r.err) EXPECT_LT(static_cast<unsigned char>(c), 0x80) << r.err;
+  // A path on the command line and an option CLI11 does not know, printed by no
+  // reader: escaped on the way out (app/terminal_stream.hpp).
+  for (const std::string& args : {std::string("fit 'no\x9bsuch\xff.yaml' -o out/x --quiet"),
+                                  std::string("fit fit.yaml --bogus\x9b\xc2\x85")}) {
+    const RunResult e = Run(args);
+    EXPECT_EQ(e.status, 2) << e.err;
+    EXPECT_NE(e.err.find("\\x9b"), std::string::npos) << e.err;
+    for (const char c : e.err) EXPECT_LT(static_cast<unsigned char>(c), 0x80) << e.err;
+  }
   // The escape itself: well-formed UTF-8 passes, C1 controls and stray bytes do not.
   EXPECT_EQ(data::EchoValue("caf\xc3\xa9 \xe2\x82\xac"), "caf\xc3\xa9 \xe2\x82\xac");
   EXPECT_EQ(data::EchoValue("a\x9b"
