@@ -97,8 +97,14 @@ void CheckResultSet(const fs::path& dir, const std::string& command, const std::
       refuse(e, key, "a name, a size in bytes and an fnv1a64 hash are wanted");
     }
     if (!only.empty() && name != only) continue;
+    // A name of the set lies in its folder: no absolute path, no "..".
+    const fs::path rel(name);
+    bool inside = !name.empty() && rel.is_relative();
+    for (const fs::path& part : rel) inside = inside && part != "..";
+    if (!inside)
+      refuse(e["name"], key + ".name",
+             "'" + EchoValue(name) + "' is not a file name inside the set's folder");
     const fs::path f = dir / name;
-    const std::string named = EchoValue(name);
     struct stat fs_st {};
     if (::lstat(f.c_str(), &fs_st) != 0 || !S_ISREG(fs_st.st_mode))
       refuse(e, key + ".name",

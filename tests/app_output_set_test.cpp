@@ -286,6 +286,23 @@ TEST(AtomicFileSet, ACommitThatFailsHalfWayLeavesTheOldSetValid) {
   fs::remove_all(dir);
 }
 
+// A manifest naming a file outside its folder is not a set's.
+TEST(ResultManifest, ANameOutsideTheFolderIsRefused) {
+  const fs::path dir = testing::FreshTempDir("aerofit_manifest_outside");
+  std::ofstream(dir / "victim") << "x";
+  fs::create_directories(dir / "set");
+  std::ofstream(dir / "set/fit_manifest.json")
+      << data::ManifestJson("fit", {{"../victim", 1, data::Fnv1a64("x")}}, true);
+  try {
+    data::CheckResultSet(dir / "set", "fit");
+    ADD_FAILURE() << "not refused";
+  } catch (const data::InputError& e) {
+    EXPECT_EQ(e.key(), "files[0].name") << e.what();
+    EXPECT_NE(e.message().find("not a file name inside"), std::string::npos) << e.what();
+  }
+  fs::remove_all(dir);
+}
+
 // A commit cut short by a kill, into a folder that had no set: its marker says so.
 TEST(ResultManifest, AnIncompleteManifestIsRefusedAtItsKey) {
   const fs::path dir = testing::FreshTempDir("aerofit_manifest_incomplete");
