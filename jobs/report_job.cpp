@@ -21,7 +21,9 @@
 #include "data/aero_database_io.hpp"
 #include "data/atomic_file.hpp"
 #include "data/input_error.hpp"
+#include "data/result_manifest.hpp"
 #include "data/text_file.hpp"
+#include "data/yaml_map.hpp"
 #include "estimation/free_coefficients.hpp"
 #include "jobs/disperse_job.hpp"
 #include "jobs/report_curves.hpp"
@@ -80,8 +82,9 @@ std::map<std::string, double> FreeTableAngles(const fs::path& summary,
                                               const dynamics::AeroDatabase<double>& db) {
   std::map<std::string, std::map<double, int>> votes;
   try {
-    // JSON is YAML; read as every input is (a regular file, bounded: data/text_file.hpp).
-    const YAML::Node root = YAML::Load(data::ReadTextFile(summary.string()));
+    // JSON is YAML; read as every input is (a regular file, bounded: data/text_file.hpp,
+    // and parsed only under the YAML cap: data/yaml_map.hpp).
+    const YAML::Node root = data::LoadYamlFile(summary.string());
     for (const YAML::Node& p : root["parameters"]) {
       const std::string name = p["name"].as<std::string>();
       const std::size_t open = name.find('[');
@@ -325,6 +328,9 @@ ReportRun Report(const std::string& run_dir, const std::string& kind_given, bool
   // The report reads the run's files (all of RUN_DIR but its own report.html, the
   // script reads them by name): none of its outputs may replace one.
   try {
+    // A set the manifest does not vouch for (a commit cut short, parts of two runs)
+    // is not read (data/result_manifest.hpp).
+    data::CheckResultSet(dir, kind);
     data::OutputGuard guard({});
     for (const auto& e : fs::directory_iterator(dir))
       if (e.is_regular_file() && e.path().filename() != "report.html") guard.AddInput(e.path());
