@@ -60,9 +60,7 @@ int RunKinematicReconstruct(const data::FlightCase& c, const ReconstructCommandO
                              "tables are its trajectory and summary files");
     // Checked before the fit as after it: nothing may replace an input.
     data::OutputGuard guard(input_files);
-    guard.AddFile(dir / kReconstructSummaryFile, "-o");
-    guard.AddFile(dir / kReconstructResidualsFile, "-o");
-    guard.AddFile(dir / ("trajectory_" + c.flights.at(0).id + ".csv"), "-o");
+    for (const fs::path& p : ReconstructOutputPaths(dir, c)) guard.AddFile(p, "-o");
     guard.Check();
     if (!options.quiet) {
       out << "aerofit reconstruct: " << c.name << ": kinematic mode (the IMU as the input), flight "

@@ -11,6 +11,7 @@
 #include "data/input_record.hpp"
 #include "data/numbers.hpp"
 #include "data/output_guard.hpp"
+#include "data/result_manifest.hpp"
 #include "data/yaml_map.hpp"
 #include "jobs/fit_summary.hpp"
 #include "jobs/job_error.hpp"
@@ -276,13 +277,11 @@ std::string KinematicRun::TrajectoryCsv() const {
 void WriteKinematicChecked(const KinematicRun& run, const fs::path& dir) {
   const data::FlightCase& c = run.flight_case;
   data::OutputGuard guard(run.input_files);
-  const std::string trajectory = "trajectory_" + run.inputs.flight.id + ".csv";
-  guard.AddFile(dir / kReconstructResidualsFile, "dir");
-  guard.AddFile(dir / trajectory, "dir");
-  guard.AddFile(dir / kReconstructSummaryFile, "dir");
-  for (const std::string& f : data::AeroDatabaseFiles((dir / kReconstructedDatabaseFile).string()))
-    guard.AddFile(f, "dir");
+  // The 6-DOF reconstruction's names (its manifest among them): a kinematic run into
+  // a folder replaces a 6-DOF one's set as a whole, never beside it.
+  for (const fs::path& p : ReconstructOutputPaths(dir, c)) guard.AddFile(p, "dir");
   guard.Check();
+  const std::string trajectory = "trajectory_" + run.inputs.flight.id + ".csv";
   data::CreatedDirectories created(dir);
   data::AtomicFileSet files;
   files.Write((dir / kReconstructResidualsFile).string(), run.ResidualsCsv());
@@ -291,18 +290,17 @@ void WriteKinematicChecked(const KinematicRun& run, const fs::path& dir) {
   if (run.result.converged) {
     data::AeroDatabaseMetadata meta;
     meta.name = c.name + "-kinematic";
-    meta.description =
-        "force terms reconstructed by aerofit reconstruct (kinematic mode) from case " + c.name +
-        " (" + c.path + "), starting from " + c.aero_database_path + ", " + run.time_utc +
-        "; the moments are the start's";
+    meta.description = "force terms reconstructed by aerofit reconstruct (kinematic mode) from case " +
+                       c.name + " (" + c.path + "), starting from " + c.aero_database_path + ", " +
+                       run.time_utc + "; the moments are the start's";
     meta.source = "aerofit reconstruct " + c.path + " (reconstruct_summary.json beside this file)";
     meta.centre_of_mass_m = c.aero_metadata.centre_of_mass_m;
-    data::WriteAeroDatabase((dir / kReconstructedDatabaseFile).string(), run.result.database, meta);
-  } else {
-    std::error_code ec;
-    if (!guard.IsInput(dir / kReconstructedDatabaseFile))
-      fs::remove(dir / kReconstructedDatabaseFile, ec);
+    data::WriteAeroDatabase((dir / kReconstructedDatabaseFile).string(), run.result.database, meta,
+                            &files);
+  } else if (!guard.IsInput(dir / kReconstructedDatabaseFile)) {
+    files.Remove((dir / kReconstructedDatabaseFile).string());
   }
+  files.Seal(dir / data::ManifestFileName("reconstruct"), "reconstruct");
   files.Commit();
   created.Keep();
 }
