@@ -311,6 +311,17 @@ ReportRun Report(const std::string& run_dir, const std::string& kind_given, bool
                    kGroupsFile + ", " + kLintheoryFile + ", " + kDisperseSummaryFile +
                    "): not the output folder of aerofit fit, replay, reconstruct, validate, "
                    "lintheory or disperse");
+  // A kinematic reconstruction (docs/kinematic.md): its files share the 6-DOF names but
+  // not the trajectory's columns, which the report's figures read.
+  if (kind == "reconstruct") {
+    std::ifstream summary(dir / kReconstructSummaryFile);
+    std::string line;
+    for (int n = 1; std::getline(summary, line) && n < 10; ++n)
+      if (line.find("\"mode\": \"kinematic\"") != std::string::npos)
+        throw data::InputError((dir / kReconstructSummaryFile).string(), n, "mode",
+                               "a kinematic reconstruction: the report draws 6-DOF ones only "
+                               "yet; its tables are trajectory_<flight>.csv and this summary");
+  }
   // A campaign's groups: each group's fit page first, so that the groups' page links
   // to them; a group that fails still leaves the others' pages and the groups' page.
   if (kind == "groups" && group_pages) {

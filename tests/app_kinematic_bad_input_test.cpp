@@ -108,6 +108,24 @@ TEST(KinematicBadInput, EachIsRefusedAtItsKeyWithNothingWritten) {
   }
 }
 
+// A kinematic reconstruction's folder: sealed by its manifest as a 6-DOF one's, and
+// `aerofit report` says it does not draw it (not a missing column of a trajectory).
+TEST(KinematicBadInput, TheReportSaysItDoesNotDrawAKinematicRun) {
+  const fs::path dir = testing::FreshTempDir("aerofit_kinematic_report");
+  std::ofstream(dir / "case.yaml") << Edited({});
+  const auto r = testing::RunAerofit(dir, "reconstruct case.yaml -o out -q");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_TRUE(fs::exists(dir / "out" / "reconstruct_manifest.json"));
+  EXPECT_TRUE(fs::exists(dir / "out" / "reconstructed.aero.yaml"));
+  const auto rep = testing::RunAerofit(dir, "report out");
+  EXPECT_EQ(rep.status, 2) << rep.err;
+  EXPECT_NE(rep.err.find("reconstruct_summary.json:4: mode: a kinematic reconstruction"),
+            std::string::npos)
+      << rep.err;
+  EXPECT_FALSE(fs::exists(dir / "out" / "report.html"));
+  fs::remove_all(dir);
+}
+
 // A RASP .eng file: its rows and the propellant of its header, comments skipped.
 TEST(KinematicBadInput, ReadsARaspEngineFile) {
   const fs::path dir = testing::FreshTempDir("aerofit_rasp");
