@@ -616,9 +616,7 @@ KinematicResult ReconstructKinematic(const FlightMeasurements& flight,
   // coordinates, the attitude's three.
   std::vector<std::string> names;
   std::vector<std::pair<std::size_t, int>> column_of;  // block, index (the attitude: 0..2)
-  std::vector<int> tangent_offset(L.blocks.size());
   for (std::size_t b = 0; b < L.blocks.size(); ++b) {
-    tangent_offset[b] = static_cast<int>(names.size());
     if (b == 1) {
       for (int i = 0; i < 3; ++i) {
         names.push_back(L.names[b][static_cast<std::size_t>(i)]);
@@ -819,14 +817,11 @@ KinematicResult ReconstructKinematic(const FlightMeasurements& flight,
   model.aero = res.database;
 
   // The path at the end point, for the trajectory, the residual rows and the range.
-  const double* const* cp = nullptr;
-  std::vector<const double*> cptrs(ptrs.begin(), ptrs.end());
-  cp = cptrs.data();
-  d.model = &model;
+  const std::vector<const double*> cptrs(ptrs.begin(), ptrs.end());
   dynamics::VehicleModel<double> start_model = model;
   start_model.aero = start;
   d.model = &start_model;  // Unpack applies the free terms to the start
-  const Unpacked<double> u = Unpack<double>(d, cp);
+  const Unpacked<double> u = Unpack<double>(d, cptrs.data());
   d.model = &model;
   std::vector<KinematicPoint<double>> path;
   IntegrateKinematic<double>(d.readings, 0, d.readings.size() - 1, options.mounting, u.errors, u.r0,
