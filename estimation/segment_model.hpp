@@ -24,8 +24,8 @@
 #include "dynamics/propagate.hpp"
 #include "estimation/flight_outputs.hpp"
 #include "estimation/free_coefficients.hpp"
-#include "estimation/imu_model.hpp"
 #include "estimation/gnss_fix.hpp"
+#include "estimation/imu_model.hpp"
 #include "estimation/shot_residual.hpp"
 #include "estimation/static_source.hpp"
 

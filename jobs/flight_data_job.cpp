@@ -4,8 +4,8 @@
 #include <map>
 #include <random>
 
-#include "data/imu_mounting.hpp"
 #include "data/geodetic.hpp"
+#include "data/imu_mounting.hpp"
 #include "data/numbers.hpp"
 #include "dynamics/measured_channels.hpp"
 #include "estimation/flight_outputs.hpp"

@@ -290,9 +290,10 @@ void WriteKinematicChecked(const KinematicRun& run, const fs::path& dir) {
   if (run.result.converged) {
     data::AeroDatabaseMetadata meta;
     meta.name = c.name + "-kinematic";
-    meta.description = "force terms reconstructed by aerofit reconstruct (kinematic mode) from case " +
-                       c.name + " (" + c.path + "), starting from " + c.aero_database_path + ", " +
-                       run.time_utc + "; the moments are the start's";
+    meta.description =
+        "force terms reconstructed by aerofit reconstruct (kinematic mode) from case " + c.name +
+        " (" + c.path + "), starting from " + c.aero_database_path + ", " + run.time_utc +
+        "; the moments are the start's";
     meta.source = "aerofit reconstruct " + c.path + " (reconstruct_summary.json beside this file)";
     meta.centre_of_mass_m = c.aero_metadata.centre_of_mass_m;
     data::WriteAeroDatabase((dir / kReconstructedDatabaseFile).string(), run.result.database, meta,

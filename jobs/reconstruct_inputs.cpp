@@ -51,9 +51,8 @@ std::vector<estimation::ParameterPrior> PriorsOf(const data::FlightCase& c,
       for (const data::ParameterPriorSpec& q : c.priors)
         if (q.name == z)
           throw data::InputError(c.path, p.line, key,
-                                 "'" + p.given_name + "' is -'" + q.given_name +
-                                     "' (line " + std::to_string(q.line) +
-                                     "): one hold or prior each");
+                                 "'" + p.given_name + "' is -'" + q.given_name + "' (line " +
+                                     std::to_string(q.line) + "): one hold or prior each");
     }
     const bool in_use =
         std::any_of(used.begin(), used.end(), [&](const auto& t) { return t.name == p.name; });

@@ -9,10 +9,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <cstdio>
 #include <functional>
 #include <string>
 #include <vector>
@@ -247,7 +247,6 @@ TEST(Atmosphere, TableIsValidRejectsBadTables) {
       << error;
 }
 
-
 // ---------------------------------------------------------------------------------
 // The atmosphere and wind of a reanalysis (data/reanalysis.hpp): a small netCDF file
 // of ERA5's layout written here with fields linear in time, latitude and longitude
@@ -264,8 +263,8 @@ const double kLat[2] = {40.0, 39.0};  // decreasing, as ERA5 stores it
 const double kLon[2] = {-9.0, -8.0};
 
 double Geopotential(int level, double t_s, double lat, double lon) {
-  return data::kStandardGravity * (100.0 + 1000.0 * level + 10.0 * lat + 5.0 * lon +
-                                   1e-3 * (t_s - kT0));
+  return data::kStandardGravity *
+         (100.0 + 1000.0 * level + 10.0 * lat + 5.0 * lon + 1e-3 * (t_s - kT0));
 }
 double Temperature(int level, double t_s, double lat, double lon) {
   return 290.0 - 6.0 * level + 0.5 * lat - 0.2 * lon + 1e-4 * (t_s - kT0);
@@ -317,9 +316,10 @@ void WriteFile(const std::string& path) {
 struct TempDir {
   fs::path path;
   TempDir() {
-    path = fs::temp_directory_path() /
-           ("aerofit_reanalysis_" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()) +
-            "_" + ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    path =
+        fs::temp_directory_path() /
+        ("aerofit_reanalysis_" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()) +
+         "_" + ::testing::UnitTest::GetInstance()->current_test_info()->name());
     fs::remove_all(path);
     fs::create_directories(path);
   }
@@ -373,13 +373,13 @@ TEST(Reanalysis, CaseTakesItsAtmosphereAndWindFromTheFile) {
   const std::string site =
       "file: era5.nc, latitude_deg: 39.5, longitude_deg: -8.5, "
       "time_utc: \"2025-10-12T15:00:00Z\", origin_elevation_m: 0";
-  text.replace(text.find(old_air), old_air.size(),
-               "atmosphere: {model: reanalysis, " + site + "}\n  wind: {model: reanalysis, " +
-                   site + "}");
+  text.replace(
+      text.find(old_air), old_air.size(),
+      "atmosphere: {model: reanalysis, " + site + "}\n  wind: {model: reanalysis, " + site + "}");
   std::ofstream(dir.path / "case.yaml") << text;
   const data::CaseFile c = data::ReadCase((dir.path / "case.yaml").string());
-  const data::ReanalysisProfile p = data::ReadReanalysisProfile(
-      (dir.path / "era5.nc").string(), {39.5, -8.5, kT0, 0.0});
+  const data::ReanalysisProfile p =
+      data::ReadReanalysisProfile((dir.path / "era5.nc").string(), {39.5, -8.5, kT0, 0.0});
   // The atmosphere table's nodes are the levels: its density there is the profile's.
   ASSERT_EQ(c.model.atmosphere.table_altitude_m, p.altitude_m);
   for (std::size_t l = 0; l < p.altitude_m.size(); ++l) {
@@ -429,9 +429,9 @@ TEST(Reanalysis, BadInputNamesTheVariableAndWhatIsWrong) {
 // correction (0.61 q T: under 1 % for any specific humidity q below 16 g/kg).
 TEST(Reanalysis, HedyEra5ProfileIsHydrostaticAndBracketsThePadPressure) {
   const char* env = std::getenv("AEROFIT_HEDY_DIR");
-  const fs::path dir = env ? fs::path(env)
-                           : fs::path(AEROFIT_SOURCE_DIR) / ".." / "shared" / "reference" /
-                                 "hedy-euroc-2025";
+  const fs::path dir =
+      env ? fs::path(env)
+          : fs::path(AEROFIT_SOURCE_DIR) / ".." / "shared" / "reference" / "hedy-euroc-2025";
   const fs::path file = dir / "hedy_euroc_2025_weather_data.nc";
   if (!fs::exists(file))
     GTEST_SKIP() << "no " << file << " (set AEROFIT_HEDY_DIR to the hedy-euroc-2025 folder)";

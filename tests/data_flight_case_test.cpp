@@ -609,7 +609,6 @@ TEST_F(FlightCaseTest, FewerSamplesThanParameters) {
   Expect(ReadError(), 12, "free", "the reconstruction has 39 parameters");
 }
 
-
 // A log as recorded (`sensors:`, data/sensor_log.hpp): two files with their own clocks
 // and units, a text column, a sign; merged at their common times, cut to the window,
 // converted to SI by the factors of the units' definitions (1 ft = 0.3048 m, 1 g =
@@ -620,19 +619,19 @@ class SensorLogTest : public FlightCaseTest {
     FlightCaseTest::SetUp();
     for (int n = 49; n >= 37; --n) case_.Erase(n);
     const std::vector<std::string> flight = {
-        "  - id: one",                                          // 37
-        "    window_s: {from: 2.0, to: 7.95}",                  // 38
-        "    sensors:",                                         // 39
-        "      - file: imu.csv",                                // 40
-        "        time: {column: ts_ms, unit: ms}",              // 41
-        "        columns:",                                     // 42
-        "          Gy: {channel: q, unit: deg/s, sign: -1}",    // 43
-        "          Ax: {channel: ax, unit: g}",                 // 44
-        "      - file: pos.csv",                                // 45
-        "        time: {column: time, unit: s}",                // 46
-        "        columns:",                                     // 47
-        "          north_ft: {channel: x, unit: ft}",           // 48
-        "          down_ft: {channel: z, unit: ft}",            // 49
+        "  - id: one",                                        // 37
+        "    window_s: {from: 2.0, to: 7.95}",                // 38
+        "    sensors:",                                       // 39
+        "      - file: imu.csv",                              // 40
+        "        time: {column: ts_ms, unit: ms}",            // 41
+        "        columns:",                                   // 42
+        "          Gy: {channel: q, unit: deg/s, sign: -1}",  // 43
+        "          Ax: {channel: ax, unit: g}",               // 44
+        "      - file: pos.csv",                              // 45
+        "        time: {column: time, unit: s}",              // 46
+        "        columns:",                                   // 47
+        "          north_ft: {channel: x, unit: ft}",         // 48
+        "          down_ft: {channel: z, unit: ft}",          // 49
     };
     for (std::size_t k = 0; k < flight.size(); ++k) case_.Insert(37 + k, flight[k]);
     std::string imu = "ts_ms,id,Gx,Gy,Gz,Ax,Ay,Az\n";
@@ -1025,7 +1024,6 @@ TEST_F(FlightCaseTest, ImuBadInput) {
   Expect(ReadError(), 51, "imu.scale_factors.accelerometer",
          "needs an accelerometer channel to fit");
 }
-
 
 // The Hedy case (cases/hedy) reads its flight computer's log as recorded: the rows of
 // imu.csv up to the window's end, each value the file's own (sensor axes: the mounting

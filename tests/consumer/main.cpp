@@ -51,16 +51,15 @@ int Fit(const std::string& case_path, const std::string& out_dir) {
     // the fit's, to the integration tolerance (relative 1e-6 is far above the
     // rounding of the written numbers, shortest round-trip text).
     const double fit_chi2 = fit.result.chi_square, replay_chi2 = replay.ChiSquare();
-    std::printf("consumer: fit chi-square %.9g, replay of the written database %.9g\n",
-                fit_chi2, replay_chi2);
+    std::printf("consumer: fit chi-square %.9g, replay of the written database %.9g\n", fit_chi2,
+                replay_chi2);
     if (!(std::abs(replay_chi2 - fit_chi2) <= 1e-6 * fit_chi2)) status = 1;
   }
   return status;
 }
 
 int Reconstruct(const std::string& case_path) {
-  const aerofit::jobs::ReconstructRun run =
-      aerofit::jobs::ReconstructCaseAt(case_path, false, 0);
+  const aerofit::jobs::ReconstructRun run = aerofit::jobs::ReconstructCaseAt(case_path, false, 0);
   std::printf("consumer: reconstruction %s, reduced chi-square %.4g, %zu flight(s)\n",
               run.result.converged ? "converged" : "did not converge",
               run.result.reduced_chi_square, run.result.flights.size());
