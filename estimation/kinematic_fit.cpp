@@ -165,12 +165,14 @@ T Predict(const Unpacked<T>& u, const KinematicData& d, const KinematicPoint<T>&
 /// the power-on C_A offset while it burns (-q S dC_A along x), and 1 / m(t).
 template <typename T>
 void MotorForce(const KinematicData& d, const Unpacked<T>& u, const T& t_s,
-                const KinematicAir<T>& air, Vec3<T>* force, T* inv_mass) {
+                const KinematicAir<T>& air, Vec3<T>* force, T* inv_mass,
+                T* scaled_thrust_n = nullptr) {
   const KinematicMotor& m = *d.options.motor;
   const T tau = t_s - u.ignition_s;
   T thrust, burned;
   m.At(tau, &thrust, &burned);
   (*force)[0] += u.thrust_scale * thrust;
+  if (scaled_thrust_n != nullptr) *scaled_thrust_n = u.thrust_scale * thrust;
   if (m.Burning(dynamics::ScalarPart(tau)))
     (*force)[0] -= air.dynamic_pressure_pa * d.model->aero.reference_area_m2 * u.power_on_c_a;
   *inv_mass = 1.0 / (d.model->body.properties.mass_kg + m.propellant_mass_kg * (1.0 - burned));
@@ -401,6 +403,7 @@ double PointMassApogee(const dynamics::VehicleModel<double>& model, const Eigen:
     t_bp.col(1) = y;
     t_bp.col(2) = x_body.cross(y);
     p.eps = dynamics::QuaternionFromBodyToPlanet<double>(t_bp);
+    p.t_bp = t_bp;
     p.omega_body_rad_s.setZero();
     const KinematicAir<double> air = AirAtPoint(model, p);
     return Eigen::Vector3d(t_bp * air.force_aero_body_n / m +
@@ -832,8 +835,7 @@ KinematicResult ReconstructKinematic(const FlightMeasurements& flight,
     row.t_s = pt.t_s;
     row.r_planet_m = pt.r_planet_m;
     row.v_planet_m_s = pt.v_planet_m_s;
-    const dynamics::EulerAngles<double> e = dynamics::EulerFromBodyToPlanet<double>(
-        dynamics::BodyToPlanetFromQuaternion<double>(pt.eps));
+    const dynamics::EulerAngles<double> e = dynamics::EulerFromBodyToPlanet<double>(pt.t_bp);
     row.phi_rad = e.phi_rad;
     row.theta_rad = e.theta_rad;
     row.psi_rad = e.psi_rad;
@@ -843,11 +845,8 @@ KinematicResult ReconstructKinematic(const FlightMeasurements& flight,
     if (options.motor) {
       Vec3<double> force = air.force_aero_body_n;
       double inv = 1.0 / mass;
-      MotorForce(d, u, pt.t_s, air, &force, &inv);
+      MotorForce(d, u, pt.t_s, air, &force, &inv, &thrust_n);
       mass_now = 1.0 / inv;
-      double burned = 0;
-      options.motor->At(pt.t_s - u.ignition_s, &thrust_n, &burned);
-      thrust_n *= u.thrust_scale;
     }
     row.altitude_m = -pt.r_planet_m[2];
     row.airspeed_m_s = air.airspeed_m_s;

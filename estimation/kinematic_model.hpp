@@ -105,6 +105,7 @@ struct KinematicPoint {
   T t_s = T(0);  // the reading's time plus the time offset
   Vec3<T> r_planet_m, v_planet_m_s;
   Vec4<T> eps;               // body to planet, scalar last (eqs 32-36)
+  Mat3<T> t_bp;              // T_BP of eps (eq 23): made once, read by every row
   Vec3<T> omega_body_rad_s;  // corrected rate
   Vec3<T> f_body_m_s2;       // corrected specific force at the centre of mass
   /// The lever arm's part, omega_B' x r + omega_B x (omega_B x r): what the sensor
@@ -190,10 +191,11 @@ void IntegrateKinematic(const std::vector<KinematicImuReading>& readings, std::s
   p0.r_planet_m = r0;
   p0.v_planet_m_s = v0;
   p0.eps = eps0 / eps0.norm();
+  p0.t_bp = dynamics::BodyToPlanetFromQuaternion<T>(p0.eps);
   p0.omega_body_rad_s = omega[0];
   p0.f_body_m_s2 = f[0];
   p0.lever_arm_m_s2 = lever[0];
-  Vec3<T> a_prev = dynamics::BodyToPlanetFromQuaternion<T>(p0.eps) * f[0] + gravity;
+  Vec3<T> a_prev = p0.t_bp * f[0] + gravity;
   for (std::size_t k = 1; k < n; ++k) {
     const KinematicPoint<T>& a = (*out)[k - 1];
     KinematicPoint<T>& b = (*out)[k];
@@ -203,7 +205,8 @@ void IntegrateKinematic(const std::vector<KinematicImuReading>& readings, std::s
     b.f_body_m_s2 = f[k];
     b.lever_arm_m_s2 = lever[k];
     b.eps = TurnedQuaternion<T>(a.eps, 0.5 * (omega[k - 1] + omega[k]), h);
-    const Vec3<T> a_next = dynamics::BodyToPlanetFromQuaternion<T>(b.eps) * f[k] + gravity;
+    b.t_bp = dynamics::BodyToPlanetFromQuaternion<T>(b.eps);
+    const Vec3<T> a_next = b.t_bp * f[k] + gravity;
     b.v_planet_m_s = a.v_planet_m_s + (0.5 * h) * (a_prev + a_next);
     b.r_planet_m = a.r_planet_m + h * a.v_planet_m_s + (h * h / 6.0) * (2.0 * a_prev + a_next);
     a_prev = a_next;
@@ -226,6 +229,7 @@ KinematicPoint<T> InterpolatedPoint(const std::vector<KinematicPoint<T>>& path, 
   p.v_planet_m_s = a.v_planet_m_s + s * (b.v_planet_m_s - a.v_planet_m_s);
   Vec4<T> e = a.eps + s * (b.eps - a.eps);
   p.eps = e / e.norm();
+  p.t_bp = dynamics::BodyToPlanetFromQuaternion<T>(p.eps);
   p.omega_body_rad_s = a.omega_body_rad_s + s * (b.omega_body_rad_s - a.omega_body_rad_s);
   p.f_body_m_s2 = a.f_body_m_s2 + s * (b.f_body_m_s2 - a.f_body_m_s2);
   p.lever_arm_m_s2 = a.lever_arm_m_s2 + s * (b.lever_arm_m_s2 - a.lever_arm_m_s2);
@@ -253,8 +257,7 @@ template <typename T>
 dynamics::QuaternionState<T> StateOfPoint(const KinematicPoint<T>& p) {
   dynamics::QuaternionState<T> x;
   x.template segment<3>(dynamics::kPositionIndex) = p.r_planet_m;
-  x.template segment<3>(dynamics::kVelocityIndex) =
-      dynamics::BodyToPlanetFromQuaternion<T>(p.eps).transpose() * p.v_planet_m_s;
+  x.template segment<3>(dynamics::kVelocityIndex) = p.t_bp.transpose() * p.v_planet_m_s;
   x.template segment<3>(dynamics::kRateIndex) = p.omega_body_rad_s;
   x.template segment<4>(dynamics::kAttitudeIndex) = p.eps;
   return x;
@@ -276,7 +279,7 @@ KinematicAir<T> AirAtPoint(const dynamics::VehicleModel<T>& model, const Kinemat
   if (model.scale_density) air.density_kg_m3 *= model.density_scale;
   Vec3<T> v_air_planet = p.v_planet_m_s;
   if (!model.wind.IsZero()) v_air_planet -= model.wind.Evaluate(h).velocity_planet_m_s;
-  const Vec3<T> v_air = dynamics::BodyToPlanetFromQuaternion<T>(p.eps).transpose() * v_air_planet;
+  const Vec3<T> v_air = p.t_bp.transpose() * v_air_planet;
   const dynamics::FlowState<T> flow =
       dynamics::MakeFlowState(v_air, air.density_kg_m3, air.speed_of_sound_m_s, false);
   const dynamics::StaticCoefficients<T> c =
