@@ -628,7 +628,7 @@ PYBIND11_MODULE(aerofit, m) {
       "consistent when every channel's RMS of residual/sigma is at most TOLERANCE.");
 
   m.def(
-      "case_yaml", [](const py::dict& d) { return aerofit::python::YamlTextOf(d); },
+      "case_yaml", [](const py::dict& d) { return aerofit::python::YamlTextOf(d, "<case dict>"); },
       py::arg("case"), "The YAML text a dict case is read as: the lines its errors name.");
 
   py::class_<jobs::ReportRun>(m, "ReportResult", "A report written (aerofit.report)")

@@ -18,8 +18,11 @@ namespace aerofit::python {
 
 /// The YAML text read for `dict` (block style, a key per line). Throws TypeError
 /// (pybind11::type_error) for a key that is not a str, or a value that is not None,
-/// bool, a number, str, a list, a tuple, a numpy array or a dict.
-std::string YamlTextOf(const pybind11::handle& dict);
+/// bool, a number, str, a list, a tuple, a numpy array or a dict; data::InputError
+/// (file `name`, the key path) for a dict or list that contains itself, or nesting
+/// deeper than 64 levels: neither can be a case, and both would recurse without
+/// bound.
+std::string YamlTextOf(const pybind11::handle& dict, const std::string& name);
 
 class FileArgument {
  public:

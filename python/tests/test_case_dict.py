@@ -92,3 +92,93 @@ def test_a_database_as_a_dict():
     assert from_dict.consistent and from_file.consistent
     # The same verdict from the same numbers (the summaries differ in the file's name).
     assert from_dict.residuals_csv() == from_file.residuals_csv()
+
+
+def test_a_dict_that_contains_itself_is_bad_input():
+    # Issue 26: this was a segmentation fault of the interpreter.
+    d = {"name": "x", "vehicle": {}}
+    d["vehicle"]["self"] = d
+    for call in (aerofit.case_yaml, aerofit.simulate):
+        with pytest.raises(aerofit.InputError) as e:
+            call(d)
+        assert e.value.key == "vehicle.self" and "contains itself" in e.value.message
+    listed = {"name": "x", "output": {"stations_x_m": []}}
+    listed["output"]["stations_x_m"].append(listed["output"]["stations_x_m"])
+    with pytest.raises(aerofit.InputError) as e:
+        aerofit.simulate(listed)
+    assert e.value.key == "output.stations_x_m[0]"
+
+
+def test_depth_is_bounded_whatever_it_is():
+    # 20,000 levels was a segmentation fault; 64 is the stated limit (a case nests five).
+    for depth, bad in ((60, False), (64, True), (20_000, True), (200_000, True)):
+        x = 1.0
+        for _ in range(depth):
+            x = [x]
+        case = {"name": "x", "output": {"stations_x_m": x}}
+        if bad:
+            with pytest.raises(aerofit.InputError, match="nested deeper than 64") as e:
+                aerofit.simulate(case)
+            assert e.value.key.startswith("output.stations_x_m[0][0]")
+        else:
+            aerofit.case_yaml(case)  # converts; the reader then judges its content
+            with pytest.raises(aerofit.InputError):
+                aerofit.simulate(case)
+
+
+def test_the_same_list_twice_is_not_a_cycle():
+    # A shared member (not on its own path) is a tree to YAML: written twice, read twice.
+    stations = [10.0, 20.0]
+    text = aerofit.case_yaml({"name": "x", "a": stations, "b": stations})
+    assert text.count("10.0") == 2
+
+
+def _random_value(rng, depth, pool):
+    kind = rng.integers(0, 12)
+    if depth > 70 or kind < 3:
+        return [None, True, 0, -1, 1.5, float("nan"), float("inf"), "", "é\x00\x85", 2**70,
+                np.float32(1.25), np.int64(7), b"bytes", 1j, object()][rng.integers(0, 15)]
+    if kind < 6:
+        d = {}
+        for _ in range(rng.integers(0, 4)):
+            key = ["name", "vehicle", "mass_kg", "aero", "output", 3, None, "x" * 300][rng.integers(0, 8)]
+            d[key] = _random_value(rng, depth + 1, pool)
+        pool.append(d)
+        return d
+    if kind < 9:
+        v = [_random_value(rng, depth + 1, pool) for _ in range(rng.integers(0, 4))]
+        pool.append(v)
+        return v
+    if kind < 10 and pool:  # a cycle, or a shared member
+        return pool[rng.integers(0, len(pool))]
+    if kind < 11:
+        return np.zeros((2, 2))
+    return tuple(_random_value(rng, depth + 1, pool) for _ in range(2))
+
+
+def test_random_dicts_raise_only_the_contracts_errors():
+    # A fuzz test of the dict-to-case conversion (issue 26 item 6): random nesting,
+    # shared members, cycles, depth and odd types through the module. Every outcome is
+    # a converted case or one of the error contract's exceptions, never a crash.
+    rng = np.random.default_rng(26)
+    outcomes = {}
+    for _ in range(400):
+        pool = []
+        case = {"name": "fuzz"}
+        for _ in range(rng.integers(1, 5)):
+            case[["vehicle", "aero", "output", "settings", "initial_state"][rng.integers(0, 5)]] = \
+                _random_value(rng, 1, pool)
+        if pool and rng.random() < 0.3:  # close a cycle through the top
+            target = pool[rng.integers(0, len(pool))]
+            if isinstance(target, dict):
+                target["loop"] = case
+            else:
+                target.append(case)
+        try:
+            aerofit.simulate(case)
+            outcome = "ran"
+        except (aerofit.InputError, TypeError) as e:
+            outcome = type(e).__name__
+        outcomes[outcome] = outcomes.get(outcome, 0) + 1
+    # The generator reaches each kind of refusal.
+    assert outcomes.get("InputError", 0) > 50 and outcomes.get("TypeError", 0) > 50, outcomes
