@@ -28,17 +28,14 @@ std::string CsvTable::ColumnKey(int index) const {
 }
 
 CsvTable ReadCsvTable(const std::string& path, const CsvOptions& options) {
-  std::string text = ReadTextFile(path);
-  if (text.rfind("\xEF\xBB\xBF", 0) == 0) text.erase(0, 3);  // UTF-8 byte-order mark
-
   CsvTable table;
   table.path = path;
-  std::istringstream lines(text);
+  // A line at a time: the parsed rows and one line in memory, not the text beside them.
+  TextLines lines(path);
   std::string line;
-  int line_number = 0;
   std::vector<bool> numeric;  // per column: read as a number
-  while (std::getline(lines, line)) {
-    ++line_number;
+  while (lines.Next(&line)) {
+    const int line_number = lines.line_number();
     if (SkippableLine(line)) continue;
     const std::vector<std::string_view> cells = SplitCells(line);
     if (table.header_line == 0) {

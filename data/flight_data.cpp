@@ -460,17 +460,14 @@ long FlightData::Count(int channel) const {
 }
 
 FlightData ReadFlightData(const std::string& path) {
-  std::string text = ReadTextFile(path);
-  if (text.rfind("\xEF\xBB\xBF", 0) == 0) text.erase(0, 3);  // UTF-8 byte-order mark
-
   FlightData f;
   f.path = path;
   Header header;
-  std::istringstream lines(text);
+  // A line at a time: the parsed rows and one line in memory, not the text beside them.
+  TextLines lines(path);
   std::string line;
-  int line_number = 0;
-  while (std::getline(lines, line)) {
-    ++line_number;
+  while (lines.Next(&line)) {
+    const int line_number = lines.line_number();
     if (SkippableLine(line)) continue;
     const std::vector<std::string_view> cells = SplitCells(line);
     if (f.header_line == 0) {

@@ -308,18 +308,15 @@ std::string RangeFile::ColumnKey(const std::string& name) const {
 }
 
 RangeFile ReadRangeFile(const std::string& path, const std::string& default_shot_id) {
-  std::string text = ReadTextFile(path);
-  if (text.rfind("\xEF\xBB\xBF", 0) == 0) text.erase(0, 3);  // UTF-8 byte-order mark
-
   RangeFile f;
   f.path = path;
   Header header;
   std::map<std::string, std::size_t> shot_index;
-  std::istringstream lines(text);
+  // A line at a time: the parsed rows and one line in memory, not the text beside them.
+  TextLines lines(path);
   std::string line;
-  int line_number = 0;
-  while (std::getline(lines, line)) {
-    ++line_number;
+  while (lines.Next(&line)) {
+    const int line_number = lines.line_number();
     if (SkippableLine(line)) continue;
     const std::vector<std::string_view> cells = SplitCells(line);
     if (f.header_line == 0) {

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <string>
 
 namespace aerofit::data {
@@ -22,6 +23,31 @@ std::uintmax_t InputSizeLimit();
 /// InputSizeLimit(), and a read that stops short of the size the file had when opened.
 /// Throws InputError(path, 0, "", "cannot read file: ...").
 std::string ReadTextFile(const std::string& path);
+
+/// A text file read a line at a time, so that a reader of long data (range stations,
+/// flight logs, CSV tables) holds what it has parsed and one line, never the whole
+/// text beside it (issue 26, "parsing memory bounded"). The same checks as
+/// ReadTextFile before the first line (kind, size limit, the InputRecord note), an
+/// InMemoryFile's text where one is alive, a UTF-8 byte-order mark dropped, and at
+/// the end the same refusal of a file that stopped short or grew while read.
+class TextLines {
+ public:
+  explicit TextLines(const std::string& path);
+  ~TextLines();
+  TextLines(const TextLines&) = delete;
+  TextLines& operator=(const TextLines&) = delete;
+  /// The next line (without its '\n'); false at the end of the file, after the
+  /// end-of-file checks (which throw InputError as ReadTextFile's do).
+  bool Next(std::string* line);
+  /// The 1-based number of the line Next gave last.
+  int line_number() const { return line_number_; }
+
+ private:
+  struct Source;
+  std::string path_;
+  std::unique_ptr<Source> source_;
+  int line_number_ = 0;
+};
 
 /// While alive, ReadTextFile(path) gives `text` instead of reading a file: a case
 /// built in memory (the Python module's dict cases, docs/python.md) is read by the
