@@ -13,6 +13,7 @@
 #include "data/result_manifest.hpp"
 #include "jobs/fit_inputs.hpp"
 #include "jobs/fit_summary.hpp"
+#include "jobs/job_error.hpp"
 #include "jobs/lintheory_job.hpp"
 
 namespace aerofit::app {
@@ -65,7 +66,13 @@ int RunLintheory(const LintheoryOptions& options, std::ostream& out, std::ostrea
     err << "aerofit: error: " << options.case_path << ": " << e.what() << "\n";
     return kExitFailure;
   }
-  const LinearTheoryRun run = LinearTheory(c, std::move(in));
+  LinearTheoryRun run;
+  try {
+    run = LinearTheory(c, std::move(in));
+  } catch (const JobError& e) {
+    err << "aerofit: error: " << e.what() << "\n";
+    return e.kind() == JobError::Kind::kBadInput ? kExitBadInput : kExitFailure;
+  }
   const std::vector<estimation::LinearReduction>& shots = run.shots;
   const bool all_ok = run.AllReduced();
   try {

@@ -65,7 +65,7 @@ int RunReplay(const ReplayOptions& options, std::ostream& out, std::ostream& err
     run = Replay(in.fit_case, in.database.database, in.states, options.aero_path);
   } catch (const JobError& e) {
     err << "aerofit: error: " << e.what() << "\n";
-    return kExitFailure;
+    return e.kind() == JobError::Kind::kBadInput ? kExitBadInput : kExitFailure;
   }
   try {
     WriteReplay(run, dir);

@@ -13,6 +13,7 @@
 #include "data/input_record.hpp"
 #include "data/numbers.hpp"
 #include "data/output_guard.hpp"
+#include "jobs/job_error.hpp"
 #include "jobs/simulate_job.hpp"
 
 namespace aerofit::app {
@@ -102,6 +103,9 @@ int RunSimulate(const SimulateOptions& options, std::ostream& out, std::ostream&
   SimulateRun run;
   try {
     run = Simulate(c);
+  } catch (const JobError& e) {
+    err << "aerofit: error: " << e.what() << "\n";
+    return e.kind() == JobError::Kind::kBadInput ? kExitBadInput : kExitFailure;
   } catch (const std::exception& e) {
     err << "aerofit: error: " << e.what() << "\n";
     return kExitFailure;

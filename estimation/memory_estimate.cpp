@@ -86,6 +86,7 @@ std::string FormatBytes(std::uint64_t bytes) {
 }
 
 std::string MemoryEstimate::Describe() const {
+  if (!made_of.empty()) return made_of;
   return Thousands(residuals) + " residuals x " + Thousands(columns) + " parameters (" +
          (dense ? "dense Jacobian"
                 : "block-sparse Jacobian, " + Thousands(jacobian_entries) + " entries") +

@@ -25,6 +25,9 @@ struct MemoryEstimate {
   std::int64_t jacobian_entries =
       0;              // values the solver stores: dense rows x columns, or the blocks'
   bool dense = true;  // the linear solver's Jacobian is dense (range fit: DENSE_QR)
+  /// What a job without a solver holds ("1,000,000 samples of 36 columns"); when set,
+  /// Describe gives it instead of the Jacobian's shape.
+  std::string made_of;
   /// "600,000 residuals x 19 parameters (dense Jacobian)": what the figure is made of.
   std::string Describe() const;
 };

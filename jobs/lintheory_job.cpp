@@ -1,6 +1,7 @@
 #include "jobs/lintheory_job.hpp"
 
 #include "jobs/fit_summary.hpp"
+#include "jobs/job_memory.hpp"
 #include "jobs/lintheory_table.hpp"
 
 namespace aerofit::jobs {
@@ -24,6 +25,7 @@ std::string LinearTheoryRun::FullReport() const {
 }
 
 LinearTheoryRun LinearTheory(const data::FitCase& c, FitInputs in) {
+  CheckJobMemory(EstimateLinearTheoryMemory(c), "linear-theory reduction", c.path);
   LinearTheoryRun run;
   run.time_utc = NowUtc();
   for (auto& shot : in.shots) {

@@ -20,6 +20,7 @@
 #include "jobs/fit_inputs.hpp"
 #include "jobs/fit_summary.hpp"
 #include "jobs/job_error.hpp"
+#include "jobs/job_memory.hpp"
 #include "jobs/json.hpp"
 
 namespace aerofit::jobs {
@@ -147,6 +148,7 @@ std::string ReplayRun::FullReport() const {
 ReplayRun Replay(const data::FitCase& c, const dynamics::AeroDatabase<double>& aero,
                  const std::map<std::string, data::FittedShotState>& states,
                  const std::string& aero_path) {
+  CheckJobMemory(EstimateReplayMemory(c), "replay", c.path);  // before any shot flies
   ReplayRun run;
   run.fit_case = c;
   run.aero_path = aero_path;

@@ -7,6 +7,7 @@
 #include "data/settings_names.hpp"
 #include "dynamics/derived.hpp"
 #include "jobs/job_error.hpp"
+#include "jobs/job_memory.hpp"
 #include "jobs/simulate_summary.hpp"
 
 namespace aerofit::jobs {
@@ -42,6 +43,7 @@ std::string SimulateRun::FullReport() const {
 }
 
 SimulateRun Simulate(const data::CaseFile& c) {
+  CheckJobMemory(EstimateSimulateMemory(c), "simulation", c.path);  // before it flies
   SimulateRun run;
   run.case_file = c;
   const auto start = std::chrono::steady_clock::now();

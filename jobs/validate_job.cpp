@@ -14,6 +14,7 @@
 #include "data/yaml_map.hpp"
 #include "estimation/free_coefficients.hpp"
 #include "jobs/job_error.hpp"
+#include "jobs/job_memory.hpp"
 #include "jobs/validate_kinds.hpp"
 
 namespace aerofit::jobs {
@@ -105,6 +106,7 @@ ValidateRun Validate(const ValidateInputs& in, double tolerance_sigma) {
                    "tolerance_sigma: must be a positive number of "
                    "sigmas, got " +
                        data::FormatG(tolerance_sigma, 6));
+  CheckJobMemory(EstimateValidateMemory(in), "validation", in.case_path);
   ValidateRun run = in.kind == ValidateKind::kRange ? ValidateRange(in, tolerance_sigma)
                                                     : ValidateFlight(in, tolerance_sigma);
   run.input_files = in.files;

@@ -145,6 +145,23 @@ TEST_F(AppValueRanges, ADisperseTooLargeForTheMemoryLimitIsRefusedBeforeItStarts
                 {"--threads"});
 }
 
+// simulate, lintheory, replay and validate had no estimate: a long flight or a
+// dense range was found too large only when the allocation failed. Each is now
+// estimated from its inputs (jobs/job_memory.hpp): the program's fixed 64 MiB plus
+// its samples or stations, so a limit of exactly 64 MiB refuses each of them.
+TEST_F(AppValueRanges, EveryJobIsMeasuredAgainstTheMemoryLimitBeforeItStarts) {
+  const std::string limit = "--max-memory-bytes 67108864 ";
+  ExpectRefused(limit + "simulate capsule/shot.yaml -o out/s",
+                {"the simulation needs about", "samples of the trajectory", "the limit of 64 MiB"});
+  ExpectRefused(
+      limit + "lintheory fit.yaml -o out/l",
+      {"the linear-theory reduction needs about", "stations in 1 shot", "the limit of 64 MiB"});
+  ExpectRefused(limit + "replay fit.yaml --aero out/res/fitted.aero.yaml -o out/r",
+                {"the replay needs about", "trajectory samples", "the limit of 64 MiB"});
+  ExpectRefused(limit + "validate fit.yaml --aero out/res/fitted.aero.yaml -o out/v",
+                {"the validation needs about", "residuals x", "the limit of 64 MiB"});
+}
+
 // `--threads 5000` under an address-space limit: an uncaught std::system_error,
 // abort. Now the threads that start do the work. 1000 threads' stacks (2 to 8 MiB
 // each) do not fit in 2 GB of address space.
