@@ -156,7 +156,8 @@ void ReadStart(const YamlMap& root, FlightCase* c) {
   s.rail_heading_rad = rail.AngleRad("heading");
   if (!rail.Has("length_m")) rail.Fail("length_m", "missing (required: the rail's length, m)");
   s.rail_length_m = rail.Number("length_m");
-  if (!(s.rail_length_m >= 0.0)) rail.Fail("length_m", "must not be negative");
+  if (!(s.rail_length_m > 0.0))
+    rail.Fail("length_m", "must be positive (the travel until the last button leaves the rail, m)");
   s.rest_until_s = sd->OptionalNumber("rest_until_s");
   s.liftoff_threshold_m_s2 = sd->NumberOr("liftoff_threshold_m_s2", 2.0);
   if (!(s.liftoff_threshold_m_s2 > 0.0))

@@ -76,6 +76,10 @@ struct KinematicData {
   KinematicOptions options;
   std::vector<double> static_k_held;
   Vec3<double> gyro_bias_held = Vec3<double>::Zero(), accel_bias_held = Vec3<double>::Zero();
+  /// The path starts on the launch rail (KinematicRail): held there until the last
+  /// button leaves it.
+  std::optional<KinematicRail> rail;
+  const KinematicRail* Rail() const { return rail ? &*rail : nullptr; }
   int ForceRows() const {
     return static_cast<int>(readings.size()) * (force_axis[0] + force_axis[1] + force_axis[2]);
   }
@@ -178,6 +182,14 @@ void MotorForce(const KinematicData& d, const Unpacked<T>& u, const T& t_s,
   *inv_mass = 1.0 / (d.model->body.properties.mass_kg + m.propellant_mass_kg * (1.0 - burned));
 }
 
+/// Whether the equation-error row of a body axis holds at a point of the path: on
+/// the rail its reaction (normal to it) is in the side and normal readings, and at
+/// rest the stop's (along it) in the axial one; neither is aerodynamic.
+inline bool ForceRowHolds(RailPhase phase, int axis) {
+  if (phase == RailPhase::kFree) return true;
+  return axis == 0 && phase == RailPhase::kOnRail;
+}
+
 /// The whole fit as one residual block: the path from the IMU, then every
 /// measurement row and every equation-error row. Rows are normalised (/ sigma).
 struct KinematicCost {
@@ -187,7 +199,7 @@ struct KinematicCost {
     const Unpacked<T> u = Unpack<T>(*d, p);
     std::vector<KinematicPoint<T>> path;
     IntegrateKinematic<T>(d->readings, 0, d->readings.size() - 1, d->options.mounting, u.errors,
-                          u.r0, u.v0, u.eps0, d->model->gravity.g_m_s2, &path);
+                          u.r0, u.v0, u.eps0, d->model->gravity.g_m_s2, &path, d->Rail());
     int row = 0;
     for (const Measurement& m : d->measurements) {
       std::size_t k = PointBefore(path, m.t_s);
@@ -214,8 +226,10 @@ struct KinematicCost {
       if (!d->force_axis[static_cast<std::size_t>(axis)]) continue;
       const int i = d->force_sensor_axis[static_cast<std::size_t>(axis)];
       for (std::size_t k = 0; k < path.size(); ++k)
-        residual[row++] = (reading[k][i] - T(d->readings[k].accel_m_s2[i])) /
-                          d->force_sigma[static_cast<std::size_t>(axis)][k];
+        residual[row++] = ForceRowHolds(path[k].rail, axis)
+                              ? (reading[k][i] - T(d->readings[k].accel_m_s2[i])) /
+                                    d->force_sigma[static_cast<std::size_t>(axis)][k]
+                              : T(0);
     }
     return true;
   }
@@ -531,6 +545,19 @@ KinematicResult ReconstructKinematic(const FlightMeasurements& flight,
     res.start_from = "a strapdown integration from the rail (rest " +
                      Format("%.0f samples, lift-off %.3f s, rail exit %.3f s)", strap.rest_samples,
                             strap.liftoff_s, strap.rail_exit_s);
+    // A window that starts on the rail: the path is held to it (KinematicRail) from
+    // the strapdown's lift-off, detected from the log, for the travel left.
+    const double length_m = options.strapdown->rail.length_m;
+    if (length_m > 0 && std::isfinite(strap.liftoff_s) && !(t_imu_from >= strap.rail_exit_s)) {
+      const Eigen::Vector3d u = options.strapdown->rail.DirectionPlanet();
+      const double travel_m =
+          std::max(0.0, u.dot(x0.segment<3>(0) - strap.points.front().r_planet_m));
+      d.rail = KinematicRail{strap.liftoff_s, std::max(0.0, length_m - travel_m),
+                             options.strapdown->liftoff_excess_m_s2};
+      res.rail.on_rail = true;
+      res.rail.length_m = length_m;
+      res.rail.liftoff_s = strap.liftoff_s;
+    }
   } else if (options.has_initial_guess) {
     x0 = options.initial_guess;
     res.start_from = "the case's initial_state";
@@ -556,6 +583,12 @@ KinematicResult ReconstructKinematic(const FlightMeasurements& flight,
   // Holds and priors by name (docs/kinematic.md, "Priors and holds").
   std::vector<std::vector<bool>> held(L.blocks.size());
   for (std::size_t b = 0; b < L.blocks.size(); ++b) held[b].assign(L.blocks[b].size(), false);
+  // At rest on the rail the velocity is 0, not a parameter.
+  if (d.rail && t_imu_from < d.rail->liftoff_s)
+    for (std::size_t i = 3; i < 6; ++i) {
+      held[0][i] = true;
+      L.blocks[0][i] = 0.0;
+    }
   struct PriorAt {
     ParameterPrior prior;
     std::size_t block;
@@ -678,8 +711,35 @@ KinematicResult ReconstructKinematic(const FlightMeasurements& flight,
   const int m = static_cast<int>(residuals.size()), n = static_cast<int>(names.size());
   if (jac.num_cols != n)
     throw std::logic_error("kinematic fit: the Jacobian's columns are not the tangent space's");
+  // The force rows that hold at the end point: on the rail some are its reaction's
+  // (ForceRowHolds), rows of 0 that count neither as measurements nor in a series.
+  std::array<std::vector<bool>, 3> force_row_holds;
+  int rows_not_holding = 0;
+  {
+    const std::vector<const double*> eptrs(ptrs.begin(), ptrs.end());
+    const Unpacked<double> ue = Unpack<double>(d, eptrs.data());
+    std::vector<KinematicPoint<double>> pe;
+    IntegrateKinematic<double>(d.readings, 0, d.readings.size() - 1, options.mounting, ue.errors,
+                               ue.r0, ue.v0, ue.eps0, model.gravity.g_m_s2, &pe, d.Rail());
+    for (int axis = 0; axis < 3; ++axis) {
+      auto& used = force_row_holds[static_cast<std::size_t>(axis)];
+      used.resize(pe.size());
+      for (std::size_t k = 0; k < pe.size(); ++k) {
+        used[k] = ForceRowHolds(pe[k].rail, axis);
+        if (!used[k] && d.force_axis[static_cast<std::size_t>(axis)]) ++rows_not_holding;
+      }
+    }
+    if (d.rail)
+      for (const KinematicPoint<double>& pt : pe)
+        if (pt.rail == RailPhase::kFree) {
+          res.rail.exit_s = pt.t_s;
+          res.rail.exit_speed_m_s = pt.v_planet_m_s.norm();
+          break;
+        }
+  }
+  const int m_used = m - rows_not_holding;
   res.chi_square = 2.0 * total_cost;
-  res.measurements = m;
+  res.measurements = m_used;
   Eigen::MatrixXd j = Eigen::MatrixXd::Zero(m, n);
   for (int r = 0; r < m; ++r)
     for (int idx = jac.rows[r]; idx < jac.rows[r + 1]; ++idx) j(r, jac.cols[idx]) = jac.values[idx];
@@ -709,7 +769,7 @@ KinematicResult ReconstructKinematic(const FlightMeasurements& flight,
     n_determined += determined[static_cast<std::size_t>(i)] ? 1 : 0;
   }
   res.parameters = n;
-  res.dof = m - n_determined;
+  res.dof = m_used - n_determined;
   res.reduced_chi_square = res.dof > 0 ? res.chi_square / res.dof : kNaN;
   res.usable = res.converged && res.dof > 0;
   if (!res.converged) res.covariance_not_computed = "not converged: no covariance at this point";
@@ -750,9 +810,10 @@ KinematicResult ReconstructKinematic(const FlightMeasurements& flight,
       if (!d.force_axis[static_cast<std::size_t>(axis)]) continue;
       ResidualSeries s;
       std::vector<double> v;
-      for (std::size_t k = 0; k < d.readings.size(); ++k) {
+      for (std::size_t k = 0; k < d.readings.size(); ++k, ++row) {
+        if (!force_row_holds[static_cast<std::size_t>(axis)][k]) continue;
         s.rows.push_back(row);
-        v.push_back(residuals[static_cast<std::size_t>(row++)]);
+        v.push_back(residuals[static_cast<std::size_t>(row)]);
       }
       s.colour = AnalyseSeriesColour(v);
       series.push_back(std::move(s));
@@ -828,7 +889,7 @@ KinematicResult ReconstructKinematic(const FlightMeasurements& flight,
   d.model = &model;
   std::vector<KinematicPoint<double>> path;
   IntegrateKinematic<double>(d.readings, 0, d.readings.size() - 1, options.mounting, u.errors, u.r0,
-                             u.v0, u.eps0, model.gravity.g_m_s2, &path);
+                             u.v0, u.eps0, model.gravity.g_m_s2, &path, d.Rail());
   const double s_ref = res.database.reference_area_m2, mass = model.body.properties.mass_kg;
   for (const KinematicPoint<double>& pt : path) {
     KinematicTrajectoryRow row;
@@ -889,6 +950,7 @@ KinematicResult ReconstructKinematic(const FlightMeasurements& flight,
       c.name = std::string(kAxisName[axis]) + " specific force";
       for (std::size_t k = 0; k < d.readings.size(); ++k) {
         const double normalised = residuals[static_cast<std::size_t>(row++)];
+        if (!force_row_holds[static_cast<std::size_t>(axis)][k]) continue;  // the rail's
         const double sigma = d.force_sigma[static_cast<std::size_t>(axis)][k];
         const double measured =
             d.readings[k].accel_m_s2[d.force_sensor_axis[static_cast<std::size_t>(axis)]];
@@ -1028,7 +1090,7 @@ KinematicResult ReconstructKinematic(const FlightMeasurements& flight,
           std::vector<KinematicPoint<double>> moved_path;
           IntegrateKinematic<double>(d.readings, 0, d.readings.size() - 1, options.mounting,
                                      up.errors, up.r0, up.v0, up.eps0, model.gravity.g_m_s2,
-                                     &moved_path);
+                                     &moved_path, d.Rail());
           double t_unused = 0;
           apo[side] =
               PointMassApogee(up.model, moved_path.back().r_planet_m,
@@ -1060,6 +1122,13 @@ std::string KinematicResult::FullReport() const {
       "  chi-square %.6g over %d rows, %d parameters (%d dof), reduced %.4g; start from %s\n",
       chi_square, measurements, parameters, dof, reduced_chi_square, start_from.c_str());
   out += line;
+  if (rail.on_rail) {
+    std::snprintf(line, sizeof line,
+                  "  on the %.2f m rail: lift-off %.3f s (from the log), rail exit %.3f s at "
+                  "%.2f m/s\n",
+                  rail.length_m, rail.liftoff_s, rail.exit_s, rail.exit_speed_m_s);
+    out += line;
+  }
   std::snprintf(line, sizeof line, "  flown Mach %.3f-%.3f, altitude %.1f-%.1f m\n",
                 flown_range.mach_min, flown_range.mach_max, flown_range.altitude_min_m,
                 flown_range.altitude_max_m);

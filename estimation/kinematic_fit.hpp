@@ -154,6 +154,16 @@ struct KinematicResult {
   std::vector<KinematicResidualRow> residuals;
   /// The start: where the first state came from and the strapdown's rest estimates.
   std::string start_from;
+  /// The launch rail, when the window starts on it (docs/kinematic.md, "The rail"):
+  /// the lift-off the strapdown detected in the log, and the fitted path's rail exit
+  /// (the first reading free of it) and speed there. NaN where there is none.
+  struct RailOutcome {
+    bool on_rail = false;
+    double length_m = std::numeric_limits<double>::quiet_NaN();
+    double liftoff_s = std::numeric_limits<double>::quiet_NaN();
+    double exit_s = std::numeric_limits<double>::quiet_NaN();
+    double exit_speed_m_s = std::numeric_limits<double>::quiet_NaN();
+  } rail;
   ApogeePrediction apogee;
 
   std::string FullReport() const;

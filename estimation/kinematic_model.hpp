@@ -23,6 +23,17 @@
 // for an acceleration linear over the step, r + h v + h^2 (2 a_k + a_{k+1}) / 6. At
 // 100 Hz the coning error of the mean rate is (h |w|)^3 / 24, 1e-8 rad per step at
 // 5 rad/s; the velocity's error is h^3 |a''| / 12.
+//
+// On the launch rail (KinematicRail) the body moves along the rail only: its
+// direction u is the start's body x axis, and the travel s obeys s'' = u . a with a
+// = T_BP f_B + g the acceleration the IMU gives (the rail's reaction, normal to it,
+// is in the reading and drops out of u . a); s' never goes below 0 (the rail's stop).
+// Before lift-off the body is at rest, whatever the readings say: a bias or the
+// pad's shocks do not move it; after it, it stays at rest until u . a exceeds a
+// threshold (2 m/s^2: a reading's noise at rest is not motion), and the stop holds
+// it whenever its speed would go below 0.
+// The rail holds it until s reaches the rail's remaining length; from that reading
+// on the equations above hold.
 #pragma once
 
 #include <Eigen/Core>
@@ -99,6 +110,20 @@ struct KinematicMotor {
   bool Burning(double tau) const { return tau > time_s.front() && tau < time_s.back(); }
 };
 
+/// The launch rail in the kinematic path (docs/kinematic.md, "The rail").
+struct KinematicRail {
+  /// Lift-off: the body is at rest on the rail before it (the reading's time).
+  double liftoff_s = 0.0;
+  /// The travel left to the last button's release, from where the path starts.
+  double remaining_m = 0.0;
+  /// At rest, the body starts to move when u . a exceeds this (m/s^2): below it the
+  /// reading's noise, not thrust (the strapdown's lift-off excess).
+  double start_threshold_m_s2 = 2.0;
+};
+
+/// Where a kinematic point is: free, moving along the rail, or at rest on it.
+enum class RailPhase { kFree, kOnRail, kAtRest };
+
 /// The state of the kinematic equations at one reading, with the corrected inputs.
 template <typename T>
 struct KinematicPoint {
@@ -111,6 +136,7 @@ struct KinematicPoint {
   /// The lever arm's part, omega_B' x r + omega_B x (omega_B x r): what the sensor
   /// reads beyond the centre of mass's specific force (body axes).
   Vec3<T> lever_arm_m_s2;
+  RailPhase rail = RailPhase::kFree;
 };
 
 /// The mounting and lever arm, fixed.
@@ -175,12 +201,15 @@ void CorrectedImu(const std::vector<KinematicImuReading>& readings, std::size_t 
 }
 
 /// Integrates the kinematic equations over readings[first..last] from the state at
-/// readings[first] (r0, v0, eps0); one point per reading.
+/// readings[first] (r0, v0, eps0); one point per reading. With `rail`, the path
+/// starts on it (v0's component along it is the speed there; at rest before
+/// lift-off).
 template <typename T>
 void IntegrateKinematic(const std::vector<KinematicImuReading>& readings, std::size_t first,
                         std::size_t last, const KinematicMounting& mount,
                         const KinematicImuErrors<T>& e, const Vec3<T>& r0, const Vec3<T>& v0,
-                        const Vec4<T>& eps0, double g_m_s2, std::vector<KinematicPoint<T>>* out) {
+                        const Vec4<T>& eps0, double g_m_s2, std::vector<KinematicPoint<T>>* out,
+                        const KinematicRail* rail = nullptr) {
   std::vector<Vec3<T>> omega, f, lever;
   CorrectedImu(readings, first, last, mount, e, &omega, &f, &lever);
   const std::size_t n = last - first + 1;
@@ -196,6 +225,17 @@ void IntegrateKinematic(const std::vector<KinematicImuReading>& readings, std::s
   p0.f_body_m_s2 = f[0];
   p0.lever_arm_m_s2 = lever[0];
   Vec3<T> a_prev = p0.t_bp * f[0] + gravity;
+  // The rail: its direction, the travel along it and the speed.
+  const Vec3<T> u = p0.t_bp.col(0);
+  T travel_m = T(0), speed_m_s = T(0);
+  if (rail != nullptr) {
+    const bool at_rest = readings[first].t_s < rail->liftoff_s;
+    speed_m_s = at_rest ? T(0) : u.dot(v0);
+    if (dynamics::ScalarPart(speed_m_s) < 0.0) speed_m_s = T(0);
+    p0.v_planet_m_s = speed_m_s * u;
+    p0.rail = rail->remaining_m > 0.0 ? (at_rest ? RailPhase::kAtRest : RailPhase::kOnRail)
+                                      : RailPhase::kFree;
+  }
   for (std::size_t k = 1; k < n; ++k) {
     const KinematicPoint<T>& a = (*out)[k - 1];
     KinematicPoint<T>& b = (*out)[k];
@@ -207,8 +247,39 @@ void IntegrateKinematic(const std::vector<KinematicImuReading>& readings, std::s
     b.eps = TurnedQuaternion<T>(a.eps, 0.5 * (omega[k - 1] + omega[k]), h);
     b.t_bp = dynamics::BodyToPlanetFromQuaternion<T>(b.eps);
     const Vec3<T> a_next = b.t_bp * f[k] + gravity;
-    b.v_planet_m_s = a.v_planet_m_s + (0.5 * h) * (a_prev + a_next);
-    b.r_planet_m = a.r_planet_m + h * a.v_planet_m_s + (h * h / 6.0) * (2.0 * a_prev + a_next);
+    if (a.rail == RailPhase::kFree) {
+      b.v_planet_m_s = a.v_planet_m_s + (0.5 * h) * (a_prev + a_next);
+      b.r_planet_m = a.r_planet_m + h * a.v_planet_m_s + (h * h / 6.0) * (2.0 * a_prev + a_next);
+    } else if (readings[first + k].t_s < rail->liftoff_s ||
+               (a.rail == RailPhase::kAtRest &&
+                dynamics::ScalarPart(u.dot(a_next)) <= rail->start_threshold_m_s2)) {
+      // At rest: before lift-off the stop holds it, and after until the acceleration
+      // along the rail clearly starts (the noise of a reading at rest is not motion).
+      b.v_planet_m_s = Vec3<T>::Zero();
+      b.r_planet_m = a.r_planet_m;
+      b.rail = RailPhase::kAtRest;
+    } else {
+      // Along the rail, the same trapezoid and cubic in s; from rest the acceleration
+      // before lift-off is the stop's (0), and the speed does not go below 0.
+      const T au_prev = a.rail == RailPhase::kAtRest ? T(0) : u.dot(a_prev);
+      const T au_next = u.dot(a_next);
+      T next_speed = speed_m_s + (0.5 * h) * (au_prev + au_next);
+      T step = h * speed_m_s + (h * h / 6.0) * (2.0 * au_prev + au_next);
+      if (dynamics::ScalarPart(next_speed) < 0.0) next_speed = T(0);
+      if (dynamics::ScalarPart(step) < 0.0) step = T(0);
+      travel_m += step;
+      speed_m_s = next_speed;
+      b.v_planet_m_s = speed_m_s * u;
+      b.r_planet_m = a.r_planet_m + step * u;
+      // The last button leaves the rail: free from this point on. Still at the stop
+      // (the thrust below the weight's share along the rail), at rest: the stop's
+      // reaction is then in the axial reading.
+      const bool at_stop =
+          dynamics::ScalarPart(speed_m_s) <= 0.0 && dynamics::ScalarPart(step) <= 0.0;
+      b.rail = dynamics::ScalarPart(travel_m) >= rail->remaining_m
+                   ? RailPhase::kFree
+                   : (at_stop ? RailPhase::kAtRest : RailPhase::kOnRail);
+    }
     a_prev = a_next;
   }
 }
@@ -233,6 +304,7 @@ KinematicPoint<T> InterpolatedPoint(const std::vector<KinematicPoint<T>>& path, 
   p.omega_body_rad_s = a.omega_body_rad_s + s * (b.omega_body_rad_s - a.omega_body_rad_s);
   p.f_body_m_s2 = a.f_body_m_s2 + s * (b.f_body_m_s2 - a.f_body_m_s2);
   p.lever_arm_m_s2 = a.lever_arm_m_s2 + s * (b.lever_arm_m_s2 - a.lever_arm_m_s2);
+  p.rail = a.rail;
   return p;
 }
 

@@ -174,6 +174,15 @@ std::string KinematicRun::SummaryJson() const {
   j.Set("sigmas_scaled_by_reduced_chi_square", Json::Bool(true));
   j.Set("wall_time_s", Json::Number(r.wall_time_s));
   j.Set("start_from", Json::String(r.start_from));
+  if (r.rail.on_rail) {
+    Json rail = Json::Object();
+    rail.Set("length_m", Json::Number(r.rail.length_m));
+    rail.Set("liftoff_s", Json::Number(r.rail.liftoff_s));
+    rail.Set("liftoff_from", Json::String("the log (the strapdown's lift-off detection)"));
+    rail.Set("exit_s", Json::Number(r.rail.exit_s));
+    rail.Set("exit_speed_m_s", Json::Number(r.rail.exit_speed_m_s));
+    j.Set("rail", std::move(rail));
+  }
   Json settings = Json::Object();
   settings.Set("reference_area_m2", Json::Number(c.model.aero.reference_area_m2));
   settings.Set("reference_length_m", Json::Number(c.model.aero.reference_length_m));

@@ -898,7 +898,9 @@ TEST_F(FlightCaseTest, StartBlock) {
   case_.Set(31, "    rail: {elevation_deg: 0, heading_deg: 184, length_m: 11}");
   Expect(ReadError(), 31, "start.strapdown.rail.elevation_deg", "above 0 and at most 90");
   case_.Set(31, "    rail: {elevation_deg: 84, heading_deg: 184, length_m: -1}");
-  Expect(ReadError(), 31, "start.strapdown.rail.length_m", "must not be negative");
+  Expect(ReadError(), 31, "start.strapdown.rail.length_m", "must be positive");
+  case_.Set(31, "    rail: {elevation_deg: 84, heading_deg: 184, length_m: 0}");
+  Expect(ReadError(), 31, "start.strapdown.rail.length_m", "must be positive");
   case_.Set(31, "    rail: {elevation_deg: 84, heading_deg: 184}");
   Expect(ReadError(), 31, "start.strapdown.rail.length_m", "missing");
   case_ = good;

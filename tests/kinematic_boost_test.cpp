@@ -60,7 +60,9 @@ struct Truth {
   std::vector<double> t, h, v, f;  // f: specific force along the body (up)
 };
 
-Truth Fly(const dynamics::VehicleModel<double>& model, double thrust_scale) {
+/// `on_pad`: the pad holds the rocket until the thrust exceeds its weight (the reading
+/// at rest is the pad's reaction, g along the body), as a rail's stop does.
+Truth Fly(const dynamics::VehicleModel<double>& model, double thrust_scale, bool on_pad = false) {
   const estimation::KinematicMotor motor = Motor();
   auto accel = [&](double t, double h, double v, double* f) {
     double thrust = 0, burned = 0;
@@ -69,6 +71,10 @@ Truth Fly(const dynamics::VehicleModel<double>& model, double thrust_scale) {
     const double rho = model.atmosphere.Evaluate(h).density_kg_m3;
     const double drag = 0.5 * rho * v * std::abs(v) * kArea * kCa;
     *f = (thrust_scale * thrust - drag) / m;
+    if (on_pad && h <= 0 && v <= 0 && *f < model.gravity.g_m_s2) {
+      *f = model.gravity.g_m_s2;
+      return 0.0;
+    }
     return *f - model.gravity.g_m_s2;
   };
   Truth tr;
@@ -182,6 +188,81 @@ TEST(KinematicBoost, AShortBurnDoesNotSeparateDragFromThrust) {
   EXPECT_GT(std::abs(corr), estimation::kThrustScaleDegenerate);
   ASSERT_EQ(r.degenerate_with_thrust_scale.size(), 1u);
   EXPECT_EQ(r.degenerate_with_thrust_scale[0], "C_A_T[0]");
+}
+
+// Issue 23, item 3: the fit's window starts on the launch rail, at rest, a second
+// before ignition. The strapdown start detects lift-off in the log; the path is held
+// on the rail (at rest before lift-off, along it after) until the last button leaves
+// it, and the rail's reaction is no force row. Against the truth: the rail exit's
+// reading within an IMU step before to two after the truth's (where its altitude
+// reaches the rail's 5 m), its speed within 1 % of the truth's at that reading; C_A
+// and the thrust scale within 3 sigma, as from the air.
+TEST(KinematicBoost, FromRestOnTheRailThroughTheBoost) {
+  const auto model = Rocket();
+  const double scale = 0.97, rail_m = 5.0;
+  const Truth tr = Fly(model, scale, true);
+  std::mt19937 rng(13);
+  estimation::FlightMeasurements flight = Samples(model, tr, 0.0, 14.0, &rng);
+  // A second at rest before ignition: the pad's reaction g along the body x, the
+  // pad's altitude.
+  std::normal_distribution<double> n01(0, 1);
+  std::vector<estimation::FlightSample> rest;
+  using enum dynamics::FlightChannel;
+  for (int k = -100; k < 0; ++k) {
+    estimation::FlightSample s = flight.samples.front();
+    s.t_s = 0.01 * k;
+    s.line = k + 200;
+    for (int a = 0; a < 3; ++a) {
+      s.value[kFlightP + a] = 1e-4 * n01(rng);
+      s.value[kFlightAx + a] = (a == 0 ? model.gravity.g_m_s2 : 0.0) + 0.05 * n01(rng);
+    }
+    s.present[kFlightX] = s.present[kFlightY] = false;
+    s.present[kFlightAltitude] = k % 10 == 0;
+    s.value[kFlightAltitude] = n01(rng);
+    rest.push_back(s);
+  }
+  flight.samples.insert(flight.samples.begin(), rest.begin(), rest.end());
+
+  estimation::KinematicOptions o;
+  o.motor = Motor();
+  o.thrust_scale_free = true;
+  o.thrust_scale = 1.04;
+  estimation::StrapdownOptions sd;
+  sd.rail.elevation_rad = M_PI / 2;
+  sd.rail.heading_rad = 0.0;
+  sd.rail.length_m = rail_m;
+  sd.estimate_accel_bias = false;  // the rest's axial reading is the pad's reaction: g
+  o.strapdown = sd;
+  const std::vector<FreeCoefficient> free = {{CurveId::kCAT, {0}, {kCa * 1.3}, {-kInf}, {kInf}}};
+  const auto r = estimation::ReconstructKinematic(flight, model.aero, free, o);
+  std::printf("%s", r.FullReport().c_str());
+  ASSERT_TRUE(r.converged) << r.termination;
+  EXPECT_NEAR(r.reduced_chi_square, 1.0, 0.15);
+  ASSERT_TRUE(r.rail.on_rail);
+
+  // The truth's rail exit: the first 0.1 ms step at or past the rail's length. The
+  // fitted exit is the first IMU reading past it (10 ms steps), its speed the
+  // truth's at that reading.
+  std::size_t i = 0;
+  while (tr.h[i] < rail_m) ++i;
+  const double t_exit = tr.t[i];
+  const double v_at_reading = tr.v[static_cast<std::size_t>(std::lround(r.rail.exit_s * 1e4))];
+  std::printf("  rail exit: fitted %.4f s at %.3f m/s; truth %.4f s, %.3f m/s at %.4f s\n",
+              r.rail.exit_s, r.rail.exit_speed_m_s, t_exit, v_at_reading, r.rail.exit_s);
+  EXPECT_GE(r.rail.exit_s, t_exit - 0.01);
+  EXPECT_LE(r.rail.exit_s, t_exit + 0.02);
+  EXPECT_NEAR(r.rail.exit_speed_m_s, v_at_reading, 0.01 * v_at_reading);
+  EXPECT_LT(r.rail.liftoff_s, t_exit);
+  const auto* s = estimation::FindKinematicEstimate(r, "boost motor thrust scale");
+  const auto* ca = estimation::FindKinematicEstimate(r, "C_A_T[0]");
+  ASSERT_TRUE(s && ca);
+  EXPECT_LT(std::abs(s->value - scale), 3 * s->sigma) << s->value << " +- " << s->sigma;
+  EXPECT_LT(std::abs(ca->value - kCa), 3 * ca->sigma) << ca->value << " +- " << ca->sigma;
+  // At rest the path does not move, whatever the readings' noise.
+  for (const auto& row : r.trajectory) {
+    if (row.t_s >= r.rail.liftoff_s) break;
+    EXPECT_EQ(row.v_planet_m_s.norm(), 0.0) << row.t_s;
+  }
 }
 
 }  // namespace
