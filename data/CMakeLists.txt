@@ -25,6 +25,7 @@ add_library(aerofit_data
   fit_case_spin.cpp
   file_identity.cpp
   flight_case.cpp
+  flight_case_exclusions.cpp
   flight_case_priors.cpp
   flight_case_sensors.cpp
   flight_case_kinematic.cpp

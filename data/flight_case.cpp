@@ -10,6 +10,7 @@
 #include "data/dispersions.hpp"
 #include "data/echo_value.hpp"
 #include "data/fit_case_sections.hpp"
+#include "data/flight_case_exclusions.hpp"
 #include "data/flight_case_kinematic.hpp"
 #include "data/flight_case_priors.hpp"
 #include "data/flight_case_sensors.hpp"
@@ -323,7 +324,7 @@ void ReadFlights(const YamlMap& root, FlightCase* c) {
   for (std::size_t i = 0; i < list.size(); ++i) {
     const YamlMap item(root.file(), list[i], "flights[" + std::to_string(i) + "]",
                        root.LineOf("flights"));
-    item.CheckKeys({"id", "data", "sensors", "window_s", "initial_state", "fit_from_s"});
+    item.CheckKeys({"id", "data", "sensors", "window_s", "initial_state", "fit_from_s", "exclude"});
     FlightCaseFlight flight;
     flight.line = item.line();
     flight.id = item.String("id");
@@ -377,6 +378,7 @@ void ReadFlights(const YamlMap& root, FlightCase* c) {
                             flight.data_path + "; fit only the channels the flight measures");
     }
     ResolveSigmas(*c, &flight.data);
+    flight_case_exclusions::ReadExclusions(item, *c, &flight);
     if (c->strapdown.given) CheckStrapdownChannels(item, flight);
     flight.fit_from_s = item.Has("fit_from_s") ? item.OptionalNumber("fit_from_s") : c->fit_from_s;
     if (flight.fit_from_s && !(flight.data.rows.back().t_s >= *flight.fit_from_s))

@@ -57,6 +57,19 @@ struct FlightCaseFlight {
   struct GnssCounts {
     long fixes = 0, used = 0, stale = 0, sparse = 0;
   } gnss_counts;
+  /// The flight's `exclude:` spans (docs/flight-case.md, "exclude"): a fitted
+  /// channel's values in [from_s, to_s] not fitted, for the stated reason. In the
+  /// kinematic mode an accelerometer's span drops its force rows (the IMU still
+  /// drives the path); elsewhere the values are left out.
+  struct Exclusion {
+    int channel = 0;
+    double from_s = 0, to_s = 0;
+    std::string why;
+    int line = 0;
+    long rows = 0;  // the values it takes out
+    bool Covers(int ch, double t_s) const { return ch == channel && t_s >= from_s && t_s <= to_s; }
+  };
+  std::vector<Exclusion> exclusions;
 };
 
 /// The strapdown start from the launch rail (docs/flight-case.md, "start"): the

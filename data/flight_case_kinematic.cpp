@@ -14,12 +14,25 @@ void ReadKinematicMode(const YamlMap& root, FlightCase* c) {
         "mode", {{"six_dof", FlightMode::kSixDof}, {"kinematic", FlightMode::kKinematic}});
   }
   c->motor = ReadMotorSpec(root, c->path);
+  if (c->imu.misalignment_free && c->mode != FlightMode::kKinematic)
+    throw InputError(c->path, c->imu.misalignment_line, "imu.misalignment",
+                     "a free misalignment is fitted by the kinematic mode only (`mode: "
+                     "kinematic`) yet");
   if (c->motor.given && c->mode != FlightMode::kKinematic)
     root.Fail("motor", "a motor is flown by the kinematic mode only (`mode: kinematic`) yet");
   const std::optional<YamlMap> k = root.OptionalMap("kinematic");
   if (k && c->mode != FlightMode::kKinematic)
     root.Fail("kinematic", "the kinematic block needs `mode: kinematic`");
   if (c->mode != FlightMode::kKinematic) return;
+  // The gyros drive the attitude: none of their readings can be left out.
+  for (const FlightCaseFlight& f : c->flights)
+    for (const FlightCaseFlight::Exclusion& x : f.exclusions)
+      if (x.channel >= dynamics::kFlightP && x.channel <= dynamics::kFlightR)
+        throw InputError(c->path, x.line, "exclude",
+                         std::string(kFlightChannelSiNames[x.channel]) +
+                             ": in the kinematic mode the gyros are the input and drive the "
+                             "attitude; none of their readings can be excluded (an "
+                             "accelerometer's span drops its force rows only)");
   // A side- or normal-force curve free: its rows are wanted.
   bool lateral_free = false;
   for (const FreeCoefficientSpec& f : c->free) {

@@ -82,7 +82,8 @@ ImuSpec ReadImuSpec(const YamlMap& root, const Eigen::Vector3d& r_cm_m) {
   if (!imu) return s;
   s.given = true;
   s.line = imu->line();
-  imu->CheckKeys({"axes", "quaternion", "position_m", "scale_factors", "time_offset"});
+  imu->CheckKeys(
+      {"axes", "quaternion", "position_m", "scale_factors", "time_offset", "misalignment"});
   if (imu->Has("axes") && imu->Has("quaternion"))
     imu->Fail("quaternion", "give the mounting as axes or as a quaternion, not both");
   if (imu->Has("axes")) {
@@ -119,6 +120,11 @@ ImuSpec ReadImuSpec(const YamlMap& root, const Eigen::Vector3d& r_cm_m) {
     sf->CheckKeys({"gyro", "accelerometer"});
     s.gyro_scale = sf->Bool("gyro", false);
     s.accel_scale = sf->Bool("accelerometer", false);
+  }
+  if (const std::optional<YamlMap> m = imu->OptionalMap("misalignment")) {
+    m->CheckKeys({"free"});
+    s.misalignment_free = m->Bool("free", false);
+    s.misalignment_line = imu->KeyLine("misalignment");
   }
   if (const std::optional<YamlMap> t = imu->OptionalMap("time_offset")) {
     t->CheckKeys({"gyro", "accelerometer"});

@@ -48,6 +48,10 @@ struct ImuSpec {
   Eigen::Vector3d lever_arm_body_m = Eigen::Vector3d::Zero();
   bool gyro_scale = false, accel_scale = false;
   ImuTimeOffsetSpec gyro_time_offset, accel_time_offset;
+  /// `misalignment: {free: true}`: the board's small tilt to the vehicle's axis,
+  /// free (the kinematic mode; docs/kinematic.md). Its line, for a refusal.
+  bool misalignment_free = false;
+  int misalignment_line = 0;
 };
 
 /// Reads root's optional `imu:` mapping; `r_cm_m` is the vehicle's centre of mass

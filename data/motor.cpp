@@ -5,6 +5,7 @@
 
 #include "data/csv_table.hpp"
 #include "data/input_error.hpp"
+#include "data/numbers.hpp"
 #include "data/text_file.hpp"
 #include "data/yaml_map.hpp"
 
@@ -31,11 +32,25 @@ void ReadRaspEngine(const std::string& path, std::vector<double>* time_s,
         throw InputError(path, n, "header",
                          "a RASP header has 7 fields: name diameter_mm length_mm delays "
                          "propellant_kg total_kg manufacturer");
+      double total_kg = 0;
       try {
         *propellant_mass_kg = std::stod(words[4]);
       } catch (const std::exception&) {
         throw InputError(path, n, "propellant_kg", "'" + words[4] + "' is not a number");
       }
+      try {
+        total_kg = std::stod(words[5]);
+      } catch (const std::exception&) {
+        throw InputError(path, n, "total_kg", "'" + words[5] + "' is not a number");
+      }
+      if (!(*propellant_mass_kg > 0) || !std::isfinite(*propellant_mass_kg))
+        throw InputError(path, n, "propellant_kg", "must be positive");
+      // The loaded motor weighs its propellant and its case: a total below the
+      // propellant does not add up.
+      if (!(total_kg >= *propellant_mass_kg) || !std::isfinite(total_kg))
+        throw InputError(path, n, "total_kg",
+                         words[5] + " kg is less than the propellant's " + words[4] +
+                             " kg: the masses do not add up (total = propellant + case)");
       header = true;
       continue;
     }
@@ -51,6 +66,7 @@ void ReadRaspEngine(const std::string& path, std::vector<double>* time_s,
     }
     if (!std::isfinite(t) || !std::isfinite(f) || f < 0)
       throw InputError(path, n, "thrust", "must be finite and >= 0");
+    if (t < 0) throw InputError(path, n, "time", "must be >= 0 (from ignition)");
     if (!time_s->empty() && !(t > time_s->back()))
       throw InputError(path, n, "time", "times must increase strictly");
     time_s->push_back(t);
@@ -64,8 +80,8 @@ MotorSpec ReadMotorSpec(const YamlMap& root, const std::string& case_path) {
   const std::optional<YamlMap> block = root.OptionalMap("motor");
   if (!block) return m;
   const YamlMap& b = *block;
-  b.CheckKeys(
-      {"thrust", "propellant_mass_kg", "burn", "ignition_s", "thrust_scale", "power_on_c_a"});
+  b.CheckKeys({"thrust", "propellant_mass_kg", "burn", "burn_time_s", "ignition_s", "thrust_scale",
+               "power_on_c_a", "thrust_sigma_fraction"});
   m.given = true;
   m.line = root.KeyLine("motor");
   const YamlMap thrust = b.Map("thrust");
@@ -87,6 +103,10 @@ MotorSpec ReadMotorSpec(const YamlMap& root, const std::string& case_path) {
       const double time = r.cells[static_cast<std::size_t>(it)];
       const double f = r.cells[static_cast<std::size_t>(ifc)];
       if (f < 0) throw InputError(m.thrust_path, r.line, t.ColumnKey(ifc), "thrust must be >= 0");
+      if (time < 0)
+        throw InputError(m.thrust_path, r.line, t.ColumnKey(it),
+                         "time must be >= 0 (from the table's own zero; the case's ignition_s "
+                         "places that zero on the log's clock)");
       if (!m.time_s.empty() && !(time > m.time_s.back()))
         throw InputError(m.thrust_path, r.line, t.ColumnKey(it), "times must increase strictly");
       m.time_s.push_back(time);
@@ -104,6 +124,20 @@ MotorSpec ReadMotorSpec(const YamlMap& root, const std::string& case_path) {
   }
   if (!(m.propellant_mass_kg > 0) || !std::isfinite(m.propellant_mass_kg))
     b.Fail("propellant_mass_kg", "must be positive and finite");
+  if (b.Has("burn_time_s")) {
+    m.burn_time_s = b.Number("burn_time_s");
+    const double span = m.time_s.back() - m.time_s.front();
+    if (!(m.burn_time_s > 0))
+      b.Fail("burn_time_s", "must be positive (the time the tanks take to empty)");
+    if (m.burn_time_s > span * (1 + 1e-12))
+      b.Fail("burn_time_s", "is longer than the thrust table (" + FormatExact(span) + " s in " +
+                                m.thrust_path + "): the table must cover the burn");
+  }
+  if (b.Has("thrust_sigma_fraction")) {
+    m.thrust_sigma_fraction = b.Number("thrust_sigma_fraction");
+    if (!(m.thrust_sigma_fraction >= 0 && m.thrust_sigma_fraction < 1))
+      b.Fail("thrust_sigma_fraction", "must be in [0, 1): the table's 1-sigma over its thrust");
+  }
   if (b.Has("burn")) {
     const std::string burn = b.String("burn");
     if (burn == "constant_flow")

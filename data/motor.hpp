@@ -30,12 +30,21 @@ struct MotorSpec {
   /// base drag the jet fills), free or held at `power_on_c_a_initial`.
   bool power_on_c_a_free = false;
   double power_on_c_a_initial = 0.0;
+  /// The burn over which a constant flow empties the tanks (s, from the table's
+  /// first time; 0: the table's span). Not longer than the table.
+  double burn_time_s = 0.0;
+  /// The thrust table's 1-sigma as a fraction of its thrust (0: exact): added in
+  /// quadrature to the axial force rows' sigma while it burns, at the initial
+  /// ignition and scale (a table's shape error, which a scale cannot take up).
+  double thrust_sigma_fraction = 0.0;
 };
 
 /// Reads the optional `motor:` block of a flight case at `case_path` (given = false
 /// when absent). Throws InputError at the key, or at the thrust file's line and
-/// column: a file not readable, fewer than 2 rows, a time not increasing, a negative
-/// or non-finite thrust, a propellant mass or thrust scale not positive.
+/// column: a file not readable, fewer than 2 rows, a time negative or not
+/// increasing, a negative or non-finite thrust, a propellant mass or thrust scale
+/// not positive, a .eng file's total mass below its propellant, a burn time longer
+/// than the table, a thrust sigma not in [0, 1).
 MotorSpec ReadMotorSpec(const YamlMap& root, const std::string& case_path);
 
 /// A RASP .eng file's rows (time s, thrust N) and the propellant mass of its header

@@ -25,6 +25,10 @@ struct FlightSample {
   std::array<double, kFlightChannels> value{};
   std::array<bool, kFlightChannels> present{};
   std::array<double, kFlightChannels> sigma{};  // SI; > 0 where present
+  /// A present reading whose rows are not fitted (the case's `exclude:`): in the
+  /// kinematic mode an accelerometer's, whose force row is dropped while the
+  /// reading still drives the path. Every other excluded value is simply absent.
+  std::array<bool, kFlightChannels> excluded{};
 };
 
 /// One flight: its model (vehicle, environment, starting database) and its samples,

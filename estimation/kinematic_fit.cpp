@@ -80,6 +80,8 @@ struct KinematicData {
   /// button leaves it.
   std::optional<KinematicRail> rail;
   const KinematicRail* Rail() const { return rail ? &*rail : nullptr; }
+  /// Per body axis, per reading: its force row excluded by the case (`exclude:`).
+  std::array<std::vector<bool>, 3> force_excluded;
   int ForceRows() const {
     return static_cast<int>(readings.size()) * (force_axis[0] + force_axis[1] + force_axis[2]);
   }
@@ -118,6 +120,10 @@ Unpacked<T> Unpack(const KinematicData& d, T const* const* p) {
   u.errors.accel_bias = vec3(o.accel_bias, d.accel_bias_held);
   u.errors.gyro_scale = vec3(o.gyro_scale, Vec3<double>::Zero());
   u.errors.accel_scale = vec3(o.accel_scale, Vec3<double>::Zero());
+  if (o.misalignment) {
+    u.errors.misalignment = RotationOfVector<T>(Vec3<T>(T(0), p[b][0], p[b][1]));
+    ++b;
+  }
   u.errors.time_offset_s = o.time_offset_free ? p[b++][0] : T(o.time_offset_initial_s);
   const int nk = o.static_source.KCount();
   u.k.resize(static_cast<std::size_t>(nk));
@@ -190,6 +196,12 @@ inline bool ForceRowHolds(RailPhase phase, int axis) {
   return axis == 0 && phase == RailPhase::kOnRail;
 }
 
+/// Whether reading k's force row of `axis` is fitted: it holds there, and the case
+/// does not exclude it.
+inline bool ForceRowFitted(const KinematicData& d, RailPhase phase, int axis, std::size_t k) {
+  return ForceRowHolds(phase, axis) && !d.force_excluded[static_cast<std::size_t>(axis)][k];
+}
+
 /// The whole fit as one residual block: the path from the IMU, then every
 /// measurement row and every equation-error row. Rows are normalised (/ sigma).
 struct KinematicCost {
@@ -211,7 +223,8 @@ struct KinematicCost {
     // reading is then the row's, whatever the scale factor (rows of the corrected
     // force, (f_m - b) / (1 + s) against F / m, would let a larger s shrink them all).
     const double inv_mass = 1.0 / d->model->body.properties.mass_kg;
-    const Mat3<T> sensor_from_body = d->options.mounting.body_from_sensor.transpose().cast<T>();
+    const Mat3<T> sensor_from_body =
+        (u.errors.misalignment * d->options.mounting.body_from_sensor.cast<T>()).transpose();
     std::vector<Vec3<T>> reading(path.size());
     for (std::size_t k = 0; k < path.size(); ++k) {
       const KinematicAir<T> air = AirAtPoint(u.model, path[k]);
@@ -226,7 +239,7 @@ struct KinematicCost {
       if (!d->force_axis[static_cast<std::size_t>(axis)]) continue;
       const int i = d->force_sensor_axis[static_cast<std::size_t>(axis)];
       for (std::size_t k = 0; k < path.size(); ++k)
-        residual[row++] = ForceRowHolds(path[k].rail, axis)
+        residual[row++] = ForceRowFitted(*d, path[k].rail, axis, k)
                               ? (reading[k][i] - T(d->readings[k].accel_m_s2[i])) /
                                     d->force_sigma[static_cast<std::size_t>(axis)][k]
                               : T(0);
@@ -245,7 +258,6 @@ int SensorAxisOf(const Eigen::Matrix3d& body_from_sensor, int body_axis) {
 }
 
 const char* kAxisName[3] = {"axial", "side", "normal"};
-const char* kSensorAxis[3] = {"X", "Y", "Z"};
 
 enum class BlockKind {
   kPositionVelocity,
@@ -254,6 +266,7 @@ enum class BlockKind {
   kAccelBias,
   kGyroScale,
   kAccelScale,
+  kMisalignment,
   kTimeOffset,
   kStaticK,
   kGnssLatency,
@@ -308,6 +321,9 @@ Layout MakeLayout(const std::string& id, const dynamics::QuaternionState<double>
   add3(o.accel_bias, BlockKind::kAccelBias, accel_bias, "accel bias", "xyz", "_m_s2");
   add3(o.gyro_scale, BlockKind::kGyroScale, Eigen::Vector3d::Zero(), "gyro scale", "pqr", "");
   add3(o.accel_scale, BlockKind::kAccelScale, Eigen::Vector3d::Zero(), "accel scale", "xyz", "");
+  if (o.misalignment)
+    L.Add(BlockKind::kMisalignment, {0.0, 0.0},
+          {id + " IMU misalignment y_rad", id + " IMU misalignment z_rad"});
   if (o.time_offset_free)
     L.Add(BlockKind::kTimeOffset, {o.time_offset_initial_s}, {id + " IMU time offset_s"});
   if (o.static_k_free) {
@@ -496,6 +512,7 @@ KinematicResult ReconstructKinematic(const FlightMeasurements& flight,
       const int sensor = SensorAxisOf(options.mounting.body_from_sensor, axis);
       const double sigma = s.sigma[kFlightAx + sensor];
       d.force_sigma[static_cast<std::size_t>(axis)].push_back(sigma > 0 ? sigma : 1.0);
+      d.force_excluded[static_cast<std::size_t>(axis)].push_back(s.excluded[kFlightAx + sensor]);
     }
   }
   if (d.readings.size() < 3)
@@ -524,6 +541,20 @@ KinematicResult ReconstructKinematic(const FlightMeasurements& flight,
         SensorAxisOf(options.mounting.body_from_sensor, axis);
   d.force_axis[0] = true;
   d.force_axis[1] = d.force_axis[2] = options.normal_force_rows;
+  // The thrust table's own error in the axial rows while it burns (at the initial
+  // ignition and scale, so that the rows' weights do not move with the fit): in
+  // quadrature, sigma^2 + (f s T / m)^2.
+  if (options.motor && options.motor->thrust_sigma_fraction > 0) {
+    const KinematicMotor& mo = *options.motor;
+    for (std::size_t k = 0; k < d.readings.size(); ++k) {
+      double thrust = 0, burned = 0;
+      mo.At(d.readings[k].t_s - options.ignition_s, &thrust, &burned);
+      const double mass = model.body.properties.mass_kg + mo.propellant_mass_kg * (1 - burned);
+      const double extra = mo.thrust_sigma_fraction * options.thrust_scale * thrust / mass;
+      double& sigma = d.force_sigma[0][k];
+      sigma = std::sqrt(sigma * sigma + extra * extra);
+    }
+  }
 
   // The start.
   ImuModel imu;
@@ -725,7 +756,7 @@ KinematicResult ReconstructKinematic(const FlightMeasurements& flight,
       auto& used = force_row_holds[static_cast<std::size_t>(axis)];
       used.resize(pe.size());
       for (std::size_t k = 0; k < pe.size(); ++k) {
-        used[k] = ForceRowHolds(pe[k].rail, axis);
+        used[k] = ForceRowFitted(d, pe[k].rail, axis, k);
         if (!used[k] && d.force_axis[static_cast<std::size_t>(axis)]) ++rows_not_holding;
       }
     }

@@ -43,6 +43,10 @@ struct KinematicOptions {
   /// Sensor-axis error parameters estimated (else held at 0, or at the strapdown's
   /// rest estimate for the biases).
   bool gyro_bias = false, accel_bias = false, gyro_scale = false, accel_scale = false;
+  /// The IMU's misalignment to the vehicle's axis (KinematicImuErrors): two small
+  /// angles, about body y and z, free (else none). Seen through the force rows:
+  /// the thrust and the drag along the vehicle's axis, not the board's.
+  bool misalignment = false;
   /// The IMU's time offset against the flight's clock (the readings logged at t are
   /// the quantities at t + dt): held at `time_offset_initial_s`, or free.
   bool time_offset_free = false;

@@ -65,7 +65,34 @@ struct KinematicImuErrors {
   Vec3<T> gyro_bias = Vec3<T>::Zero(), accel_bias = Vec3<T>::Zero();
   Vec3<T> gyro_scale = Vec3<T>::Zero(), accel_scale = Vec3<T>::Zero();
   T time_offset_s = T(0);
+  /// The IMU's misalignment: the rotation from the nominal mounting's body axes to
+  /// the vehicle's (the thrust's and the airframe's), applied after M. A board
+  /// mounted a few degrees off the rocket's axis reads the thrust partly on its
+  /// lateral axes; the path is the same, the forces' directions are not.
+  Mat3<T> misalignment = Mat3<T>::Identity();
 };
+
+/// The rotation exp([a x]) of a small rotation vector a (rad), in any scalar: the
+/// series where |a| is tiny, so that a Jet at 0 has its derivative.
+template <typename T>
+Mat3<T> RotationOfVector(const Vec3<T>& a) {
+  using std::cos;
+  using std::sin;
+  using std::sqrt;
+  Mat3<T> k;
+  k << T(0), -a[2], a[1], a[2], T(0), -a[0], -a[1], a[0], T(0);
+  const T theta2 = a.squaredNorm();
+  T s, c;  // sin(theta) / theta, (1 - cos(theta)) / theta^2
+  if (dynamics::ScalarPart(theta2) > 1e-12) {
+    const T theta = sqrt(theta2);
+    s = sin(theta) / theta;
+    c = (1.0 - cos(theta)) / theta2;
+  } else {
+    s = 1.0 - theta2 / 6.0;
+    c = 0.5 - theta2 / 24.0;
+  }
+  return Mat3<T>::Identity() + s * k + c * (k * k);
+}
 
 /// A motor (data/motor.hpp) in the force rows: thrust along body x, s T(t - t_ign)
 /// with T linear between the table's points and 0 outside them, and the mass
@@ -76,6 +103,10 @@ struct KinematicMotor {
   std::vector<double> time_s, thrust_n;
   double propellant_mass_kg = 0;
   bool constant_flow = false;
+  /// A constant flow's burn (s from the table's first time; 0: the table's span).
+  double burn_time_s = 0;
+  /// The table's 1-sigma over its thrust, for the force rows' sigma (0: exact).
+  double thrust_sigma_fraction = 0;
   /// The impulse delivered from the table's first time to each point (N s).
   std::vector<double> impulse_ns;
   void Prepare() {
@@ -99,7 +130,9 @@ struct KinematicMotor {
     const T s = (tau - time_s[i]) / h;
     *thrust = thrust_n[i] + s * (thrust_n[i + 1] - thrust_n[i]);
     if (constant_flow) {
-      *burned = (tau - time_s.front()) / (time_s.back() - time_s.front());
+      const double burn = burn_time_s > 0 ? burn_time_s : time_s.back() - time_s.front();
+      *burned = (tau - time_s.front()) / burn;
+      if (dynamics::ScalarPart(*burned) > 1.0) *burned = T(1.0);
     } else {
       // The impulse to tau: the trapezoid of the linear thrust over [t_i, tau].
       const T delivered = impulse_ns[i] + 0.5 * (T(thrust_n[i]) + *thrust) * (s * h);
@@ -177,7 +210,7 @@ void CorrectedImu(const std::vector<KinematicImuReading>& readings, std::size_t 
   omega->resize(n);
   f->resize(n);
   lever->assign(n, Vec3<T>::Zero());
-  const Mat3<T> m = mount.body_from_sensor.cast<T>();
+  const Mat3<T> m = e.misalignment * mount.body_from_sensor.cast<T>();
   for (std::size_t k = 0; k < n; ++k) {
     const KinematicImuReading& in = readings[first + k];
     Vec3<T> g, a;

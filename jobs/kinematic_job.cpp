@@ -18,6 +18,7 @@
 #include "jobs/json.hpp"
 #include "jobs/reconstruct_inputs.hpp"
 #include "jobs/reconstruct_job.hpp"
+#include "jobs/sensor_summary.hpp"
 
 namespace aerofit::jobs {
 
@@ -41,6 +42,7 @@ KinematicInputs MakeKinematicInputs(const data::FlightCase& c, bool progress) {
   o.accel_bias = ro.accel_bias;
   o.gyro_scale = ro.imu.gyro_scale_free;
   o.accel_scale = ro.imu.accel_scale_free;
+  o.misalignment = c.imu.misalignment_free;
   o.time_offset_free = ro.imu.accel_time_offset.free;
   o.time_offset_initial_s = ro.imu.accel_time_offset.value_s;
   o.static_source.mach_nodes = ro.static_k_mach_nodes;
@@ -65,6 +67,8 @@ KinematicInputs MakeKinematicInputs(const data::FlightCase& c, bool progress) {
     m.thrust_n = c.motor.thrust_n;
     m.propellant_mass_kg = c.motor.propellant_mass_kg;
     m.constant_flow = c.motor.constant_flow;
+    m.burn_time_s = c.motor.burn_time_s;
+    m.thrust_sigma_fraction = c.motor.thrust_sigma_fraction;
     m.Prepare();
     o.motor = m;
     o.ignition_s = c.motor.ignition_initial_s;
@@ -223,9 +227,13 @@ std::string KinematicRun::SummaryJson() const {
     m.Set("thrust_file", Json::String(c.motor.thrust_path));
     m.Set("propellant_mass_kg", Json::Number(c.motor.propellant_mass_kg));
     m.Set("burn", Json::String(c.motor.constant_flow ? "constant_flow" : "impulse"));
+    if (c.motor.burn_time_s > 0) m.Set("burn_time_s", Json::Number(c.motor.burn_time_s));
+    m.Set("thrust_sigma_fraction", Json::Number(c.motor.thrust_sigma_fraction));
     m.Set("burnout_mass_kg", Json::Number(c.model.body.properties.mass_kg));
     j.Set("motor", m);
   }
+  if (!c.flights.empty() && !c.flights[0].exclusions.empty())
+    j.Set("exclusions", ExclusionsJson(c, c.flights[0]));
   j.Set("held_by_prior", Json::Strings(r.held_by_prior));
   Json priors = Json::Array();
   for (const auto& p : r.priors) {
@@ -270,15 +278,31 @@ std::string KinematicRun::TrajectoryCsv() const {
       "C_N_measured,C_N_model\n";
   const double deg = 180.0 / M_PI;
   for (const auto& p : result.trajectory) {
-    t += data::CsvCell(p.t_s);
-    for (int i = 0; i < 3; ++i) t += "," + data::CsvCell(p.r_planet_m[i]);
-    for (int i = 0; i < 3; ++i) t += "," + data::CsvCell(p.v_planet_m_s[i]);
-    t += "," + data::CsvCell(p.phi_rad * deg) + "," + data::CsvCell(p.theta_rad * deg) + "," +
-         data::CsvCell(p.psi_rad * deg) + "," + data::CsvCell(p.altitude_m) + "," +
-         data::CsvCell(p.airspeed_m_s) + "," + data::CsvCell(p.mach) + "," +
-         data::CsvCell(p.dynamic_pressure_pa) + "," + data::CsvCell(p.alpha_total_rad * deg) + "," +
-         data::CsvCell(p.c_a_measured) + "," + data::CsvCell(p.c_a_model) + "," +
-         data::CsvCell(p.c_n_measured) + "," + data::CsvCell(p.c_n_model) + "\n";
+    // Cell by cell (operator+ chains of temporaries trip GCC 12's -Wrestrict).
+    const double cells[] = {p.t_s,
+                            p.r_planet_m[0],
+                            p.r_planet_m[1],
+                            p.r_planet_m[2],
+                            p.v_planet_m_s[0],
+                            p.v_planet_m_s[1],
+                            p.v_planet_m_s[2],
+                            p.phi_rad * deg,
+                            p.theta_rad * deg,
+                            p.psi_rad * deg,
+                            p.altitude_m,
+                            p.airspeed_m_s,
+                            p.mach,
+                            p.dynamic_pressure_pa,
+                            p.alpha_total_rad * deg,
+                            p.c_a_measured,
+                            p.c_a_model,
+                            p.c_n_measured,
+                            p.c_n_model};
+    for (std::size_t i = 0; i < std::size(cells); ++i) {
+      if (i > 0) t += ',';
+      t += data::CsvCell(cells[i]);
+    }
+    t += '\n';
   }
   return t;
 }

@@ -76,12 +76,19 @@ ReconstructInputs MakeReconstructInputs(const data::FlightCase& c, bool progress
       s.line = row.line;
       s.t_s = row.t_s;
       if (c.strapdown.given) {
-        // Every channel, from every row, for the strapdown start.
+        // Every channel, from every row, for the strapdown start (the kinematic mode
+        // reads its IMU from here, so an accelerometer's exclusion is marked).
         for (int ch = 0; ch < kFlightChannels; ++ch) {
           s.present[ch] = row.present[ch];
           s.value[ch] = row.value[ch];
           s.sigma[ch] = row.sigma[ch] > 0 ? row.sigma[ch] : c.default_sigma[ch];
+          s.excluded[ch] = false;
         }
+        if (c.mode == data::FlightMode::kKinematic)
+          for (const data::FlightCaseFlight::Exclusion& x : fl.exclusions)
+            if (x.channel >= dynamics::kFlightAx && x.channel <= dynamics::kFlightAz &&
+                x.Covers(x.channel, row.t_s))
+              s.excluded[x.channel] = true;
         m.start_samples.push_back(s);
       }
       if (fl.fit_from_s && row.t_s < *fl.fit_from_s) continue;  // before the window
@@ -91,6 +98,20 @@ ReconstructInputs MakeReconstructInputs(const data::FlightCase& c, bool progress
         s.sigma[ch] = !s.present[ch]      ? 0.0
                       : row.sigma[ch] > 0 ? row.sigma[ch]
                                           : c.default_sigma[ch];
+        s.excluded[ch] = false;
+      }
+      // The case's `exclude:` spans: left out, except that the kinematic mode keeps an
+      // accelerometer's reading as its input and drops only its force row.
+      for (const data::FlightCaseFlight::Exclusion& x : fl.exclusions) {
+        if (!s.present[x.channel] || !x.Covers(x.channel, row.t_s)) continue;
+        const bool imu_input = c.mode == data::FlightMode::kKinematic &&
+                               x.channel >= dynamics::kFlightAx && x.channel <= dynamics::kFlightAz;
+        if (imu_input) {
+          s.excluded[x.channel] = true;
+        } else {
+          s.present[x.channel] = false;
+          s.value[x.channel] = s.sigma[x.channel] = 0.0;
+        }
       }
       m.samples.push_back(s);
     }

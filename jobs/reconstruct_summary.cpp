@@ -267,6 +267,8 @@ std::string ReconstructSummaryJson(const data::FlightCase& c, const ReconstructI
       fj.Set("flown_range", range);
     }
     SetSensorEstimates(c, FlightOf(c, fe.id), fe, o, &fj);
+    if (const data::FlightCaseFlight* fl = FlightOf(c, fe.id); fl && !fl->exclusions.empty())
+      fj.Set("exclusions", ExclusionsJson(c, *fl));
     fj.Set("segment_start_s", Json::Numbers(fe.segment_start_s));
     fj.Set("trajectory", Json::String("trajectory_" + fe.id + ".csv"));
     Json stats = Json::Object();

@@ -88,4 +88,22 @@ std::string SensorReportLines(const data::FlightCase& c, const data::FlightCaseF
   return out;
 }
 
+Json ExclusionsJson(const data::FlightCase& c, const data::FlightCaseFlight& flight) {
+  Json list = Json::Array();
+  for (const data::FlightCaseFlight::Exclusion& x : flight.exclusions) {
+    const bool force_row = c.mode == data::FlightMode::kKinematic &&
+                           x.channel >= dynamics::kFlightAx && x.channel <= dynamics::kFlightAz;
+    Json e = Json::Object();
+    e.Set("channel", Json::String(dynamics::kFlightChannelSiNames[x.channel]));
+    e.Set("from_s", Json::Number(x.from_s));
+    e.Set("to_s", Json::Number(x.to_s));
+    e.Set("why", Json::String(x.why));
+    e.Set("values", Json::Integer(x.rows));
+    e.Set("effect", Json::String(force_row ? "force rows not fitted (the readings drive the path)"
+                                           : "values not fitted"));
+    list.Push(std::move(e));
+  }
+  return list;
+}
+
 }  // namespace aerofit::jobs

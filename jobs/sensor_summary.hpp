@@ -17,6 +17,10 @@ void SetSensorEstimates(const data::FlightCase& c, const data::FlightCaseFlight*
                         const estimation::FlightEstimate& fe,
                         const estimation::ReconstructOptions& o, Json* out);
 
+/// The flight's `exclude:` spans as the summary gives them: channel, from_s, to_s,
+/// why, values (the values taken out), and what they do in `mode`.
+Json ExclusionsJson(const data::FlightCase& c, const data::FlightCaseFlight& flight);
+
 /// The report's lines for the same, each "  ID ..." ending in a newline ("" if none).
 std::string SensorReportLines(const data::FlightCase& c, const data::FlightCaseFlight* flight,
                               const estimation::FlightEstimate& fe,

@@ -88,6 +88,42 @@ TEST(KinematicBadInput, EachIsRefusedAtItsKeyWithNothingWritten) {
        "motor.burn",
        "constant_flow"},
       {"an IMU channel not read", {{"  r_deg_s: 0.5\n", ""}}, "sigmas", "the IMU is the input"},
+      {"a negative time in the thrust table",
+       {Motor(kThrust + "  propellant_mass_kg: 8\n")},
+       "t_s (column 1)",
+       "time must be >= 0",
+       "thrust.csv:",
+       "t_s,thrust_n\n-0.5,0\n0.5,1500\n8,0\n"},
+      {"a burn longer than the table",
+       {Motor(kThrust + "  propellant_mass_kg: 8\n  burn: constant_flow\n  burn_time_s: 9\n")},
+       "motor.burn_time_s",
+       "longer than the thrust table"},
+      {"a thrust sigma of 100 %",
+       {Motor(kThrust + "  propellant_mass_kg: 8\n  thrust_sigma_fraction: 1\n")},
+       "motor.thrust_sigma_fraction",
+       "[0, 1)"},
+      {"a rail of zero length",
+       {{"length_m: 11}", "length_m: 0}"}},
+       "start.strapdown.rail.length_m",
+       "must be positive"},
+      {"an exclusion of a gyro",
+       {{"    window_s: {to: 33.9}",
+         "    window_s: {to: 33.9}\n    exclude:\n      - {channel: q_deg_s, from_s: 1, to_s: 2, "
+         "why: vibration}"}},
+       "exclude",
+       "the gyros are the input"},
+      {"an exclusion without its reason",
+       {{"    window_s: {to: 33.9}",
+         "    window_s: {to: 33.9}\n    exclude:\n      - {channel: p_pa, from_s: 12, to_s: 13, "
+         "why: ' '}"}},
+       "flights[0].exclude[0].why",
+       "say why"},
+      {"an exclusion of a channel not fitted",
+       {{"    window_s: {to: 33.9}",
+         "    window_s: {to: 33.9}\n    exclude:\n      - {channel: h_m, from_s: 12, to_s: 13, "
+         "why: radar}"}},
+       "flights[0].exclude[0].channel",
+       "not fitted in this case"},
   };
   for (const Case& c : cases) {
     const fs::path dir = testing::FreshTempDir("aerofit_kinematic_bad");
@@ -126,6 +162,38 @@ TEST(KinematicBadInput, TheReportSaysItDoesNotDrawAKinematicRun) {
   fs::remove_all(dir);
 }
 
+// `exclude:` spans, read and applied: the static port's values in the span are not
+// fitted (the summary counts 100 fewer p_pa rows and names the span, its reason and
+// its values), and the axial accelerometer's span drops its force rows only (the
+// IMU still drives the path: the summary's rows fall by the span's readings).
+TEST(KinematicBadInput, ExclusionsLeaveOutTheirSpansAndSaySo) {
+  const fs::path dir = testing::FreshTempDir("aerofit_kinematic_exclude");
+  std::ofstream(dir / "plain.yaml") << Edited({});
+  std::ofstream(dir / "excl.yaml")
+      << Edited({{"    window_s: {to: 33.9}",
+                  "    window_s: {to: 33.9}\n    exclude:\n"
+                  "      - {channel: p_pa, from_s: 20.0, to_s: 20.995, why: \"a test span\"}\n"
+                  "      - {channel: ay_m_s2, from_s: 12.0, to_s: 12.995, why: \"a test span\"}"}});
+  const auto plain = testing::RunAerofit(dir, "reconstruct plain.yaml -o p -q");
+  const auto excl = testing::RunAerofit(dir, "reconstruct excl.yaml -o e -q");
+  ASSERT_EQ(plain.status, 0) << plain.err;
+  ASSERT_EQ(excl.status, 0) << excl.err;
+  const std::string a = testing::Read(dir / "p" / "reconstruct_summary.json");
+  const std::string b = testing::Read(dir / "e" / "reconstruct_summary.json");
+  auto rows = [](const std::string& j) {
+    const std::size_t at = j.find("\"rows\": ");
+    return std::stol(j.substr(at + 8));
+  };
+  // 100 Hz: 100 barometer values and 100 axial force rows in the two 1 s spans.
+  EXPECT_EQ(rows(a) - rows(b), 200) << rows(a) << " " << rows(b);
+  EXPECT_EQ(a.find("\"exclusions\""), std::string::npos);
+  EXPECT_NE(b.find("\"exclusions\""), std::string::npos);
+  EXPECT_NE(b.find("\"why\": \"a test span\""), std::string::npos);
+  EXPECT_NE(b.find("force rows not fitted (the readings drive the path)"), std::string::npos);
+  EXPECT_NE(b.find("\"values\": 100"), std::string::npos) << b.substr(b.find("exclusions"), 600);
+  fs::remove_all(dir);
+}
+
 // A RASP .eng file: its rows and the propellant of its header, comments skipped.
 TEST(KinematicBadInput, ReadsARaspEngineFile) {
   const fs::path dir = testing::FreshTempDir("aerofit_rasp");
@@ -138,13 +206,22 @@ TEST(KinematicBadInput, ReadsARaspEngineFile) {
   EXPECT_EQ(t, (std::vector<double>{0.0, 0.1, 3.0, 3.2}));
   EXPECT_EQ(f, (std::vector<double>{0, 1200, 1000, 0}));
   EXPECT_EQ(prop, 3.2);
-  std::ofstream(dir / "bad.eng") << "M1 75 500 0 3.2 6.1 Test\n0.0 0\n0.1 -5\n";
-  try {
-    data::ReadRaspEngine((dir / "bad.eng").string(), &t, &f, &prop);
-    ADD_FAILURE() << "a negative thrust was read";
-  } catch (const data::InputError& e) {
-    EXPECT_EQ(e.line(), 3);
-    EXPECT_EQ(e.key(), "thrust");
+  struct Bad {
+    const char* text;
+    int line;
+    const char* key;
+  };
+  for (const Bad& b : {Bad{"M1 75 500 0 3.2 6.1 Test\n0.0 0\n0.1 -5\n", 3, "thrust"},
+                       Bad{"M1 75 500 0 3.2 6.1 Test\n-0.1 0\n0.1 5\n", 2, "time"},
+                       Bad{"M1 75 500 0 3.2 2.1 Test\n0.0 0\n0.1 5\n", 1, "total_kg"}}) {
+    std::ofstream(dir / "bad.eng") << b.text;
+    try {
+      data::ReadRaspEngine((dir / "bad.eng").string(), &t, &f, &prop);
+      ADD_FAILURE() << "read: " << b.text;
+    } catch (const data::InputError& e) {
+      EXPECT_EQ(e.line(), b.line) << b.text;
+      EXPECT_EQ(e.key(), b.key) << b.text;
+    }
   }
   fs::remove_all(dir);
 }

@@ -265,5 +265,74 @@ TEST(KinematicBoost, FromRestOnTheRailThroughTheBoost) {
   }
 }
 
+// Issue 23, item 2: a board mounted off the vehicle's axis. The IMU is tilted 2 deg
+// about body y and 1 deg about z (it reads R^T f of the vehicle's specific force),
+// so the thrust shows on its lateral axes: with the misalignment free and the side
+// and normal rows fitted, both angles come back within 3 sigma, and the rows fit.
+// The same data with none fitted leave the lateral rows far beyond their sigma.
+TEST(KinematicBoost, AnImuMountedOffTheAxisIsFoundFromTheThrust) {
+  const auto model = Rocket();
+  const Truth tr = Fly(model, 1.0);
+  std::mt19937 rng(14);
+  auto flight = Samples(model, tr, 0.5, 14.0, &rng);
+  const double dy = 2.0 * M_PI / 180, dz = 1.0 * M_PI / 180;
+  const Eigen::Matrix3d r = estimation::RotationOfVector<double>(Eigen::Vector3d(0, dy, dz));
+  using enum dynamics::FlightChannel;
+  for (auto& smp : flight.samples) {
+    Eigen::Vector3d f(smp.value[kFlightAx], smp.value[kFlightAy], smp.value[kFlightAz]);
+    f = r.transpose() * f;
+    for (int a = 0; a < 3; ++a) smp.value[kFlightAx + a] = f[a];
+  }
+  const std::vector<FreeCoefficient> free = {{CurveId::kCAT, {0}, {kCa * 1.3}, {-kInf}, {kInf}}};
+  estimation::KinematicOptions o = Options(tr, 0.5);
+  o.normal_force_rows = true;
+  const auto without = estimation::ReconstructKinematic(flight, model.aero, free, o);
+  o.misalignment = true;
+  const auto with = estimation::ReconstructKinematic(flight, model.aero, free, o);
+  std::printf("%s", with.FullReport().c_str());
+  ASSERT_TRUE(with.converged) << with.termination;
+  EXPECT_NEAR(with.reduced_chi_square, 1.0, 0.15);
+  const auto* my = estimation::FindKinematicEstimate(with, "boost IMU misalignment y_rad");
+  const auto* mz = estimation::FindKinematicEstimate(with, "boost IMU misalignment z_rad");
+  ASSERT_TRUE(my && mz);
+  EXPECT_LT(std::abs(my->value - dy), 3 * my->sigma) << my->value << " +- " << my->sigma;
+  EXPECT_LT(std::abs(mz->value - dz), 3 * mz->sigma) << mz->value << " +- " << mz->sigma;
+  EXPECT_GT(without.reduced_chi_square, 10.0) << "the tilt must show without its parameters";
+}
+
+// The case's `exclude:` in the force rows: a span of the axial accelerometer's rows
+// is not fitted (the reading still drives the path), and a thrust table's stated
+// sigma widens the burn's rows. Both leave the truth within 3 sigma, and the rows
+// counted are the ones fitted.
+TEST(KinematicBoost, ExcludedForceRowsAndTheThrustTablesSigma) {
+  const auto model = Rocket();
+  const Truth tr = Fly(model, 0.97);
+  std::mt19937 rng(15);
+  auto flight = Samples(model, tr, 0.5, 14.0, &rng);
+  const std::vector<FreeCoefficient> free = {{CurveId::kCAT, {0}, {kCa * 1.3}, {-kInf}, {kInf}}};
+  estimation::KinematicOptions o = Options(tr, 0.5);
+  const auto all = estimation::ReconstructKinematic(flight, model.aero, free, o);
+  int excluded = 0;
+  using enum dynamics::FlightChannel;
+  for (auto& smp : flight.samples)
+    if (smp.t_s >= 7.5 && smp.t_s <= 8.5) {  // the burnout, 101 readings
+      smp.excluded[kFlightAx] = true;
+      ++excluded;
+    }
+  o.motor->thrust_sigma_fraction = 0.02;
+  const auto r = estimation::ReconstructKinematic(flight, model.aero, free, o);
+  ASSERT_TRUE(all.converged && r.converged) << r.termination;
+  EXPECT_EQ(excluded, 101);
+  EXPECT_EQ(all.measurements - r.measurements, excluded);
+  const auto* s = estimation::FindKinematicEstimate(r, "boost motor thrust scale");
+  const auto* ca = estimation::FindKinematicEstimate(r, "C_A_T[0]");
+  const auto* s_all = estimation::FindKinematicEstimate(all, "boost motor thrust scale");
+  ASSERT_TRUE(s && ca && s_all);
+  EXPECT_LT(std::abs(s->value - 0.97), 3 * s->sigma) << s->value << " +- " << s->sigma;
+  EXPECT_LT(std::abs(ca->value - kCa), 3 * ca->sigma) << ca->value << " +- " << ca->sigma;
+  // The table's 2 % widens the thrust scale's sigma (the burn's rows weigh less).
+  EXPECT_GT(s->sigma, 2 * s_all->sigma);
+}
+
 }  // namespace
 }  // namespace aerofit
