@@ -27,6 +27,9 @@ namespace aerofit::estimation {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+/// An estimate further than this from its prior's value, in prior sigmas, is a
+/// warning (docs/kinematic.md, "The verdict and the sigmas").
+constexpr double kPriorConflictSigmas = 4.0;
 
 std::string Format(const char* fmt, double a, double b = 0, double c = 0) {
   char buf[256];
@@ -1063,6 +1066,18 @@ KinematicResult ReconstructKinematic(const FlightMeasurements& flight,
                                       c.verdict.lag1_autocorrelation,
                                       c.verdict.colour_sigma_ratio) +
                                ": use the coloured-residual sigmas");
+    }
+    // A prior the estimate sits far outside: the data contradict what the case says
+    // of the parameter (a sensor's stated tolerance, the pad's surveyed position),
+    // which is the mark of a wrong minimum or of a prior that is wrong.
+    for (const PriorOutcome& o : res.priors) {
+      const double z = (o.value - o.prior_value) / o.prior_sigma;
+      if (std::abs(z) > kPriorConflictSigmas)
+        res.warnings.push_back(o.name + ": " + Format("%.3g", o.value) + ", " +
+                               Format("%.1f", std::abs(z)) + " prior sigmas from its prior " +
+                               Format("%.3g +- %.3g", o.prior_value, o.prior_sigma) +
+                               ": the data contradict the prior (a wrong minimum, or a wrong "
+                               "prior)");
     }
     int wide = 0;
     std::string names;
