@@ -75,8 +75,37 @@ void ReadReference(const YamlMap& root, AeroDatabaseFile* out) {
 }
 
 void ReadCurves(const YamlMap& block, const NamedCurves& curves, AeroDatabase<double>* db) {
-  for (const auto& [key, member] : curves)
-    if (block.Has(key)) db->*member = ReadCurve(block, key);
+  for (const auto& [key, member] : curves) {
+    if (!block.Has(key)) continue;
+    const YamlMap term = block.Map(key);
+    if (term.Has("rate_nondim"))
+      term.Fail("rate_nondim", "a static term has no rate: only a dynamic term may give its own");
+    db->*member = ReadCurve(block, key);
+  }
+}
+
+// Every coefficient of the curve times `factor` (values, polynomial coefficients and
+// their Mach slopes): a rate term moved from one rate form to another.
+void ScaleCurve(Curve<double>* c, double factor) {
+  for (double& v : c->coefficients) v *= factor;
+  for (double& v : c->values) v *= factor;
+  for (double& v : c->mach_slopes) v *= factor;
+}
+
+// The dynamic block: a term may give its own `rate_nondim` where its source mixes
+// forms (docs/aero-database.md, "Rate forms"): its numbers are read as printed and
+// held in the database's form, C = C' k / k' for the divisors k (database) and k'
+// (the term's) of p D / (k V).
+void ReadDynamicCurves(const YamlMap& block, AeroDatabase<double>* db) {
+  for (const auto& [key, member] : kDynamicCurves) {
+    if (!block.Has(key)) continue;
+    const YamlMap term = block.Map(key);
+    db->*member = ReadCurve(block, key);
+    if (!term.Has("rate_nondim")) continue;
+    AeroDatabase<double> own;
+    own.rate_nondim = term.Choice("rate_nondim", RateNondimNames());
+    ScaleCurve(&(db->*member), db->RateDivisor() / own.RateDivisor());
+  }
 }
 
 void ReadStatic(const YamlMap& root, AeroDatabase<double>* db) {
@@ -140,7 +169,7 @@ AeroDatabaseFile ReadAeroDatabaseFile(const std::string& path) {
           dyn->Fail(kDynamicCurves[i].first,
                     "a Magnus term belongs to static_model axisymmetric; this database is "
                     "body_axes");
-    ReadCurves(*dyn, kDynamicCurves, &out.database);
+    ReadDynamicCurves(*dyn, &out.database);
   }
   std::string error;
   if (!out.database.IsValid(&error)) throw InputError(path, 0, "", error);

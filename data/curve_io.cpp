@@ -269,6 +269,7 @@ Curve<double> ReadCurve(const YamlMap& block, std::string_view key) {
   allowed.push_back("mach_slopes");
   allowed.push_back("mach_reference");
   allowed.push_back("mach");
+  allowed.push_back("rate_nondim");  // a dynamic term's own (data/aero_database_io.cpp)
   c.CheckKeys(allowed);
   std::vector<std::string> given;
   for (const std::string& f : kForms)

@@ -629,13 +629,16 @@ LinearReduction ReduceShot(const ShotMeasurements& shot, const LinearReductionOp
   const Complex e_f = tri.fast.Exponent(), e_s = tri.slow.Exponent();
   const double k_l = rho * area * c_l_alpha / (2 * mass);
   const Complex kf = yaw_arm(tri.k_fast, e_f, k_l), ks = yaw_arm(tri.k_slow, e_s, k_l);
-  double sum = 0;
+  double sum = 0, max2 = 0;
   const int n_grid = 400;
   for (int i = 0; i <= n_grid; ++i) {
     const double s = out.arc_m * i / n_grid;
-    sum += std::norm(kf * std::exp(e_f * s) + ks * std::exp(e_s * s));
+    const double yaw2 = std::norm(kf * std::exp(e_f * s) + ks * std::exp(e_s * s));
+    sum += yaw2;
+    max2 = std::max(max2, yaw2);
   }
   out.mean_squared_yaw_rad2 = sum / (n_grid + 1);
+  out.max_yaw_rad = std::sqrt(max2);
   // The velocity's direction D_vel(s) = -(d/ds)(y + i z): its slow part (the lateral
   // polynomial and gravity) and its swerve arms.
   auto tau_at = [&](double s) {

@@ -71,6 +71,7 @@ struct LinearReduction {
   double density_kg_m3 = 0.0;  // at the mean altitude
   double arc_m = 0.0;
   double mean_squared_yaw_rad2 = 0.0;  // mean of |xi_arms|^2 over the arc
+  double max_yaw_rad = 0.0;            // the largest |xi_arms| over the arc
   Estimate c_drag;                     // at the shot's mean squared yaw
   Estimate spin_rad_s;                 // p at the first station
   /// The arc's mid-point: where the constant-coefficient arc's C_D, C_m_alpha, ...

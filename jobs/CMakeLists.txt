@@ -14,6 +14,7 @@ add_library(aerofit_jobs
   flight_estimates_json.cpp
   campaign_job.cpp
   group_table.cpp
+  published_names.cpp
   job_memory.cpp
   lintheory_job.cpp
   lintheory_table.cpp

@@ -70,6 +70,18 @@ double MeanSquaredYaw(const estimation::FitResult& r) {
   return n_yaw ? yaw / n_yaw : NAN;
 }
 
+// Mean over a group's shots of each one's largest yaw (Table IX's abarm).
+double MeanMaxYaw(const estimation::FitResult& r) {
+  double yaw = 0;
+  int n = 0;
+  for (const auto& lin : r.linear_theory)
+    if (lin.ok && lin.tricyclic.ok) {
+      yaw += lin.max_yaw_rad;
+      ++n;
+    }
+  return n ? yaw / n : NAN;
+}
+
 // The group's case with its Mach slopes about its Mach.
 data::FitCase GroupCaseAtItsMach(const data::FitCase& c, const std::string& name, double* mach) {
   data::FitCase g = GroupCase(c, name);
@@ -112,13 +124,14 @@ std::vector<GroupRow> CampaignRun::Rows() const {
     for (const auto& s : g.run.fit_case.shots) row.shots.push_back(s.id);
     row.mach = g.mach;
     row.mean_squared_yaw_rad2 = g.mean_squared_yaw_rad2;
+    row.mean_max_yaw_rad = g.mean_max_yaw_rad;
     row.fit = &g.run.result;
     rows.push_back(std::move(row));
   }
   return rows;
 }
 
-std::string CampaignRun::TableCsv() const { return GroupTableCsv(Rows()); }
+std::string CampaignRun::TableCsv() const { return GroupTableCsv(fit_case, Rows()); }
 
 std::string CampaignRun::TableJson() const { return GroupTableJson(fit_case, Rows(), time_utc); }
 
@@ -186,6 +199,7 @@ CampaignRun FitCampaign(const data::FitCase& c, int threads,
       group.run = Fit(g, std::move(in));
       group.run.info.time_utc = run.time_utc;  // one time for the campaign's files
       group.mean_squared_yaw_rad2 = MeanSquaredYaw(group.run.result);
+      group.mean_max_yaw_rad = MeanMaxYaw(group.run.result);
       if (progress) {
         const std::lock_guard<std::mutex> lock(progress_mutex);
         for (const auto& note : group.run.result.start_notes) progress("  " + note + "\n");

@@ -22,6 +22,7 @@ struct GroupFit {
   std::string name;
   double mach = 0.0;                   // mean launch Mach of its shots (NaN: none measured)
   double mean_squared_yaw_rad2 = 0.0;  // mean over its shots of the linear-theory arms
+  double mean_max_yaw_rad = 0.0;       // mean over its shots of the arms' largest yaw
   FitRun run;  // its fit; run.fit_case is the group's case, named CASE_GROUP
 };
 

@@ -16,6 +16,7 @@
 #include "dynamics/rotation.hpp"
 #include "dynamics/state.hpp"
 #include "jobs/json.hpp"
+#include "jobs/published_names.hpp"
 #include "jobs/reference_json.hpp"
 #include "jobs/report_curves.hpp"
 
@@ -170,6 +171,12 @@ std::string FitSummaryJson(const data::FitCase& c, const FitInputs& in,
       p.Set("sigma", e && e->determined ? Json::Number(e->sigma) : Json::Null());
       p.Set("determined", Json::Bool(e && e->determined));
       p.Set("poorly_determined", Json::Bool(e && e->poorly_determined));
+      // A rate term also in the other rate form (McCoy prints D/V, DREV D/(2V)).
+      if (e)
+        if (Json other = OtherRateFormJson(db, estimation::CurveKey(in.free[f].curve), e->value,
+                                           e->determined ? e->sigma : NAN);
+            !other.IsNull())
+          p.Set("in_other_rate_form", std::move(other));
       p.Set("lower", Json::Number(in.free[f].lower[k]));
       p.Set("upper", Json::Number(in.free[f].upper[k]));
       params.Push(std::move(p));

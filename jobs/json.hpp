@@ -59,6 +59,8 @@ class Json {
     return a;
   }
 
+  bool IsNull() const { return kind_ == Kind::kNull; }
+
   Json& Push(Json v) {
     items_.push_back(std::move(v));
     return *this;

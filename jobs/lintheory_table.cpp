@@ -8,6 +8,7 @@
 
 #include "data/numbers.hpp"
 #include "jobs/json.hpp"
+#include "jobs/published_names.hpp"
 #include "jobs/reference_json.hpp"
 
 namespace aerofit::jobs {
@@ -95,6 +96,13 @@ std::string LintheoryCsv(const std::vector<LinearReduction>& shots) {
       "empty cells: not determined or held (see lintheory.json notes); pe_: probable error "
       "0.6745 sigma, pe_pct_: in % of the value; mach at the first station, mid_mach at "
       "mid-arc (where the arc's coefficients belong)\n";
+  std::string names;
+  for (const auto& c : kEstimates)
+    if (const std::string t = TableViiName(c.name); !t.empty())
+      Append(&names, {names.empty() ? "" : ", ", c.name, " = ", t});
+  Append(&out, {"# DREV-TM-9703 Table VII names: ", names,
+                "; rate terms in the reference's rate_nondim (lintheory.json gives the other "
+                "form)\n"});
   out += "shot,mach,mid_mach,arc_m,dbsq_deg2,spin_source,spin_check";
   for (const auto& c : kEstimates)
     Append(&out, {",", c.name, ",sigma_", c.name, ",pe_", c.name, ",pe_pct_", c.name});
@@ -134,6 +142,11 @@ std::string LintheoryJson(const data::FitCase& c, const std::vector<LinearReduct
   top.Set("case", Json::String(c.path));
   top.Set("time_utc", Json::String(time_utc));
   top.Set("reference", ReferenceJson(c.model.aero, c.aero_metadata.centre_of_mass_m));
+  Json names = Json::Object();
+  for (const auto& col : kEstimates)
+    if (const std::string t = TableViiName(col.name); !t.empty())
+      names.Set(col.name, Json::String(t));
+  top.Set("table_vii_names", std::move(names));
   top.Set("conventions",
           Json::String("arms in the fixed (non-rolling) frame, D = -psi + i theta = "
                        "K_F exp((lambda_F + i omega_F) s) + K_S exp(...) + c0 + c1 s, s the "
@@ -155,6 +168,15 @@ std::string LintheoryJson(const data::FitCase& c, const std::vector<LinearReduct
     j.Set("arc_m", Json::Number(r.arc_m));
     j.Set("mean_squared_yaw_deg2", Json::Number(r.mean_squared_yaw_rad2 * kDeg * kDeg));
     for (const auto& col : kEstimates) j.Set(col.name, EstimateJson(r.*col.member, col.scale));
+    // The rate terms in the other rate form too (McCoy prints D/V, DREV D/(2V)).
+    Json other = Json::Object();
+    for (const auto& col : kEstimates) {
+      const Estimate& e = r.*col.member;
+      if (e.held || !std::isfinite(e.value)) continue;
+      if (Json o = OtherRateFormJson(c.model.aero, col.name, e.value, e.sigma); !o.IsNull())
+        other.Set(col.name, std::move(o));
+    }
+    j.Set("in_other_rate_form", std::move(other));
     j.Set("spin_decay_per_m", EstimateJson(r.spin_decay_per_m, 1.0));
     j.Set("repose_yaw_deg", EstimateJson(r.repose_yaw_rad, kDeg));
     if (r.tricyclic.ok) {

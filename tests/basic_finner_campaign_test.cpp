@@ -98,7 +98,40 @@ TEST(BasicFinnerCampaign, EveryGroupWithinThreeSigmaOfTableIX) {
   }
   EXPECT_EQ(compared, 8 * 10);
   const std::string csv = testing::Read(work / "out/groups.csv");
-  EXPECT_NE(csv.find("group,shots,mach,dbsq_deg2"), std::string::npos);
+  EXPECT_NE(csv.find("group,shots,mach,dbsq_deg2,abarm_deg"), std::string::npos);
+  // The table as Table IX prints it (issue 24, item 4): its names beside the keys,
+  // the conventions, and its columns from the fit's own numbers by a separate path.
+  EXPECT_NE(csv.find("C_A_T[0] = CX, C_A_T[2] = CX2, C_A_T[M0] = CXM"), std::string::npos);
+  EXPECT_NE(csv.find("# conventions: coefficients per rad; rate terms per unit rate l/(kV) "
+                     "with rate_nondim D/2V (in D/V they are 0.5 times these)"),
+            std::string::npos);
+  for (const Json& g : table["groups"].items) {
+    SCOPED_TRACE(g["group"].string);
+    // The largest yaw is at least the RMS yaw.
+    const double abarm = g["mean_maximum_yaw_deg"].number;
+    EXPECT_GE(abarm * abarm, g["mean_squared_yaw_deg2"].number);
+    // The pooled angle PE: 0.6745 x the RMS of theta and psi together (every
+    // station measures both, so their counts are equal).
+    const Json& rms = g["residual_rms"];
+    const double th = rms["rms_theta_deg"].number, ps = rms["rms_psi_deg"].number;
+    EXPECT_NEAR(g["residual_probable_errors"]["pe_angle_deg"].number,
+                0.6745 * std::sqrt((th * th + ps * ps) / 2), 1e-12);
+    EXPECT_NEAR(g["residual_probable_errors"]["pe_roll_deg"].number,
+                0.6745 * rms["rms_phi_deg"].number, 1e-12);
+    for (const Json& p : g["parameters"].items) {
+      if (p["name"].string == "C_lp[0]") {
+        // D/2V to McCoy's D/V: half the number (p D / V is twice p D / (2V)).
+        EXPECT_EQ(p["table_ix_name"].string, "Clp");
+        EXPECT_EQ(p["in_other_rate_form"]["rate_nondim"].string, "D/V");
+        EXPECT_NEAR(p["in_other_rate_form"]["value"].number, 0.5 * p["value"].number, 1e-12);
+      }
+      if (p["name"].string == "C_m0_T[1]") {
+        const double c = p["mach_slope_correlation"].number;
+        EXPECT_LE(std::abs(c), 1.0);
+        EXPECT_EQ(p["in_other_rate_form"].kind, Json::Kind::kNull);
+      }
+    }
+  }
   fs::remove_all(work);
 }
 

@@ -10,6 +10,7 @@
 #include "data/aero_database_io.hpp"
 #include "data/case_file.hpp"
 #include "data/csv_table.hpp"
+#include "data/input_error.hpp"
 #include "data/numbers.hpp"
 #include "data/trajectory_writer.hpp"
 #include "dynamics/wind_angles.hpp"
@@ -278,6 +279,55 @@ TEST_F(DataReaders, PolynomialInDegreesIsConvertedToRadians) {
   // Missing curves are zero; optional lengths default to length_m.
   EXPECT_TRUE(db.c_lp.IsZero());
   EXPECT_EQ(db.pitch_length_m, 1.0);
+}
+
+// Rate forms as printed (issue 24, item 3): a McCoy table is per p D/V, a DREV one per
+// p D/(2V), and a term may say its own where its source mixes them. The roll damping
+// moment, C_lp p D / (k V), must be the same whichever way the same physics is typed:
+// C_lp / k equal for a D/2V database with -0.02, a D/V one with -0.01, and a D/V one
+// whose C_lp says `rate_nondim: D/2V` with -0.02 (held as -0.01, its Mach slope too).
+TEST_F(DataReaders, ARateTermMayGiveItsOwnRateForm) {
+  auto db_text = [](const char* form, const char* c_lp) {
+    return std::string("reference: {length_m: 1, area_m2: 1, rate_nondim: ") + form +
+           ", centre_of_mass_m: {xi_m: 0, eta_m: 0, zeta_m: 0}}\n"
+           "static_model: axisymmetric\n"
+           "static:\n  C_A_T: {constant: 0.3}\n"
+           "dynamic:\n  C_lp: " +
+           c_lp + "\n";
+  };
+  Write("drev.yaml", db_text("D/2V", "{constant: -0.02}"));
+  Write("mccoy.yaml", db_text("D/V", "{constant: -0.01}"));
+  Write("mixed.yaml", db_text("D/V",
+                              "{constant: -0.02, mach_slopes: [0.004], mach_reference: 2, "
+                              "rate_nondim: D/2V}"));
+  const AeroDatabase<double> drev = data::ReadAeroDatabase(Path("drev.yaml"));
+  const AeroDatabase<double> mccoy = data::ReadAeroDatabase(Path("mccoy.yaml"));
+  const AeroDatabase<double> mixed = data::ReadAeroDatabase(Path("mixed.yaml"));
+  const CurvePoint<double> at{0, 0, 0, 2.5};
+  const double per_unit = drev.c_lp.Evaluate(at) / drev.RateDivisor();
+  EXPECT_DOUBLE_EQ(mccoy.c_lp.Evaluate(at) / mccoy.RateDivisor(), per_unit);
+  EXPECT_DOUBLE_EQ(mixed.c_lp.coefficients[0], -0.01);
+  EXPECT_DOUBLE_EQ(mixed.c_lp.mach_slopes[0], 0.002);
+  // A static term has no rate form.
+  Write("bad.yaml",
+        "reference: {length_m: 1, area_m2: 1, rate_nondim: D/V, centre_of_mass_m: "
+        "{xi_m: 0, eta_m: 0, zeta_m: 0}}\nstatic_model: axisymmetric\nstatic:\n"
+        "  C_A_T: {constant: 0.3, rate_nondim: D/V}\n");
+  try {
+    data::ReadAeroDatabase(Path("bad.yaml"));
+    ADD_FAILURE() << "a static term's rate form was read";
+  } catch (const data::InputError& e) {
+    EXPECT_EQ(e.key(), "static.C_A_T.rate_nondim");
+    EXPECT_EQ(e.line(), 4);
+  }
+  // A rate form not known.
+  Write("bad2.yaml", db_text("D/V", "{constant: -0.02, rate_nondim: D/3V}"));
+  try {
+    data::ReadAeroDatabase(Path("bad2.yaml"));
+    ADD_FAILURE() << "an unknown rate form was read";
+  } catch (const data::InputError& e) {
+    EXPECT_EQ(e.key(), "dynamic.C_lp.rate_nondim");
+  }
 }
 
 TEST_F(DataReaders, CsvTableKeepsLinesAndSkipsComments) {

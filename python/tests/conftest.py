@@ -52,7 +52,7 @@ def close_json(a, b, path=""):
             close_json(x, y, f"{path}[{i}]")
     elif isinstance(a, float) or isinstance(b, float):
         assert isinstance(a, (int, float)) and isinstance(b, (int, float)), (path, a, b)
-        if ".correlation" in path:
+        if ".correlation" in path or path.endswith("_correlation"):
             assert abs(a - b) <= 1e-7, (path, a, b)
         elif "sigma" in path.rsplit(".", 2)[-1] or ".state_sigmas" in path:
             assert abs(a - b) <= 1e-6 * max(abs(a), abs(b)) + 1e-12, (path, a, b)
