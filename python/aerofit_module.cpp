@@ -10,12 +10,18 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <algorithm>
+#include <cctype>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <limits>
 #include <optional>
 #include <sstream>
+#include <stdexcept>
 #include <string>
+#include <string_view>
+#include <variant>
 #include <vector>
 
 #include "data/case_file.hpp"
@@ -215,6 +221,120 @@ py::list InitialStates(const aerofit::estimation::FitResult& r) {
   return shots;
 }
 
+// JSON's null is how the jobs write a number that is not finite (jobs/json.hpp): in a
+// per-shot or per-row record it is NaN, as in the arrays, so that a column of
+// them makes a float array (docs/python.md, "Missing values").
+py::object NullsAsNan(const py::handle& h) {
+  if (h.is_none()) return py::float_(std::numeric_limits<double>::quiet_NaN());
+  if (py::isinstance<py::dict>(h)) {
+    py::dict d;
+    for (const auto& item : h.cast<py::dict>()) d[item.first] = NullsAsNan(item.second);
+    return d;
+  }
+  if (py::isinstance<py::list>(h)) {
+    py::list l;
+    for (const auto& item : h) l.append(NullsAsNan(item));
+    return l;
+  }
+  return py::reinterpret_borrow<py::object>(h);
+}
+
+// The records under `key` of the JSON text `json`, nulls as NaN.
+py::object JsonRecords(const std::string& json, const char* key) {
+  const py::object parsed = py::module_::import("json").attr("loads")(json);
+  return NullsAsNan(parsed[key]);
+}
+
+// Bad input named by a keyword argument of the module, found before a job runs:
+// raised as aerofit.InputError with that key ("threads=: must be ...").
+class ArgumentError : public std::invalid_argument {
+ public:
+  ArgumentError(std::string name, const std::string& message)
+      : std::invalid_argument(message), name_(std::move(name)) {}
+  const std::string& name() const { return name_; }
+
+ private:
+  std::string name_;
+};
+
+// The command's threads: None as the command without --threads (`absent`: -1, the
+// case's settings.threads, for a fit; 0, every core, elsewhere), 0 every core, N that
+// many; a negative number is refused, as the command's range check refuses it.
+int ThreadsArgument(const std::optional<int>& threads, int absent) {
+  if (!threads) return absent;
+  if (*threads < 0)
+    throw ArgumentError("threads",
+                        "must be 0 (every core) or more, got " + std::to_string(*threads));
+  return *threads;
+}
+
+// The command's option as the keyword argument that gives it here: "--samples" ->
+// "samples", "--sigma-angle-deg" -> "sigma_angle_deg", "-o" -> "dir" (write's).
+std::string PythonName(std::string_view option) {
+  if (option == "-o" || option == "--output") return "dir";
+  if (option == "--from") return "from_dir";
+  std::string name(option.substr(option.find_first_not_of('-')));
+  std::replace(name.begin(), name.end(), '-', '_');
+  return name;
+}
+
+// Whether `text` is a command-line option: dashes, then a lower-case name.
+bool IsOption(std::string_view text) {
+  const std::size_t name = text.find_first_not_of('-');
+  return name > 0 && name != std::string_view::npos &&
+         std::islower(static_cast<unsigned char>(text[name])) != 0 &&
+         text.find_first_not_of("-abcdefghijklmnopqrstuvwxyz0123456789") == std::string_view::npos;
+}
+
+// An InputError as Python raises it: the attributes, and str(e).
+struct PythonInputError {
+  std::string file;
+  int line = 0;
+  std::string key;
+  std::string message;
+  std::string text;
+};
+
+// A job's message in Python's terms: "--samples: must be at least 1" is about the
+// keyword argument samples=, so it reads "samples=: must be at least 1" (key
+// "samples"). The jobs' messages are the command's and stay so; only the module
+// speaks of arguments.
+PythonInputError InPythonTerms(const std::string& message) {
+  const std::size_t colon = message.find(": ");
+  if (colon == std::string::npos || !IsOption(std::string_view(message).substr(0, colon)))
+    return {"", 0, "", message, message};
+  const std::string name = PythonName(std::string_view(message).substr(0, colon));
+  const std::string rest = message.substr(colon + 2);
+  return {"", 0, name, rest, name + "=: " + rest};
+}
+
+// An InputError of a reader: unchanged (the command's error line) unless its key or
+// message names an option.
+PythonInputError InPythonTerms(const data::InputError& e) {
+  PythonInputError p{e.file(), e.line(), e.key(), e.message(), e.what()};
+  if (IsOption(e.key())) {
+    p.key = PythonName(e.key());
+  } else if (const PythonInputError named = InPythonTerms(e.message()); !named.key.empty()) {
+    p.key = named.key;
+    p.message = named.message;
+  } else {
+    return p;
+  }
+  std::string where = p.file;
+  if (p.line > 0) where += ":" + std::to_string(p.line);
+  p.text = (where.empty() ? "" : where + ": ") + p.key + "=: " + p.message;
+  return p;
+}
+
+void RaiseInputError(const py::exception<data::InputError>& type, const PythonInputError& p) {
+  py::object err = py::handle(type.ptr())(py::str(p.text));
+  err.attr("file") = p.file;
+  err.attr("line") = p.line;
+  err.attr("key") = p.key;
+  err.attr("message") = p.message;
+  PyErr_SetObject(type.ptr(), err.ptr());
+}
+
 std::string PathOf(const py::object& path) {
   return py::str(py::module_::import("os").attr("fspath")(path));
 }
@@ -237,23 +357,36 @@ auto WriteMethod(void (*write)(const Run&, const std::filesystem::path&)) {
 PYBIND11_MODULE(aerofit, m) {
   m.doc() = "aerofit: 6-DOF flight dynamics and aerodynamic parameter estimation (docs/python.md)";
 
-  // Exceptions: InputError carries file, line (0: unknown), key and message.
+  // Exceptions (docs/python.md, "Errors"): InputError (a ValueError) carries file,
+  // line (0: unknown), key and message; JobError (a RuntimeError) is a run that
+  // failed. Local to this module: the catch-all for std::runtime_error below must not
+  // translate another extension's exceptions.
   static py::exception<data::InputError> input_error(m, "InputError", PyExc_ValueError);
   static py::exception<jobs::JobError> job_error(m, "JobError", PyExc_RuntimeError);
-  py::register_exception_translator([](std::exception_ptr p) {
+  py::register_local_exception_translator([](std::exception_ptr p) {
     try {
       if (p) std::rethrow_exception(p);
     } catch (const data::InputError& e) {
-      py::object err = py::handle(input_error.ptr())(py::str(e.what()));
-      err.attr("file") = e.file();
-      err.attr("line") = e.line();
-      err.attr("key") = e.key();
-      err.attr("message") = e.message();
-      PyErr_SetObject(input_error.ptr(), err.ptr());
+      RaiseInputError(input_error, InPythonTerms(e));
+    } catch (const ArgumentError& e) {
+      RaiseInputError(input_error, {"", 0, e.name(), e.what(), e.name() + "=: " + e.what()});
     } catch (const jobs::JobError& e) {
-      py::object err = py::handle(job_error.ptr())(py::str(e.what()));
-      err.attr("bad_input") = e.kind() == jobs::JobError::Kind::kBadInput;
-      PyErr_SetObject(job_error.ptr(), err.ptr());
+      // Bad input, though a job found it (a memory refusal, --samples, a folder that
+      // is not a run's): the contract's InputError, with no file or line to give.
+      if (e.kind() == jobs::JobError::Kind::kBadInput)
+        RaiseInputError(input_error, InPythonTerms(e.what()));
+      else
+        PyErr_SetString(job_error.ptr(), InPythonTerms(e.what()).text.c_str());
+    } catch (const py::builtin_exception&) {
+      throw;  // pybind11's own (TypeError, ValueError, ...): its translator raises them
+    } catch (const std::range_error&) {
+      throw;  // ValueError, as pybind11 raises it
+    } catch (const std::overflow_error&) {
+      throw;  // OverflowError
+    } catch (const std::runtime_error& e) {
+      // What a job or a write failed with below the jobs' own errors (a file system
+      // error, an output not written): a run that failed, to the contract.
+      PyErr_SetString(job_error.ptr(), InPythonTerms(e.what()).text.c_str());
     }
   });
 
@@ -333,12 +466,8 @@ PYBIND11_MODULE(aerofit, m) {
           },
           "per group: name, mach, mean_squared_yaw_rad2 and its fit (a FitResult)")
       .def_property_readonly(
-          "table",
-          [](const jobs::CampaignRun& r) {
-            const py::object table = py::module_::import("json").attr("loads")(r.TableJson());
-            return py::object(table["groups"]);
-          },
-          "groups.json's rows: the Table IX of the campaign")
+          "table", [](const jobs::CampaignRun& r) { return JsonRecords(r.TableJson(), "groups"); },
+          "groups.json's rows: the Table IX of the campaign (a number not computed is NaN)")
       .def("to_json", &jobs::CampaignRun::TableJson, "groups.json, as text")
       .def("table_csv", &jobs::CampaignRun::TableCsv, "groups.csv, as text")
       .def("report", &jobs::CampaignRun::FullReport, "the table `aerofit fit` prints")
@@ -348,7 +477,8 @@ PYBIND11_MODULE(aerofit, m) {
   m.def(
       "fit",
       [](const py::object& case_arg, std::optional<int> threads,
-         const py::object& progress) -> py::object {
+         const py::object& progress) -> std::variant<jobs::FitRun, jobs::CampaignRun> {
+        const int t = ThreadsArgument(threads, -1);
         const FileArgument c(case_arg, "case dict");
         bool campaign = false;
         {
@@ -356,15 +486,14 @@ PYBIND11_MODULE(aerofit, m) {
           campaign = jobs::HasGroups(data::ReadFitCase(c.path()));
         }
         const std::string path = c.path();
-        const int t = threads.value_or(-1);
-        if (campaign)
-          return py::cast(RunJob(progress, [&] { return jobs::FitCampaignAt(path, t); }));
-        return py::cast(RunJob(progress, [&] { return jobs::FitCaseAt(path, t); }));
+        if (campaign) return RunJob(progress, [&] { return jobs::FitCampaignAt(path, t); });
+        return RunJob(progress, [&] { return jobs::FitCaseAt(path, t); });
       },
       py::arg("case"), py::arg("threads") = py::none(), py::arg("progress") = py::none(),
-      "fit(case, threads=None, progress=None)\n\n"
       "Fit the range-data case CASE (docs/fit-case.md): a FitResult, or for a campaign "
-      "(shots with a `group`) a CampaignResult of one fit per group. PROGRESS, a callable, "
+      "(shots with a `group`) a CampaignResult of one fit per group. THREADS: None as the "
+      "command without --threads (the case's settings.threads, itself every core), 0 every "
+      "core, N that many; the numbers do not depend on it beyond rounding. PROGRESS, a callable, "
       "is called with stage=, iteration=, cost=, gradient= after each solver iteration; "
       "Ctrl-C stops the fit within a second and raises KeyboardInterrupt.");
 
@@ -373,12 +502,10 @@ PYBIND11_MODULE(aerofit, m) {
       .def_property_readonly("all_reduced", &jobs::LinearTheoryRun::AllReduced)
       .def_property_readonly(
           "shots",
-          [](const jobs::LinearTheoryRun& r) {
-            const py::object summary = py::module_::import("json").attr("loads")(r.SummaryJson());
-            return py::object(summary["shots"]);  // an object, not an accessor into a temporary
-          },
+          [](const jobs::LinearTheoryRun& r) { return JsonRecords(r.SummaryJson(), "shots"); },
           "per shot, lintheory.json's entry: Mach, C_D, C_N_alpha, C_m_alpha, "
-          "C_m_q_plus_alpha_dot, ... each with value, sigma and poorly_determined")
+          "C_m_q_plus_alpha_dot, ... each with value, sigma and poorly_determined (a number "
+          "not computed is NaN, as in the arrays)")
       .def("to_json", &jobs::LinearTheoryRun::SummaryJson, "lintheory.json, as text")
       .def("table_csv", &jobs::LinearTheoryRun::TableCsv, "lintheory.csv, as text")
       .def("report", &jobs::LinearTheoryRun::FullReport, "the table `aerofit lintheory` prints");
@@ -478,22 +605,23 @@ PYBIND11_MODULE(aerofit, m) {
   m.def(
       "disperse",
       [](const py::object& case_arg, const py::object& from_dir_arg, int samples,
-         std::uint64_t seed, int threads, bool sample_files) {
-        const FileArgument c(case_arg, "case dict");
+         std::uint64_t seed, std::optional<int> threads, bool sample_files) {
         jobs::DisperseOptions o;
+        o.threads = ThreadsArgument(threads, 0);
+        const FileArgument c(case_arg, "case dict");
         o.samples = samples;
         o.seed = seed;
-        o.threads = threads;
         o.sample_files = sample_files;
         const std::string path = c.path();
         const std::string from_dir = PathOf(from_dir_arg);  // str or os.PathLike
         return RunJob(py::none(), [&] { return jobs::DisperseAt(path, from_dir, o); });
       },
       py::arg("case"), py::arg("from_dir"), py::arg("samples") = 1000, py::arg("seed") = 1,
-      py::arg("threads") = 0, py::arg("sample_files") = false,
+      py::arg("threads") = py::none(), py::arg("sample_files") = false,
       "Monte Carlo replays of the fit case CASE: the aero terms drawn from the covariance of "
       "the fit in FROM_DIR, with the case's dispersions: block (docs/disperse.md). The same "
-      "seed gives the same result on any number of threads. Ctrl-C stops it between "
+      "seed gives the same result on any number of THREADS (None or 0: every core). Ctrl-C "
+      "stops it between "
       "samples and raises KeyboardInterrupt.");
 
   py::class_<jobs::ReconstructRun>(
@@ -585,19 +713,18 @@ PYBIND11_MODULE(aerofit, m) {
 
   m.def(
       "reconstruct",
-      [](const py::object& case_arg, int threads, const py::object& progress) -> py::object {
+      [](const py::object& case_arg, std::optional<int> threads,
+         const py::object& progress) -> std::variant<jobs::ReconstructRun, jobs::KinematicRun> {
+        const int t = ThreadsArgument(threads, 0);
         const FileArgument c(case_arg, "case dict");
         const std::string path = c.path();
         if (jobs::IsKinematicCaseFile(path))
-          return py::cast(
-              RunJob(progress, [&] { return jobs::ReconstructKinematicCaseAt(path, false); }));
-        return py::cast(
-            RunJob(progress, [&] { return jobs::ReconstructCaseAt(path, false, threads); }));
+          return RunJob(progress, [&] { return jobs::ReconstructKinematicCaseAt(path, false); });
+        return RunJob(progress, [&] { return jobs::ReconstructCaseAt(path, false, t); });
       },
-      py::arg("case"), py::arg("threads") = 0, py::arg("progress") = py::none(),
-      "reconstruct(case, threads=0, progress=None)\n\n"
+      py::arg("case"), py::arg("threads") = py::none(), py::arg("progress") = py::none(),
       "Reconstruct the flight case at path CASE (docs/flight-case.md) on THREADS threads "
-      "(0: every core; the result does not depend on it beyond rounding): a "
+      "(None or 0: every core; the result does not depend on it beyond rounding): a "
       "ReconstructResult, or a KinematicResult for a case with mode: kinematic "
       "(docs/kinematic.md). PROGRESS and Ctrl-C as for fit().");
 
@@ -619,6 +746,11 @@ PYBIND11_MODULE(aerofit, m) {
   m.def(
       "validate",
       [](const py::object& case_arg, const py::object& aero, double tolerance) {
+        // The job's own check names its parameter (tolerance_sigma); this one the
+        // argument.
+        if (!std::isfinite(tolerance) || !(tolerance > 0.0))
+          throw ArgumentError("tolerance", "must be a positive number of sigmas, got " +
+                                               std::string(py::repr(py::float_(tolerance))));
         const FileArgument c(case_arg, "case dict"), db(aero, "aero dict");
         py::gil_scoped_release release;
         return jobs::ValidateAt(c.path(), db.path(), tolerance);
@@ -630,6 +762,24 @@ PYBIND11_MODULE(aerofit, m) {
   m.def(
       "case_yaml", [](const py::dict& d) { return aerofit::python::YamlTextOf(d, "<case dict>"); },
       py::arg("case"), "The YAML text a dict case is read as: the lines its errors name.");
+
+  m.def(
+      "load_case",
+      [](const py::object& path_arg) {
+        const std::string path = PathOf(path_arg);
+        const py::object keys = aerofit::python::ObjectsOfYamlFile(path);
+        if (!py::isinstance<py::dict>(keys))
+          throw data::InputError(path, 0, "(top level)",
+                                 "must be a mapping of keys, not a list or a value");
+        const py::object os_path = py::module_::import("os").attr("path");
+        const py::object base = os_path.attr("dirname")(os_path.attr("abspath")(path));
+        // A dict (an aerofit.Case): py::dict, so that the signature says dict, not object.
+        return py::dict(py::module_::import("aerofit").attr("Case")(keys, py::arg("base") = base));
+      },
+      py::arg("path"),
+      "The case file at PATH as an aerofit.Case (a dict of its keys) whose base is the "
+      "file's folder, so that its relative paths resolve there from any current "
+      "directory. Comments are not kept; its errors name the lines of case_yaml(case).");
 
   py::class_<jobs::ReportRun>(m, "ReportResult", "A report written (aerofit.report)")
       .def_property_readonly("html", [](const jobs::ReportRun& r) { return r.html.string(); })
@@ -659,7 +809,7 @@ PYBIND11_MODULE(aerofit, m) {
 
   m.attr("__version__") = AEROFIT_VERSION;
   // One __repr__ for every result: its class and the attributes that say what it is.
-  py::exec(R"(
+  py::exec(R"py(
 def _result_repr(self):
     keys = ("kind", "converged", "suspect", "all_converged", "all_reduced", "consistent",
             "iterations", "reduced_chi_square", "chi_square", "samples", "failed_samples",
@@ -675,6 +825,20 @@ for _name in ("SimulateResult", "FitResult", "CampaignResult", "LinearTheoryResu
               "ValidateResult", "ReportResult"):
     globals()[_name].__repr__ = _result_repr
 del _name, _result_repr
-)",
+
+class Case(dict):
+    """A case (or database) as a dict of its YAML keys, with the folder its relative
+    paths resolve against: base (None: the current directory, as for a plain dict).
+    aerofit.load_case gives one; Case(keys, base=FOLDER) makes one."""
+
+    def __init__(self, *args, base=None, **kwargs):
+        super().__init__(*args, **kwargs)
+        self.base = base
+
+    def __repr__(self):
+        return f"aerofit.Case({dict.__repr__(self)}, base={self.base!r})"
+
+Case.__module__ = "aerofit"
+)py",
            m.attr("__dict__"));
 }

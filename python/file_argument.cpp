@@ -4,9 +4,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <limits>
 #include <vector>
 
 #include "data/input_error.hpp"
+#include "data/yaml_map.hpp"
 
 namespace py = pybind11;
 
@@ -98,7 +102,73 @@ YAML::Node ToYaml(const py::handle& h, const std::string& where, Walk& walk) {
                        std::string(py::str(py::type::of(h).attr("__name__"))));
 }
 
+// Whether `t` is a decimal number as YAML 1.2's core schema writes one: digits, at
+// most one sign, point and exponent (strtod alone would take "inf", "0x1p3", "nan").
+bool IsDecimal(const std::string& t) {
+  if (t.empty() || t.find_first_not_of("0123456789+-.eE") != std::string::npos) return false;
+  if (t.find_first_of("0123456789") == std::string::npos) return false;
+  char* end = nullptr;
+  std::strtod(t.c_str(), &end);
+  return end == t.c_str() + t.size();
+}
+
+bool IsInteger(const std::string& t) {
+  const std::size_t digits = (t[0] == '-' || t[0] == '+') ? 1 : 0;
+  return t.size() > digits && t.find_first_not_of("0123456789", digits) == std::string::npos;
+}
+
+// A plain scalar as the Python value it reads as; a quoted one (tag "!") stays str.
+py::object ScalarObject(const YAML::Node& node) {
+  const std::string& t = node.Scalar();
+  if (node.Tag() == "!") return py::str(t);
+  if (t.empty() || t == "~" || t == "null" || t == "Null" || t == "NULL") return py::none();
+  if (t == "true" || t == "True" || t == "TRUE") return py::bool_(true);
+  if (t == "false" || t == "False" || t == "FALSE") return py::bool_(false);
+  if (IsInteger(t)) return py::int_(py::str(t));  // any size, as Python's int
+  if (IsDecimal(t)) return py::float_(std::strtod(t.c_str(), nullptr));
+  const double inf = std::numeric_limits<double>::infinity();
+  if (t == ".nan" || t == ".NaN" || t == ".NAN")
+    return py::float_(std::numeric_limits<double>::quiet_NaN());
+  if (t == ".inf" || t == ".Inf" || t == ".INF" || t == "+.inf" || t == "+.Inf" || t == "+.INF")
+    return py::float_(inf);
+  if (t == "-.inf" || t == "-.Inf" || t == "-.INF") return py::float_(-inf);
+  return py::str(t);
+}
+
+py::object ToObject(const YAML::Node& node, const std::string& file, const std::string& where) {
+  switch (node.Type()) {
+    case YAML::NodeType::Map: {
+      py::dict d;
+      for (const auto& item : node) {
+        if (!item.first.IsScalar())
+          throw data::InputError(file, data::LineOf(item.first), KeyPath(where),
+                                 "a key must be a scalar (a name), not a list or mapping");
+        const std::string key = item.first.Scalar();
+        d[py::str(key)] = ToObject(item.second, file, where.empty() ? key : where + "." + key);
+      }
+      return d;
+    }
+    case YAML::NodeType::Sequence: {
+      py::list l;
+      std::size_t i = 0;
+      for (const auto& item : node)
+        l.append(ToObject(item, file, where + "[" + std::to_string(i++) + "]"));
+      return l;
+    }
+    case YAML::NodeType::Scalar:
+      return ScalarObject(node);
+    default:  // Null, Undefined
+      return py::none();
+  }
+}
+
 }  // namespace
+
+py::object ObjectsOfYamlFile(const std::string& path) {
+  // yaml-cpp refuses deep nesting itself (2,000 levels), so ToObject's recursion is
+  // bounded by the parser's.
+  return ToObject(data::LoadYamlFile(path), path, "");
+}
 
 std::string YamlTextOf(const py::handle& dict, const std::string& name) {
   if (!py::isinstance<py::dict>(dict)) throw py::type_error("a dict is expected");
@@ -112,6 +182,15 @@ std::string YamlTextOf(const py::handle& dict, const std::string& name) {
 FileArgument::FileArgument(const py::object& arg, const std::string& stem) {
   if (py::isinstance<py::dict>(arg)) {
     path_ = data::InMemoryFile::UniquePath(stem);
+    // Inside `base`: data::ResolveRelativeTo resolves against the referring file's
+    // folder, so the dict's relative paths are the base's, not the current
+    // directory's.
+    const py::object base = py::getattr(arg, "base", py::none());
+    if (!base.is_none())
+      path_ = (std::filesystem::path(
+                   std::string(py::str(py::module_::import("os").attr("fspath")(base)))) /
+               path_)
+                  .string();
     memory_ = std::make_unique<data::InMemoryFile>(path_, YamlTextOf(arg, path_));
     return;
   }

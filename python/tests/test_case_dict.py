@@ -182,3 +182,57 @@ def test_random_dicts_raise_only_the_contracts_errors():
         outcomes[outcome] = outcomes.get(outcome, 0) + 1
     # The generator reaches each kind of refusal.
     assert outcomes.get("InputError", 0) > 50 and outcomes.get("TypeError", 0) > 50, outcomes
+
+
+# aerofit.load_case and aerofit.Case: a dict case whose relative paths resolve against
+# a stated folder (its base), from any current directory.
+
+
+def test_load_case_flies_as_the_file_from_any_directory(monkeypatch, tmp_path):
+    from_file = aerofit.simulate(CAPSULE / "capsule.yaml").trajectory
+    monkeypatch.chdir(CAPSULE)
+    case = aerofit.load_case("capsule.yaml")  # relative to where it is loaded
+    monkeypatch.chdir(tmp_path)
+    assert isinstance(case, dict) and isinstance(case, aerofit.Case)
+    assert case.base == str(CAPSULE)
+    assert case["aero"] == "capsule.aero.yaml"  # as written, resolved against base
+    from_dict = aerofit.simulate(case).trajectory
+    for k, v in from_file.items():
+        if k == "event":
+            assert from_dict[k] == v
+        else:
+            np.testing.assert_array_equal(from_dict[k], v, err_msg=k)
+
+
+def test_load_case_reads_scalars_as_the_readers_do():
+    case = aerofit.load_case(CAPSULE / "capsule.yaml")
+    assert case["name"] == "capsule"
+    assert case["vehicle"]["mass_kg"] == 0.092 and isinstance(case["vehicle"]["ixy_kg_m2"], int)
+    assert case["output"]["stop_at_ground"] is True
+    assert isinstance(case["vehicle"]["centre_of_mass_m"], dict)
+    assert type(case["vehicle"]) is dict  # only the top is a Case
+
+
+def test_a_case_with_a_base_resolves_there(monkeypatch, tmp_path):
+    monkeypatch.chdir(tmp_path)
+    run = aerofit.simulate(aerofit.Case(capsule_case("capsule.aero.yaml"), base=CAPSULE))
+    assert run.termination and np.all(np.isfinite(run.trajectory["x_m"]))
+    # A plain dict still resolves against the current directory.
+    with pytest.raises(aerofit.InputError) as e:
+        aerofit.simulate(capsule_case("capsule.aero.yaml"))
+    assert e.value.file == "capsule.aero.yaml"
+
+
+def test_load_case_errors_are_input_errors(tmp_path):
+    with pytest.raises(aerofit.InputError) as e:
+        aerofit.load_case(tmp_path / "no_such.yaml")
+    assert e.value.file == str(tmp_path / "no_such.yaml")
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("name: x\nvehicle: [1, 2\n")
+    with pytest.raises(aerofit.InputError) as e:
+        aerofit.load_case(bad)
+    assert e.value.file == str(bad) and e.value.line > 0
+    listed = tmp_path / "list.yaml"
+    listed.write_text("- 1\n- 2\n")
+    with pytest.raises(aerofit.InputError, match="mapping"):
+        aerofit.load_case(listed)

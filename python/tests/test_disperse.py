@@ -55,7 +55,11 @@ def test_draws_and_envelopes(fit_dir):
 
 
 def test_no_samples_is_an_error(fit_dir):
-    with pytest.raises(aerofit.JobError, match="--samples"):
+    # Bad input, in Python's terms: the argument samples=, not the command's --samples.
+    with pytest.raises(aerofit.InputError) as e:
         aerofit.disperse(CASE, str(fit_dir), samples=0)
+    assert str(e.value) == "samples=: must be at least 1"
+    assert (e.value.key, e.value.message, e.value.file, e.value.line) == \
+        ("samples", "must be at least 1", "", 0)
     with pytest.raises(aerofit.InputError, match="fit_summary.json"):
         aerofit.disperse(CASE, str(fit_dir.parent))

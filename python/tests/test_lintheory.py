@@ -4,6 +4,8 @@
 import json
 import subprocess
 
+import numpy as np
+
 import aerofit
 from conftest import AEROFIT, CASES, close_json
 
@@ -33,3 +35,24 @@ def test_same_as_the_command(tmp_path):
     mine.pop("time_utc")
     close_json(mine, command)
     assert run.report().startswith("aerofit lintheory: basic_finner: 5 shots")
+
+
+def _nones(x, path=""):
+    if x is None:
+        return [path]
+    if isinstance(x, dict):
+        return [p for k, v in x.items() for p in _nones(v, f"{path}.{k}")]
+    if isinstance(x, list):
+        return [p for i, v in enumerate(x) for p in _nones(v, f"{path}[{i}]")]
+    return []
+
+
+def test_a_number_not_computed_is_nan():
+    # lintheory.json writes it null (JSON has no NaN); in Python it is NaN, so that a
+    # column of the shots is a float array (docs/python.md, "Missing values").
+    run = aerofit.lintheory(CASE)
+    assert "null" in run.to_json()  # this case has some (C_n_p_alpha of shot1 and more)
+    shots = run.shots
+    assert _nones(shots) == []
+    column = np.array([s["C_n_p_alpha"]["value"] for s in shots])
+    assert column.dtype == np.float64 and np.isnan(column).any()

@@ -91,9 +91,10 @@ def test_a_database_of_another_reference_is_the_commands_error():
     assert proc.returncode == 2
     assert proc.stderr.strip() == "aerofit: error: " + str(e.value)
     assert e.value.key == "reference.length_m" and e.value.line > 0
-    with pytest.raises(aerofit.JobError) as j:
+    with pytest.raises(aerofit.InputError) as j:
         aerofit.validate(CASE, TRUTH_DB, tolerance=0.0)
-    assert j.value.bad_input
+    assert j.value.key == "tolerance"
+    assert str(j.value) == "tolerance=: must be a positive number of sigmas, got 0.0"
 
 
 def test_report_of_a_written_fit(fitted):
@@ -103,6 +104,6 @@ def test_report_of_a_written_fit(fitted):
     assert r.html == str(out / "report.html")
     html = (out / "report.html").read_text()
     assert "C_m0_T" in html
-    with pytest.raises(aerofit.JobError) as e:
+    with pytest.raises(aerofit.InputError) as e:
         aerofit.report(out / "report")  # the figures' folder: not a run's
-    assert e.value.bad_input
+    assert e.value.file == "" and e.value.line == 0 and "no such file" in e.value.message
