@@ -16,11 +16,16 @@ set_target_properties(aerofit_python PROPERTIES OUTPUT_NAME aerofit
 target_link_libraries(aerofit_python PRIVATE aerofit::jobs aerofit::data aerofit::dynamics
                       aerofit::estimation)
 
+# The type stubs (aerofit.pyi) beside the module, in the build folder as where it is
+# installed, so that an editor or mypy given either finds them.
+configure_file(aerofit.pyi ${CMAKE_CURRENT_BINARY_DIR}/aerofit.pyi COPYONLY)
+
 # Installed where Debian's python3 looks under the prefix (/usr/local/lib/python3.11/
 # dist-packages for the default prefix).
-install(TARGETS aerofit_python
-        LIBRARY DESTINATION
-          ${CMAKE_INSTALL_LIBDIR}/python${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR}/dist-packages)
+set(AEROFIT_PYTHON_INSTALL_DIR
+    ${CMAKE_INSTALL_LIBDIR}/python${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR}/dist-packages)
+install(TARGETS aerofit_python LIBRARY DESTINATION ${AEROFIT_PYTHON_INSTALL_DIR})
+install(FILES aerofit.pyi DESTINATION ${AEROFIT_PYTHON_INSTALL_DIR})
 
 if(AEROFIT_BUILD_TESTS)
   # The pytest suite, run by ctest like every other test.
