@@ -236,3 +236,18 @@ def test_load_case_errors_are_input_errors(tmp_path):
     listed.write_text("- 1\n- 2\n")
     with pytest.raises(aerofit.InputError, match="mapping"):
         aerofit.load_case(listed)
+
+
+def test_a_loaded_fit_case_reads_its_data_files_from_its_folder(monkeypatch, tmp_path):
+    # The range data (CSV files named relative to the case) found from elsewhere.
+    case = CASES / "basic_finner" / "basic_finner.yaml"
+    monkeypatch.chdir(tmp_path)
+    from_dict = aerofit.lintheory(aerofit.load_case(case)).table_csv()
+    assert from_dict == aerofit.lintheory(case).table_csv()
+
+
+def test_every_case_file_loads_and_converts_back():
+    files = sorted(CASES.rglob("*.yaml"))
+    assert len(files) > 50
+    for f in files:
+        aerofit.case_yaml(aerofit.load_case(f))
