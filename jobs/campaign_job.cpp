@@ -125,6 +125,7 @@ std::vector<GroupRow> CampaignRun::Rows() const {
     row.mach = g.mach;
     row.mean_squared_yaw_rad2 = g.mean_squared_yaw_rad2;
     row.mean_max_yaw_rad = g.mean_max_yaw_rad;
+    row.drag = FitDragAcrossShots(g.run.result);
     row.fit = &g.run.result;
     rows.push_back(std::move(row));
   }

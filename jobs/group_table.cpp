@@ -1,5 +1,7 @@
 #include "jobs/group_table.hpp"
 
+#include <Eigen/Dense>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <initializer_list>
@@ -114,6 +116,74 @@ std::string Joined(const std::vector<std::string>& v) {
 
 }  // namespace
 
+DragAcrossShots FitDragAcrossShots(const estimation::FitResult& r) {
+  DragAcrossShots d;
+  d.chi_square = NAN;
+  struct Point {
+    double yaw2, mach, cd, sigma;
+  };
+  std::vector<Point> points;
+  for (const auto& lin : r.linear_theory) {
+    const estimation::Estimate& cd = lin.c_drag;
+    if (!lin.ok || !cd.Measured() || !(cd.sigma > 0) || !std::isfinite(lin.mean_squared_yaw_rad2))
+      continue;
+    points.push_back({lin.mean_squared_yaw_rad2, lin.mid_mach, cd.value, cd.sigma});
+  }
+  d.shots = static_cast<int>(points.size());
+  if (d.shots < 3) {
+    // Two shots differ in Mach as well as in yaw: their line would read the Mach's
+    // drag as the yaw's (Table IX's CXM is -0.24 per Mach at M 1.1).
+    d.note = d.shots == 2   ? "not determined: two shots cannot tell the yaw's drag from the "
+                              "Mach's (three or more are needed)"
+             : d.shots == 1 ? "not determined: fewer than two shots with a measured C_D"
+                            : "not determined: no shot with a measured C_D";
+    d.c_d0.note = d.c_d_delta2.note = d.note;
+    return d;
+  }
+  // The shots of a group differ in Mach as well as in yaw, and the drag falls with
+  // Mach (Table IX's CXM): with three shots or more the line has a Mach term about
+  // the shots' mean Mach, else a yaw that went with a Mach would be read as CDSQ.
+  double mean_mach = 0;
+  for (const Point& p : points) mean_mach += p.mach / d.shots;
+  const bool with_mach = std::isfinite(mean_mach);
+  const int n = with_mach ? 3 : 2;
+  Eigen::MatrixXd a(d.shots, n);
+  Eigen::VectorXd y(d.shots);
+  for (int i = 0; i < d.shots; ++i) {
+    const Point& p = points[static_cast<std::size_t>(i)];
+    a(i, 0) = 1.0 / p.sigma;
+    a(i, 1) = p.yaw2 / p.sigma;
+    if (with_mach) a(i, 2) = (p.mach - mean_mach) / p.sigma;
+    y[i] = p.cd / p.sigma;
+  }
+  const Eigen::MatrixXd normal = a.transpose() * a;
+  const Eigen::JacobiSVD<Eigen::MatrixXd> svd(normal);
+  const double cond = svd.singularValues()(0) / svd.singularValues()(n - 1);
+  if (!(cond < 1e12)) {
+    d.note = "not determined: the shots' yaws are too alike";
+    d.c_d0.note = d.c_d_delta2.note = d.note;
+    return d;
+  }
+  const Eigen::VectorXd x = normal.ldlt().solve(a.transpose() * y);
+  Eigen::MatrixXd cov = normal.inverse();
+  d.chi_square = (a * x - y).squaredNorm();
+  const int dof = d.shots - n;
+  // Scatter beyond the shots' sigmas (the reduced chi-square above 1) widens the
+  // sigmas by its root (Birge's ratio): the line's own misfit is part of its error.
+  if (dof > 0 && d.chi_square / dof > 1) cov *= d.chi_square / dof;
+  d.c_d0.value = x[0];
+  d.c_d_delta2.value = x[1];
+  d.c_d0.sigma = std::sqrt(cov(0, 0));
+  d.c_d_delta2.sigma = std::sqrt(cov(1, 1));
+  d.correlation = cov(0, 1) / std::sqrt(cov(0, 0) * cov(1, 1));
+  if (with_mach) {
+    d.c_d_mach.value = x[2];
+    d.c_d_mach.sigma = std::sqrt(cov(2, 2));
+    d.mach_reference = mean_mach;
+  }
+  return d;
+}
+
 std::string GroupTableCsv(const data::FitCase& c, const std::vector<GroupRow>& groups) {
   std::string out =
       "# aerofit fit: one multiple fit per Mach group (docs/fit-case.md, \"Groups\"); empty "
@@ -127,8 +197,9 @@ std::string GroupTableCsv(const data::FitCase& c, const std::vector<GroupRow>& g
       if (const std::string t = TableIxName(p.Name(k)); !t.empty())
         Append(&names, {names.empty() ? "" : ", ", p.Name(k), " = ", t});
   Append(&out, {"# DREV-TM-9703 Table IX names: ", names,
-                "; abarm: mean maximum yaw; pe_angle_deg, pe_yz_m: pitch and yaw, y and z "
-                "together\n"});
+                "; Table VII: C_D0 = CD0, C_D_delta2 = CDSQ (per rad^2, fitted across the group's "
+                "shots from their linear-theory drag and mean squared yaw); abarm: mean maximum "
+                "yaw; pe_angle_deg, pe_yz_m: pitch and yaw, y and z together\n"});
   out += "group,shots,mach,dbsq_deg2,abarm_deg,converged,reduced_chi_square,poorly_determined";
   for (const auto& p : free)
     for (std::size_t k = 0; k < p.terms.size(); ++k)
@@ -136,6 +207,7 @@ std::string GroupTableCsv(const data::FitCase& c, const std::vector<GroupRow>& g
              {",", p.Name(k), ",sigma_", p.Name(k), ",pe_", p.Name(k), ",pe_pct_", p.Name(k)});
   const std::vector<MachSlopePair> pairs = MachSlopePairs(*groups.front().fit);
   for (const MachSlopePair& m : pairs) Append(&out, {",corr_", m.term, "_", m.slope});
+  out += ",C_D0,sigma_C_D0,C_D_delta2,sigma_C_D_delta2";
   for (const char* col : kChannelColumns) out += std::string(",") + col;
   out += ",pe_x_m,pe_angle_deg,pe_yz_m,pe_roll_deg\n";
   for (const auto& g : groups) {
@@ -155,6 +227,9 @@ std::string GroupTableCsv(const data::FitCase& c, const std::vector<GroupRow>& g
     }
     for (const MachSlopePair& m : pairs)
       Append(&out, {",", data::CsvCell(Correlation(*g.fit, m.term, m.slope))});
+    Append(&out,
+           {",", data::CsvCell(g.drag.c_d0.value), ",", data::CsvCell(g.drag.c_d0.sigma), ",",
+            data::CsvCell(g.drag.c_d_delta2.value), ",", data::CsvCell(g.drag.c_d_delta2.sigma)});
     for (double v : ChannelRms(*g.fit)) Append(&out, {",", data::CsvCell(v)});
     for (double v : ChannelProbableErrors(*g.fit)) Append(&out, {",", data::CsvCell(v)});
     out += "\n";
@@ -205,6 +280,23 @@ std::string GroupTableJson(const data::FitCase& c, const std::vector<GroupRow>& 
       params.Push(std::move(q));
     }
     j.Set("parameters", std::move(params));
+    Json drag = Json::Object();
+    auto estimate = [](const estimation::Estimate& e) {
+      Json o = Json::Object();
+      o.Set("value", Json::Number(e.value));
+      o.Set("sigma", Json::Number(e.sigma));
+      return o;
+    };
+    drag.Set("c_d0", estimate(g.drag.c_d0));
+    drag.Set("c_d_delta2_per_rad2", estimate(g.drag.c_d_delta2));
+    drag.Set("c_d_mach", estimate(g.drag.c_d_mach));
+    drag.Set("mach_reference", Json::Number(g.drag.mach_reference));
+    drag.Set("correlation", Json::Number(g.drag.correlation));
+    drag.Set("shots", Json::Integer(g.drag.shots));
+    drag.Set("chi_square", Json::Number(g.drag.chi_square));
+    drag.Set("table_vii_names", Json::String("CD0, CDSQ"));
+    if (!g.drag.note.empty()) drag.Set("note", Json::String(g.drag.note));
+    j.Set("drag_across_shots", std::move(drag));
     Json rms = Json::Object();
     const auto r = ChannelRms(*g.fit);
     for (int k = 0; k < estimation::kRangeChannels; ++k)

@@ -3,13 +3,31 @@
 // squared yaw, every free term with its 1-sigma, and the residual RMS per channel.
 #pragma once
 
+#include <limits>
 #include <string>
 #include <vector>
 
 #include "data/fit_case.hpp"
+#include "estimation/linear_reduction.hpp"
 #include "estimation/range_fit.hpp"
 
 namespace aerofit::jobs {
+
+/// Table VII's CD0 and CDSQ of a group: the drag of its shots' linear theory fitted
+/// across them as C_D = C_D0 + C_D_delta2 delta^2 + C_DM (M - M_mean) (delta^2 each
+/// shot's mean squared yaw, M its mid-arc Mach), weighted by 1/sigma^2, the sigmas
+/// widened by the root of the reduced chi-square where it exceeds 1. Undetermined
+/// (NaN, with the note) with fewer than three shots (two cannot tell the yaw's drag
+/// from the Mach's) or yaws too alike to tell the slope from the scatter.
+struct DragAcrossShots {
+  estimation::Estimate c_d0, c_d_delta2, c_d_mach;
+  double mach_reference = std::numeric_limits<double>::quiet_NaN();
+  double correlation = std::numeric_limits<double>::quiet_NaN();  // of C_D0 and C_D_delta2
+  int shots = 0;                                                  // with a measured C_D
+  double chi_square;  // of the line through them (dof = shots - 2)
+  std::string note;
+};
+DragAcrossShots FitDragAcrossShots(const estimation::FitResult& r);
 
 struct GroupRow {
   std::string name;
@@ -18,6 +36,7 @@ struct GroupRow {
   double mean_squared_yaw_rad2 = 0.0;          // mean over its shots (linear-theory arms)
   double mean_max_yaw_rad = 0.0;               // mean of its shots' largest yaw (Table IX's abarm)
   const estimation::FitResult* fit = nullptr;  // the group's fit (owned by its FitRun)
+  DragAcrossShots drag;                        // CD0 and CDSQ from its shots' linear theory
 };
 
 /// One row per group, shaped as Table IX: group, shots (space-separated), mach,

@@ -118,6 +118,29 @@ TEST(BasicFinnerCampaign, EveryGroupWithinThreeSigmaOfTableIX) {
                 0.6745 * std::sqrt((th * th + ps * ps) / 2), 1e-12);
     EXPECT_NEAR(g["residual_probable_errors"]["pe_roll_deg"].number,
                 0.6745 * rms["rms_phi_deg"].number, 1e-12);
+    // Table VII's CD0 and CDSQ, fitted across the group's shots from their linear
+    // theory (drag and yaw), against the 6-DOF group fit's own terms (another path
+    // through the same data): CD0 is CX at the shots' mean Mach, and to first order
+    // CDSQ = CX2 + CNa - CX/2 (C_D = C_A cos a + C_N sin a).
+    std::map<std::string, std::pair<double, double>> term;
+    for (const Json& p : g["parameters"].items)
+      term[p["name"].string] = {p["value"].number, p["sigma"].number};
+    const Json& drag = g["drag_across_shots"];
+    if (drag["shots"].number < 3) {
+      EXPECT_EQ(drag["c_d0"]["value"].kind, Json::Kind::kNull);
+      EXPECT_NE(drag["note"].string.find("two shots cannot tell"), std::string::npos);
+    } else {
+      const double cx =
+          term["C_A_T[0]"].first +
+          term["C_A_T[M0]"].first * (drag["mach_reference"].number - g["mach"].number);
+      const double cd0 = drag["c_d0"]["value"].number, s0 = drag["c_d0"]["sigma"].number;
+      EXPECT_LT(std::abs(cd0 - cx), 3 * std::hypot(s0, term["C_A_T[0]"].second));
+      const double cdsq = drag["c_d_delta2_per_rad2"]["value"].number;
+      const double ssq = drag["c_d_delta2_per_rad2"]["sigma"].number;
+      const double want = term["C_A_T[2]"].first + term["C_N_T[1]"].first - cx / 2;
+      EXPECT_LT(std::abs(cdsq - want),
+                3 * std::hypot(ssq, std::hypot(term["C_A_T[2]"].second, term["C_N_T[1]"].second)));
+    }
     for (const Json& p : g["parameters"].items) {
       if (p["name"].string == "C_lp[0]") {
         // D/2V to McCoy's D/V: half the number (p D / V is twice p D / (2V)).

@@ -2,6 +2,7 @@
 # groups of DREV-TM-9703 Table IX, made from that table): one FitResult per group,
 # and the command's groups.json (Table IX itself: tests/basic_finner_campaign_test).
 import json
+import math
 import subprocess
 
 import numpy as np
@@ -44,7 +45,16 @@ def test_the_table_is_the_commands(campaign, tmp_path):
     command.pop("time_utc")
     mine.pop("time_utc")
     close_json(mine, command)
-    assert campaign.table == mine["groups"]
+    # The table gives NaN where the JSON has null (one missing-value convention).
+    def same(a, b):
+        if isinstance(a, float) and math.isnan(a):
+            return b is None or (isinstance(b, float) and math.isnan(b))
+        if isinstance(a, dict):
+            return isinstance(b, dict) and a.keys() == b.keys() and all(same(a[k], b[k]) for k in a)
+        if isinstance(a, list):
+            return isinstance(b, list) and len(a) == len(b) and all(same(x, y) for x, y in zip(a, b))
+        return a == b
+    assert same(campaign.table, mine["groups"])
     campaign.write(tmp_path / "mine")
     assert (tmp_path / "mine" / "groups.csv").read_text() == campaign.table_csv()
     for g in campaign.groups:
