@@ -126,6 +126,8 @@ std::vector<GroupRow> CampaignRun::Rows() const {
     row.mean_squared_yaw_rad2 = g.mean_squared_yaw_rad2;
     row.mean_max_yaw_rad = g.mean_max_yaw_rad;
     row.drag = FitDragAcrossShots(g.run.result);
+    if (!g.run.fit_case.shots.empty())
+      row.stability = StabilityOfGroup(g.run.result, g.run.fit_case.shots.front().model, g.mach);
     row.fit = &g.run.result;
     rows.push_back(std::move(row));
   }

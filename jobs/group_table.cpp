@@ -184,6 +184,91 @@ DragAcrossShots FitDragAcrossShots(const estimation::FitResult& r) {
   return d;
 }
 
+GroupStability StabilityOfGroup(const estimation::FitResult& r,
+                                const dynamics::VehicleModel<double>& vehicle, double mach) {
+  GroupStability g;
+  double spin2 = 0, rho = 0;
+  int n = 0;
+  for (const auto& lin : r.linear_theory) {
+    if (!lin.ok || !lin.mid_spin_rad_s.Determined() || !(lin.mid_speed_m_s > 0)) continue;
+    const double spin = lin.mid_spin_rad_s.value / lin.mid_speed_m_s;
+    spin2 += spin * spin;
+    rho += lin.density_kg_m3;
+    ++n;
+  }
+  if (n == 0 || !std::isfinite(mach)) {
+    g.note = "not determined: no shot's spin is known (linear theory)";
+    g.s_g.note = g.s_d.note = g.margin.note = g.note;
+    return g;
+  }
+  spin2 /= n;
+  rho /= n;
+  g.spin_per_m = std::sqrt(spin2);
+  const dynamics::AeroDatabase<double>& db = r.database;
+  // The five coefficients at zero yaw and the group's Mach: slopes by central
+  // differences of the curves (the fitted database, whatever their form).
+  const double h = 1e-5;
+  auto at = [&](const dynamics::Curve<double>& c, double alpha_t) {
+    return c.Evaluate(dynamics::CurvePoint<double>{alpha_t, 0.0, alpha_t, mach});
+  };
+  enum { kCma, kCna, kCd, kCmq, kCnpa, kTerms };
+  const std::array<double, kTerms> c = {(at(db.c_m0_t, h) - at(db.c_m0_t, -h)) / (2 * h),
+                                        (at(db.c_n_t, h) - at(db.c_n_t, -h)) / (2 * h),
+                                        at(db.c_a_t, 0.0), at(db.c_m_q_plus_alpha_dot, 0.0),
+                                        at(db.c_n_p_alpha, 0.0)};
+  const char* const kNames[kTerms] = {"C_m0_T[1]", "C_N_T[1]", "C_A_T[0]",
+                                      "C_m_q_plus_alpha_dot[0]", "C_n_p_alpha[0]"};
+  const auto& m = vehicle.body.properties;
+  const double d = db.reference_length_m, area = db.reference_area_m2;
+  const double kx2_inv = m.mass_kg * d * d / m.ixx_kg_m2, ky2_inv = m.mass_kg * d * d / m.iyy_kg_m2;
+  const double k_rate = db.RateDivisor();  // McCoy's rates are per p D/V
+  auto factors = [&](const std::array<double, kTerms>& v) {
+    const double s_g =
+        m.ixx_kg_m2 * m.ixx_kg_m2 * spin2 / (2 * rho * area * d * m.iyy_kg_m2 * v[kCma]);
+    const double c_l_a = v[kCna] - v[kCd];
+    const double s_d =
+        2 * (c_l_a + kx2_inv * v[kCnpa] / k_rate) / (c_l_a - v[kCd] - ky2_inv * v[kCmq] / k_rate);
+    return std::array<double, 3>{s_g, s_d, s_d * (2 - s_d) - 1 / s_g};
+  };
+  const std::array<double, 3> y = factors(c);
+  // The terms among the fit's free ones: their sigmas and correlations.
+  std::array<int, kTerms> index;
+  for (int t = 0; t < kTerms; ++t) {
+    index[t] = -1;
+    for (std::size_t k = 0; k < r.aero.size(); ++k)
+      if (r.aero[k].name == kNames[t] && r.aero[k].determined) index[t] = static_cast<int>(k);
+  }
+  std::array<std::array<double, kTerms>, 3> jac{};
+  for (int t = 0; t < kTerms; ++t) {
+    if (index[t] < 0) continue;
+    const double step = 1e-6 * std::max(std::abs(c[t]), 1e-3);
+    std::array<double, kTerms> up = c, dn = c;
+    up[t] += step;
+    dn[t] -= step;
+    const auto yp = factors(up), yn = factors(dn);
+    for (int o = 0; o < 3; ++o) jac[o][t] = (yp[o] - yn[o]) / (2 * step);
+  }
+  const Eigen::MatrixXd& corr = r.aero_correlation;
+  std::array<double, 3> var{};
+  for (int o = 0; o < 3; ++o)
+    for (int a = 0; a < kTerms; ++a)
+      for (int b = 0; b < kTerms; ++b) {
+        if (index[a] < 0 || index[b] < 0) continue;
+        const int ia = index[a], ib = index[b];
+        const double rho_ab = a == b ? 1.0 : corr.rows() > std::max(ia, ib) ? corr(ia, ib) : 0.0;
+        var[o] += jac[o][a] * jac[o][b] * rho_ab * r.aero[static_cast<std::size_t>(ia)].sigma *
+                  r.aero[static_cast<std::size_t>(ib)].sigma;
+      }
+  g.s_g = {y[0], std::sqrt(var[0]), ""};
+  g.s_d = {y[1], std::sqrt(var[1]), ""};
+  g.margin = {y[2], std::sqrt(var[2]), ""};
+  if (y[0] < 0)
+    g.note =
+        "statically stable (C_M_alpha < 0): S_g is negative, and McCoy's condition "
+        "1/S_g < S_d (2 - S_d) holds for any S_d in (0, 2)";
+  return g;
+}
+
 std::string GroupTableCsv(const data::FitCase& c, const std::vector<GroupRow>& groups) {
   std::string out =
       "# aerofit fit: one multiple fit per Mach group (docs/fit-case.md, \"Groups\"); empty "
@@ -207,7 +292,9 @@ std::string GroupTableCsv(const data::FitCase& c, const std::vector<GroupRow>& g
              {",", p.Name(k), ",sigma_", p.Name(k), ",pe_", p.Name(k), ",pe_pct_", p.Name(k)});
   const std::vector<MachSlopePair> pairs = MachSlopePairs(*groups.front().fit);
   for (const MachSlopePair& m : pairs) Append(&out, {",corr_", m.term, "_", m.slope});
-  out += ",C_D0,sigma_C_D0,C_D_delta2,sigma_C_D_delta2";
+  out +=
+      ",C_D0,sigma_C_D0,C_D_delta2,sigma_C_D_delta2,S_g,sigma_S_g,S_d,sigma_S_d,dynamic_margin,"
+      "sigma_dynamic_margin";
   for (const char* col : kChannelColumns) out += std::string(",") + col;
   out += ",pe_x_m,pe_angle_deg,pe_yz_m,pe_roll_deg\n";
   for (const auto& g : groups) {
@@ -230,6 +317,8 @@ std::string GroupTableCsv(const data::FitCase& c, const std::vector<GroupRow>& g
     Append(&out,
            {",", data::CsvCell(g.drag.c_d0.value), ",", data::CsvCell(g.drag.c_d0.sigma), ",",
             data::CsvCell(g.drag.c_d_delta2.value), ",", data::CsvCell(g.drag.c_d_delta2.sigma)});
+    for (const estimation::Estimate* e : {&g.stability.s_g, &g.stability.s_d, &g.stability.margin})
+      Append(&out, {",", data::CsvCell(e->value), ",", data::CsvCell(e->sigma)});
     for (double v : ChannelRms(*g.fit)) Append(&out, {",", data::CsvCell(v)});
     for (double v : ChannelProbableErrors(*g.fit)) Append(&out, {",", data::CsvCell(v)});
     out += "\n";
@@ -297,6 +386,16 @@ std::string GroupTableJson(const data::FitCase& c, const std::vector<GroupRow>& 
     drag.Set("table_vii_names", Json::String("CD0, CDSQ"));
     if (!g.drag.note.empty()) drag.Set("note", Json::String(g.drag.note));
     j.Set("drag_across_shots", std::move(drag));
+    Json stab = Json::Object();
+    stab.Set("S_g", estimate(g.stability.s_g));
+    stab.Set("S_d", estimate(g.stability.s_d));
+    stab.Set("dynamic_margin", estimate(g.stability.margin));
+    stab.Set("spin_per_m", Json::Number(g.stability.spin_per_m));
+    stab.Set("definition",
+             Json::String("McCoy's: S_g = I_x^2 (p/V)^2 / (2 rho S d I_y C_M_alpha), S_d and the "
+                          "margin S_d (2 - S_d) - 1/S_g, rates per p D/V"));
+    if (!g.stability.note.empty()) stab.Set("note", Json::String(g.stability.note));
+    j.Set("stability", std::move(stab));
     Json rms = Json::Object();
     const auto r = ChannelRms(*g.fit);
     for (int k = 0; k < estimation::kRangeChannels; ++k)

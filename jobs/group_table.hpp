@@ -29,6 +29,22 @@ struct DragAcrossShots {
 };
 DragAcrossShots FitDragAcrossShots(const estimation::FitResult& r);
 
+/// McCoy's stability factors of a group (Modern Exterior Ballistics, eqs 10.71-10.76,
+/// his rates per p D/V): S_g = I_x^2 (p/V)^2 / (2 rho S d I_y C_M_alpha), S_d = 2
+/// (C_L_alpha + k_x^-2 C_M_p_alpha) / (C_L_alpha - C_D - k_y^-2 (C_M_q + C_M_alpha_dot)),
+/// C_L_alpha = C_N_alpha - C_D, and the margin S_d (2 - S_d) - 1/S_g of his condition
+/// 1/S_g < S_d (2 - S_d) (positive: both arms damp). At the group fit's coefficients
+/// (zero yaw, the group's Mach) and its shots' mean (p/V)^2 and density (their linear
+/// theory at mid-arc); the sigmas from the fit's covariance of the terms they use
+/// (a held term adds none). NaN, with the note, where the spin is not known.
+struct GroupStability {
+  estimation::Estimate s_g, s_d, margin;
+  double spin_per_m = std::numeric_limits<double>::quiet_NaN();  // the root-mean-square p/V
+  std::string note;
+};
+GroupStability StabilityOfGroup(const estimation::FitResult& r,
+                                const dynamics::VehicleModel<double>& vehicle, double mach);
+
 struct GroupRow {
   std::string name;
   std::vector<std::string> shots;
@@ -37,6 +53,7 @@ struct GroupRow {
   double mean_max_yaw_rad = 0.0;               // mean of its shots' largest yaw (Table IX's abarm)
   const estimation::FitResult* fit = nullptr;  // the group's fit (owned by its FitRun)
   DragAcrossShots drag;                        // CD0 and CDSQ from its shots' linear theory
+  GroupStability stability;                    // S_g, S_d and the dynamic margin
 };
 
 /// One row per group, shaped as Table IX: group, shots (space-separated), mach,

@@ -1,4 +1,5 @@
-// Table VII's CD0 and CDSQ of a group (jobs/group_table.hpp, FitDragAcrossShots):
+// A group's tables beyond its fit (jobs/group_table.hpp). Table VII's CD0 and CDSQ
+// (FitDragAcrossShots):
 //  - shots on an exact line C_D = C_D0 + C_D_delta2 delta^2 + C_DM (M - M_mean) give
 //    its three numbers back (the truth), and their sigmas are the weighted normal
 //    equations' (checked against Eigen's QR of the weighted design, another path);
@@ -95,6 +96,66 @@ TEST(GroupDrag, TwoShotsOneShotAndAlikeYaws) {
       WithShots({{1e-4, 1.8, 0.86, 0.002}, {9e-4, 1.8, 0.88, 0.002}, {5e-4, 1.9, 0.85, 0.002}});
   held.linear_theory[1].c_drag.held = true;
   EXPECT_EQ(FitDragAcrossShots(held).shots, 2);
+}
+
+// McCoy's stability factors of a group (StabilityOfGroup) against his formulas written
+// out here in his own terms (Modern Exterior Ballistics, eqs 10.71-10.76: rates per
+// p D/V, so a D/(2V) database's C_mq and C_npa are halved): a .50 calibre-like shell
+// at 14,000 rad/s and 850 m/s, C_M_alpha +2.8 per rad (statically unstable): S_g 1.8.
+// With C_m_alpha the one free term, S_g's sigma is |S_g| sigma / |C_M_alpha| (S_g goes
+// as 1 / C_M_alpha), and a term held by the fit adds none.
+TEST(GroupStability, IsMcCoysWithTheFitsSigma) {
+  constexpr double kIx = 7.2e-7, kIy = 6.7e-6, kMass = 0.0432, kD = 0.01295;
+  constexpr double kCma = 2.8, kCna = 2.9, kCd = 0.30, kCmq = -12.0, kCnpa = 0.1;  // D/(2V)
+  constexpr double kRho = 1.2, kSpin = 14000.0, kSpeed = 850.0;
+  estimation::FitResult r;
+  auto& db = r.database;
+  db.reference_length_m = kD;
+  db.reference_area_m2 = M_PI * kD * kD / 4;
+  db.rate_nondim = dynamics::RateNondim::kHalfLengthOverSpeed;
+  db.c_m0_t = dynamics::Curve<double>::Polynomial(dynamics::CurveArgument::kAlphaTotal, {0, kCma});
+  db.c_n_t = dynamics::Curve<double>::Polynomial(dynamics::CurveArgument::kAlphaTotal, {0, kCna});
+  db.c_a_t = dynamics::Curve<double>::Constant(kCd);
+  db.c_m_q_plus_alpha_dot = dynamics::Curve<double>::Constant(kCmq);
+  db.c_n_p_alpha = dynamics::Curve<double>::Constant(kCnpa);
+  for (int i = 0; i < 2; ++i) {
+    estimation::LinearReduction lin;
+    lin.ok = true;
+    lin.mid_spin_rad_s.value = kSpin;
+    lin.mid_speed_m_s = kSpeed;
+    lin.density_kg_m3 = kRho;
+    r.linear_theory.push_back(lin);
+  }
+  estimation::ParameterEstimate cma;
+  cma.name = "C_m0_T[1]";
+  cma.value = kCma;
+  cma.sigma = 0.05;
+  cma.determined = true;
+  r.aero = {cma};
+  r.aero_correlation = Eigen::MatrixXd::Identity(1, 1);
+  dynamics::VehicleModel<double> v;
+  dynamics::MassProperties mp;
+  mp.mass_kg = kMass;
+  mp.ixx_kg_m2 = kIx;
+  mp.iyy_kg_m2 = mp.izz_kg_m2 = kIy;
+  v.body = dynamics::RigidBody(mp);
+  const GroupStability g = StabilityOfGroup(r, v, 2.0);
+
+  const double area = M_PI * kD * kD / 4;
+  const double s_g =
+      kIx * kIx * kSpin * kSpin / (2 * kRho * kIy * area * kD * kSpeed * kSpeed * kCma);
+  const double c_l_a = kCna - kCd, c_mq = kCmq / 2, c_mpa = kCnpa / 2;  // to per p D/V
+  const double s_d =
+      2 * (c_l_a + kMass * kD * kD / kIx * c_mpa) / (c_l_a - kCd - kMass * kD * kD / kIy * c_mq);
+  EXPECT_NEAR(g.s_g.value / s_g, 1.0, 1e-9);
+  EXPECT_GT(g.s_g.value, 1.0);  // gyroscopically stable, as a .50 M33 round is
+  EXPECT_NEAR(g.s_d.value / s_d, 1.0, 1e-9);
+  EXPECT_NEAR(g.margin.value, s_d * (2 - s_d) - 1 / s_g, 1e-9);
+  EXPECT_NEAR(g.s_g.sigma / (s_g * 0.05 / kCma), 1.0, 1e-5);
+  EXPECT_NEAR(g.spin_per_m, kSpin / kSpeed, 1e-12);
+  // No spin known: no factors.
+  for (auto& lin : r.linear_theory) lin.mid_spin_rad_s.value = NAN;
+  EXPECT_TRUE(std::isnan(StabilityOfGroup(r, v, 2.0).s_g.value));
 }
 
 }  // namespace
