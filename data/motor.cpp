@@ -1,6 +1,9 @@
 #include "data/motor.hpp"
 
+#include <yaml-cpp/yaml.h>
+
 #include <cmath>
+#include <optional>
 #include <sstream>
 
 #include "data/csv_table.hpp"
@@ -75,13 +78,65 @@ void ReadRaspEngine(const std::string& path, std::vector<double>* time_s,
   if (!header) throw InputError(path, 0, "", "no RASP header (name diameter length ...)");
 }
 
+namespace {
+
+// `tanks:` or `propellant_centre_m:` (not both): where the propellant is.
+void ReadPropellantPlace(const YamlMap& b, MotorSpec* m) {
+  if (b.Has("tanks") && b.Has("propellant_centre_m"))
+    b.Fail("propellant_centre_m",
+           "give tanks (a liquid) or propellant_centre_m (a grain), not both");
+  if (const std::optional<YamlMap> g = b.OptionalMap("propellant_centre_m")) {
+    g->CheckKeys({"xi_m"});
+    m->grain_given = true;
+    m->grain_xi_m = g->Number("xi_m");
+  }
+  if (!b.Has("tanks")) return;
+  const YAML::Node list = b.node()["tanks"];
+  if (!list.IsSequence() || list.size() == 0)
+    b.Fail("tanks", "expected a list of tanks (- {xi_m: X, mass_kg: M, flow_kg_s: F})");
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    const YamlMap t(b.file(), list[i], b.KeyPath("tanks") + "[" + std::to_string(i) + "]",
+                    b.LineOf("tanks"));
+    t.CheckKeys({"xi_m", "mass_kg", "flow_kg_s"});
+    MotorSpec::Tank tank{t.Number("xi_m"), t.Number("mass_kg"), t.Number("flow_kg_s")};
+    if (!(tank.mass_kg > 0)) t.Fail("mass_kg", "must be positive");
+    if (!(tank.flow_kg_s > 0)) t.Fail("flow_kg_s", "must be positive");
+    m->tanks.push_back(tank);
+  }
+}
+
+// The tanks against the rest of the block: their masses add up to the propellant's,
+// each drains within the thrust table, and they burn at constant flows.
+void CheckTanks(const YamlMap& b, MotorSpec* m) {
+  if (m->tanks.empty()) return;
+  double sum = 0;
+  for (const MotorSpec::Tank& t : m->tanks) sum += t.mass_kg;
+  if (std::abs(sum - m->propellant_mass_kg) > 1e-6 * m->propellant_mass_kg)
+    b.Fail("tanks", "their masses add up to " + FormatExact(sum) +
+                        " kg, but propellant_mass_kg is " + FormatExact(m->propellant_mass_kg) +
+                        " kg: the masses do not add up");
+  const double span = m->time_s.back() - m->time_s.front();
+  for (std::size_t i = 0; i < m->tanks.size(); ++i) {
+    const double drain = m->tanks[i].mass_kg / m->tanks[i].flow_kg_s;
+    if (drain > span * (1 + 1e-12))
+      b.Fail("tanks", "tank " + std::to_string(i + 1) + " drains in " + FormatExact(drain) +
+                          " s, longer than the thrust table's " + FormatExact(span) +
+                          " s: the table must cover the burn");
+  }
+  if (b.Has("burn") && b.String("burn") != "constant_flow")
+    b.Fail("burn", "tanks drain at their constant flows: burn is constant_flow (or leave it out)");
+  m->constant_flow = true;
+}
+
+}  // namespace
+
 MotorSpec ReadMotorSpec(const YamlMap& root, const std::string& case_path) {
   MotorSpec m;
   const std::optional<YamlMap> block = root.OptionalMap("motor");
   if (!block) return m;
   const YamlMap& b = *block;
   b.CheckKeys({"thrust", "propellant_mass_kg", "burn", "burn_time_s", "ignition_s", "thrust_scale",
-               "power_on_c_a", "thrust_sigma_fraction"});
+               "power_on_c_a", "thrust_sigma_fraction", "tanks", "propellant_centre_m"});
   m.given = true;
   m.line = root.KeyLine("motor");
   const YamlMap thrust = b.Map("thrust");
@@ -115,8 +170,11 @@ MotorSpec ReadMotorSpec(const YamlMap& root, const std::string& case_path) {
   }
   if (m.time_s.size() < 2)
     throw InputError(m.thrust_path, 0, "", "a thrust table needs at least 2 rows");
+  ReadPropellantPlace(b, &m);
   if (b.Has("propellant_mass_kg")) {
     m.propellant_mass_kg = b.Number("propellant_mass_kg");
+  } else if (!m.tanks.empty()) {
+    for (const MotorSpec::Tank& t : m.tanks) m.propellant_mass_kg += t.mass_kg;
   } else if (eng) {
     m.propellant_mass_kg = eng_propellant;
   } else {
@@ -138,6 +196,7 @@ MotorSpec ReadMotorSpec(const YamlMap& root, const std::string& case_path) {
     if (!(m.thrust_sigma_fraction >= 0 && m.thrust_sigma_fraction < 1))
       b.Fail("thrust_sigma_fraction", "must be in [0, 1): the table's 1-sigma over its thrust");
   }
+  CheckTanks(b, &m);
   if (b.Has("burn")) {
     const std::string burn = b.String("burn");
     if (burn == "constant_flow")

@@ -37,6 +37,16 @@ struct MotorSpec {
   /// quadrature to the axial force rows' sigma while it burns, at the initial
   /// ignition and scale (a table's shape error, which a scale cannot take up).
   double thrust_sigma_fraction = 0.0;
+  /// Where the propellant is (docs/kinematic.md, "The boost"): a solid grain's centre
+  /// (burning in place), or liquid tanks at stated positions draining at stated flows
+  /// (their masses add up to propellant_mass_kg). Positions along body x from the
+  /// datum O of vehicle.centre_of_mass_m. Neither: the centre of mass does not move.
+  struct Tank {
+    double xi_m = 0, mass_kg = 0, flow_kg_s = 0;
+  };
+  std::vector<Tank> tanks;
+  bool grain_given = false;
+  double grain_xi_m = 0;
 };
 
 /// Reads the optional `motor:` block of a flight case at `case_path` (given = false

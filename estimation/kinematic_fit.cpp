@@ -544,6 +544,26 @@ KinematicResult ReconstructKinematic(const FlightMeasurements& flight,
         SensorAxisOf(options.mounting.body_from_sensor, axis);
   d.force_axis[0] = true;
   d.force_axis[1] = d.force_axis[2] = options.normal_force_rows;
+  // The centre of mass over the burn (tanks draining, a grain burning in place): the
+  // sensor's lever arm r_imu - r_cm(t) moves with it, at the initial ignition. The
+  // arm's own rate and acceleration (the centre moving in the body) are left out:
+  // 2 omega x r' is 0.02 m/s^2 for Hedy's 0.2 m over 8 s at 0.4 rad/s of pitch.
+  if (options.motor && options.motor->HasPlace()) {
+    const KinematicMotor& mo = *options.motor;
+    const double m_b = model.body.properties.mass_kg;
+    const Eigen::Vector3d r_cm_b = model.r_cm_m;
+    auto& arms = d.options.mounting.lever_arm_by_reading;
+    arms.resize(d.readings.size());
+    for (std::size_t k = 0; k < d.readings.size(); ++k) {
+      double left = 0, x_p = 0;
+      mo.PropellantAt(d.readings[k].t_s - options.ignition_s, &left, &x_p);
+      const Eigen::Vector3d r_cm =
+          (m_b * r_cm_b + left * Eigen::Vector3d(x_p, 0, 0)) / (m_b + left);
+      arms[k] = options.mounting.lever_arm_body_m + (r_cm_b - r_cm);
+    }
+    const Eigen::Vector3d& first = arms.front();
+    res.centre_of_mass_shift_m = (first - arms.back()).norm();
+  }
   // The thrust table's own error in the axial rows while it burns (at the initial
   // ignition and scale, so that the rows' weights do not move with the fit): in
   // quadrature, sigma^2 + (f s T / m)^2.

@@ -158,6 +158,9 @@ struct KinematicResult {
   std::vector<KinematicResidualRow> residuals;
   /// The start: where the first state came from and the strapdown's rest estimates.
   std::string start_from;
+  /// With the propellant's place given (tanks, a grain): how far the centre of mass
+  /// moved between the window's first and last reading (m); NaN otherwise.
+  double centre_of_mass_shift_m = std::numeric_limits<double>::quiet_NaN();
   /// The launch rail, when the window starts on it (docs/kinematic.md, "The rail"):
   /// the lift-off the strapdown detected in the log, and the fitted path's rail exit
   /// (the first reading free of it) and speed there. NaN where there is none.

@@ -37,7 +37,9 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <vector>
 
 #include "dynamics/aerodynamics.hpp"
@@ -107,6 +109,34 @@ struct KinematicMotor {
   double burn_time_s = 0;
   /// The table's 1-sigma over its thrust, for the force rows' sigma (0: exact).
   double thrust_sigma_fraction = 0;
+  /// Where the propellant is, along body x from the datum (data/motor.hpp): tanks
+  /// draining at their flows from the table's first time, or a grain in place (NaN:
+  /// not given; the centre of mass then does not move).
+  struct Tank {
+    double x_m = 0, mass_kg = 0, flow_kg_s = 0;
+  };
+  std::vector<Tank> tanks;
+  double grain_x_m = std::numeric_limits<double>::quiet_NaN();
+  bool HasPlace() const { return !tanks.empty() || std::isfinite(grain_x_m); }
+  /// The propellant left and its centre along body x at the table's time tau.
+  void PropellantAt(double tau, double* mass_kg, double* x_m) const {
+    if (!tanks.empty()) {
+      double m = 0, mx = 0;
+      for (const Tank& t : tanks) {
+        const double left =
+            std::max(0.0, t.mass_kg - t.flow_kg_s * std::max(0.0, tau - time_s.front()));
+        m += left;
+        mx += left * t.x_m;
+      }
+      *mass_kg = m;
+      *x_m = m > 0 ? mx / m : 0.0;
+      return;
+    }
+    double thrust = 0, burned = 0;
+    At(tau, &thrust, &burned);
+    *mass_kg = propellant_mass_kg * (1 - burned);
+    *x_m = grain_x_m;
+  }
   /// The impulse delivered from the table's first time to each point (N s).
   std::vector<double> impulse_ns;
   void Prepare() {
@@ -129,7 +159,16 @@ struct KinematicMotor {
     const double h = time_s[i + 1] - time_s[i];
     const T s = (tau - time_s[i]) / h;
     *thrust = thrust_n[i] + s * (thrust_n[i + 1] - thrust_n[i]);
-    if (constant_flow) {
+    if (!tanks.empty()) {
+      // The tanks, each at its own flow: the burned fraction of their total.
+      T left = T(0);
+      for (const Tank& k : tanks) {
+        T l = k.mass_kg - k.flow_kg_s * (tau - time_s.front());
+        if (dynamics::ScalarPart(l) < 0) l = T(0);
+        left += l;
+      }
+      *burned = 1.0 - left / propellant_mass_kg;
+    } else if (constant_flow) {
       const double burn = burn_time_s > 0 ? burn_time_s : time_s.back() - time_s.front();
       *burned = (tau - time_s.front()) / burn;
       if (dynamics::ScalarPart(*burned) > 1.0) *burned = T(1.0);
@@ -172,10 +211,12 @@ struct KinematicPoint {
   RailPhase rail = RailPhase::kFree;
 };
 
-/// The mounting and lever arm, fixed.
+/// The mounting and lever arm, fixed; or the lever arm per reading (its index in the
+/// readings) where the centre of mass moves over a burn.
 struct KinematicMounting {
   Eigen::Matrix3d body_from_sensor = Eigen::Matrix3d::Identity();
   Eigen::Vector3d lever_arm_body_m = Eigen::Vector3d::Zero();
+  std::vector<Eigen::Vector3d> lever_arm_by_reading;
 };
 
 /// exp of eqs (24)-(27) over one step at the constant rate w (body axes).
@@ -221,9 +262,11 @@ void CorrectedImu(const std::vector<KinematicImuReading>& readings, std::size_t 
     (*omega)[k] = m * g;
     (*f)[k] = m * a;
   }
-  if (mount.lever_arm_body_m.isZero(0.0) || n < 2) return;
-  const Vec3<T> r = mount.lever_arm_body_m.cast<T>();
+  const bool moving = !mount.lever_arm_by_reading.empty();
+  if ((!moving && mount.lever_arm_body_m.isZero(0.0)) || n < 2) return;
   for (std::size_t k = 0; k < n; ++k) {
+    const Vec3<T> r = (moving ? mount.lever_arm_by_reading[first + k] : mount.lever_arm_body_m)
+                          .template cast<T>();
     const std::size_t a = k == 0 ? 0 : k - 1, b = k + 1 == n ? n - 1 : k + 1;
     const double dt = readings[first + b].t_s - readings[first + a].t_s;
     const Vec3<T> w_dot = ((*omega)[b] - (*omega)[a]) / dt;

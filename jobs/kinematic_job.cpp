@@ -69,6 +69,9 @@ KinematicInputs MakeKinematicInputs(const data::FlightCase& c, bool progress) {
     m.constant_flow = c.motor.constant_flow;
     m.burn_time_s = c.motor.burn_time_s;
     m.thrust_sigma_fraction = c.motor.thrust_sigma_fraction;
+    for (const data::MotorSpec::Tank& t : c.motor.tanks)
+      m.tanks.push_back({t.xi_m, t.mass_kg, t.flow_kg_s});
+    if (c.motor.grain_given) m.grain_x_m = c.motor.grain_xi_m;
     m.Prepare();
     o.motor = m;
     o.ignition_s = c.motor.ignition_initial_s;
@@ -229,6 +232,7 @@ std::string KinematicRun::SummaryJson() const {
     m.Set("burn", Json::String(c.motor.constant_flow ? "constant_flow" : "impulse"));
     if (c.motor.burn_time_s > 0) m.Set("burn_time_s", Json::Number(c.motor.burn_time_s));
     m.Set("thrust_sigma_fraction", Json::Number(c.motor.thrust_sigma_fraction));
+    m.Set("centre_of_mass_shift_m", Json::Number(r.centre_of_mass_shift_m));
     m.Set("burnout_mass_kg", Json::Number(c.model.body.properties.mass_kg));
     j.Set("motor", m);
   }

@@ -123,3 +123,60 @@ TEST(KinematicRail, TheStopHoldsWhileThrustIsBelowWeight) {
 
 }  // namespace
 }  // namespace aerofit::estimation
+
+namespace aerofit::estimation {
+namespace {
+
+// Issue 23, item 2: the propellant's place over the burn. Two tanks draining at their
+// flows (Hedy's: LOX 0.56 kg/s, ethanol 0.45 kg/s; positions stated): the mass left
+// and its centre by hand, and the burned fraction the force rows use agrees.
+TEST(KinematicMotorPlace, TanksDrainAtTheirFlowsAndMoveTheCentreOfMass) {
+  KinematicMotor m;
+  m.time_s = {0.0, 0.5, 8.5, 9.0};
+  m.thrust_n = {0.0, 1500.0, 1200.0, 0.0};
+  m.propellant_mass_kg = 4.5 + 3.6;
+  m.constant_flow = true;
+  m.tanks = {{1.2, 4.5, 0.56}, {2.0, 3.6, 0.45}};
+  m.Prepare();
+  for (double tau : {0.0, 2.0, 6.0, 7.9, 8.2, 8.9}) {
+    const double lox = std::max(0.0, 4.5 - 0.56 * tau), eth = std::max(0.0, 3.6 - 0.45 * tau);
+    double left = 0, x = 0;
+    m.PropellantAt(tau, &left, &x);
+    EXPECT_NEAR(left, lox + eth, 1e-12) << tau;
+    if (lox + eth > 0) EXPECT_NEAR(x, (1.2 * lox + 2.0 * eth) / (lox + eth), 1e-12) << tau;
+    double thrust = 0, burned = 0;
+    m.At(tau, &thrust, &burned);
+    if (tau > 0 && tau < 9.0) EXPECT_NEAR(burned, 1 - (lox + eth) / 8.1, 1e-12) << tau;
+  }
+}
+
+// The lever arm that moves with the centre of mass: a sensor off the centre reads
+// omega x (omega x r) beyond the centre's specific force (omega constant: no omega'
+// term); with the arm per reading the corrected force is the centre's again.
+TEST(KinematicMotorPlace, TheLeverArmPerReadingIsTakenOut) {
+  const Eigen::Vector3d w(6.0, 0.4, -0.2), f_cm(55.0, 0.3, -0.1);
+  KinematicMounting mount;
+  std::vector<KinematicImuReading> readings;
+  for (int k = 0; k < 50; ++k) {
+    const Eigen::Vector3d r(0.30 - 0.004 * k, 0.01, 0.0);  // the centre moving aft
+    mount.lever_arm_by_reading.push_back(r);
+    KinematicImuReading in;
+    in.t_s = 0.01 * k;
+    in.gyro_rad_s = w;
+    in.accel_m_s2 = f_cm + w.cross(w.cross(r));
+    readings.push_back(in);
+  }
+  std::vector<Vec3<double>> omega, f, lever;
+  CorrectedImu<double>(readings, 0, readings.size() - 1, mount, KinematicImuErrors<double>{},
+                       &omega, &f, &lever);
+  for (std::size_t k = 0; k < f.size(); ++k) EXPECT_LT((f[k] - f_cm).norm(), 1e-12) << k;
+  // The fixed arm of the first reading would leave the centre's motion in the force.
+  mount.lever_arm_body_m = mount.lever_arm_by_reading.front();
+  mount.lever_arm_by_reading.clear();
+  CorrectedImu<double>(readings, 0, readings.size() - 1, mount, KinematicImuErrors<double>{},
+                       &omega, &f, &lever);
+  EXPECT_GT((f.back() - f_cm).norm(), 0.5);
+}
+
+}  // namespace
+}  // namespace aerofit::estimation
