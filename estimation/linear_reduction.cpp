@@ -481,16 +481,19 @@ LinearReduction ReduceShot(const ShotMeasurements& shot, const LinearReductionOp
     std::vector<int> rows;
     for (std::size_t k = 0; k < st.size(); ++k)
       if (st[k].present[kRangeY] && st[k].present[kRangeZ]) rows.push_back(static_cast<int>(k));
-    if (rows.size() >= 8) {
-      double k_l = rho * area * c_l_alpha / (2 * mass);
+    // The swerve fit for the arms `t`: k_L and its variance from the lateral positions
+    // alone (the arms held); false where the design is rank-deficient.
+    auto solve_swerve = [&](const TricyclicResult& t, double k_l, bool record, double* k_l_out,
+                            double* var_out) {
+      bool solved = false;
       for (int iteration = 0; iteration < 3; ++iteration) {
-        const Complex e_f = tri.fast.Exponent(), e_s = tri.slow.Exponent();
-        const Complex kf = yaw_arm(tri.k_fast, e_f, k_l), ks = yaw_arm(tri.k_slow, e_s, k_l);
+        const Complex e_f = t.fast.Exponent(), e_s = t.slow.Exponent();
+        const Complex kf = yaw_arm(t.k_fast, e_f, k_l), ks = yaw_arm(t.k_slow, e_s, k_l);
         Eigen::MatrixXd a(2 * rows.size(), 7);
         Eigen::VectorXd b(2 * rows.size());
         for (std::size_t i = 0; i < rows.size(); ++i) {
           const auto& m = st[rows[i]];
-          const double s = att[rows[i]].s_m - tri.s0_m;
+          const double s = att[rows[i]].s_m - t.s0_m;
           const double tau = m.t_s - out.t0_s;
           const Complex swerve =
               -(kf * std::exp(e_f * s) / (e_f * e_f) + ks * std::exp(e_s * s) / (e_s * e_s));
@@ -510,21 +513,80 @@ LinearReduction ReduceShot(const ShotMeasurements& shot, const LinearReductionOp
         }
         const Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(a);
         if (qr.rank() < 7) break;
-        lateral = qr.solve(b);
-        const Eigen::VectorXd res = a * lateral - b;
+        const Eigen::Matrix<double, 7, 1> x = qr.solve(b);
+        const Eigen::VectorXd res = a * x - b;
         const double s2 = res.squaredNorm() / std::max<Eigen::Index>(1, a.rows() - 7);
         const Eigen::MatrixXd cov = (a.transpose() * a).inverse() * s2;
-        double pos_sq = 0;
-        for (std::size_t i = 0; i < rows.size(); ++i) {
-          const double w = st[rows[i]].sigma[kRangeY];
-          pos_sq += (res[2 * i] * res[2 * i] + res[2 * i + 1] * res[2 * i + 1]) * w * w;
+        if (record) {
+          lateral = x;
+          double pos_sq = 0;
+          for (std::size_t i = 0; i < rows.size(); ++i) {
+            const double w = st[rows[i]].sigma[kRangeY];
+            pos_sq += (res[2 * i] * res[2 * i] + res[2 * i + 1] * res[2 * i + 1]) * w * w;
+          }
+          out.position_rms_m = std::sqrt(pos_sq / (2 * rows.size()));
         }
-        out.position_rms_m = std::sqrt(pos_sq / (2 * rows.size()));
-        k_l = lateral[0];
-        c_l_alpha = 2 * mass * k_l / (rho * area);
-        c_l_alpha_sigma = 2 * mass * std::sqrt(cov(0, 0)) / (rho * area);
-        swerve_fitted = out.epicyclic;
+        k_l = x[0];
+        *var_out = cov(0, 0);
+        solved = true;
       }
+      *k_l_out = k_l;
+      return solved;
+    };
+    double k_l = rho * area * c_l_alpha / (2 * mass), var_k_l = 0;
+    if (rows.size() >= 8 && solve_swerve(tri, k_l, true, &k_l, &var_k_l)) {
+      // The arms are estimates too: the swerve's amplitude goes as K / lambda^2, so
+      // their covariance (the tricyclic fit's) enters k_L to first order, J C J^T by
+      // central differences. Held fixed, the sigma of C_N_alpha covered 38 % of the
+      // scatter over 50 seeds of a shell (RMS z 1.8).
+      const int kArmParameters[8] = {kReKFast,    kImKFast,   kReKSlow,    kImKSlow,
+                                     kLambdaFast, kOmegaFast, kLambdaSlow, kOmegaSlow};
+      Eigen::Matrix<double, 1, 8> jac = Eigen::Matrix<double, 1, 8>::Zero();
+      for (int j = 0; j < 8; ++j) {
+        auto moved = [&](double step) {
+          TricyclicResult t = tri;
+          switch (kArmParameters[j]) {
+            case kReKFast:
+              t.k_fast += step;
+              break;
+            case kImKFast:
+              t.k_fast += Complex(0, step);
+              break;
+            case kReKSlow:
+              t.k_slow += step;
+              break;
+            case kImKSlow:
+              t.k_slow += Complex(0, step);
+              break;
+            case kLambdaFast:
+              t.fast.damping_per_m += step;
+              break;
+            case kOmegaFast:
+              t.fast.turning_rate_rad_per_m += step;
+              break;
+            case kLambdaSlow:
+              t.slow.damping_per_m += step;
+              break;
+            default:
+              t.slow.turning_rate_rad_per_m += step;
+              break;
+          }
+          double k = 0, v = 0;
+          return solve_swerve(t, k_l, false, &k, &v) ? k : std::nan("");
+        };
+        const double h =
+            1e-4 * std::max(std::sqrt(tri.covariance(kArmParameters[j], kArmParameters[j])), 1e-12);
+        const double up = moved(h), dn = moved(-h);
+        if (std::isfinite(up) && std::isfinite(dn)) jac[j] = (up - dn) / (2 * h);
+      }
+      Eigen::Matrix<double, 8, 8> c_arms;
+      for (int i = 0; i < 8; ++i)
+        for (int j = 0; j < 8; ++j)
+          c_arms(i, j) = tri.covariance(kArmParameters[i], kArmParameters[j]);
+      const double var_arms = (jac * c_arms * jac.transpose())(0, 0);
+      c_l_alpha = 2 * mass * k_l / (rho * area);
+      c_l_alpha_sigma = 2 * mass * std::sqrt(var_k_l + std::max(0.0, var_arms)) / (rho * area);
+      swerve_fitted = out.epicyclic;
     }
   }
   if (swerve_fitted) {

@@ -221,9 +221,8 @@ TEST(LinearReductionSpin, SigmasCoverTheScatterOverFiftySeeds) {
                   twist ? "twist" : "arms ", names[i], within[i], counted[i], 100 * fraction,
                   std::sqrt(z2[i] / counted[i]));
       EXPECT_GE(counted[i], kSeeds - 3) << names[i];  // seeds the tricyclic fit fails (printed)
-      // C_N_alpha: the swerve's sigma is too small (38 %, RMS z 1.8, measured on this
-      // shell): printed, left to the model-error item, not asserted.
-      if (i == 4) continue;
+      // C_N_alpha's sigma carries the arms' covariance through the swerve (it covered
+      // 38 %, RMS z 1.8, with the arms held; now 77 %, 0.88).
       EXPECT_GE(fraction, 0.55) << names[i];
       // With the twist too: a gyroscopic body's moment solve takes the arms' own spin
       // (docs/linear-theory.md, "Spin"), the twist being the check.
