@@ -188,8 +188,16 @@ void WriteAeroDatabase(const std::string& path, const AeroDatabase<double>& db,
 }
 
 void WriteAeroDatabase(const std::string& path, const AeroDatabase<double>& db,
-                       const AeroDatabaseMetadata& metadata, AtomicFileSet* set) {
-  AtomicFileSet& files = *set;
+                       const AeroDatabaseMetadata& metadata, AtomicFileSet* files) {
+  // Every text is made before the first is staged, so a database that cannot be
+  // written leaves nothing in the set; the YAML comes last, so it is renamed into
+  // place after its tables.
+  for (const FileText& f : AeroDatabaseTexts(path, db, metadata)) files->Write(f.path, f.text);
+}
+
+std::vector<FileText> AeroDatabaseTexts(const std::string& path, const AeroDatabase<double>& db,
+                                        const AeroDatabaseMetadata& metadata) {
+  std::vector<FileText> texts;  // the tables, then the YAML
   std::string error;
   if (!db.IsValid(&error)) throw std::invalid_argument("invalid aero database: " + error);
   CheckOnlyModelCurves(db);
@@ -199,7 +207,10 @@ void WriteAeroDatabase(const std::string& path, const AeroDatabase<double>& db,
   auto curve_line = [&](const std::string& key, const Curve<double>& c) {
     const std::string table_name = stem + "." + key + ".csv";
     const std::string table_path = (yaml_path.parent_path() / table_name).string();
-    return Indent(2) + key + ": " + CurveToYaml(c, table_name, table_path, &files);
+    std::string csv;
+    std::string line = Indent(2) + key + ": " + CurveToYaml(c, table_name, &csv);
+    if (!csv.empty()) texts.push_back({table_path, std::move(csv)});
+    return line;
   };
   const bool axi = db.static_model == StaticModel::kAxisymmetric;
   const std::string rate = NameOf(RateNondimNames(), db.rate_nondim);
@@ -239,7 +250,8 @@ void WriteAeroDatabase(const std::string& path, const AeroDatabase<double>& db,
     y += curve_line(key, db.*member) + "  # per unit " + kDynamicRates[i] + " l_" +
          kDynamicLengths[i] + per_v + "\n";
   }
-  files.Write(path, y);
+  texts.push_back({path, std::move(y)});
+  return texts;
 }
 
 std::vector<std::string> AeroDatabaseFiles(const std::string& path) {

@@ -45,6 +45,19 @@ void WriteAeroDatabase(const std::string& path, const dynamics::AeroDatabase<dou
 void WriteAeroDatabase(const std::string& path, const dynamics::AeroDatabase<double>& database,
                        const AeroDatabaseMetadata& metadata, AtomicFileSet* files);
 
+/// One file's path and contents.
+struct FileText {
+  std::string path;
+  std::string text;
+};
+
+/// What WriteAeroDatabase(path, ...) writes, not written: each table, then the
+/// YAML, so that a database can be read back from memory (data::InMemoryFile) by
+/// the same reader. Throws as WriteAeroDatabase does for a database that is not valid.
+std::vector<FileText> AeroDatabaseTexts(const std::string& path,
+                                        const dynamics::AeroDatabase<double>& database,
+                                        const AeroDatabaseMetadata& metadata);
+
 /// Every file WriteAeroDatabase(path, ...) may write, whatever the database: `path`
 /// and PATHSTEM.KEY.csv beside it for every curve key (static, either model, and
 /// dynamic), for the outputs a run declares before it runs (data/output_guard.hpp).

@@ -333,6 +333,15 @@ Curve<double> ReadCurve(const YamlMap& block, std::string_view key) {
 
 std::string CurveToYaml(const Curve<double>& c, const std::string& table_name,
                         const std::string& table_path, AtomicFileSet* files) {
+  std::string csv;
+  std::string yaml = CurveToYaml(c, table_name, &csv);
+  if (!csv.empty()) files->Write(table_path, csv);
+  return yaml;
+}
+
+std::string CurveToYaml(const Curve<double>& c, const std::string& table_name,
+                        std::string* table_csv) {
+  table_csv->clear();
   std::string error;
   if (!c.IsValid(&error)) throw std::invalid_argument("invalid curve: " + error);
   std::string slopes;
@@ -367,7 +376,7 @@ std::string CurveToYaml(const Curve<double>& c, const std::string& table_name,
       if (c.argument == CurveArgument::kNone ||
           (c.form == Curve<double>::Form::kTableMach && c.argument == CurveArgument::kMach))
         throw std::invalid_argument("a table curve needs an angle or Mach argument");
-      files->Write(table_path, TableCsv(c));
+      *table_csv = TableCsv(c);
       return "{table: " + YamlQuoted(table_name) + "}";
   }
   return "{constant: 0}";

@@ -26,6 +26,12 @@ dynamics::Curve<double> ReadCurveTable(const std::string& csv_path);
 std::string CurveToYaml(const dynamics::Curve<double>& curve, const std::string& table_name,
                         const std::string& table_path, AtomicFileSet* files);
 
+/// The same, a table's CSV text put in `*table_csv` instead of written (left empty
+/// for a curve without a table), for a database held in memory (the Python module's
+/// aerofit.AeroDatabase, read back through data::InMemoryFile).
+std::string CurveToYaml(const dynamics::Curve<double>& curve, const std::string& table_name,
+                        std::string* table_csv);
+
 /// "alpha", "beta", "alpha_t", "mach" (the names used in the files).
 const char* ArgumentName(dynamics::CurveArgument argument);
 

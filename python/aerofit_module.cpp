@@ -24,9 +24,14 @@
 #include <variant>
 #include <vector>
 
+#include "data/aero_database_io.hpp"
 #include "data/case_file.hpp"
 #include "data/fit_case.hpp"
 #include "data/input_error.hpp"
+#include "data/input_record.hpp"
+#include "data/output_guard.hpp"
+#include "data/settings_names.hpp"
+#include "data/text_file.hpp"
 #include "data/trajectory_writer.hpp"
 #include "jobs/campaign_job.hpp"
 #include "jobs/disperse_job.hpp"
@@ -39,6 +44,7 @@
 #include "jobs/report_job.hpp"
 #include "jobs/simulate_job.hpp"
 #include "jobs/validate_job.hpp"
+#include "python/aero_database_object.hpp"
 #include "python/file_argument.hpp"
 #include "python/run_job.hpp"
 
@@ -352,6 +358,160 @@ auto WriteMethod(void (*write)(const Run&, const std::filesystem::path&)) {
   };
 }
 
+// ---- aerofit.AeroDatabase (python/aero_database_object.hpp) ----
+
+using aerofit::python::AeroDatabaseObject;
+namespace dyn = aerofit::dynamics;
+
+// The database file at ARG (a path, a dict or an AeroDatabase), with the files it
+// was read from on disk (an in-memory dict's or database's name is none).
+AeroDatabaseObject LoadAeroDatabase(const py::object& arg) {
+  const FileArgument a(arg, "aero dict");
+  py::gil_scoped_release release;
+  data::InputRecord record;
+  AeroDatabaseObject db{data::ReadAeroDatabaseFile(a.path()), {}};
+  std::error_code ec;
+  for (const std::string& f : record.files())
+    if (std::filesystem::exists(f, ec)) db.inputs.push_back(f);
+  return db;
+}
+
+// Through the writer's atomic file set, after the output guard: never over a file it
+// was read from, nor through a link or onto a folder.
+void SaveAeroDatabase(const AeroDatabaseObject& db, const py::object& path_arg) {
+  const std::string path = PathOf(path_arg);
+  py::gil_scoped_release release;
+  data::OutputGuard guard(db.inputs);
+  for (const std::string& f : data::AeroDatabaseFiles(path)) guard.AddFile(f, "path");
+  guard.Check();
+  data::WriteAeroDatabase(path, db.file.database, db.file.metadata);
+}
+
+// The curves of its static model, then the dynamic ones (the Magnus terms for the
+// axisymmetric model only): the keys its file has, in the file's order.
+std::vector<const dyn::AeroCurve<double>*> ModelCurves(const dyn::AeroDatabase<double>& db) {
+  const bool axi = db.static_model == dyn::StaticModel::kAxisymmetric;
+  const dyn::CurveSection own_static =
+      axi ? dyn::CurveSection::kAxisymmetricStatic : dyn::CurveSection::kBodyAxesStatic;
+  std::vector<const dyn::AeroCurve<double>*> curves;
+  for (const auto& c : dyn::AeroCurves<double>())
+    if (c.section == own_static || c.section == dyn::CurveSection::kDynamic ||
+        (axi && c.section == dyn::CurveSection::kMagnus))
+      curves.push_back(&c);
+  return curves;
+}
+
+std::vector<std::string> CoefficientKeys(const AeroDatabaseObject& db) {
+  std::vector<std::string> keys;
+  for (const auto* c : ModelCurves(db.file.database)) keys.emplace_back(c->key);
+  return keys;
+}
+
+const dyn::Curve<double>& CurveNamed(const AeroDatabaseObject& db, const std::string& key) {
+  for (const auto* c : ModelCurves(db.file.database))
+    if (key == c->key) return db.file.database.*(c->member);
+  std::string keys;
+  for (const std::string& k : CoefficientKeys(db)) keys += (keys.empty() ? "" : ", ") + k;
+  throw ArgumentError("coefficient",
+                      "no curve '" + key + "' in this database (" +
+                          data::NameOf(data::StaticModelNames(), db.file.database.static_model) +
+                          "); it has " + keys);
+}
+
+constexpr double kRadPerDeg = M_PI / 180.0;
+
+// alpha_T of the flow at alpha and beta (docs/model.md, eqs 66-68): with the unit
+// airspeed u = cos(beta) cos(alpha), v = sin(beta), w = cos(beta) sin(alpha),
+// alpha_T = atan2(sqrt(v^2 + w^2), u), as the dynamics compute it.
+double TotalAngleRad(double alpha_rad, double beta_rad) {
+  const double u = std::cos(beta_rad) * std::cos(alpha_rad);
+  const double v = std::sin(beta_rad);
+  const double w = std::cos(beta_rad) * std::sin(alpha_rad);
+  return std::atan2(std::hypot(v, w), u);
+}
+
+// The curve KEY at the flow given, numpy broadcasting the four arguments: a float
+// for scalars, else an array of their broadcast shape. ALPHA_T None: from alpha and
+// beta.
+py::object EvaluateCurve(const AeroDatabaseObject& db, const std::string& key,
+                         const py::object& alpha_deg, const py::object& beta_deg,
+                         const py::object& alpha_t_deg, const py::object& mach) {
+  const dyn::Curve<double>& curve = CurveNamed(db, key);
+  const py::module_ np = py::module_::import("numpy");
+  const bool derive = alpha_t_deg.is_none();
+  const py::tuple args = np.attr("broadcast_arrays")(
+      np.attr("asarray")(alpha_deg, "float64"), np.attr("asarray")(beta_deg, "float64"),
+      np.attr("asarray")(derive ? py::object(py::float_(0.0)) : alpha_t_deg, "float64"),
+      np.attr("asarray")(mach, "float64"));
+  using Dense = py::array_t<double, py::array::c_style | py::array::forcecast>;
+  std::vector<Dense> in;
+  for (const auto& a : args) in.push_back(Dense::ensure(a));
+  std::vector<py::ssize_t> shape(in[0].shape(), in[0].shape() + in[0].ndim());
+  py::array_t<double> out(shape);
+  double* y = out.mutable_data();
+  for (py::ssize_t i = 0; i < out.size(); ++i) {
+    const double a = in[0].data()[i] * kRadPerDeg, b = in[1].data()[i] * kRadPerDeg;
+    const double t = derive ? TotalAngleRad(a, b) : in[2].data()[i] * kRadPerDeg;
+    y[i] = curve.Evaluate(dyn::CurvePoint<double>{a, b, t, in[3].data()[i]});
+  }
+  if (out.ndim() == 0) return py::float_(y[0]);
+  return std::move(out);
+}
+
+py::dict ReferenceDict(const AeroDatabaseObject& o) {
+  const dyn::AeroDatabase<double>& db = o.file.database;
+  const Eigen::Vector3d& cm = o.file.metadata.centre_of_mass_m;
+  py::dict d, centre;
+  d["length_m"] = db.reference_length_m;
+  d["area_m2"] = db.reference_area_m2;
+  d["roll_length_m"] = db.roll_length_m;
+  d["pitch_length_m"] = db.pitch_length_m;
+  d["yaw_length_m"] = db.yaw_length_m;
+  d["rate_nondim"] = data::NameOf(data::RateNondimNames(), db.rate_nondim);
+  d["damping_rates"] = data::NameOf(data::DampingRatesNames(), db.damping_rates);
+  centre["xi_m"] = cm[0];
+  centre["eta_m"] = cm[1];
+  centre["zeta_m"] = cm[2];
+  d["centre_of_mass_m"] = centre;
+  return d;
+}
+
+// A job's estimated database with the metadata its -o folder's file gets (the jobs'
+// Stage... functions); None when it did not converge, as no file is written then.
+py::object EstimatedDatabase(bool converged, const dyn::AeroDatabase<double>& database,
+                             data::AeroDatabaseMetadata meta) {
+  if (!converged) return py::none();
+  return py::cast(AeroDatabaseObject{{database, std::move(meta)}, {}});
+}
+
+template <typename Case>
+data::AeroDatabaseMetadata EstimatedMetadata(const Case& c, const std::string& suffix,
+                                             const std::string& job, const std::string& when) {
+  data::AeroDatabaseMetadata meta;
+  meta.name = c.name + "-" + suffix;
+  meta.description = "estimated by aerofit." + job + " (Python) from case " + c.name + " (" +
+                     c.path + "), starting from " + c.aero_database_path + ", " + when;
+  meta.source = "aerofit." + job + "(" + c.path + ")";
+  meta.centre_of_mass_m = c.aero_metadata.centre_of_mass_m;
+  return meta;
+}
+
+// fitted_states.yaml's keys as a dict (a states= argument of replay), read by the
+// YAML reader from memory; None when the fit did not converge.
+py::object FittedStates(const jobs::FitRun& r) {
+  if (!r.result.converged) return py::none();
+  const data::InMemoryFile text(data::InMemoryFile::UniquePath("fitted states"),
+                                r.FittedStatesYaml());
+  return aerofit::python::ObjectsOfYamlFile(text.path());
+}
+
+std::string AeroDatabaseRepr(const AeroDatabaseObject& o) {
+  const std::string& name = o.file.metadata.name;
+  return "<aerofit.AeroDatabase" +
+         (name.empty() ? std::string() : " name=" + std::string(py::repr(py::str(name)))) +
+         " static_model=" + data::NameOf(data::StaticModelNames(), o.file.database.static_model) +
+         " coefficients=" + std::to_string(ModelCurves(o.file.database).size()) + ">";
+}
 }  // namespace
 
 PYBIND11_MODULE(aerofit, m) {
@@ -389,6 +549,49 @@ PYBIND11_MODULE(aerofit, m) {
       PyErr_SetString(job_error.ptr(), InPythonTerms(e.what()).text.c_str());
     }
   });
+
+  py::class_<AeroDatabaseObject>(
+      m, "AeroDatabase",
+      "An aero database (docs/aero-database.md) held in Python: AeroDatabase.load(path or "
+      "dict), a fit's or reconstruction's .database; pass it wherever a function takes a "
+      "database (aero=), evaluate its curves, save it")
+      .def_static("load", &LoadAeroDatabase, py::arg("path"),
+                  "The database file at PATH (str or os.PathLike), or a dict of its keys, read "
+                  "and checked as a job reads it (errors: InputError)")
+      .def("save", &SaveAeroDatabase, py::arg("path"),
+           "write it to PATH (the YAML) and PATHSTEM.KEY.csv for its tables, each atomically; "
+           "refused (InputError) where that would replace the file it was loaded from")
+      .def("evaluate", &EvaluateCurve, py::arg("coefficient"), py::arg("alpha_deg") = 0.0,
+           py::arg("beta_deg") = 0.0, py::arg("alpha_t_deg") = py::none(), py::arg("mach") = 0.0,
+           "the curve COEFFICIENT (a key of .coefficients) at the flow given; the arguments "
+           "broadcast as numpy's do (a float for scalars, else an array); ALPHA_T_DEG None: "
+           "the total angle of ALPHA_DEG and BETA_DEG")
+      .def_property_readonly("coefficients", &CoefficientKeys,
+                             "the curve keys its file has: its static model's, then the "
+                             "dynamic ones")
+      .def_property_readonly("reference", &ReferenceDict,
+                             "length_m, area_m2, roll/pitch/yaw_length_m, rate_nondim, "
+                             "damping_rates, centre_of_mass_m ({xi_m, eta_m, zeta_m})")
+      .def_property_readonly("static_model",
+                             [](const AeroDatabaseObject& o) {
+                               return data::NameOf(data::StaticModelNames(),
+                                                   o.file.database.static_model);
+                             })
+      .def_property_readonly("name",
+                             [](const AeroDatabaseObject& o) { return o.file.metadata.name; })
+      .def_property_readonly(
+          "description", [](const AeroDatabaseObject& o) { return o.file.metadata.description; })
+      .def_property_readonly("source",
+                             [](const AeroDatabaseObject& o) { return o.file.metadata.source; })
+      .def(
+          "to_yaml",
+          [](const AeroDatabaseObject& o) {
+            return data::AeroDatabaseTexts("aero.yaml", o.file.database, o.file.metadata)
+                .back()
+                .text;
+          },
+          "the YAML save() writes (its tables named aero.KEY.csv)")
+      .def("__repr__", &AeroDatabaseRepr);
 
   py::class_<jobs::SimulateRun>(m, "SimulateResult", "One case flown (aerofit.simulate)")
       .def_property_readonly(
@@ -440,6 +643,16 @@ PYBIND11_MODULE(aerofit, m) {
       .def_property_readonly(
           "residuals", [](const jobs::FitRun& r) { return ResidualsDict(r.result.residuals); },
           "the columns of residuals.csv as numpy arrays")
+      .def_property_readonly(
+          "database",
+          [](const jobs::FitRun& r) {
+            return EstimatedDatabase(r.result.converged, r.result.database,
+                                     EstimatedMetadata(r.fit_case, "fit", "fit", r.info.time_utc));
+          },
+          "the fitted database (fitted.aero.yaml) as an AeroDatabase; None unless converged")
+      .def_property_readonly("fitted_states", &FittedStates,
+                             "fitted_states.yaml's keys as a dict, for replay(states=); None "
+                             "unless converged")
       .def("to_json", &jobs::FitRun::SummaryJson, "fit_summary.json, as text")
       .def("residuals_csv", &jobs::FitRun::ResidualsCsv, "residuals.csv, as text")
       .def("report", &jobs::FitRun::FullReport, "the report `aerofit fit` prints")
@@ -669,6 +882,14 @@ PYBIND11_MODULE(aerofit, m) {
           },
           "per flight, trajectory_<flight>.csv as columns (with the 1-sigma of h, V, Mach, "
           "q_inf and alpha_T)")
+      .def_property_readonly(
+          "database",
+          [](const jobs::ReconstructRun& r) {
+            return EstimatedDatabase(
+                r.result.converged, r.result.database,
+                EstimatedMetadata(r.flight_case, "reconstruct", "reconstruct", r.time_utc));
+          },
+          "the reconstructed database as an AeroDatabase; None unless converged")
       .def("to_json", &jobs::ReconstructRun::SummaryJson, "reconstruct_summary.json, as text")
       .def("residuals_csv", &jobs::ReconstructRun::ResidualsCsv, "residuals.csv, as text")
       .def("report", &jobs::ReconstructRun::FullReport, "the report `aerofit reconstruct` prints")
@@ -705,6 +926,15 @@ PYBIND11_MODULE(aerofit, m) {
       .def_property_readonly(
           "trajectory", [](const jobs::KinematicRun& r) { return CsvColumns(r.TrajectoryCsv()); },
           "trajectory_<flight>.csv as columns (with C_A and C_N as measured and as fitted)")
+      .def_property_readonly(
+          "database",
+          [](const jobs::KinematicRun& r) {
+            return EstimatedDatabase(
+                r.result.converged, r.result.database,
+                EstimatedMetadata(r.flight_case, "kinematic", "reconstruct", r.time_utc));
+          },
+          "the database with the fitted force terms (the moments the start's); None unless "
+          "converged")
       .def("to_json", &jobs::KinematicRun::SummaryJson, "reconstruct_summary.json, as text")
       .def("residuals_csv", &jobs::KinematicRun::ResidualsCsv, "residuals.csv, as text")
       .def("report", &jobs::KinematicRun::FullReport, "the report `aerofit reconstruct` prints")
@@ -825,6 +1055,90 @@ for _name in ("SimulateResult", "FitResult", "CampaignResult", "LinearTheoryResu
               "ValidateResult", "ReportResult"):
     globals()[_name].__repr__ = _result_repr
 del _name, _result_repr
+
+# to_dataframe (docs/python.md, "pandas"): the tables a result holds as pandas
+# DataFrames, built from the same columns and records as its properties. pandas is
+# imported when asked for, so that the module needs it only then.
+def _pandas():
+    try:
+        import pandas
+    except ImportError as e:
+        raise ImportError("to_dataframe() needs pandas, which is not installed: on Debian "
+                          "`apt install python3-pandas` (or `pip install pandas`)") from e
+    return pandas
+
+def _flat(record, prefix=""):
+    # A record's nested estimates ({"C_D": {"value": ..., "sigma": ...}}) as columns
+    # "C_D.value", "C_D.sigma", as pandas.json_normalize names them.
+    out = {}
+    for k, v in record.items():
+        if isinstance(v, dict):
+            out.update(_flat(v, prefix + k + "."))
+        else:
+            out[prefix + k] = v
+    return out
+
+def _records(records):
+    return _pandas().DataFrame([_flat(r) for r in records])
+
+def _columns(columns):
+    return _pandas().DataFrame(dict(columns))
+
+def _stacked(tables, id_name):
+    # One table per shot or flight, stacked in their order, their id as the first
+    # column: one frame to group by.
+    import numpy
+    ids, columns = [], {}
+    for ident, cols in tables.items():
+        n = len(next(iter(cols.values()))) if cols else 0
+        ids += [ident] * n
+        for k, v in cols.items():
+            columns.setdefault(k, []).append(v)
+    out = {id_name: ids}
+    for k, parts in columns.items():
+        if all(isinstance(p, numpy.ndarray) for p in parts):
+            out[k] = numpy.concatenate(parts)
+        else:
+            out[k] = [x for p in parts for x in p]
+    return _pandas().DataFrame(out)
+
+# Per result class, its tables, the default first.
+_TABLES = {
+    "SimulateResult": {"trajectory": lambda r: _columns(r.trajectory)},
+    "FitResult": {"residuals": lambda r: _columns(r.residuals),
+                  "parameters": lambda r: _records(r.parameters)},
+    "ReplayResult": {"residuals": lambda r: _columns(r.residuals),
+                     "trajectories": lambda r: _stacked(r.trajectories, "shot")},
+    "ReconstructResult": {"residuals": lambda r: _columns(r.residuals),
+                          "trajectories": lambda r: _stacked(r.trajectories, "flight"),
+                          "parameters": lambda r: _records(r.parameters)},
+    "KinematicResult": {"trajectory": lambda r: _columns(r.trajectory),
+                        "parameters": lambda r: _records(r.parameters),
+                        "estimates": lambda r: _records(r.estimates)},
+    "LinearTheoryResult": {"shots": lambda r: _records(r.shots)},
+    "CampaignResult": {"table": lambda r: _records(r.table)},
+    "DisperseResult": {"scatter": lambda r: _stacked(r.scatter, "id"),
+                       "envelopes": lambda r: _stacked(r.envelopes, "id")},
+}
+
+def _make_to_dataframe(tables):
+    names = ", ".join(repr(n) for n in tables)
+    def to_dataframe(self, table=None):
+        name = next(iter(tables)) if table is None else table
+        if name not in tables:
+            err = InputError(f"table=: no table {name!r}; this result has {names}")
+            err.file, err.line, err.key = "", 0, "table"
+            err.message = f"no table {name!r}; this result has {names}"
+            raise err
+        return tables[name](self)
+    to_dataframe.__doc__ = (f"to_dataframe(table=None) -> pandas.DataFrame: the table TABLE "
+                            f"(one of {names}; None: the first) as a DataFrame. Needs pandas "
+                            "(ImportError without it).")
+    return to_dataframe
+
+for _name, _tables in _TABLES.items():
+    globals()[_name].to_dataframe = _make_to_dataframe(_tables)
+del _name, _tables
 
 class Case(dict):
     """A case (or database) as a dict of its YAML keys, with the folder its relative

@@ -9,8 +9,10 @@
 #include <limits>
 #include <vector>
 
+#include "data/aero_database_io.hpp"
 #include "data/input_error.hpp"
 #include "data/yaml_map.hpp"
+#include "python/aero_database_object.hpp"
 
 namespace py = pybind11;
 
@@ -191,10 +193,24 @@ FileArgument::FileArgument(const py::object& arg, const std::string& stem) {
                    std::string(py::str(py::module_::import("os").attr("fspath")(base)))) /
                path_)
                   .string();
-    memory_ = std::make_unique<data::InMemoryFile>(path_, YamlTextOf(arg, path_));
+    HoldInMemory(path_, YamlTextOf(arg, path_));
+    return;
+  }
+  if (py::isinstance<AeroDatabaseObject>(arg)) {
+    const auto& db = arg.cast<const AeroDatabaseObject&>();
+    path_ = data::InMemoryFile::UniquePath("aero database");
+    // Its tables are named relative to the YAML, as in a saved file: with a path in
+    // no folder, beside it in memory too.
+    for (const data::FileText& f :
+         data::AeroDatabaseTexts(path_, db.file.database, db.file.metadata))
+      HoldInMemory(f.path, f.text);
     return;
   }
   path_ = py::str(py::module_::import("os").attr("fspath")(arg));
+}
+
+void FileArgument::HoldInMemory(const std::string& path, const std::string& text) {
+  memory_.push_back(std::make_unique<data::InMemoryFile>(path, text));
 }
 
 }  // namespace aerofit::python

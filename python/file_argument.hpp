@@ -13,6 +13,7 @@
 
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "data/text_file.hpp"
 
@@ -36,14 +37,16 @@ pybind11::object ObjectsOfYamlFile(const std::string& path);
 
 class FileArgument {
  public:
-  /// `arg`: a path, or a dict (with a `base` attribute that is not None: the folder
-  /// its relative paths resolve against). `stem` names the in-memory file ("case
-  /// dict"). Call with the GIL held.
+  /// `arg`: a path, a dict (with a `base` attribute that is not None: the folder
+  /// its relative paths resolve against), or an aerofit.AeroDatabase (its YAML and
+  /// tables in memory, named "<aero database N>"). `stem` names the in-memory file of
+  /// a dict ("case dict"). Call with the GIL held.
   FileArgument(const pybind11::object& arg, const std::string& stem);
   const std::string& path() const { return path_; }
 
  private:
-  std::unique_ptr<data::InMemoryFile> memory_;
+  void HoldInMemory(const std::string& path, const std::string& text);
+  std::vector<std::unique_ptr<data::InMemoryFile>> memory_;
   std::string path_;
 };
 
