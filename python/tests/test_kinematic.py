@@ -29,6 +29,13 @@ def test_a_kinematic_case_gives_the_commands_kinematic_result(tmp_path):
     assert names[0] == "C_A_T[0]" and "C_N_T[1]" in names
     t = r.trajectory
     assert len(t["t_s"]) == len(t["C_A_measured"]) > 2000
+    # The database with the fitted force terms, as the one written.
+    db = r.database
+    assert isinstance(db, aerofit.AeroDatabase) and db.name.endswith("-kinematic")
+    r.write(tmp_path / "mine")
+    written = aerofit.AeroDatabase.load(tmp_path / "mine" / "reconstructed.aero.yaml")
+    for key in db.coefficients:
+        assert db.evaluate(key, alpha_deg=3.0, mach=0.5) == written.evaluate(key, alpha_deg=3.0, mach=0.5), key
 
 
 def test_validate_refuses_a_kinematic_case(tmp_path):

@@ -56,3 +56,20 @@ def test_covariance_and_trajectory_sigmas(reconstruction):
 def test_a_flight_case_validates_against_its_truth():
     v = aerofit.validate(CASE, TRUTH_DB)
     assert v.kind == "flight" and v.consistent, v.failed
+
+
+def _same_curves(a, b):
+    assert a.coefficients == b.coefficients and a.reference == b.reference
+    for key in a.coefficients:
+        for mach in (0.8, 1.5, 3.0):
+            assert a.evaluate(key, alpha_deg=7.0, beta_deg=2.0, mach=mach) == \
+                b.evaluate(key, alpha_deg=7.0, beta_deg=2.0, mach=mach), (key, mach)
+
+
+def test_the_reconstructed_database_is_the_written_one(reconstruction, tmp_path):
+    db = reconstruction.database
+    assert isinstance(db, aerofit.AeroDatabase) and db.name.endswith("-reconstruct")
+    reconstruction.write(tmp_path)
+    _same_curves(db, aerofit.AeroDatabase.load(tmp_path / "reconstructed.aero.yaml"))
+    # Passed as it is, read from memory (its Mach tables too).
+    assert aerofit.validate(CASE, db).kind == "flight"
