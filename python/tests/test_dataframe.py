@@ -78,3 +78,17 @@ def test_with_pandas(default_fit, replay):
     np.testing.assert_array_equal(frame["residual"].to_numpy(), default_fit.residuals["residual"])
     t = replay.to_dataframe("trajectories")
     assert set(t["shot"]) == set(replay.trajectories)
+
+
+def test_a_trajectory_keeps_its_event_column(fake_pandas):
+    run = aerofit.simulate(CASES / "capsule" / "capsule.yaml")
+    _, data = run.to_dataframe()
+    assert data.keys() == run.trajectory.keys() and isinstance(data["event"], list)
+
+
+@pytest.mark.parametrize("name", ["SimulateResult", "FitResult", "CampaignResult",
+                                  "LinearTheoryResult", "ReplayResult", "DisperseResult",
+                                  "ReconstructResult", "KinematicResult"])
+def test_every_result_with_tables_has_it(name):
+    doc = getattr(aerofit, name).to_dataframe.__doc__
+    assert doc.startswith("to_dataframe(table=None) -> pandas.DataFrame")
