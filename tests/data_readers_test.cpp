@@ -6,12 +6,15 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <memory>
+#include <vector>
 
 #include "data/aero_database_io.hpp"
 #include "data/case_file.hpp"
 #include "data/csv_table.hpp"
 #include "data/input_error.hpp"
 #include "data/numbers.hpp"
+#include "data/text_file.hpp"
 #include "data/trajectory_writer.hpp"
 #include "dynamics/wind_angles.hpp"
 
@@ -140,6 +143,29 @@ TEST_F(DataReaders, AeroDatabaseRoundTripIsExact) {
   const std::string again = Path("again.aero.yaml");
   data::WriteAeroDatabase(again, back.database, back.metadata);
   ExpectSameDatabase(db, data::ReadAeroDatabase(again));
+}
+
+// The texts the writer would write, held in memory (the Python module's
+// aerofit.AeroDatabase passed as an argument): the same bytes as the files, tables
+// before the YAML, and read back through InMemoryFile to the same database.
+TEST_F(DataReaders, AeroDatabaseTextsAreTheFilesAndReadBackFromMemory) {
+  const AeroDatabase<double> db = AxisymmetricDatabase();
+  data::AeroDatabaseMetadata meta;
+  meta.name = "in memory";
+  const std::string path = Path("disk.aero.yaml");
+  data::WriteAeroDatabase(path, db, meta);
+  const std::vector<data::FileText> texts = data::AeroDatabaseTexts(path, db, meta);
+  ASSERT_GE(texts.size(), 2u);
+  EXPECT_EQ(texts.back().path, path);
+  for (const data::FileText& f : texts) EXPECT_EQ(f.text, data::ReadTextFile(f.path)) << f.path;
+
+  const std::string name = data::InMemoryFile::UniquePath("aero database");
+  std::vector<std::unique_ptr<data::InMemoryFile>> memory;
+  for (const data::FileText& f : data::AeroDatabaseTexts(name, db, meta))
+    memory.push_back(std::make_unique<data::InMemoryFile>(f.path, f.text));
+  const data::AeroDatabaseFile back = data::ReadAeroDatabaseFile(name);
+  ExpectSameDatabase(db, back.database);
+  EXPECT_EQ(back.metadata.name, meta.name);
 }
 
 TEST_F(DataReaders, BodyAxesDatabaseRoundTrip) {
