@@ -27,9 +27,10 @@ def close_json(a, b, path=""):
     parameter's conditioning amplifies that rounding: it scales with the parameter's
     sigma, not with its value. The CI run of bb3a1ce saw a campaign group's sigma of
     416 move by 6.5e-7 (1.6e-9 of itself) between the module and the command. So:
-    - an estimate (a mapping with a numeric `sigma`): its `value` and `sigma` agree to
-      1e-6 of the sigma. That is 1e4 below the sigma's own sampling uncertainty
-      (1/sqrt(2 dof), above 1 % for every case here) and below any printed digit;
+    - an estimate (a mapping with a numeric `sigma`): its `value`, `sigma` and
+      `probable_error` (0.6745 sigma) agree to 1e-6 of the sigma. That is 1e4 below
+      the sigma's own sampling uncertainty (1/sqrt(2 dof), above 1 % for every case
+      here) and below any printed digit;
     - another sigma (`state_sigmas`, a named `.sigma`): 1e-6 relative;
     - a correlation, a unit-scale number: 1e-7 absolute;
     - every other number: 1e-9 relative (floor 1e-12). A value of the fit that moved
@@ -40,7 +41,9 @@ def close_json(a, b, path=""):
         if isinstance(a.get("sigma"), float) and isinstance(b.get("sigma"), float):
             sigma = max(abs(a["sigma"]), abs(b["sigma"]))
         for k in a:
-            if sigma is not None and k in ("value", "sigma") and isinstance(a[k], float):
+            # probable_error is 0.6745 sigma (groups.json, lintheory.json): a sigma.
+            if (sigma is not None and k in ("value", "sigma", "probable_error")
+                    and isinstance(a[k], float)):
                 assert isinstance(b[k], float), (path + "." + k, a[k], b[k])
                 scale = abs(a[k]) if k == "value" else 0.0
                 assert abs(a[k] - b[k]) <= 1e-6 * sigma + 1e-9 * scale, (path + "." + k, a[k], b[k])
