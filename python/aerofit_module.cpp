@@ -756,6 +756,14 @@ PYBIND11_MODULE(aerofit, m) {
   m.def(
       "replay",
       [](const py::object& case_arg, const py::object& aero, const py::object& states) {
+        // The default states file is found beside the database's file; one held in
+        // memory has no folder, and the current directory's fitted_states.yaml would
+        // be some other fit's.
+        if (states.is_none() && py::isinstance<AeroDatabaseObject>(aero))
+          throw ArgumentError("states",
+                              "an aerofit.AeroDatabase has no folder to find "
+                              "fitted_states.yaml in: give states= (a fit's .fitted_states, "
+                              "or the file)");
         const FileArgument c(case_arg, "case dict"), db(aero, "aero dict");
         std::optional<FileArgument> x0;
         if (!states.is_none()) x0.emplace(states, "states dict");
@@ -764,7 +772,8 @@ PYBIND11_MODULE(aerofit, m) {
       },
       py::arg("case"), py::arg("aero"), py::arg("states") = py::none(),
       "Re-fly every shot of the fit case CASE with the database AERO from its fitted "
-      "initial state (STATES, default fitted_states.yaml beside AERO).");
+      "initial state (STATES, default fitted_states.yaml beside AERO; required when AERO is an "
+      "AeroDatabase).");
 
   py::class_<jobs::DisperseRun>(m, "DisperseResult",
                                 "A Monte Carlo study of a fit case (aerofit.disperse)")

@@ -96,3 +96,12 @@ def test_a_fits_database_and_states_replay_without_a_folder(default_fit, tmp_pat
     written = aerofit.AeroDatabase.load(tmp_path / "fitted.aero.yaml")
     for key in db.coefficients:
         assert db.evaluate(key, alpha_deg=4.0, mach=2.5) == written.evaluate(key, alpha_deg=4.0, mach=2.5)
+
+
+def test_replay_of_a_database_object_needs_its_states(tmp_path, monkeypatch):
+    # No folder to find fitted_states.yaml in: not the current directory's.
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "fitted_states.yaml").write_text("not these\n")
+    with pytest.raises(aerofit.InputError) as e:
+        aerofit.replay(CASE, aerofit.AeroDatabase.load(TRUTH_DB))
+    assert e.value.key == "states" and "states=" in e.value.message
