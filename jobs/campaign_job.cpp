@@ -58,28 +58,17 @@ void SetMachReference(double mach, dynamics::AeroDatabase<double>* db) {
   }
 }
 
-// Mean squared yaw of a group's shots, from the fit's own starting reductions.
-double MeanSquaredYaw(const estimation::FitResult& r) {
-  double yaw = 0;
-  int n_yaw = 0;
-  for (const auto& lin : r.linear_theory)
-    if (lin.ok && lin.tricyclic.ok) {
-      yaw += lin.mean_squared_yaw_rad2;
-      ++n_yaw;
-    }
-  return n_yaw ? yaw / n_yaw : NAN;
-}
-
-// Mean over a group's shots of each one's largest yaw (Table IX's abarm).
-double MeanMaxYaw(const estimation::FitResult& r) {
-  double yaw = 0;
+// A yaw figure's mean over a group's shots, from the fit's own starting reductions:
+// the mean squared yaw (Table IX's dbsq) or the largest yaw (its abarm).
+double MeanOverShots(const estimation::FitResult& r, double estimation::LinearReduction::*yaw) {
+  double sum = 0;
   int n = 0;
   for (const auto& lin : r.linear_theory)
     if (lin.ok && lin.tricyclic.ok) {
-      yaw += lin.max_yaw_rad;
+      sum += lin.*yaw;
       ++n;
     }
-  return n ? yaw / n : NAN;
+  return n ? sum / n : NAN;
 }
 
 // The group's case with its Mach slopes about its Mach.
@@ -201,8 +190,10 @@ CampaignRun FitCampaign(const data::FitCase& c, int threads,
       }
       group.run = Fit(g, std::move(in));
       group.run.info.time_utc = run.time_utc;  // one time for the campaign's files
-      group.mean_squared_yaw_rad2 = MeanSquaredYaw(group.run.result);
-      group.mean_max_yaw_rad = MeanMaxYaw(group.run.result);
+      group.mean_squared_yaw_rad2 =
+          MeanOverShots(group.run.result, &estimation::LinearReduction::mean_squared_yaw_rad2);
+      group.mean_max_yaw_rad =
+          MeanOverShots(group.run.result, &estimation::LinearReduction::max_yaw_rad);
       if (progress) {
         const std::lock_guard<std::mutex> lock(progress_mutex);
         for (const auto& note : group.run.result.start_notes) progress("  " + note + "\n");
