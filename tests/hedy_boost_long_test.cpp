@@ -55,9 +55,10 @@ TEST(HedyBoost, FromTheRailToApogeeAgainstTheCoastAndTheLog) {
   ASSERT_TRUE(coast.result.converged) << coast.result.termination;
 
   const State b = StateAt(boost, 10.0), c = StateAt(coast, 10.0);
-  std::printf("  at 10.0 s: from the rail h %.1f m, V %.2f m/s, gamma %.2f deg; the coast "
-              "%.1f m, %.2f m/s, %.2f deg\n",
-              b.h_m, b.speed_m_s, b.gamma_deg, c.h_m, c.speed_m_s, c.gamma_deg);
+  std::printf(
+      "  at 10.0 s: from the rail h %.1f m, V %.2f m/s, gamma %.2f deg; the coast "
+      "%.1f m, %.2f m/s, %.2f deg\n",
+      b.h_m, b.speed_m_s, b.gamma_deg, c.h_m, c.speed_m_s, c.gamma_deg);
   EXPECT_LT(std::abs(b.h_m / c.h_m - 1), 0.02);
   EXPECT_LT(std::abs(b.speed_m_s / c.speed_m_s - 1), 0.02);
   EXPECT_LT(std::abs(b.gamma_deg / c.gamma_deg - 1), 0.02);
@@ -96,8 +97,7 @@ TEST(HedyBoost, FromTheRailToApogeeAgainstTheCoastAndTheLog) {
   bool gnss_misfit = false, pad_prior = false;
   for (const auto& ch : r.channels)
     gnss_misfit = gnss_misfit || (ch.name == "gnss_n_m" && ch.verdict.verdict == "misfit");
-  for (const auto& w : r.warnings)
-    pad_prior = pad_prior || w.rfind("hedy initial x_m:", 0) == 0;
+  for (const auto& w : r.warnings) pad_prior = pad_prior || w.rfind("hedy initial x_m:", 0) == 0;
   EXPECT_TRUE(gnss_misfit);
   EXPECT_TRUE(pad_prior);
 }
