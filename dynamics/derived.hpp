@@ -2,6 +2,8 @@
 // path angle, Euler angles, altitude (lecture eqs 28-31, 64-73, 88).
 #pragma once
 
+#include <limits>
+
 #include "dynamics/equations_of_motion.hpp"
 
 namespace aerofit::dynamics {
@@ -23,15 +25,18 @@ struct FlightQuantities {
   Vec3<T> air_velocity_body_m_s;  // v - T_BP^T W_P, body axes
   Vec3<T> force_aero_body_n;
   Vec3<T> moment_aero_body_n_m;
+  Vec3<T> force_thrust_body_n;  // a motor's (zero without one)
+  T mass_kg;                    // the body's now (the burnout mass plus the propellant left)
   StaticCoefficients<T> coefficients;
 };
 
 template <typename T>
-FlightQuantities<T> ComputeFlightQuantities(const VehicleModel<T>& model,
-                                            const QuaternionState<T>& x) {
+FlightQuantities<T> ComputeFlightQuantities(
+    const VehicleModel<T>& model, const QuaternionState<T>& x,
+    double t_s = std::numeric_limits<double>::quiet_NaN()) {  // t_s: with a motor
   RhsWorkspace<T> ws;
   QuaternionState<T> xdot;
-  EvaluateRhs<T, kQuaternionStateSize>(model, x, &xdot, &ws);
+  EvaluateRhsAt<T, kQuaternionStateSize>(model, t_s, x, &xdot, &ws);
   FlightQuantities<T> f;
   f.altitude_m = -x[kPositionIndex + 2];
   f.airspeed_m_s = ws.flow.angles.airspeed_m_s;
@@ -52,6 +57,8 @@ FlightQuantities<T> ComputeFlightQuantities(const VehicleModel<T>& model,
   f.euler = EulerFromBodyToPlanet<T>(ws.t_bp);
   f.force_aero_body_n = ws.force_aero_body_n;
   f.moment_aero_body_n_m = ws.moment_aero_body_n_m;
+  f.force_thrust_body_n = ws.force_thrust_body_n;
+  f.mass_kg = ws.mass_kg;
   f.coefficients = ws.coefficients;
   return f;
 }

@@ -10,7 +10,10 @@
 //    differences of past states), an approximation the lecture warns about.
 #pragma once
 
+#include <cmath>
+#include <limits>
 #include <optional>
+#include <stdexcept>
 
 #include "dynamics/aerodynamics.hpp"
 #include "dynamics/state.hpp"
@@ -30,6 +33,15 @@ struct RhsWorkspace {
   Vec3<T> force_aero_body_n;
   Vec3<T> force_gravity_body_n;
   Vec3<T> moment_aero_body_n_m;
+  /// A motor's thrust and its moment about the centre of mass (zero without one),
+  /// and the body's mass and centre of mass (from O) at this instant.
+  Vec3<T> force_thrust_body_n = Vec3<T>::Zero();
+  Vec3<T> moment_thrust_body_n_m = Vec3<T>::Zero();
+  T mass_kg = T(0);
+  Eigen::Vector3d r_cm_m = Eigen::Vector3d::Zero();
+  /// The non-gravitational force over the mass (what an accelerometer at the centre
+  /// of mass reads, body axes, m/s^2).
+  Vec3<T> SpecificForceBody() const { return (force_aero_body_n + force_thrust_body_n) / mass_kg; }
   WindAngleRates<T> angle_rates;
   bool euler_singular = false;
 };
@@ -64,12 +76,14 @@ inline constexpr double kEulerSingularCosTheta = 1e-8;
 /// \param[out] ws    intermediate results (may be null)
 /// \param[in] source, xdot_given, alpha_dot_given, beta_dot_given  see AngleRateSource
 /// \return false only where the Euler form is singular (|cos theta| < 1e-8).
+/// \param[in] t_s    the time (s, the flight's clock): only a motor's thrust and
+///                   mass depend on it (VehicleModel::motor); NaN for a model without one.
 template <typename T, int N>
-bool EvaluateRhs(const VehicleModel<T>& model, const Eigen::Matrix<T, N, 1>& x,
-                 Eigen::Matrix<T, N, 1>* xdot, RhsWorkspace<T>* ws_out = nullptr,
-                 AngleRateSource source = AngleRateSource::kExact,
-                 const Eigen::Matrix<T, N, 1>* xdot_given = nullptr,
-                 const T& alpha_dot_given = T(0), const T& beta_dot_given = T(0)) {
+bool EvaluateRhsAt(const VehicleModel<T>& model, double t_s, const Eigen::Matrix<T, N, 1>& x,
+                   Eigen::Matrix<T, N, 1>* xdot, RhsWorkspace<T>* ws_out = nullptr,
+                   AngleRateSource source = AngleRateSource::kExact,
+                   const Eigen::Matrix<T, N, 1>* xdot_given = nullptr,
+                   const T& alpha_dot_given = T(0), const T& beta_dot_given = T(0)) {
   // Everything is computed in locals and copied into the workspace only when the
   // caller asks for it: written through a reference, the intermediate vectors went
   // to memory and came back by store-to-load forwarding on the critical path of
@@ -100,20 +114,55 @@ bool EvaluateRhs(const VehicleModel<T>& model, const Eigen::Matrix<T, N, 1>& x,
   // phi_alphaT itself is not needed here (only its cosine and sine): skipped for speed.
   const FlowState<T> flow =
       MakeFlowState(v_air, air.density_kg_m3, air.speed_of_sound_m_s, ws_out != nullptr);
+
+  // The motor (dynamics/motor.hpp): thrust s T(t - t_ign) along its line, and the
+  // body with the propellant left, its centre of mass and inertia at this instant.
+  // The aerodynamic moments are about that centre (eqs 85-87 at its r_CM).
+  std::optional<MassNow> now;
+  Vec3<T> force_thrust_body_n = Vec3<T>::Zero();
+  Vec3<T> moment_thrust_body_n_m = Vec3<T>::Zero();
+  T mass_now_kg = T(model.body.properties.mass_kg);
+  if (model.motor) {
+    if (!std::isfinite(t_s))
+      throw std::logic_error("EvaluateRhsAt: a model with a motor needs the time");
+    const Motor& motor = *model.motor;
+    const T tau = t_s - model.ignition_s;
+    T thrust, burned;
+    motor.At(tau, &thrust, &burned);
+    now.emplace(MassAt(motor, model.body.properties.mass_kg, model.r_cm_m, model.body.inertia,
+                       ScalarPart(tau)));
+    mass_now_kg = model.body.properties.mass_kg + motor.propellant_mass_kg * (1.0 - burned);
+    force_thrust_body_n = (model.thrust_scale * thrust) * motor.ThrustDirectionBody().cast<T>();
+    if (std::isfinite(motor.nozzle_x_m)) {
+      const Eigen::Vector3d arm = Eigen::Vector3d(motor.nozzle_x_m, 0, 0) - now->r_cm_m;
+      moment_thrust_body_n_m = arm.cast<T>().cross(force_thrust_body_n);
+    }
+  }
   const StaticCoefficients<T> coefficients =
-      ComputeStaticCoefficients(model.aero, flow, model.r_cm_m);
+      ComputeStaticCoefficients(model.aero, flow, now ? now->r_cm_m : model.r_cm_m);
 
   // Forces and translational dynamics. eqs (40)-(43), (6)-(8)
   const Vec3<T> force_aero_body_n = AeroForceBody(model.aero, flow, coefficients, v_air, p);
-  const double mass = model.body.properties.mass_kg;
+  const double mass = now ? now->mass_kg : model.body.properties.mass_kg;
   const Vec3<T> force_gravity_body_n = model.gravity.template ForceBody<T>(mass, t_bp);
-  const Vec3<T> force = force_aero_body_n + force_gravity_body_n;
   Vec3<T> dv;
-  // Constants stay double (a double times a Jet is far cheaper than Jet times Jet).
-  const double inv_mass = 1.0 / mass;
-  dv[0] = r * v_body[1] - q * v_body[2] + force[0] * inv_mass;   // eq (6), corrected
-  dv[1] = -r * v_body[0] + p * v_body[2] + force[1] * inv_mass;  // eq (7)
-  dv[2] = -p * v_body[1] + q * v_body[0] + force[2] * inv_mass;  // eq (8)
+  if (!now) {
+    const Vec3<T> force = force_aero_body_n + force_gravity_body_n;
+    // Constants stay double (a double times a Jet is far cheaper than Jet times Jet).
+    const double inv_mass = 1.0 / mass;
+    dv[0] = r * v_body[1] - q * v_body[2] + force[0] * inv_mass;   // eq (6), corrected
+    dv[1] = -r * v_body[0] + p * v_body[2] + force[1] * inv_mass;  // eq (7)
+    dv[2] = -p * v_body[1] + q * v_body[0] + force[2] * inv_mass;  // eq (8)
+  } else {
+    // The burning body: the forces over its mass now (a fitted ignition's derivative
+    // through the mass kept), gravity per unit mass. The centre's own motion in the
+    // body and the jet's damping are left out (docs/model.md, "The motor").
+    const Vec3<T> g_body = model.gravity.template ForceBody<T>(1.0, t_bp);
+    const Vec3<T> a = (force_aero_body_n + force_thrust_body_n) / mass_now_kg + g_body;
+    dv[0] = r * v_body[1] - q * v_body[2] + a[0];   // eq (6), corrected
+    dv[1] = -r * v_body[0] + p * v_body[2] + a[1];  // eq (7)
+    dv[2] = -p * v_body[1] + q * v_body[0] + a[2];  // eq (8)
+  }
 
   // alpha_dot, beta_dot. eqs (74)-(77), of the air-relative velocity, whose rate is
   //   d(v_air)/dt = v' - d(T_BP^T W_P)/dt = v' + omega x W_B - T_BP^T (dW_P/dh) h'
@@ -142,8 +191,13 @@ bool EvaluateRhs(const VehicleModel<T>& model, const Eigen::Matrix<T, N, 1>& x,
                      angle_rates.beta_dot_rad_s, v_air);
   Eigen::Matrix<T, 6, 1> quad;
   quad << p * p, q * q, r * r, p * q, p * r, q * r;
-  const Vec3<T> domega = model.body.inertia_inverse *
-                         (moment_aero_body_n_m - model.body.gyroscopic * quad);  // eq (89)
+  // eq (89) with [A] and [B] of this instant: the rigid body's equation at each
+  // moment of the burn (the rate of [A] and the jet's angular momentum left out).
+  const Vec3<T> domega =
+      now ? Vec3<T>(now->inertia_inverse *
+                    (moment_aero_body_n_m + moment_thrust_body_n_m - now->gyroscopic * quad))
+          : Vec3<T>(model.body.inertia_inverse *
+                    (moment_aero_body_n_m - model.body.gyroscopic * quad));
 
   if (ws_out) {
     ws_out->t_bp = t_bp;
@@ -153,6 +207,10 @@ bool EvaluateRhs(const VehicleModel<T>& model, const Eigen::Matrix<T, N, 1>& x,
     ws_out->coefficients = coefficients;
     ws_out->force_aero_body_n = force_aero_body_n;
     ws_out->force_gravity_body_n = force_gravity_body_n;
+    ws_out->force_thrust_body_n = force_thrust_body_n;
+    ws_out->moment_thrust_body_n_m = moment_thrust_body_n_m;
+    ws_out->mass_kg = mass_now_kg;
+    ws_out->r_cm_m = now ? now->r_cm_m : model.r_cm_m;
     ws_out->moment_aero_body_n_m = moment_aero_body_n_m;
     ws_out->angle_rates = angle_rates;
     ws_out->euler_singular = false;
@@ -181,13 +239,26 @@ bool EvaluateRhs(const VehicleModel<T>& model, const Eigen::Matrix<T, N, 1>& x,
   return true;
 }
 
+/// EvaluateRhsAt for a model without a motor (autonomous: no time).
+template <typename T, int N>
+bool EvaluateRhs(const VehicleModel<T>& model, const Eigen::Matrix<T, N, 1>& x,
+                 Eigen::Matrix<T, N, 1>* xdot, RhsWorkspace<T>* ws_out = nullptr,
+                 AngleRateSource source = AngleRateSource::kExact,
+                 const Eigen::Matrix<T, N, 1>* xdot_given = nullptr,
+                 const T& alpha_dot_given = T(0), const T& beta_dot_given = T(0)) {
+  return EvaluateRhsAt<T, N>(model, std::numeric_limits<double>::quiet_NaN(), x, xdot, ws_out,
+                             source, xdot_given, alpha_dot_given, beta_dot_given);
+}
+
 /// Implicit residual F(x', x) = x' - f(x; alpha_dot(x', x), beta_dot(x', x)).
 /// Zero exactly where x' solves the explicit Case 2 equations.
 template <typename T, int N>
 bool ImplicitResidual(const VehicleModel<T>& model, const Eigen::Matrix<T, N, 1>& x,
-                      const Eigen::Matrix<T, N, 1>& xdot, Eigen::Matrix<T, N, 1>* residual) {
+                      const Eigen::Matrix<T, N, 1>& xdot, Eigen::Matrix<T, N, 1>* residual,
+                      double t_s = std::numeric_limits<double>::quiet_NaN()) {
   Eigen::Matrix<T, N, 1> f;
-  if (!EvaluateRhs<T, N>(model, x, &f, nullptr, AngleRateSource::kFromXdot, &xdot)) return false;
+  if (!EvaluateRhsAt<T, N>(model, t_s, x, &f, nullptr, AngleRateSource::kFromXdot, &xdot))
+    return false;
   *residual = xdot - f;
   return true;
 }

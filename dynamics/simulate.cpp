@@ -110,7 +110,7 @@ SimulationResult Run(const VehicleModel<double>& model, double t0_s,
   // Runge-Kutta steppers take the lambda itself (a direct call the compiler sees
   // through); SUNDIALS' wrappers take it as a std::function.
   const auto exact_rhs = [&](double t, const Vec& x, Vec* xdot) {
-    return !watch.Refuses<N>(t, x) && EvaluateRhs<double, N>(model, x, xdot);
+    return !watch.Refuses<N>(t, x) && EvaluateRhsAt<double, N>(model, t, x, xdot);
   };
   std::function<bool(double, const Vec&, Vec*)> rhs = exact_rhs;
 
@@ -125,8 +125,8 @@ SimulationResult Run(const VehicleModel<double>& model, double t0_s,
     const auto rate_rhs = [&](double t, const Vec& x, const double& alpha_dot,
                               const double& beta_dot, Vec* xdot) {
       return !watch.Refuses<N>(t, x) &&
-             EvaluateRhs<double, N>(model, x, xdot, nullptr, AngleRateSource::kGiven, nullptr,
-                                    alpha_dot, beta_dot);
+             EvaluateRhsAt<double, N>(model, t, x, xdot, nullptr, AngleRateSource::kGiven, nullptr,
+                                      alpha_dot, beta_dot);
     };
     PseudoExplicitRk4<double, N, decltype(rate_rhs)> st(
         rate_rhs, rk, [&](const Vec& x) { return AirVelocityBody<double, N>(model, x); });
@@ -136,7 +136,7 @@ SimulationResult Run(const VehicleModel<double>& model, double t0_s,
     typename IdasStepper<N>::Residual residual;
     if (s.formulation == Formulation::kImplicit) {
       residual = [&](double t, const Vec& x, const Vec& xdot, Vec* res) {
-        return !watch.Refuses<N>(t, x) && ImplicitResidual<double, N>(model, x, xdot, res);
+        return !watch.Refuses<N>(t, x) && ImplicitResidual<double, N>(model, x, xdot, res, t);
       };
     } else {  // the exact explicit form written as F = x' - f(x)
       residual = [&](double t, const Vec& x, const Vec& xdot, Vec* res) {
@@ -198,7 +198,7 @@ std::string DescribeFailedState(const VehicleModel<double>& model, double t_s,
   };
   std::string text = " at the last accepted state (t = " + g(t_s, 9) + " s";
   if (!x.allFinite()) return text + "); likely cause: that state is itself non-finite";
-  const FlightQuantities<double> f = ComputeFlightQuantities(model, x);
+  const FlightQuantities<double> f = ComputeFlightQuantities(model, x, t_s);
   const double alpha_t_deg = f.alpha_total_rad * kDeg;
   text += ": h = " + g(f.altitude_m / 1000.0, 6) + " km, V = " + g(f.airspeed_m_s) + " m/s, Mach " +
           g(f.mach) + ", alpha_T = " + g(alpha_t_deg) + " deg, rho = " + g(f.density_kg_m3) +

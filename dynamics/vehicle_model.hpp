@@ -4,12 +4,14 @@
 // they are ever fitted; the rest is double and mixes with any scalar.
 #pragma once
 
+#include <memory>
 #include <string>
 
 #include "dynamics/aero_database.hpp"
 #include "dynamics/atmosphere.hpp"
 #include "dynamics/gravity.hpp"
 #include "dynamics/mass_properties.hpp"
+#include "dynamics/motor.hpp"
 #include "dynamics/wind.hpp"
 
 namespace aerofit::dynamics {
@@ -28,6 +30,13 @@ struct VehicleModel {
   /// reconstruction may estimate how far the day's atmosphere is from the model's.
   bool scale_density = false;
   T density_scale = T(1.0);
+  /// A motor (dynamics/motor.hpp), or none. With one, `body` and `r_cm_m` are the
+  /// burnout body's, the propellant left is added at each instant (MassAt), and the
+  /// right-hand side needs the time (EvaluateRhsAt). The ignition (the time of the
+  /// table's zero) and the thrust scale are templated: a fit may estimate them.
+  std::shared_ptr<const Motor> motor;
+  T ignition_s = T(0.0);
+  T thrust_scale = T(1.0);
 
   template <typename U>
   VehicleModel<U> cast() const {
@@ -40,6 +49,9 @@ struct VehicleModel {
     m.aero = aero.template cast<U>();
     m.scale_density = scale_density;
     m.density_scale = U(density_scale);
+    m.motor = motor;
+    m.ignition_s = U(ignition_s);
+    m.thrust_scale = U(thrust_scale);
     return m;
   }
 
@@ -50,6 +62,14 @@ struct VehicleModel {
       return false;
     }
     if (!atmosphere.IsValid(error)) return false;
+    if (motor &&
+        (motor->time_s.size() < 2 || motor->time_s.size() != motor->thrust_n.size() ||
+         motor->impulse_ns.size() != motor->time_s.size() || !(motor->propellant_mass_kg > 0))) {
+      if (error)
+        *error =
+            "the motor needs a thrust table of 2 rows or more (Prepare()d) and a propellant mass";
+      return false;
+    }
     if (!wind.IsValid(error)) return false;
     return aero.IsValid(error);
   }

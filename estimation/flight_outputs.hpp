@@ -4,6 +4,7 @@
 #pragma once
 
 #include <array>
+#include <limits>
 
 #include "dynamics/equations_of_motion.hpp"
 #include "dynamics/rotation.hpp"
@@ -23,13 +24,16 @@ inline bool NeedsSpecificForce(const std::array<bool, kFlightChannels>& wanted) 
 ///  - phi, theta, psi: Euler angles of T_BP, eqs (29)-(31).
 ///  - p, q, r: body rates (ideal gyros).
 ///  - ax, ay, az: specific force at the CM in body axes, F_aero / m (eqs 40-43,
-///    58-60): what an ideal accelerometer at the CM reads (gravity is not sensed).
+///    58-60), with a motor (F_aero + F_thrust) / m(t): what an ideal accelerometer at
+///    the CM reads (gravity is not sensed).
+/// t_s, the sample's time, is needed by a model with a motor only.
 ///  - airspeed, alpha, beta: eqs (64), (66), (67) of the air-relative velocity.
 template <typename T>
 void PredictFlightChannels(const dynamics::VehicleModel<T>& model,
                            const dynamics::QuaternionState<T>& x,
                            const std::array<bool, kFlightChannels>& wanted,
-                           std::array<T, kFlightChannels>* out) {
+                           std::array<T, kFlightChannels>* out,
+                           double t_s = std::numeric_limits<double>::quiet_NaN()) {
   auto want = [&](FlightChannel c) { return wanted[c]; };
   auto set = [&](FlightChannel c, const T& v) { (*out)[c] = v; };
   for (int i = 0; i < 3; ++i)
@@ -55,11 +59,18 @@ void PredictFlightChannels(const dynamics::VehicleModel<T>& model,
   if (NeedsSpecificForce(wanted)) {
     dynamics::QuaternionState<T> xdot;
     dynamics::RhsWorkspace<T> ws;
-    dynamics::EvaluateRhs<T, dynamics::kQuaternionStateSize>(model, x, &xdot, &ws);
-    const double inv_mass = 1.0 / model.body.properties.mass_kg;
-    set(kFlightAx, ws.force_aero_body_n[0] * inv_mass);
-    set(kFlightAy, ws.force_aero_body_n[1] * inv_mass);
-    set(kFlightAz, ws.force_aero_body_n[2] * inv_mass);
+    dynamics::EvaluateRhsAt<T, dynamics::kQuaternionStateSize>(model, t_s, x, &xdot, &ws);
+    if (!model.motor) {
+      const double inv_mass = 1.0 / model.body.properties.mass_kg;
+      set(kFlightAx, ws.force_aero_body_n[0] * inv_mass);
+      set(kFlightAy, ws.force_aero_body_n[1] * inv_mass);
+      set(kFlightAz, ws.force_aero_body_n[2] * inv_mass);
+    } else {
+      const dynamics::Vec3<T> f = ws.SpecificForceBody();
+      set(kFlightAx, f[0]);
+      set(kFlightAy, f[1]);
+      set(kFlightAz, f[2]);
+    }
   }
   if (want(kFlightAirspeed) || want(kFlightAlpha) || want(kFlightBeta)) {
     const auto a = dynamics::ComputeWindAngles<T>(

@@ -13,6 +13,7 @@
 #include <Eigen/Core>
 #include <Eigen/LU>
 #include <cmath>
+#include <limits>
 #include <string>
 
 #include "dynamics/equations_of_motion.hpp"
@@ -101,12 +102,13 @@ template <typename T>
 void PredictImuReadings(const dynamics::VehicleModel<T>& model,
                         const dynamics::QuaternionState<T>& x, const ImuModel& imu,
                         const T& dt_gyro_s, const T& dt_accel_s, dynamics::Vec3<T>* gyro_rad_s,
-                        dynamics::Vec3<T>* accel_m_s2) {
+                        dynamics::Vec3<T>* accel_m_s2,
+                        double t_s = std::numeric_limits<double>::quiet_NaN()) {
   using dynamics::kQuaternionStateSize;
   using dynamics::kRateIndex;
   const Eigen::Matrix<T, 3, 3> sensor_from_body = imu.body_from_sensor.transpose().cast<T>();
   dynamics::QuaternionState<T> xdot;
-  dynamics::EvaluateRhs<T, kQuaternionStateSize>(model, x, &xdot);
+  dynamics::EvaluateRhsAt<T, kQuaternionStateSize>(model, t_s, x, &xdot);
   if (gyro_rad_s != nullptr) {
     const dynamics::Vec3<T> omega =
         x.template segment<3>(kRateIndex) + dt_gyro_s * xdot.template segment<3>(kRateIndex);
@@ -116,13 +118,24 @@ void PredictImuReadings(const dynamics::VehicleModel<T>& model,
     const dynamics::QuaternionState<T> xa = x + dt_accel_s * xdot;
     dynamics::QuaternionState<T> xa_dot;
     dynamics::RhsWorkspace<T> ws;
-    dynamics::EvaluateRhs<T, kQuaternionStateSize>(model, xa, &xa_dot, &ws);
-    const dynamics::Vec3<T> r = imu.lever_arm_body_m.cast<T>();
+    const double t_a = t_s + dynamics::ScalarPart(dt_accel_s);
+    dynamics::EvaluateRhsAt<T, kQuaternionStateSize>(model, t_a, xa, &xa_dot, &ws);
     const dynamics::Vec3<T> omega = xa.template segment<3>(kRateIndex);
     const dynamics::Vec3<T> omega_dot = xa_dot.template segment<3>(kRateIndex);
-    const double inv_mass = 1.0 / model.body.properties.mass_kg;
-    const dynamics::Vec3<T> f_body =
-        ws.force_aero_body_n * inv_mass + omega_dot.cross(r) + omega.cross(omega.cross(r));
+    dynamics::Vec3<T> f_body;
+    if (!model.motor) {
+      const dynamics::Vec3<T> r = imu.lever_arm_body_m.cast<T>();
+      const double inv_mass = 1.0 / model.body.properties.mass_kg;
+      f_body = ws.force_aero_body_n * inv_mass + omega_dot.cross(r) + omega.cross(omega.cross(r));
+    } else {
+      // The lever arm from the centre of mass now: the arm given is from the burnout
+      // centre (r_cm_m), and the centre moves forward as the propellant burns. The
+      // arm's own rate (the centre moving in the body) is left out, as in the
+      // kinematic mode (docs/kinematic.md).
+      const Eigen::Vector3d arm = imu.lever_arm_body_m + (model.r_cm_m - ws.r_cm_m);
+      const dynamics::Vec3<T> r = arm.cast<T>();
+      f_body = ws.SpecificForceBody() + omega_dot.cross(r) + omega.cross(omega.cross(r));
+    }
     *accel_m_s2 = sensor_from_body * f_body;
   }
 }
@@ -134,7 +147,8 @@ void PredictMountedImu(const dynamics::VehicleModel<T>& model,
                        const dynamics::QuaternionState<T>& x, const ImuModel& imu,
                        const T& dt_gyro_s, const T& dt_accel_s,
                        const std::array<bool, kFlightChannels>& wanted,
-                       std::array<T, kFlightChannels>* out) {
+                       std::array<T, kFlightChannels>* out,
+                       double t_s = std::numeric_limits<double>::quiet_NaN()) {
   std::array<bool, kFlightChannels> others = wanted;
   bool gyro = false, accel = false;
   for (int i = 0; i < 3; ++i) {
@@ -142,11 +156,11 @@ void PredictMountedImu(const dynamics::VehicleModel<T>& model,
     accel = accel || wanted[kFlightAx + i];
     others[kFlightP + i] = others[kFlightAx + i] = false;
   }
-  PredictFlightChannels<T>(model, x, others, out);
+  PredictFlightChannels<T>(model, x, others, out, t_s);
   if (!gyro && !accel) return;
   dynamics::Vec3<T> g, a;
   PredictImuReadings<T>(model, x, imu, dt_gyro_s, dt_accel_s, gyro ? &g : nullptr,
-                        accel ? &a : nullptr);
+                        accel ? &a : nullptr, t_s);
   for (int i = 0; i < 3; ++i) {
     if (gyro) (*out)[kFlightP + i] = g[i];
     if (accel) (*out)[kFlightAx + i] = a[i];

@@ -96,91 +96,9 @@ Mat3<T> RotationOfVector(const Vec3<T>& a) {
   return Mat3<T>::Identity() + s * k + c * (k * k);
 }
 
-/// A motor (data/motor.hpp) in the force rows: thrust along body x, s T(t - t_ign)
-/// with T linear between the table's points and 0 outside them, and the mass
-/// m(t) = m_burnout + m_p (1 - burned fraction), the fraction the impulse delivered
-/// over the total (a solid grain, RASP's assumption) or the time over the burn
-/// (constant flow). The path does not need it: the IMU reads the thrust.
-struct KinematicMotor {
-  std::vector<double> time_s, thrust_n;
-  double propellant_mass_kg = 0;
-  bool constant_flow = false;
-  /// A constant flow's burn (s from the table's first time; 0: the table's span).
-  double burn_time_s = 0;
-  /// The table's 1-sigma over its thrust, for the force rows' sigma (0: exact).
-  double thrust_sigma_fraction = 0;
-  /// Where the propellant is, along body x from the datum (data/motor.hpp): tanks
-  /// draining at their flows from the table's first time, or a grain in place (NaN:
-  /// not given; the centre of mass then does not move).
-  struct Tank {
-    double x_m = 0, mass_kg = 0, flow_kg_s = 0;
-  };
-  std::vector<Tank> tanks;
-  double grain_x_m = std::numeric_limits<double>::quiet_NaN();
-  bool HasPlace() const { return !tanks.empty() || std::isfinite(grain_x_m); }
-  /// The propellant left and its centre along body x at the table's time tau.
-  void PropellantAt(double tau, double* mass_kg, double* x_m) const {
-    if (!tanks.empty()) {
-      double m = 0, mx = 0;
-      for (const Tank& t : tanks) {
-        const double left =
-            std::max(0.0, t.mass_kg - t.flow_kg_s * std::max(0.0, tau - time_s.front()));
-        m += left;
-        mx += left * t.x_m;
-      }
-      *mass_kg = m;
-      *x_m = m > 0 ? mx / m : 0.0;
-      return;
-    }
-    double thrust = 0, burned = 0;
-    At(tau, &thrust, &burned);
-    *mass_kg = propellant_mass_kg * (1 - burned);
-    *x_m = grain_x_m;
-  }
-  /// The impulse delivered from the table's first time to each point (N s).
-  std::vector<double> impulse_ns;
-  void Prepare() {
-    impulse_ns.assign(time_s.size(), 0.0);
-    for (std::size_t i = 1; i < time_s.size(); ++i)
-      impulse_ns[i] =
-          impulse_ns[i - 1] + 0.5 * (thrust_n[i] + thrust_n[i - 1]) * (time_s[i] - time_s[i - 1]);
-  }
-  /// Thrust (N, unscaled) and the burned fraction at the table's time tau.
-  template <typename T>
-  void At(const T& tau, T* thrust, T* burned) const {
-    const double t = dynamics::ScalarPart(tau);
-    if (t <= time_s.front() || t >= time_s.back()) {
-      *thrust = T(0);
-      *burned = T(t >= time_s.back() ? 1.0 : 0.0);
-      return;
-    }
-    std::size_t i = 0;
-    while (i + 2 < time_s.size() && t >= time_s[i + 1]) ++i;
-    const double h = time_s[i + 1] - time_s[i];
-    const T s = (tau - time_s[i]) / h;
-    *thrust = thrust_n[i] + s * (thrust_n[i + 1] - thrust_n[i]);
-    if (!tanks.empty()) {
-      // The tanks, each at its own flow: the burned fraction of their total.
-      T left = T(0);
-      for (const Tank& k : tanks) {
-        T l = k.mass_kg - k.flow_kg_s * (tau - time_s.front());
-        if (dynamics::ScalarPart(l) < 0) l = T(0);
-        left += l;
-      }
-      *burned = 1.0 - left / propellant_mass_kg;
-    } else if (constant_flow) {
-      const double burn = burn_time_s > 0 ? burn_time_s : time_s.back() - time_s.front();
-      *burned = (tau - time_s.front()) / burn;
-      if (dynamics::ScalarPart(*burned) > 1.0) *burned = T(1.0);
-    } else {
-      // The impulse to tau: the trapezoid of the linear thrust over [t_i, tau].
-      const T delivered = impulse_ns[i] + 0.5 * (T(thrust_n[i]) + *thrust) * (s * h);
-      *burned = delivered / impulse_ns.back();
-    }
-  }
-  /// Burning between the table's first and last time.
-  bool Burning(double tau) const { return tau > time_s.front() && tau < time_s.back(); }
-};
+/// The motor in the force rows (dynamics/motor.hpp): thrust along body x, s T(t - t_ign),
+/// and the burning mass; the path does not need it (the IMU reads the thrust).
+using KinematicMotor = dynamics::Motor;
 
 /// The launch rail in the kinematic path (docs/kinematic.md, "The rail").
 struct KinematicRail {

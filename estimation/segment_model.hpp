@@ -137,9 +137,10 @@ struct SegmentModel {
       if (end == o) continue;
       std::array<T, kFlightChannels> reading;
       if (imu == nullptr) {
-        PredictFlightChannels<T>(model, *at[k], wanted, &reading);
+        PredictFlightChannels<T>(model, *at[k], wanted, &reading, plan.times_s[k]);
       } else {
-        PredictMountedImu<T>(model, *at[k], *imu, dt_gyro_s, dt_accel_s, wanted, &reading);
+        PredictMountedImu<T>(model, *at[k], *imu, dt_gyro_s, dt_accel_s, wanted, &reading,
+                             plan.times_s[k]);
       }
       if (wanted[kFlightStaticPressure])
         reading[kFlightStaticPressure] =

@@ -33,9 +33,9 @@ inline constexpr int kResidualStride = 24;
 template <typename T>
 struct ModelRhs {
   const dynamics::VehicleModel<T>* model;
-  bool operator()(double, const dynamics::QuaternionState<T>& x,
+  bool operator()(double t_s, const dynamics::QuaternionState<T>& x,
                   dynamics::QuaternionState<T>* xdot) const {
-    return dynamics::EvaluateRhs<T, dynamics::kQuaternionStateSize>(*model, x, xdot);
+    return dynamics::EvaluateRhsAt<T, dynamics::kQuaternionStateSize>(*model, t_s, x, xdot);
   }
 };
 

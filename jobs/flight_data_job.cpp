@@ -208,12 +208,14 @@ data::FlightData FlightDataFromSimulation(const dynamics::VehicleModel<double>& 
     }
     wanted[kFlightAltitude] = (mask & kAltitude) != 0;
     std::array<double, kFlightChannels> truth{};
-    estimation::PredictFlightChannels(model, smp.x, wanted, &truth);
+    estimation::PredictFlightChannels(model, smp.x, wanted, &truth, smp.t_s);
     if ((mask & kImu) && mounted) {
       // Sensor axes, at the sensor, at t + dt; (1 + s) true + bias.
       dynamics::Vec3<double> g, a;
-      estimation::PredictImuReadings<double>(model, *x_gyro, imu, 0.0, 0.0, &g, nullptr);
-      estimation::PredictImuReadings<double>(model, *x_accel, imu, 0.0, 0.0, nullptr, &a);
+      estimation::PredictImuReadings<double>(model, *x_gyro, imu, 0.0, 0.0, &g, nullptr,
+                                             smp.t_s + o.gyro_time_offset_s);
+      estimation::PredictImuReadings<double>(model, *x_accel, imu, 0.0, 0.0, nullptr, &a,
+                                             smp.t_s + o.accel_time_offset_s);
       for (int i = 0; i < 3; ++i)
         put(kFlightP + i, (1.0 + o.gyro_scale[i]) * g[i] + o.gyro_bias_deg_s[i] * data::kRadPerDeg,
             gyro_sigma);

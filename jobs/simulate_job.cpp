@@ -32,7 +32,8 @@ std::string SimulateRun::FullReport() const {
       << " s; " << trajectory.rows() << " samples, " << result.rhs_evaluations
       << " right-hand-side evaluations, " << data::FormatG(wall_s, 3) << " s\n";
   if (!result.samples.empty()) {
-    const auto f = dynamics::ComputeFlightQuantities(c.model, result.samples.back().x);
+    const auto f = dynamics::ComputeFlightQuantities(c.model, result.samples.back().x,
+                                                     result.samples.back().t_s);
     out << "  final: h = " << data::FormatG(f.altitude_m, 6)
         << " m, V = " << data::FormatG(f.airspeed_m_s, 6) << " m/s, Mach "
         << data::FormatG(f.mach, 4) << "\n";
