@@ -4,6 +4,7 @@
 
 #include "data/case_sections.hpp"
 #include "data/input_error.hpp"
+#include "data/motor.hpp"
 #include "data/numbers.hpp"
 #include "data/text_file.hpp"
 
@@ -13,7 +14,7 @@ CaseFile ReadCase(const std::string& path) {
   const YamlMap root(path, LoadYamlFile(path), "", 1);
   case_sections::CheckCaseKind(root, case_sections::CaseKind::kSimulation);
   root.CheckKeys({"name", "description", "vehicle", "environment", "aero", "initial_state",
-                  "output", "settings"});
+                  "output", "settings", "motor"});
   CaseFile c;
   c.path = path;
   case_sections::ReadNameAndDescription(root, &c.name, &c.description);
@@ -24,6 +25,10 @@ CaseFile ReadCase(const std::string& path) {
 
   case_sections::ReadCaseAeroDatabase(root, vehicle, path, &c.model, &c.aero_database_path,
                                       &c.aero_metadata);
+
+  FlyMotorHeld(root, ReadMotorSpec(root, path),
+               "a simulation flies the motor as given: its ignition and thrust scale are held",
+               &c.model);
 
   const YamlMap initial_state = root.Map("initial_state");
   case_sections::ReadInitialState(initial_state, &c);

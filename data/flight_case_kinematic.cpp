@@ -18,8 +18,15 @@ void ReadKinematicMode(const YamlMap& root, FlightCase* c) {
     throw InputError(c->path, c->imu.misalignment_line, "imu.misalignment",
                      "a free misalignment is fitted by the kinematic mode only (`mode: "
                      "kinematic`) yet");
-  if (c->motor.given && c->mode != FlightMode::kKinematic)
-    root.Fail("motor", "a motor is flown by the kinematic mode only (`mode: kinematic`) yet");
+  if (c->motor.given && c->mode == FlightMode::kSixDof) {
+    // The 6-DOF mode flies the motor held: its ignition and thrust scale come from
+    // the kinematic mode's fit of the same log (docs/kinematic.md, "The boost"),
+    // where the accelerometers see the thrust directly.
+    FlyMotorHeld(root, c->motor,
+                 "the 6-DOF mode holds the motor's ignition and thrust scale: fit them in the "
+                 "kinematic mode (`mode: kinematic`) and give the values here",
+                 &c->model);
+  }
   const std::optional<YamlMap> k = root.OptionalMap("kinematic");
   if (k && c->mode != FlightMode::kKinematic)
     root.Fail("kinematic", "the kinematic block needs `mode: kinematic`");

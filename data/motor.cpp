@@ -3,6 +3,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
+#include <memory>
 #include <optional>
 #include <sstream>
 
@@ -11,6 +12,7 @@
 #include "data/numbers.hpp"
 #include "data/text_file.hpp"
 #include "data/yaml_map.hpp"
+#include "dynamics/vehicle_model.hpp"
 
 namespace aerofit::data {
 
@@ -128,6 +130,43 @@ void CheckTanks(const YamlMap& b, MotorSpec* m) {
   m->constant_flow = true;
 }
 
+// The grain's own inertia, the nozzle and the thrust's misalignment (the 6-DOF
+// mode's: the kinematic mode reads the thrust off the accelerometers).
+void ReadThrustLine(const YamlMap& b, MotorSpec* m) {
+  if (const std::optional<YamlMap> i = b.OptionalMap("propellant_inertia_kg_m2")) {
+    if (!m->grain_given)
+      b.Fail("propellant_inertia_kg_m2",
+             "a grain's own inertia needs its place (propellant_centre_m); tanks are point "
+             "masses");
+    i->CheckKeys({"ixx", "iyy"});
+    m->propellant_ixx_kg_m2 = i->NumberOr("ixx", 0.0);
+    m->propellant_iyy_kg_m2 = i->NumberOr("iyy", 0.0);
+    if (!(m->propellant_ixx_kg_m2 >= 0) || !std::isfinite(m->propellant_ixx_kg_m2))
+      i->Fail("ixx", "must be >= 0 and finite");
+    if (!(m->propellant_iyy_kg_m2 >= 0) || !std::isfinite(m->propellant_iyy_kg_m2))
+      i->Fail("iyy", "must be >= 0 and finite");
+  }
+  if (b.Has("nozzle_xi_m")) {
+    m->nozzle_given = true;
+    m->nozzle_xi_m = b.Number("nozzle_xi_m");
+    if (!std::isfinite(m->nozzle_xi_m)) b.Fail("nozzle_xi_m", "must be finite");
+  }
+  if (const std::optional<YamlMap> a = b.OptionalMap("misalignment_deg")) {
+    a->CheckKeys({"pitch", "yaw"});
+    m->misalignment_pitch_deg = a->NumberOr("pitch", 0.0);
+    m->misalignment_yaw_deg = a->NumberOr("yaw", 0.0);
+    for (const char* k : {"pitch", "yaw"}) {
+      const double v =
+          std::string(k) == "pitch" ? m->misalignment_pitch_deg : m->misalignment_yaw_deg;
+      if (!(std::abs(v) <= 10.0))
+        a->Fail(k, "must be within 10 deg of body x (a misalignment, not a vectored nozzle)");
+    }
+    if (!m->nozzle_given)
+      b.Fail("misalignment_deg",
+             "a misaligned thrust's moment needs where it acts: give nozzle_xi_m");
+  }
+}
+
 }  // namespace
 
 MotorSpec ReadMotorSpec(const YamlMap& root, const std::string& case_path) {
@@ -136,7 +175,8 @@ MotorSpec ReadMotorSpec(const YamlMap& root, const std::string& case_path) {
   if (!block) return m;
   const YamlMap& b = *block;
   b.CheckKeys({"thrust", "propellant_mass_kg", "burn", "burn_time_s", "ignition_s", "thrust_scale",
-               "power_on_c_a", "thrust_sigma_fraction", "tanks", "propellant_centre_m"});
+               "power_on_c_a", "thrust_sigma_fraction", "tanks", "propellant_centre_m",
+               "propellant_inertia_kg_m2", "nozzle_xi_m", "misalignment_deg"});
   m.given = true;
   m.line = root.KeyLine("motor");
   const YamlMap thrust = b.Map("thrust");
@@ -218,6 +258,45 @@ MotorSpec ReadMotorSpec(const YamlMap& root, const std::string& case_path) {
   free_or_held("thrust_scale", &m.thrust_scale_initial, &m.thrust_scale_free);
   if (!(m.thrust_scale_initial > 0)) b.Fail("thrust_scale", "its initial value must be positive");
   free_or_held("power_on_c_a", &m.power_on_c_a_initial, &m.power_on_c_a_free);
+  ReadThrustLine(b, &m);
+  return m;
+}
+
+void FlyMotorHeld(const YamlMap& root, const MotorSpec& spec, const std::string& free_why,
+                  dynamics::VehicleModel<double>* model) {
+  if (!spec.given) return;
+  const YamlMap b = root.Map("motor");
+  for (const char* key : {"ignition_s", "thrust_scale"})
+    if (b.Has(key) && b.Map(key).Bool("free", false)) b.Map(key).Fail("free", free_why);
+  if (b.Has("power_on_c_a"))
+    b.Fail("power_on_c_a",
+           "a power-on C_A offset is the kinematic mode's; the forward model flies the "
+           "database's C_A while the motor burns");
+  if (b.Has("thrust_sigma_fraction"))
+    b.Fail("thrust_sigma_fraction",
+           "the thrust table's sigma weights the kinematic mode's force rows; the forward "
+           "model has none");
+  model->motor = std::make_shared<const dynamics::Motor>(MotorOf(spec));
+  model->ignition_s = spec.ignition_initial_s;
+  model->thrust_scale = spec.thrust_scale_initial;
+}
+
+dynamics::Motor MotorOf(const MotorSpec& spec) {
+  dynamics::Motor m;
+  m.time_s = spec.time_s;
+  m.thrust_n = spec.thrust_n;
+  m.propellant_mass_kg = spec.propellant_mass_kg;
+  m.constant_flow = spec.constant_flow;
+  m.burn_time_s = spec.burn_time_s;
+  m.thrust_sigma_fraction = spec.thrust_sigma_fraction;
+  for (const MotorSpec::Tank& t : spec.tanks) m.tanks.push_back({t.xi_m, t.mass_kg, t.flow_kg_s});
+  if (spec.grain_given) m.grain_x_m = spec.grain_xi_m;
+  m.propellant_ixx_full_kg_m2 = spec.propellant_ixx_kg_m2;
+  m.propellant_iyy_full_kg_m2 = spec.propellant_iyy_kg_m2;
+  if (spec.nozzle_given) m.nozzle_x_m = spec.nozzle_xi_m;
+  m.misalignment_pitch_rad = spec.misalignment_pitch_deg * kRadPerDeg;
+  m.misalignment_yaw_rad = spec.misalignment_yaw_deg * kRadPerDeg;
+  m.Prepare();
   return m;
 }
 

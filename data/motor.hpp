@@ -10,6 +10,13 @@
 #include <string>
 #include <vector>
 
+#include "dynamics/motor.hpp"
+
+namespace aerofit::dynamics {
+template <typename T>
+struct VehicleModel;
+}
+
 namespace aerofit::data {
 
 class YamlMap;  // data/yaml_map.hpp (internal: the installed headers carry no yaml-cpp)
@@ -47,6 +54,16 @@ struct MotorSpec {
   std::vector<Tank> tanks;
   bool grain_given = false;
   double grain_xi_m = 0;
+  /// The grain's own moments of inertia about its centre at full load
+  /// (`propellant_inertia_kg_m2: {ixx, iyy}`), in proportion to the mass left as it
+  /// burns; the 6-DOF mode's (0: a point mass).
+  double propellant_ixx_kg_m2 = 0, propellant_iyy_kg_m2 = 0;
+  /// Where the thrust acts (`nozzle_xi_m`, along body x from O) and its
+  /// misalignment off body x (`misalignment_deg: {pitch, yaw}`, held): the 6-DOF
+  /// mode's thrust moment. No nozzle: the thrust line passes through the centre of mass.
+  bool nozzle_given = false;
+  double nozzle_xi_m = 0;
+  double misalignment_pitch_deg = 0, misalignment_yaw_deg = 0;
 };
 
 /// Reads the optional `motor:` block of a flight case at `case_path` (given = false
@@ -56,6 +73,16 @@ struct MotorSpec {
 /// not positive, a .eng file's total mass below its propellant, a burn time longer
 /// than the table, a thrust sigma not in [0, 1).
 MotorSpec ReadMotorSpec(const YamlMap& root, const std::string& case_path);
+
+/// The forward model's motor (dynamics/motor.hpp) of a case's block, Prepare()d.
+dynamics::Motor MotorOf(const MotorSpec& spec);
+
+/// Puts the motor of `spec` (if given) into `model`, held at its initial ignition
+/// and thrust scale, for the forward model (simulate, the 6-DOF reconstruction).
+/// Refuses, at the key, what only the kinematic mode's fit reads: a free ignition or
+/// thrust scale (`free_why` says why), power_on_c_a, thrust_sigma_fraction.
+void FlyMotorHeld(const YamlMap& root, const MotorSpec& spec, const std::string& free_why,
+                  dynamics::VehicleModel<double>* model);
 
 /// A RASP .eng file's rows (time s, thrust N) and the propellant mass of its header
 /// (kg); throws InputError at the line.

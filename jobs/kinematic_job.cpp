@@ -62,18 +62,7 @@ KinematicInputs MakeKinematicInputs(const data::FlightCase& c, bool progress) {
   o.progress = progress;
   o.predict_apogee = c.kinematic.predict_apogee;
   if (c.motor.given) {
-    estimation::KinematicMotor m;
-    m.time_s = c.motor.time_s;
-    m.thrust_n = c.motor.thrust_n;
-    m.propellant_mass_kg = c.motor.propellant_mass_kg;
-    m.constant_flow = c.motor.constant_flow;
-    m.burn_time_s = c.motor.burn_time_s;
-    m.thrust_sigma_fraction = c.motor.thrust_sigma_fraction;
-    for (const data::MotorSpec::Tank& t : c.motor.tanks)
-      m.tanks.push_back({t.xi_m, t.mass_kg, t.flow_kg_s});
-    if (c.motor.grain_given) m.grain_x_m = c.motor.grain_xi_m;
-    m.Prepare();
-    o.motor = m;
+    o.motor = data::MotorOf(c.motor);
     o.ignition_s = c.motor.ignition_initial_s;
     o.ignition_free = c.motor.ignition_free;
     o.thrust_scale = c.motor.thrust_scale_initial;
