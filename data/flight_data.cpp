@@ -502,8 +502,7 @@ FlightData ReadFlightData(const std::string& path) {
   return f;
 }
 
-void WriteFlightData(const std::string& path, const FlightData& data,
-                     const FlightWriteOptions& options) {
+std::string FlightDataText(const FlightData& data, const FlightWriteOptions& options) {
   CheckForWriting(data);
   std::array<bool, kFlightChannels> value_column{}, sigma_column{};
   std::array<bool, 4> gnss_column{};
@@ -576,7 +575,12 @@ void WriteFlightData(const std::string& path, const FlightData& data,
     }
     out += "\n";
   }
-  WriteFileAtomically(path, out);
+  return out;
+}
+
+void WriteFlightData(const std::string& path, const FlightData& data,
+                     const FlightWriteOptions& options) {
+  WriteFileAtomically(path, FlightDataText(data, options));
 }
 
 }  // namespace aerofit::data

@@ -131,5 +131,8 @@ struct FlightWriteOptions {
 /// `column` are not used.
 void WriteFlightData(const std::string& path, const FlightData& data,
                      const FlightWriteOptions& options = {});
+/// The text WriteFlightData writes (it throws as WriteFlightData does for data the
+/// reader would refuse).
+std::string FlightDataText(const FlightData& data, const FlightWriteOptions& options = {});
 
 }  // namespace aerofit::data

@@ -350,8 +350,8 @@ std::vector<RangeShotData> ReadRangeData(const std::string& path,
   return ReadRangeFile(path, default_shot_id).shots;
 }
 
-void WriteRangeData(const std::string& path, const std::vector<RangeShotData>& shots,
-                    const RangeWriteOptions& options) {
+std::string RangeDataText(const std::vector<RangeShotData>& shots,
+                          const RangeWriteOptions& options) {
   CheckForWriting(shots);
   const bool deg = options.angles_in_degrees;
   const char* unit = deg ? "_deg" : "_rad";
@@ -400,7 +400,12 @@ void WriteRangeData(const std::string& path, const std::vector<RangeShotData>& s
       }
       out += "\n";
     }
-  WriteFileAtomically(path, out);
+  return out;
+}
+
+void WriteRangeData(const std::string& path, const std::vector<RangeShotData>& shots,
+                    const RangeWriteOptions& options) {
+  WriteFileAtomically(path, RangeDataText(shots, options));
 }
 
 }  // namespace aerofit::data

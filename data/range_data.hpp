@@ -94,6 +94,10 @@ struct RangeWriteOptions {
 /// when the file cannot be written.
 void WriteRangeData(const std::string& path, const std::vector<RangeShotData>& shots,
                     const RangeWriteOptions& options = {});
+/// The text WriteRangeData writes (it throws as WriteRangeData does for data the
+/// reader would refuse).
+std::string RangeDataText(const std::vector<RangeShotData>& shots,
+                          const RangeWriteOptions& options = {});
 
 /// A shot id is a plain name, [A-Za-z0-9_.-]+ not starting with '.', so that it can
 /// stand in a CSV cell and name an output file.

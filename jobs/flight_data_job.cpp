@@ -9,6 +9,7 @@
 #include "data/numbers.hpp"
 #include "dynamics/measured_channels.hpp"
 #include "estimation/flight_outputs.hpp"
+#include "estimation/job_control.hpp"
 #include "estimation/static_source.hpp"
 
 namespace aerofit::jobs {
@@ -67,7 +68,6 @@ std::string ImuOfFlightDataOptions(const FlightDataOptions& o, const Eigen::Vect
 }
 
 std::string CheckFlightDataOptions(const FlightDataOptions& o) {
-  if (o.path.empty()) return "";
   for (const auto& [name, rate] : {std::pair{"--imu-rate-hz", o.imu_rate_hz},
                                    std::pair{"--position-rate-hz", o.position_rate_hz},
                                    std::pair{"--altitude-rate-hz", o.altitude_rate_hz},
@@ -173,6 +173,7 @@ data::FlightData FlightDataFromSimulation(const dynamics::VehicleModel<double>& 
   for (const auto& smp : result.samples)
     if (smp.kind == dynamics::SampleKind::kTime) at.emplace(smp.t_s, &smp.x);
   for (const auto& smp : result.samples) {
+    estimation::ThrowIfCancelled();  // Ctrl-C from Python (a row is microseconds)
     if (smp.kind != dynamics::SampleKind::kTime) continue;
     if (smp.index < 0 || static_cast<std::size_t>(smp.index) >= masks.size()) continue;
     if (!d.rows.empty() && !(smp.t_s > d.rows.back().t_s)) continue;

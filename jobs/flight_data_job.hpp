@@ -18,10 +18,10 @@
 namespace aerofit::jobs {
 
 struct FlightDataOptions {
-  std::string path;                                       // empty: no flight data written
-  double imu_rate_hz = 100.0;                             // gyros and accelerometer (0: none)
-  double position_rate_hz = 1.0;                          // x_m, y_m, z_m (0: none)
-  double altitude_rate_hz = 0.0;                          // h_m (0: none)
+  std::string path;               // the file written (empty: DIR/flight_data.csv of WriteSimulate)
+  double imu_rate_hz = 100.0;     // gyros and accelerometer (0: none)
+  double position_rate_hz = 1.0;  // x_m, y_m, z_m (0: none)
+  double altitude_rate_hz = 0.0;  // h_m (0: none)
   std::vector<double> gyro_bias_deg_s = {0.0, 0.0, 0.0};  // added to p, q, r
   std::vector<double> accel_bias_m_s2 = {0.0, 0.0, 0.0};  // added to ax, ay, az
   double gyro_noise_deg_s = 0.0;                          // 1-sigma white noise on p, q, r
@@ -59,8 +59,8 @@ struct FlightDataOptions {
 std::string ImuOfFlightDataOptions(const FlightDataOptions& options, const Eigen::Vector3d& r_cm_m,
                                    estimation::ImuModel* imu);
 
-/// An empty string if the options are usable, else the message for the one-line
-/// error ("--imu-rate-hz: must be finite and not negative").
+/// An empty string if the options are usable (the path is not looked at), else the
+/// message for the one-line error ("--imu-rate-hz: must be finite and not negative").
 std::string CheckFlightDataOptions(const FlightDataOptions& options);
 
 /// The case's output plan with its sample times replaced by the flight-data sample
@@ -96,7 +96,8 @@ inline constexpr long kMaxFlightDataRows = 10'000'000;
 /// (IMU rows), x, y, z (position rows), h (altitude rows), p (pressure rows), north,
 /// east, down (GNSS rows), each draw times its
 /// sigma (drawn also when the sigma is 0, so that one channel's noise does not
-/// depend on another's sigma). No sigma columns are written.
+/// depend on another's sigma). No sigma columns are written. Throws
+/// estimation::JobCancelled between rows when the job is cancelled.
 data::FlightData FlightDataFromSimulation(const dynamics::VehicleModel<double>& model,
                                           const dynamics::SimulationResult& result,
                                           const std::vector<unsigned>& masks,

@@ -12,7 +12,6 @@
 namespace aerofit::jobs {
 
 std::string CheckRangeDataOptions(const RangeDataOptions& o, const std::string& case_name) {
-  if (o.path.empty()) return "";
   const std::string id = o.shot_id.empty() ? case_name : o.shot_id;
   if (!data::IsValidShotId(id))
     return "--shot-id: '" + data::EchoValue(id) +

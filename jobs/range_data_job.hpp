@@ -15,7 +15,7 @@
 namespace aerofit::jobs {
 
 struct RangeDataOptions {
-  std::string path;     // empty: no range data written
+  std::string path;     // the file written (empty: DIR/range_data.csv of WriteSimulate)
   std::string shot_id;  // empty: the case's name
   std::uint64_t noise_seed = 1;
   double sigma_position_m = 0.0;  // noise on x, y, z, m (0: none)
@@ -24,8 +24,8 @@ struct RangeDataOptions {
   bool no_roll = false;           // phi not measured (empty cells)
 };
 
-/// An empty string if the options are usable, else the message for the one-line
-/// error ("--sigma-angle-deg: must be finite and not negative").
+/// An empty string if the options are usable (the path is not looked at), else the
+/// message for the one-line error ("--sigma-angle-deg: must be finite and not negative").
 std::string CheckRangeDataOptions(const RangeDataOptions& options, const std::string& case_name);
 
 /// The station samples (kind station or time) of `result` as one shot of range
