@@ -13,6 +13,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <cstdint>
 #include <cstdlib>
 #include <filesystem>
 #include <limits>
@@ -21,6 +22,7 @@
 #include <stdexcept>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <variant>
 #include <vector>
 
@@ -169,11 +171,13 @@ py::dict FlightResidualsDict(const std::vector<aerofit::estimation::FlightResidu
 }
 
 // A CSV text as the jobs write it as {column: numpy array}: an empty cell is NaN; a
-// column with text in it (trajectory.csv's "event") is a list of str.
+// column with text in it (trajectory.csv's "event", range data's "shot") is a list of
+// str. '#' comment lines before the header are skipped.
 py::dict CsvColumns(const std::string& text) {
   std::istringstream in(text);
   std::string line;
-  std::getline(in, line);
+  while (std::getline(in, line) && line.starts_with('#')) {
+  }  // the comment lines at the head of a data file
   std::vector<std::string> names;
   {
     std::istringstream h(line);
@@ -356,6 +360,190 @@ auto WriteMethod(void (*write)(const Run&, const std::filesystem::path&)) {
     py::gil_scoped_release release;
     write(r, out);
   };
+}
+
+// ---- aerofit.simulate's range_data= and flight_data= (docs/python.md) ----
+
+// A dict of options, read key by key: each key is taken once, by its reader; what is
+// left is unknown. Errors name ARG['KEY'].
+class OptionDict {
+ public:
+  OptionDict(const py::dict& d, std::string arg) : arg_(std::move(arg)) {
+    for (const auto& item : d) {
+      if (!py::isinstance<py::str>(item.first))
+        throw py::type_error(arg_ + "=: a key is not a str: " + std::string(py::repr(item.first)));
+      items_.emplace_back(item.first.cast<std::string>(),
+                          py::reinterpret_borrow<py::object>(item.second));
+    }
+  }
+  void Number(const char* key, double* v) {
+    if (const py::object* o = Take(key)) {
+      if (py::isinstance<py::bool_>(*o) ||
+          !(py::isinstance<py::float_>(*o) || py::isinstance<py::int_>(*o) ||
+            py::hasattr(*o, "__float__")))
+        throw py::type_error(Where(key) + " must be a number, not " + TypeName(*o));
+      *v = py::float_(*o).cast<double>();
+    }
+  }
+  void Bool(const char* key, bool* v) {
+    if (const py::object* o = Take(key)) {
+      // bool, or numpy's bool_ (not a number: 0 and 1 would hide a value in a wrong key)
+      const py::object np_bool = py::module_::import("numpy").attr("bool_");
+      if (!py::isinstance<py::bool_>(*o) && !py::isinstance(*o, np_bool))
+        throw py::type_error(Where(key) + " must be a bool, not " + TypeName(*o));
+      *v = py::bool_(*o).cast<bool>();
+    }
+  }
+  void Text(const char* key, std::string* v) {
+    if (const py::object* o = Take(key)) {
+      if (!py::isinstance<py::str>(*o))
+        throw py::type_error(Where(key) + " must be a str, not " + TypeName(*o));
+      *v = o->cast<std::string>();
+    }
+  }
+  void Path(const char* key, std::string* v) {
+    if (const py::object* o = Take(key)) {
+      if (!py::isinstance<py::str>(*o) && !py::hasattr(*o, "__fspath__"))
+        throw py::type_error(Where(key) + " must be a path (str or os.PathLike), not " +
+                             TypeName(*o));
+      *v = PathOf(*o);
+    }
+  }
+  void Numbers(const char* key, std::vector<double>* v) {
+    if (const py::object* o = Take(key)) {
+      if (py::isinstance<py::str>(*o) || !py::hasattr(*o, "__iter__"))
+        throw py::type_error(Where(key) + " must be a list of numbers, not " + TypeName(*o));
+      v->clear();
+      for (const auto& x : *o) {
+        if (py::isinstance<py::bool_>(x) ||
+            !(py::isinstance<py::float_>(x) || py::isinstance<py::int_>(x) ||
+              py::hasattr(x, "__float__")))
+          throw py::type_error(Where(key) + " must be a list of numbers, not holding " +
+                               TypeName(x));
+        v->push_back(py::float_(py::reinterpret_borrow<py::object>(x)).cast<double>());
+      }
+    }
+  }
+  void Texts(const char* key, std::vector<std::string>* v) {
+    if (const py::object* o = Take(key)) {
+      if (py::isinstance<py::str>(*o) || !py::hasattr(*o, "__iter__"))
+        throw py::type_error(Where(key) + " must be a list of str, not " + TypeName(*o));
+      v->clear();
+      for (const auto& x : *o) {
+        if (!py::isinstance<py::str>(x))
+          throw py::type_error(Where(key) + " must be a list of str, not holding " + TypeName(x));
+        v->push_back(x.cast<std::string>());
+      }
+    }
+  }
+  // After every reader: a key none took is bad input, naming the keys there are.
+  void Finish(const std::vector<const char*>& keys) const {
+    for (const auto& [key, value] : items_) {
+      if (std::find(taken_.begin(), taken_.end(), key) != taken_.end()) continue;
+      std::string known;
+      for (const char* k : keys) known += (known.empty() ? "" : ", ") + std::string(k);
+      throw ArgumentError(arg_, "no option '" + key + "'; the options are " + known);
+    }
+  }
+
+ private:
+  const py::object* Take(const char* key) {
+    for (const auto& [k, value] : items_)
+      if (k == key) {
+        taken_.emplace_back(key);
+        return &value;
+      }
+    return nullptr;
+  }
+  std::string Where(const char* key) const { return arg_ + "['" + key + "']"; }
+  static std::string TypeName(const py::handle& o) {
+    return py::str(py::type::handle_of(o).attr("__name__")).cast<std::string>();
+  }
+  std::string arg_;
+  std::vector<std::pair<std::string, py::object>> items_;
+  std::vector<std::string> taken_;
+};
+
+// None or False: no data; True: the defaults; a dict: those options.
+template <typename Options>
+std::optional<Options> DataOptionsOf(const py::object& arg, const char* name,
+                                     void (*read)(OptionDict&, Options*),
+                                     const std::vector<const char*>& keys) {
+  if (arg.is_none()) return std::nullopt;
+  if (py::isinstance<py::bool_>(arg)) {
+    if (!arg.cast<bool>()) return std::nullopt;
+    return Options{};
+  }
+  if (!py::isinstance<py::dict>(arg))
+    throw py::type_error(std::string(name) + "=: must be None, a bool or a dict of options, not " +
+                         py::str(py::type::handle_of(arg).attr("__name__")).cast<std::string>());
+  OptionDict d(arg.cast<py::dict>(), name);
+  Options o;
+  read(d, &o);
+  d.Finish(keys);
+  return o;
+}
+
+const std::vector<const char*> kRangeDataKeys = {
+    "path", "shot_id", "sigma_position_m", "sigma_angle_deg", "sigma_roll_deg", "no_roll"};
+
+void ReadRangeDataOptions(OptionDict& d, jobs::RangeDataOptions* o) {
+  d.Path("path", &o->path);
+  d.Text("shot_id", &o->shot_id);
+  d.Number("sigma_position_m", &o->sigma_position_m);
+  d.Number("sigma_angle_deg", &o->sigma_angle_deg);
+  d.Number("sigma_roll_deg", &o->sigma_roll_deg);
+  d.Bool("no_roll", &o->no_roll);
+}
+
+const std::vector<const char*> kFlightDataKeys = {"path",
+                                                  "imu_rate_hz",
+                                                  "position_rate_hz",
+                                                  "altitude_rate_hz",
+                                                  "gyro_bias_deg_s",
+                                                  "accel_bias_m_s2",
+                                                  "gyro_noise_deg_s",
+                                                  "accel_noise_m_s2",
+                                                  "position_noise_m",
+                                                  "altitude_noise_m",
+                                                  "imu_axes",
+                                                  "imu_quaternion",
+                                                  "imu_position_m",
+                                                  "gyro_scale",
+                                                  "accel_scale",
+                                                  "gyro_time_offset_s",
+                                                  "accel_time_offset_s",
+                                                  "pressure_rate_hz",
+                                                  "pressure_noise_pa",
+                                                  "static_source_k",
+                                                  "gnss_rate_hz",
+                                                  "gnss_noise_m",
+                                                  "gnss_site"};
+
+void ReadFlightDataOptions(OptionDict& d, jobs::FlightDataOptions* o) {
+  d.Path("path", &o->path);
+  d.Number("imu_rate_hz", &o->imu_rate_hz);
+  d.Number("position_rate_hz", &o->position_rate_hz);
+  d.Number("altitude_rate_hz", &o->altitude_rate_hz);
+  d.Numbers("gyro_bias_deg_s", &o->gyro_bias_deg_s);
+  d.Numbers("accel_bias_m_s2", &o->accel_bias_m_s2);
+  d.Number("gyro_noise_deg_s", &o->gyro_noise_deg_s);
+  d.Number("accel_noise_m_s2", &o->accel_noise_m_s2);
+  d.Number("position_noise_m", &o->position_noise_m);
+  d.Number("altitude_noise_m", &o->altitude_noise_m);
+  d.Texts("imu_axes", &o->imu_axes);
+  d.Numbers("imu_quaternion", &o->imu_quaternion);
+  d.Numbers("imu_position_m", &o->imu_position_m);
+  d.Numbers("gyro_scale", &o->gyro_scale);
+  d.Numbers("accel_scale", &o->accel_scale);
+  d.Number("gyro_time_offset_s", &o->gyro_time_offset_s);
+  d.Number("accel_time_offset_s", &o->accel_time_offset_s);
+  d.Number("pressure_rate_hz", &o->pressure_rate_hz);
+  d.Number("pressure_noise_pa", &o->pressure_noise_pa);
+  d.Number("static_source_k", &o->static_source_k);
+  d.Number("gnss_rate_hz", &o->gnss_rate_hz);
+  d.Number("gnss_noise_m", &o->gnss_noise_m);
+  d.Numbers("gnss_site", &o->gnss_site);
 }
 
 // ---- aerofit.AeroDatabase (python/aero_database_object.hpp) ----
@@ -602,18 +790,69 @@ PYBIND11_MODULE(aerofit, m) {
       .def_property_readonly("t_final_s",
                              [](const jobs::SimulateRun& r) { return r.result.t_final_s; })
       .def_property_readonly("name", [](const jobs::SimulateRun& r) { return r.case_file.name; })
+      .def_property_readonly(
+          "range_data",
+          [](const jobs::SimulateRun& r) -> py::object {
+            if (!r.range_data) return py::none();
+            return CsvColumns(r.RangeDataCsv());
+          },
+          "the range data made (range_data=) as {column: numpy array}, the columns of its "
+          "file (shot, station, t_s, x_m, ..., psi_deg, the sigma columns); None when not "
+          "asked for")
+      .def_property_readonly(
+          "flight_data",
+          [](const jobs::SimulateRun& r) -> py::object {
+            if (!r.flight_data) return py::none();
+            return CsvColumns(r.FlightDataCsv());
+          },
+          "the flight data made (flight_data=) as {column: numpy array}, the columns of its "
+          "file (t_s, p_deg_s, ..., an empty cell NaN); None when not asked for")
       .def("to_json", &jobs::SimulateRun::SummaryJson, "simulate_summary.json, as text")
       .def("to_csv", &jobs::SimulateRun::TrajectoryCsv, "trajectory.csv, as text")
-      .def("report", &jobs::SimulateRun::FullReport, "the summary `aerofit simulate` prints");
+      .def(
+          "range_data_csv",
+          [](const jobs::SimulateRun& r) -> std::optional<std::string> {
+            if (!r.range_data) return std::nullopt;
+            return r.RangeDataCsv();
+          },
+          "the range data file's text (what --range-data writes); None when not asked for")
+      .def(
+          "flight_data_csv",
+          [](const jobs::SimulateRun& r) -> std::optional<std::string> {
+            if (!r.flight_data) return std::nullopt;
+            return r.FlightDataCsv();
+          },
+          "the flight data file's text (what --flight-data writes); None when not asked for")
+      .def("report", &jobs::SimulateRun::FullReport, "the summary `aerofit simulate` prints")
+      .def("write", WriteMethod<jobs::SimulateRun>(&jobs::WriteSimulateChecked), py::arg("dir"),
+           "write the files `aerofit simulate -o DIR` writes: trajectory.csv and "
+           "simulate_summary.json in DIR, the range and flight data at their options' path "
+           "(default DIR/range_data.csv, DIR/flight_data.csv)");
 
   m.def(
       "simulate",
-      [](const py::object& case_arg) {
+      [](const py::object& case_arg, const py::object& range_data, const py::object& flight_data,
+         std::uint64_t noise_seed) {
+        jobs::SimulateJobOptions o;
+        o.range_data = DataOptionsOf<jobs::RangeDataOptions>(range_data, "range_data",
+                                                             &ReadRangeDataOptions, kRangeDataKeys);
+        o.flight_data = DataOptionsOf<jobs::FlightDataOptions>(
+            flight_data, "flight_data", &ReadFlightDataOptions, kFlightDataKeys);
+        o.noise_seed = noise_seed;
         const FileArgument c(case_arg, "case dict");
-        py::gil_scoped_release release;
-        return jobs::Simulate(data::ReadCase(c.path()));
+        const std::string path = c.path();
+        return RunJob(py::none(), [&] { return jobs::SimulateAt(path, o); });
       },
-      py::arg("case"), "Fly the case at path CASE (docs/case-format.md).");
+      py::arg("case"), py::arg("range_data") = py::none(), py::arg("flight_data") = py::none(),
+      py::arg("noise_seed") = 1,
+      "Fly the case at path CASE (docs/case-format.md). RANGE_DATA (True, or a dict of "
+      "path, shot_id, sigma_position_m, sigma_angle_deg, sigma_roll_deg, no_roll: the "
+      "options of `aerofit simulate --range-data`) also makes range data of the station and "
+      "time samples; FLIGHT_DATA (True, or a dict of path, imu_rate_hz, position_rate_hz, "
+      "..., gnss_site: the options of --flight-data) flight data of the flight at sensor "
+      "rates; NOISE_SEED seeds the noise of both (--noise-seed). The result's "
+      ".range_data and .flight_data hold them; write(dir) writes them. Ctrl-C stops it "
+      "and raises KeyboardInterrupt.");
 
   py::class_<jobs::FitRun>(m, "FitResult", "A multiple fit of range data (aerofit.fit)")
       .def_property_readonly("converged", [](const jobs::FitRun& r) { return r.result.converged; })
@@ -1111,9 +1350,21 @@ def _stacked(tables, id_name):
             out[k] = [x for p in parts for x in p]
     return _pandas().DataFrame(out)
 
+def _made(result, name):
+    # A simulation's data set, or InputError (key table) when it was not asked for.
+    columns = getattr(result, name)
+    if columns is None:
+        message = f"no {name} in this result: give simulate() {name}=True or a dict of options"
+        err = InputError(f"table=: {message}")
+        err.file, err.line, err.key, err.message = "", 0, "table", message
+        raise err
+    return columns
+
 # Per result class, its tables, the default first.
 _TABLES = {
-    "SimulateResult": {"trajectory": lambda r: _columns(r.trajectory)},
+    "SimulateResult": {"trajectory": lambda r: _columns(r.trajectory),
+                       "range_data": lambda r: _columns(_made(r, "range_data")),
+                       "flight_data": lambda r: _columns(_made(r, "flight_data"))},
     "FitResult": {"residuals": lambda r: _columns(r.residuals),
                   "parameters": lambda r: _records(r.parameters)},
     "ReplayResult": {"residuals": lambda r: _columns(r.residuals),
