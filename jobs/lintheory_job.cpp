@@ -1,5 +1,6 @@
 #include "jobs/lintheory_job.hpp"
 
+#include "estimation/job_control.hpp"
 #include "jobs/fit_summary.hpp"
 #include "jobs/job_memory.hpp"
 #include "jobs/lintheory_table.hpp"
@@ -29,6 +30,7 @@ LinearTheoryRun LinearTheory(const data::FitCase& c, FitInputs in) {
   LinearTheoryRun run;
   run.time_utc = NowUtc();
   for (auto& shot : in.shots) {
+    estimation::ThrowIfCancelled();  // Ctrl-C from Python: before each shot's reduction
     // Each shot flies the case's starting database for the values linear theory holds.
     shot.model.aero = c.model.aero;
     run.shots.push_back(estimation::ReduceShot(shot));

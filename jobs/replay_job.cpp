@@ -16,6 +16,7 @@
 #include "dynamics/rotation.hpp"
 #include "dynamics/simulate.hpp"
 #include "estimation/angle_wrap.hpp"
+#include "estimation/job_control.hpp"
 #include "estimation/measurements.hpp"
 #include "jobs/fit_inputs.hpp"
 #include "jobs/fit_summary.hpp"
@@ -154,6 +155,7 @@ ReplayRun Replay(const data::FitCase& c, const dynamics::AeroDatabase<double>& a
   run.aero_path = aero_path;
   const dynamics::SimulationSettings settings = ReplaySettings(c);
   for (const data::FitShot& shot : c.shots) {
+    estimation::ThrowIfCancelled();  // Ctrl-C from Python: before each shot flies
     std::string error;
     ReplayShot r;
     try {

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "data/numbers.hpp"
+#include "estimation/job_control.hpp"
 #include "estimation/range_fit.hpp"
 #include "jobs/fit_summary.hpp"
 #include "jobs/job_error.hpp"
@@ -108,6 +109,7 @@ Validation ValidateRangeShots(const data::FitCase& c, const FitInputs& in,
   Validation v;
   v.consistent = true;
   for (std::size_t k = 0; k < c.shots.size(); ++k) {
+    estimation::ThrowIfCancelled();  // Ctrl-C from Python (the fit checks it per iteration too)
     const estimation::FitResult r = estimation::FitRange({in.shots[k]}, db, {}, in.options);
     ShotCheck s = CheckShot(c.shots[k], r, tolerance, &v.rows);
     v.consistent = v.consistent && s.consistent;

@@ -966,10 +966,12 @@ PYBIND11_MODULE(aerofit, m) {
       "lintheory",
       [](const py::object& case_arg) {
         const FileArgument c(case_arg, "case dict");
-        py::gil_scoped_release release;
-        return jobs::LinearTheoryAt(c.path());
+        const std::string path = c.path();
+        return RunJob(py::none(), [&] { return jobs::LinearTheoryAt(path); });
       },
-      py::arg("case"), "Reduce each range shot of the fit case at path CASE by linear theory.");
+      py::arg("case"),
+      "Reduce each range shot of the fit case at path CASE by linear theory. Ctrl-C stops it "
+      "between shots and raises KeyboardInterrupt.");
 
   py::class_<jobs::ReplayRun>(m, "ReplayResult",
                               "Every shot re-flown from its fitted state (aerofit.replay)")
@@ -1006,13 +1008,15 @@ PYBIND11_MODULE(aerofit, m) {
         const FileArgument c(case_arg, "case dict"), db(aero, "aero dict");
         std::optional<FileArgument> x0;
         if (!states.is_none()) x0.emplace(states, "states dict");
-        py::gil_scoped_release release;
-        return jobs::ReplayAt(c.path(), db.path(), x0 ? x0->path() : "");
+        const std::string case_path = c.path(), aero_path = db.path();
+        const std::string states_path = x0 ? x0->path() : "";
+        return RunJob(py::none(),
+                      [&] { return jobs::ReplayAt(case_path, aero_path, states_path); });
       },
       py::arg("case"), py::arg("aero"), py::arg("states") = py::none(),
       "Re-fly every shot of the fit case CASE with the database AERO from its fitted "
       "initial state (STATES, default fitted_states.yaml beside AERO; required when AERO is an "
-      "AeroDatabase).");
+      "AeroDatabase). Ctrl-C stops it between shots and raises KeyboardInterrupt.");
 
   py::class_<jobs::DisperseRun>(m, "DisperseResult",
                                 "A Monte Carlo study of a fit case (aerofit.disperse)")
@@ -1230,12 +1234,15 @@ PYBIND11_MODULE(aerofit, m) {
           throw ArgumentError("tolerance", "must be a positive number of sigmas, got " +
                                                std::string(py::repr(py::float_(tolerance))));
         const FileArgument c(case_arg, "case dict"), db(aero, "aero dict");
-        py::gil_scoped_release release;
-        return jobs::ValidateAt(c.path(), db.path(), tolerance);
+        const std::string case_path = c.path(), aero_path = db.path();
+        return RunJob(py::none(),
+                      [&] { return jobs::ValidateAt(case_path, aero_path, tolerance); });
       },
       py::arg("case"), py::arg("aero"), py::arg("tolerance") = 3.0,
       "Judge the database AERO against the data of the range or flight case CASE: "
-      "consistent when every channel's RMS of residual/sigma is at most TOLERANCE.");
+      "consistent when every channel's RMS of residual/sigma is at most TOLERANCE. Ctrl-C "
+      "stops it within a second (between shots and solver iterations) and raises "
+      "KeyboardInterrupt.");
 
   m.def(
       "case_yaml", [](const py::dict& d) { return aerofit::python::YamlTextOf(d, "<case dict>"); },
