@@ -1,7 +1,8 @@
 // Bad input to the kinematic mode (docs/kinematic.md): each refused by `aerofit
 // reconstruct` with exit 2, one line naming the case file, the line and the key, and
 // nothing written. The case is cases/hedy/hedy_kinematic.yaml with its files named by
-// absolute path and one edit each, in a fresh folder.
+// absolute path and one edit each, in a fresh folder. python/tests/bad_input_catalogue.py
+// (KINEMATIC) holds a copy of the cases for the Python module's test: keep them in step.
 #include <gtest/gtest.h>
 
 #include <algorithm>

@@ -9,7 +9,8 @@
 // The defects of issue 14 are entries here: a FIFO, a device or a directory given as
 // an input, the size limit, a 10 MB cell, control bytes, and the five misleading
 // messages of item 5. (tests/data_bad_input_test.cpp and the readers' own tests hold
-// the earlier cases; none is repeated here.)
+// the earlier cases; none is repeated here.) python/tests/bad_input_catalogue.py holds
+// a copy of the catalogue for the Python module's test: keep the two in step.
 #include <gtest/gtest.h>
 #include <sys/stat.h>
 #include <unistd.h>
