@@ -71,6 +71,7 @@ set(AEROFIT_PUBLIC_HEADERS
   jobs/fit_job.hpp
   jobs/fit_summary.hpp
   jobs/fit_trajectories.hpp
+  jobs/flight_data_job.hpp
   jobs/flight_estimates_json.hpp
   jobs/group_table.hpp
   jobs/job_error.hpp
@@ -78,6 +79,7 @@ set(AEROFIT_PUBLIC_HEADERS
   jobs/json.hpp
   jobs/lintheory_job.hpp
   jobs/lintheory_table.hpp
+  jobs/range_data_job.hpp
   jobs/reconstruct_inputs.hpp
   jobs/reconstruct_job.hpp
   jobs/reconstruct_summary.hpp
