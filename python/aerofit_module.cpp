@@ -1304,6 +1304,9 @@ def _result_repr(self):
         if hasattr(type(self), k):
             v = getattr(self, k)
             parts.append(f"{k}={v:.6g}" if isinstance(v, float) else f"{k}={v!r}")
+    for k in ("range_data", "flight_data"):  # a simulation's synthetic data: its rows
+        if hasattr(type(self), k) and getattr(self, k) is not None:
+            parts.append(f"{k}_rows={len(getattr(self, k)['t_s'])}")
     return f"<aerofit.{type(self).__name__} " + " ".join(parts) + ">"
 for _name in ("SimulateResult", "FitResult", "CampaignResult", "LinearTheoryResult",
               "ReplayResult", "DisperseResult", "ReconstructResult", "KinematicResult",

@@ -75,6 +75,7 @@ def test_flight_data_is_the_commands_file(tmp_path):
     # Pressure at 10 Hz: NaN (an empty cell) on the other rows.
     assert np.isnan(f["p_pa"]).sum() == n - 601
     assert run.report().startswith("aerofit simulate: ")
+    assert repr(run) == "<aerofit.SimulateResult termination='end time' flight_data_rows=6001>"
 
 
 def test_write_writes_the_data_files_beside_the_trajectory(tmp_path):
