@@ -37,6 +37,7 @@ set(AEROFIT_PUBLIC_HEADERS
   dynamics/hermite.hpp
   dynamics/mass_properties.hpp
   dynamics/measured_channels.hpp
+  dynamics/motor.hpp
   dynamics/propagate.hpp
   dynamics/rk_settings.hpp
   dynamics/rotation.hpp
