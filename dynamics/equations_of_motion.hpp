@@ -136,6 +136,13 @@ bool EvaluateRhsAt(const VehicleModel<T>& model, double t_s, const Eigen::Matrix
     if (std::isfinite(motor.nozzle_x_m)) {
       const Eigen::Vector3d arm = Eigen::Vector3d(motor.nozzle_x_m, 0, 0) - now->r_cm_m;
       moment_thrust_body_n_m = arm.cast<T>().cross(force_thrust_body_n);
+      // Jet damping: the exhaust leaves with the nozzle's transverse velocity
+      // omega x l_e and carries its angular momentum away, -m' l_e^2 (0, q, r)
+      // (the propulsive damping C2R = m' (L_ne - L_cg)^2 of model-rocket stability
+      // analyses). Its roll part needs the nozzle's radius: left out.
+      const double c2r = motor.BurnRateAt(ScalarPart(tau)) * arm.squaredNorm();
+      moment_thrust_body_n_m[1] -= c2r * q;
+      moment_thrust_body_n_m[2] -= c2r * r;
     }
   }
   const StaticCoefficients<T> coefficients =

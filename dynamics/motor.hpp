@@ -114,6 +114,25 @@ struct Motor {
   }
   /// Burning between the table's first and last time.
   bool Burning(double tau) const { return tau > time_s.front() && tau < time_s.back(); }
+  /// The propellant's burn rate m' (kg/s, >= 0) at the table's time tau: m_p T / I
+  /// for the impulse burn (the unscaled table, as the burned fraction), m_p / t_burn
+  /// at a constant flow, the flows of the tanks not yet empty.
+  double BurnRateAt(double tau) const {
+    if (!Burning(tau)) return 0.0;
+    if (!tanks.empty()) {
+      double rate = 0;
+      for (const Tank& k : tanks)
+        if (k.mass_kg - k.flow_kg_s * (tau - time_s.front()) > 0) rate += k.flow_kg_s;
+      return rate;
+    }
+    if (constant_flow) {
+      const double burn = burn_time_s > 0 ? burn_time_s : time_s.back() - time_s.front();
+      return tau - time_s.front() < burn ? propellant_mass_kg / burn : 0.0;
+    }
+    double thrust = 0, burned = 0;
+    At(tau, &thrust, &burned);
+    return propellant_mass_kg * thrust / impulse_ns.back();
+  }
   /// The thrust's unit direction in body axes: body x turned by the pitch
   /// misalignment about y, then by the yaw about z, R_z(yaw) R_y(pitch) (1, 0, 0).
   Eigen::Vector3d ThrustDirectionBody() const {

@@ -163,7 +163,8 @@ std::string FlyShot(const dynamics::VehicleModel<double>& model, const data::Fit
       *alpha_t_max_deg = std::max(*alpha_t_max_deg, a);
       continue;
     }
-    const dynamics::FlightQuantities<double> f = dynamics::ComputeFlightQuantities(model, smp.x, smp.t_s);
+    const dynamics::FlightQuantities<double> f =
+        dynamics::ComputeFlightQuantities(model, smp.x, smp.t_s);
     double* o = out + static_cast<std::size_t>(g) * kDispersedQuantities;
     o[kDispersedX] = smp.x[dynamics::kPositionIndex];
     o[kDispersedY] = smp.x[dynamics::kPositionIndex + 1];

@@ -127,21 +127,31 @@ TEST(MotorDynamics, MisalignedThrustTurnsTheBurningBodyAboutItsMovingCentre) {
   ASSERT_TRUE(r.ok()) << r.termination;
   const HandGrain h{12.0, -1.1, 3.0, m_p, -1.8, 0.5};
   // M_y = -(x_n - x_cm) F_z with F_z = -s T sin(delta): the nozzle behind the centre
-  // and the thrust tipped towards -z turn the nose down (q < 0).
-  auto q_rate = [&](double t) {
+  // and the thrust tipped towards -z turn the nose down (q < 0); the jet damps it,
+  // -m' (x_n - x_cm)^2 q. So I_yy(t) q' = arm(t) T sin(delta) - m' arm(t)^2 q, a
+  // scalar linear equation integrated here by RK4 at 1e-4 s (error ~1e-16 of q).
+  const double burn_rate = m_p / burn_s;
+  auto q_dot = [&](double t, double q) {
     const double m_g = m_p * (1.0 - t / burn_s);
     const double arm = -2.3 - h.XCm(m_g);
-    return arm * thrust_n * std::sin(delta) / h.Iyy(m_g);
+    return (arm * thrust_n * std::sin(delta) - burn_rate * arm * arm * q) / h.Iyy(m_g);
+  };
+  double t_q = 0.0, q_hand = 0.0;
+  auto q_at = [&](double t_end) {
+    const double step = 1e-4;
+    while (t_q < t_end - 1e-12) {
+      const double dt = std::min(step, t_end - t_q);
+      const double k1 = q_dot(t_q, q_hand), k2 = q_dot(t_q + dt / 2, q_hand + dt / 2 * k1);
+      const double k3 = q_dot(t_q + dt / 2, q_hand + dt / 2 * k2);
+      const double k4 = q_dot(t_q + dt, q_hand + dt * k3);
+      q_hand += dt / 6 * (k1 + 2 * k2 + 2 * k3 + k4);
+      t_q += dt;
+    }
+    return q_hand;
   };
   for (const auto& smp : r.samples) {
     if (smp.kind != dynamics::SampleKind::kTime) continue;
-    // Simpson's rule on 2,000 intervals: its error (t^5 |q'''''| / 180 n^4) is far
-    // below 1e-12 of q here.
-    const int n = 2000;
-    const double hq = smp.t_s / n;
-    double sum = q_rate(0) + q_rate(smp.t_s);
-    for (int i = 1; i < n; ++i) sum += (i % 2 ? 4.0 : 2.0) * q_rate(i * hq);
-    const double q_exact = sum * hq / 3.0;
+    const double q_exact = q_at(smp.t_s);
     // q is about -1e-3 rad/s; p and r stay zero (no products of inertia, no roll).
     // The tolerance: the integrator's 1e-12 over the quantities' scale (and, to
     // second order, the body's turning through ~1e-3 rad, which leaves M_y as it is:
@@ -158,6 +168,53 @@ TEST(MotorDynamics, MisalignedThrustTurnsTheBurningBodyAboutItsMovingCentre) {
     EXPECT_NEAR(now.r_cm_m[0], h.XCm(m_g), 1e-12);
     EXPECT_NEAR(now.inertia(1, 1), h.Iyy(m_g), 1e-12);
     EXPECT_NEAR(now.inertia(0, 0), 0.04 + 0.01 * m_g / m_p, 1e-12);
+  }
+}
+
+TEST(MotorDynamics, TheJetDampsThePitchRateAsItsAngularMomentumLeaves) {
+  // No misalignment: a pitch rate q0 decays as q0 exp(-int m' l_e(t)^2 / I_yy(t) dt)
+  // (Simpson's rule here), l_e the nozzle's distance from the moving centre.
+  auto model = testing::TorqueFreeBody();
+  dynamics::MassProperties p;
+  p.mass_kg = 12.0;
+  p.ixx_kg_m2 = 0.04;
+  p.iyy_kg_m2 = p.izz_kg_m2 = 3.0;
+  model.body = dynamics::RigidBody(p);
+  model.r_cm_m = Eigen::Vector3d(-1.1, 0, 0);
+  const double m_p = 4.0, burn_s = 3.0;
+  auto motor = std::make_shared<dynamics::Motor>();
+  motor->time_s = {0.0, burn_s};
+  motor->thrust_n = {800.0, 800.0};
+  motor->propellant_mass_kg = m_p;
+  motor->constant_flow = true;
+  motor->grain_x_m = -1.8;
+  motor->nozzle_x_m = -2.3;
+  motor->Prepare();
+  model.motor = motor;
+  const double q0 = 0.5;
+  auto x0 = testing::InitialState(0, 0, 0, 0, q0, 0, 0.0, 0.0, 0.0);
+  dynamics::OutputPlan plan;
+  plan.stop_at_ground = false;
+  plan.times_s = {1.0, 2.0, 2.9, 3.5};
+  plan.t_end_s = 3.5;
+  const auto r = dynamics::Simulate(model, 0.0, x0, plan, Tight());
+  ASSERT_TRUE(r.ok()) << r.termination;
+  const HandGrain h{12.0, -1.1, 3.0, m_p, -1.8, 0.0};
+  auto decay = [&](double t) {
+    if (t >= burn_s) return 0.0;
+    const double m_g = m_p * (1.0 - t / burn_s);
+    const double arm = -2.3 - h.XCm(m_g);
+    return (m_p / burn_s) * arm * arm / h.Iyy(m_g);
+  };
+  for (const auto& smp : r.samples) {
+    if (smp.kind != dynamics::SampleKind::kTime) continue;
+    const double t = std::min(smp.t_s, burn_s);
+    const int n = 2000;
+    double sum = decay(0) + decay(t - 1e-12);
+    for (int i = 1; i < n; ++i) sum += (i % 2 ? 4.0 : 2.0) * decay(i * t / n);
+    const double q_exact = q0 * std::exp(-sum * t / n / 3.0);
+    EXPECT_NEAR(smp.x[7], q_exact, 1e-9) << smp.t_s;
+    EXPECT_LT(smp.x[7], 0.8 * q0);  // a visible decay: the test can fail
   }
 }
 
