@@ -28,11 +28,17 @@ install(TARGETS aerofit_python LIBRARY DESTINATION ${AEROFIT_PYTHON_INSTALL_DIR}
 install(FILES aerofit.pyi DESTINATION ${AEROFIT_PYTHON_INSTALL_DIR})
 
 if(AEROFIT_BUILD_TESTS)
-  # The pytest suite, run by ctest like every other test.
-  add_test(NAME python.pytest
-           COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider
-                   ${CMAKE_CURRENT_SOURCE_DIR}/tests)
-  set_tests_properties(python.pytest PROPERTIES
-    LABELS unit
-    ENVIRONMENT "PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR};AEROFIT_SOURCE_DIR=${PROJECT_SOURCE_DIR};AEROFIT_BINARY_DIR=${PROJECT_BINARY_DIR};PYTHONDONTWRITEBYTECODE=1")
+  # The pytest suite, run by ctest like every other test: one ctest test per file
+  # (python.<file>), so that `ctest -j` runs them side by side with the C++ programs
+  # (as one test the suite was the second-longest of the Release pass, 120 s in a row).
+  file(GLOB AEROFIT_PYTEST_FILES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_*.py)
+  foreach(test_file ${AEROFIT_PYTEST_FILES})
+    get_filename_component(test_name ${test_file} NAME_WE)
+    string(REGEX REPLACE "^test_" "" test_name ${test_name})
+    add_test(NAME python.${test_name}
+             COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${test_file})
+    set_tests_properties(python.${test_name} PROPERTIES
+      LABELS unit
+      ENVIRONMENT "PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR};AEROFIT_SOURCE_DIR=${PROJECT_SOURCE_DIR};AEROFIT_BINARY_DIR=${PROJECT_BINARY_DIR};PYTHONDONTWRITEBYTECODE=1")
+  endforeach()
 endif()
