@@ -145,6 +145,30 @@ Unpacked<T> Unpack(const KinematicData& d, T const* const* p) {
   return u;
 }
 
+/// The static port's reading at a kinematic point: PredictStaticPressure's model
+/// (estimation/static_source.hpp, reading = p(h) + K(M) q_c(p, M) - tau dp/dt) in
+/// planet axes, where the Mach number is |v_P - W_P(h)| / a(h) and dh/dt = -v_down:
+/// the same numbers without the body axes, and the atmosphere and the held wind
+/// carried as functions of the altitude (AirAtAltitude).
+template <typename T>
+T StaticPressureAtPoint(const dynamics::VehicleModel<double>& model, const KinematicPoint<T>& pt,
+                        const StaticSourceModel& source, const T* k) {
+  const T h = -pt.r_planet_m[2];
+  const T p = PressureAtAltitude(model.atmosphere, h);
+  const KinematicAltitudeAir<T> air = AirAtAltitude(model.atmosphere, model.wind, h);
+  const Vec3<T> v_air_planet =
+      model.wind.IsZero() ? pt.v_planet_m_s : Vec3<T>(pt.v_planet_m_s - air.wind_planet_m_s);
+  const T mach = v_air_planet.norm() / air.speed_of_sound_m_s;
+  T reading = p + StaticSourceK(source.mach_nodes, k, mach) * ImpactPressure(p, mach);
+  if (source.lag_s > 0.0) {
+    const T h_dot = -pt.v_planet_m_s[2];
+    const T dp_dh = PressureAtAltitude(model.atmosphere, T(h + 0.5)) -
+                    PressureAtAltitude(model.atmosphere, T(h - 0.5));
+    reading -= T(source.lag_s) * dp_dh * h_dot;
+  }
+  return reading;
+}
+
 /// What a channel reads at the point (the model's prediction).
 template <typename T>
 T Predict(const Unpacked<T>& u, const KinematicData& d, const KinematicPoint<T>& pt, int ch) {
@@ -160,9 +184,9 @@ T Predict(const Unpacked<T>& u, const KinematicData& d, const KinematicPoint<T>&
     case kFlightVz:
       return pt.v_planet_m_s[ch - kFlightVx];
     case kFlightAirspeed:
-      return AirAtPoint(u.model, pt).airspeed_m_s;
+      return AirspeedAtPoint(d.model->atmosphere, d.model->wind, pt);
     case kFlightStaticPressure:
-      return PredictStaticPressure(u.model, StateOfPoint(pt), d.options.static_source, u.k.data());
+      return StaticPressureAtPoint(*d.model, pt, d.options.static_source, u.k.data());
     case kFlightGnssNorth:
     case kFlightGnssEast:
     case kFlightGnssDown: {
@@ -219,7 +243,7 @@ struct KinematicCost {
     for (const Measurement& m : d->measurements) {
       std::size_t k = PointBefore(path, m.t_s);
       if (k + 1 >= path.size()) k = path.size() - 2;
-      const KinematicPoint<T> pt = InterpolatedPoint(path, k, m.t_s);
+      const KinematicPoint<T> pt = InterpolatedPoint(path, k, m.t_s, false);
       residual[row++] = (Predict(u, *d, pt, m.channel) - m.value) / m.sigma;
     }
     // The force rows in the sensor's own axes, as it reads them: the noise of a
@@ -230,7 +254,7 @@ struct KinematicCost {
         (u.errors.misalignment * d->options.mounting.body_from_sensor.cast<T>()).transpose();
     std::vector<Vec3<T>> reading(path.size());
     for (std::size_t k = 0; k < path.size(); ++k) {
-      const KinematicAir<T> air = AirAtPoint(u.model, path[k]);
+      const KinematicAir<T> air = AirAtPoint(u.model, d->model->wind, path[k]);
       Vec3<T> force = air.force_aero_body_n;
       T mass_inv = T(inv_mass);
       if (d->options.motor) MotorForce(*d, u, path[k].t_s, air, &force, &mass_inv);
@@ -438,7 +462,7 @@ double PointMassApogee(const dynamics::VehicleModel<double>& model, const Eigen:
     p.eps = dynamics::QuaternionFromBodyToPlanet<double>(t_bp);
     p.t_bp = t_bp;
     p.omega_body_rad_s.setZero();
-    const KinematicAir<double> air = AirAtPoint(model, p);
+    const KinematicAir<double> air = AirAtPoint(model, model.wind, p);
     return Eigen::Vector3d(t_bp * air.force_aero_body_n / m +
                            Eigen::Vector3d(0, 0, model.gravity.g_m_s2));
   };
@@ -954,7 +978,7 @@ KinematicResult ReconstructKinematic(const FlightMeasurements& flight,
     row.phi_rad = e.phi_rad;
     row.theta_rad = e.theta_rad;
     row.psi_rad = e.psi_rad;
-    const KinematicAir<double> air = AirAtPoint(u.model, pt);
+    const KinematicAir<double> air = AirAtPoint(u.model, model.wind, pt);
     // With a motor: C_A = (s T - m f_x) / (q S) at the burning mass.
     double thrust_n = 0.0, mass_now = mass;
     if (options.motor) {

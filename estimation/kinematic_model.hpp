@@ -36,10 +36,13 @@
 // on the equations above hold.
 #pragma once
 
+#include <ceres/jet.h>
+
 #include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <type_traits>
 #include <vector>
 
 #include "dynamics/aerodynamics.hpp"
@@ -363,9 +366,13 @@ void IntegrateKinematic(const std::vector<KinematicImuReading>& readings, std::s
 /// The kinematic point at time t (s) between the points k and k+1 of `path` (linear in
 /// position and velocity, a normalised linear blend of the quaternions): at 100 Hz the
 /// position's error is h^2 |a| / 8, 0.4 mm at 3 g.
+/// With `attitude` false only the time, position, velocity and rail phase are set:
+/// what the position, pressure and air-data rows read (the airspeed is the norm of
+/// the planet-axis air velocity, which needs no rotation), so that the fit's rows do
+/// not make a T_BP per row.
 template <typename T>
 KinematicPoint<T> InterpolatedPoint(const std::vector<KinematicPoint<T>>& path, std::size_t k,
-                                    double t_s) {
+                                    double t_s, bool attitude = true) {
   if (k + 1 >= path.size()) return path.back();
   const KinematicPoint<T>& a = path[k];
   const KinematicPoint<T>& b = path[k + 1];
@@ -374,13 +381,14 @@ KinematicPoint<T> InterpolatedPoint(const std::vector<KinematicPoint<T>>& path, 
   p.t_s = T(t_s);
   p.r_planet_m = a.r_planet_m + s * (b.r_planet_m - a.r_planet_m);
   p.v_planet_m_s = a.v_planet_m_s + s * (b.v_planet_m_s - a.v_planet_m_s);
+  p.rail = a.rail;
+  if (!attitude) return p;
   Vec4<T> e = a.eps + s * (b.eps - a.eps);
   p.eps = e / e.norm();
   p.t_bp = dynamics::BodyToPlanetFromQuaternion<T>(p.eps);
   p.omega_body_rad_s = a.omega_body_rad_s + s * (b.omega_body_rad_s - a.omega_body_rad_s);
   p.f_body_m_s2 = a.f_body_m_s2 + s * (b.f_body_m_s2 - a.f_body_m_s2);
   p.lever_arm_m_s2 = a.lever_arm_m_s2 + s * (b.lever_arm_m_s2 - a.lever_arm_m_s2);
-  p.rail = a.rail;
   return p;
 }
 
@@ -411,9 +419,76 @@ dynamics::QuaternionState<T> StateOfPoint(const KinematicPoint<T>& p) {
   return x;
 }
 
+/// A function of the altitude alone as a Jet of the fit: its value and slope d/dh
+/// at the altitude's value, by the chain rule f(h) + f'(h) dh. The same value and
+/// derivative as the function evaluated on the Jet; for a double, the value.
+template <typename T>
+T OfAltitude(const T& h_m, double value, double slope) {
+  if constexpr (std::is_same_v<T, double>) {
+    return value;
+  } else {
+    T out(value);
+    out.v = slope * h_m.v;
+    return out;
+  }
+}
+
+/// The atmosphere and the wind at the altitude h: what the fit holds (the day's
+/// tables; the kinematic mode holds the wind, docs/kinematic.md). For a Jet they are
+/// evaluated once in double, with their slopes (a one-derivative Jet through the
+/// atmosphere's own code, the wind's shear), and carried by OfAltitude: the wind's
+/// nodes cast to Jets made each interpolation a Jet polynomial of constant nodes,
+/// and the wind and the atmosphere were a quarter of the fit's time on the Hedy
+/// coast (docs/performance.md).
+template <typename T>
+struct KinematicAltitudeAir {
+  T density_kg_m3, speed_of_sound_m_s;
+  Vec3<T> wind_planet_m_s;
+};
+
+template <typename T>
+KinematicAltitudeAir<T> AirAtAltitude(const dynamics::Atmosphere& atmosphere,
+                                      const dynamics::Wind<double>& wind, const T& h_m) {
+  KinematicAltitudeAir<T> out;
+  if constexpr (std::is_same_v<T, double>) {
+    const dynamics::AtmosphereSample<double> air = atmosphere.Evaluate(h_m);
+    out.density_kg_m3 = air.density_kg_m3;
+    out.speed_of_sound_m_s = air.speed_of_sound_m_s;
+    out.wind_planet_m_s =
+        wind.IsZero() ? Vec3<double>::Zero() : wind.Evaluate(h_m).velocity_planet_m_s;
+  } else {
+    const double h = dynamics::ScalarPart(h_m);
+    const dynamics::AtmosphereSample<ceres::Jet<double, 1>> air =
+        atmosphere.Evaluate(ceres::Jet<double, 1>(h, 0));
+    out.density_kg_m3 = OfAltitude(h_m, air.density_kg_m3.a, air.density_kg_m3.v[0]);
+    out.speed_of_sound_m_s = OfAltitude(h_m, air.speed_of_sound_m_s.a, air.speed_of_sound_m_s.v[0]);
+    if (wind.IsZero()) {
+      out.wind_planet_m_s = Vec3<T>::Zero();
+    } else {
+      const dynamics::WindSample<double> w = wind.Evaluate(h);
+      for (int i = 0; i < 3; ++i)
+        out.wind_planet_m_s[i] = OfAltitude(h_m, w.velocity_planet_m_s[i], w.shear_planet_per_s[i]);
+    }
+  }
+  return out;
+}
+
+/// The atmosphere's static pressure at h, as AirAtAltitude carries its fields.
+template <typename T>
+T PressureAtAltitude(const dynamics::Atmosphere& atmosphere, const T& h_m) {
+  if constexpr (std::is_same_v<T, double>) {
+    return atmosphere.Pressure(h_m);
+  } else {
+    const ceres::Jet<double, 1> p =
+        atmosphere.Pressure(ceres::Jet<double, 1>(dynamics::ScalarPart(h_m), 0));
+    return OfAltitude(h_m, p.a, p.v[0]);
+  }
+}
+
 /// The air the vehicle flies through at a kinematic point: the aerodynamic force of
 /// the model's database (eqs 40-43, 64-65), Mach, dynamic pressure, total angle of
-/// attack and airspeed of the air-relative velocity v_P - W_P(h).
+/// attack and airspeed of the air-relative velocity v_P - W_P(h). The wind is the
+/// double model's (held), the database the model's (its free terms the fit's).
 template <typename T>
 struct KinematicAir {
   Vec3<T> force_aero_body_n;
@@ -421,12 +496,13 @@ struct KinematicAir {
 };
 
 template <typename T>
-KinematicAir<T> AirAtPoint(const dynamics::VehicleModel<T>& model, const KinematicPoint<T>& p) {
+KinematicAir<T> AirAtPoint(const dynamics::VehicleModel<T>& model,
+                           const dynamics::Wind<double>& wind, const KinematicPoint<T>& p) {
   const T h = -p.r_planet_m[2];
-  dynamics::AtmosphereSample<T> air = model.atmosphere.Evaluate(h);
+  KinematicAltitudeAir<T> air = AirAtAltitude(model.atmosphere, wind, h);
   if (model.scale_density) air.density_kg_m3 *= model.density_scale;
   Vec3<T> v_air_planet = p.v_planet_m_s;
-  if (!model.wind.IsZero()) v_air_planet -= model.wind.Evaluate(h).velocity_planet_m_s;
+  if (!wind.IsZero()) v_air_planet -= air.wind_planet_m_s;
   const Vec3<T> v_air = p.t_bp.transpose() * v_air_planet;
   const dynamics::FlowState<T> flow =
       dynamics::MakeFlowState(v_air, air.density_kg_m3, air.speed_of_sound_m_s, false);
@@ -440,6 +516,16 @@ KinematicAir<T> AirAtPoint(const dynamics::VehicleModel<T>& model, const Kinemat
   out.alpha_total_rad = flow.angles.alpha_total_rad;
   out.airspeed_m_s = v_air.norm();
   return out;
+}
+
+/// The airspeed at a kinematic point, |v_P - W_P(h)|: AirAtPoint's, without the
+/// rotation to body axes (the norm is the same in both).
+template <typename T>
+T AirspeedAtPoint(const dynamics::Atmosphere& atmosphere, const dynamics::Wind<double>& wind,
+                  const KinematicPoint<T>& p) {
+  if (wind.IsZero()) return p.v_planet_m_s.norm();
+  const KinematicAltitudeAir<T> air = AirAtAltitude(atmosphere, wind, T(-p.r_planet_m[2]));
+  return (p.v_planet_m_s - air.wind_planet_m_s).norm();
 }
 
 }  // namespace aerofit::estimation
