@@ -11,6 +11,7 @@
 #include <memory>
 #include <optional>
 #include <stdexcept>
+#include <type_traits>
 
 #include "dynamics/equations_of_motion.hpp"
 #include "estimation/coloured_residuals.hpp"
@@ -89,6 +90,17 @@ struct KinematicData {
     return static_cast<int>(readings.size()) * (force_axis[0] + force_axis[1] + force_axis[2]);
   }
   int Rows() const { return static_cast<int>(measurements.size()) + ForceRows(); }
+  /// The sizes of the path's parameter blocks, the first ones in Unpack's order: the
+  /// state at the first reading and the IMU's errors. The path depends on no other.
+  std::vector<int> PathBlockSizes() const {
+    const KinematicOptions& o = options;
+    std::vector<int> sizes = {6, 4};
+    for (bool on : {o.gyro_bias, o.accel_bias, o.gyro_scale, o.accel_scale})
+      if (on) sizes.push_back(3);
+    if (o.misalignment) sizes.push_back(2);
+    if (o.time_offset_free) sizes.push_back(1);
+    return sizes;
+  }
 };
 
 /// The parameters of one evaluation, unpacked from Ceres' blocks.
@@ -229,6 +241,72 @@ inline bool ForceRowFitted(const KinematicData& d, RailPhase phase, int axis, st
   return ForceRowHolds(phase, axis) && !d.force_excluded[static_cast<std::size_t>(axis)][k];
 }
 
+/// Whether a pass of the Jets differentiates any of the path's parameters (for a
+/// double: the path is wanted in any case).
+template <typename T>
+bool PathIsSeeded(const KinematicData& d, T const* const* p) {
+  if constexpr (std::is_same_v<T, double>) {
+    return true;
+  } else {
+    const std::vector<int> sizes = d.PathBlockSizes();
+    for (std::size_t b = 0; b < sizes.size(); ++b)
+      for (int i = 0; i < sizes[b]; ++i)
+        if (!p[b][i].v.isZero()) return true;
+    return false;
+  }
+}
+
+template <typename T>
+Vec3<double> ValuesOf(const Vec3<T>& x) {
+  return Vec3<double>(dynamics::ScalarPart(x[0]), dynamics::ScalarPart(x[1]),
+                      dynamics::ScalarPart(x[2]));
+}
+
+/// The path of the evaluation: integrated in T where the Jets differentiate one of
+/// its parameters, else in double and carried as constants. Autodiff's passes over
+/// the static source's K and the force terms (two of four on the Hedy coast) then
+/// skip the Jet integration, which was 40 % of the fit's time there.
+template <typename T>
+std::vector<KinematicPoint<T>> PathOf(const KinematicData& d, const Unpacked<T>& u,
+                                      T const* const* p) {
+  std::vector<KinematicPoint<T>> path;
+  if (PathIsSeeded(d, p)) {
+    IntegrateKinematic<T>(d.readings, 0, d.readings.size() - 1, d.options.mounting, u.errors, u.r0,
+                          u.v0, u.eps0, d.model->gravity.g_m_s2, &path, d.Rail());
+    return path;
+  }
+  KinematicImuErrors<double> e;
+  e.gyro_bias = ValuesOf(u.errors.gyro_bias);
+  e.accel_bias = ValuesOf(u.errors.accel_bias);
+  e.gyro_scale = ValuesOf(u.errors.gyro_scale);
+  e.accel_scale = ValuesOf(u.errors.accel_scale);
+  e.time_offset_s = dynamics::ScalarPart(u.errors.time_offset_s);
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j)
+      e.misalignment(i, j) = dynamics::ScalarPart(u.errors.misalignment(i, j));
+  Vec4<double> eps0;
+  for (int i = 0; i < 4; ++i) eps0[i] = dynamics::ScalarPart(u.eps0[i]);
+  std::vector<KinematicPoint<double>> plain;
+  IntegrateKinematic<double>(d.readings, 0, d.readings.size() - 1, d.options.mounting, e,
+                             ValuesOf(u.r0), ValuesOf(u.v0), eps0, d.model->gravity.g_m_s2, &plain,
+                             d.Rail());
+  path.resize(plain.size());
+  for (std::size_t k = 0; k < plain.size(); ++k) {
+    const KinematicPoint<double>& a = plain[k];
+    KinematicPoint<T>& b = path[k];
+    b.t_s = T(a.t_s);
+    b.r_planet_m = a.r_planet_m.template cast<T>();
+    b.v_planet_m_s = a.v_planet_m_s.template cast<T>();
+    b.eps = a.eps.template cast<T>();
+    b.t_bp = a.t_bp.template cast<T>();
+    b.omega_body_rad_s = a.omega_body_rad_s.template cast<T>();
+    b.f_body_m_s2 = a.f_body_m_s2.template cast<T>();
+    b.lever_arm_m_s2 = a.lever_arm_m_s2.template cast<T>();
+    b.rail = a.rail;
+  }
+  return path;
+}
+
 /// The whole fit as one residual block: the path from the IMU, then every
 /// measurement row and every equation-error row. Rows are normalised (/ sigma).
 struct KinematicCost {
@@ -236,9 +314,7 @@ struct KinematicCost {
   template <typename T>
   bool operator()(T const* const* p, T* residual) const {
     const Unpacked<T> u = Unpack<T>(*d, p);
-    std::vector<KinematicPoint<T>> path;
-    IntegrateKinematic<T>(d->readings, 0, d->readings.size() - 1, d->options.mounting, u.errors,
-                          u.r0, u.v0, u.eps0, d->model->gravity.g_m_s2, &path, d->Rail());
+    const std::vector<KinematicPoint<T>> path = PathOf(*d, u, p);
     int row = 0;
     for (const Measurement& m : d->measurements) {
       std::size_t k = PointBefore(path, m.t_s);
