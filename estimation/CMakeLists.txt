@@ -31,3 +31,12 @@ add_library(aerofit_estimation
 )
 add_library(aerofit::estimation ALIAS aerofit_estimation)
 target_link_libraries(aerofit_estimation PUBLIC aerofit::dynamics Ceres::ceres)
+# The kinematic fit's cost is one functor over the whole path in ceres::Jet<double, 8>:
+# GCC's default growth limits left the Jets' Eigen additions and products out of line
+# there (a call per Jet operation, 27 % of the Hedy coast's time in those calls alone),
+# and with larger limits they are inlined: the coast 0.70 s -> 0.44 s (docs/performance.md,
+# "The Hedy coast in the kinematic mode"). The file compiles in 65 s instead of 50.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  set_source_files_properties(kinematic_fit.cpp PROPERTIES COMPILE_OPTIONS
+    "--param=inline-unit-growth=400;--param=large-function-growth=1000;--param=max-inline-insns-auto=100")
+endif()

@@ -200,17 +200,19 @@ struct KinematicRail {
 enum class RailPhase { kFree, kOnRail, kAtRest };
 
 /// The state of the kinematic equations at one reading, with the corrected inputs.
+/// Zero-initialised: a point interpolated without its attitude (InterpolatedPoint)
+/// leaves those members at their defaults.
 template <typename T>
 struct KinematicPoint {
   T t_s = T(0);  // the reading's time plus the time offset
-  Vec3<T> r_planet_m, v_planet_m_s;
-  Vec4<T> eps;               // body to planet, scalar last (eqs 32-36)
-  Mat3<T> t_bp;              // T_BP of eps (eq 23): made once, read by every row
-  Vec3<T> omega_body_rad_s;  // corrected rate
-  Vec3<T> f_body_m_s2;       // corrected specific force at the centre of mass
+  Vec3<T> r_planet_m = Vec3<T>::Zero(), v_planet_m_s = Vec3<T>::Zero();
+  Vec4<T> eps = Vec4<T>::Zero();               // body to planet, scalar last (eqs 32-36)
+  Mat3<T> t_bp = Mat3<T>::Zero();              // T_BP of eps (eq 23): made once, read by every row
+  Vec3<T> omega_body_rad_s = Vec3<T>::Zero();  // corrected rate
+  Vec3<T> f_body_m_s2 = Vec3<T>::Zero();       // corrected specific force at the centre of mass
   /// The lever arm's part, omega_B' x r + omega_B x (omega_B x r): what the sensor
   /// reads beyond the centre of mass's specific force (body axes).
-  Vec3<T> lever_arm_m_s2;
+  Vec3<T> lever_arm_m_s2 = Vec3<T>::Zero();
   RailPhase rail = RailPhase::kFree;
 };
 
