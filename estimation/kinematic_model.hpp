@@ -36,8 +36,6 @@
 // on the equations above hold.
 #pragma once
 
-#include <ceres/jet.h>
-
 #include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
@@ -442,6 +440,15 @@ T OfAltitude(const T& h_m, double value, double slope) {
 /// nodes cast to Jets made each interpolation a Jet polynomial of constant nodes,
 /// and the wind and the atmosphere were a quarter of the fit's time on the Hedy
 /// coast (docs/performance.md).
+/// The same kind of Jet with one derivative (a slope d/dh), named without Ceres:
+/// data/motor.hpp includes this header, and aerofit_data does not link Ceres.
+template <typename J>
+struct WithOneDerivative;
+template <template <typename, int> class Jet, typename S, int N>
+struct WithOneDerivative<Jet<S, N>> {
+  using type = Jet<S, 1>;
+};
+
 template <typename T>
 struct KinematicAltitudeAir {
   T density_kg_m3, speed_of_sound_m_s;
@@ -459,9 +466,9 @@ KinematicAltitudeAir<T> AirAtAltitude(const dynamics::Atmosphere& atmosphere,
     out.wind_planet_m_s =
         wind.IsZero() ? Vec3<double>::Zero() : wind.Evaluate(h_m).velocity_planet_m_s;
   } else {
+    using Slope = typename WithOneDerivative<T>::type;
     const double h = dynamics::ScalarPart(h_m);
-    const dynamics::AtmosphereSample<ceres::Jet<double, 1>> air =
-        atmosphere.Evaluate(ceres::Jet<double, 1>(h, 0));
+    const dynamics::AtmosphereSample<Slope> air = atmosphere.Evaluate(Slope(h, 0));
     out.density_kg_m3 = OfAltitude(h_m, air.density_kg_m3.a, air.density_kg_m3.v[0]);
     out.speed_of_sound_m_s = OfAltitude(h_m, air.speed_of_sound_m_s.a, air.speed_of_sound_m_s.v[0]);
     if (wind.IsZero()) {
@@ -481,8 +488,8 @@ T PressureAtAltitude(const dynamics::Atmosphere& atmosphere, const T& h_m) {
   if constexpr (std::is_same_v<T, double>) {
     return atmosphere.Pressure(h_m);
   } else {
-    const ceres::Jet<double, 1> p =
-        atmosphere.Pressure(ceres::Jet<double, 1>(dynamics::ScalarPart(h_m), 0));
+    using Slope = typename WithOneDerivative<T>::type;
+    const Slope p = atmosphere.Pressure(Slope(dynamics::ScalarPart(h_m), 0));
     return OfAltitude(h_m, p.a, p.v[0]);
   }
 }
