@@ -11,6 +11,7 @@
 #include <memory>
 #include <optional>
 #include <stdexcept>
+#include <type_traits>
 
 #include "dynamics/equations_of_motion.hpp"
 #include "estimation/coloured_residuals.hpp"
@@ -89,6 +90,17 @@ struct KinematicData {
     return static_cast<int>(readings.size()) * (force_axis[0] + force_axis[1] + force_axis[2]);
   }
   int Rows() const { return static_cast<int>(measurements.size()) + ForceRows(); }
+  /// The sizes of the path's parameter blocks, the first ones in Unpack's order: the
+  /// state at the first reading and the IMU's errors. The path depends on no other.
+  std::vector<int> PathBlockSizes() const {
+    const KinematicOptions& o = options;
+    std::vector<int> sizes = {6, 4};
+    for (bool on : {o.gyro_bias, o.accel_bias, o.gyro_scale, o.accel_scale})
+      if (on) sizes.push_back(3);
+    if (o.misalignment) sizes.push_back(2);
+    if (o.time_offset_free) sizes.push_back(1);
+    return sizes;
+  }
 };
 
 /// The parameters of one evaluation, unpacked from Ceres' blocks.
@@ -145,6 +157,30 @@ Unpacked<T> Unpack(const KinematicData& d, T const* const* p) {
   return u;
 }
 
+/// The static port's reading at a kinematic point: PredictStaticPressure's model
+/// (estimation/static_source.hpp, reading = p(h) + K(M) q_c(p, M) - tau dp/dt) in
+/// planet axes, where the Mach number is |v_P - W_P(h)| / a(h) and dh/dt = -v_down:
+/// the same numbers without the body axes, and the atmosphere and the held wind
+/// carried as functions of the altitude (AirAtAltitude).
+template <typename T>
+T StaticPressureAtPoint(const dynamics::VehicleModel<double>& model, const KinematicPoint<T>& pt,
+                        const StaticSourceModel& source, const T* k) {
+  const T h = -pt.r_planet_m[2];
+  const T p = PressureAtAltitude(model.atmosphere, h);
+  const KinematicAltitudeAir<T> air = AirAtAltitude(model.atmosphere, model.wind, h);
+  const Vec3<T> v_air_planet =
+      model.wind.IsZero() ? pt.v_planet_m_s : Vec3<T>(pt.v_planet_m_s - air.wind_planet_m_s);
+  const T mach = v_air_planet.norm() / air.speed_of_sound_m_s;
+  T reading = p + StaticSourceK(source.mach_nodes, k, mach) * ImpactPressure(p, mach);
+  if (source.lag_s > 0.0) {
+    const T h_dot = -pt.v_planet_m_s[2];
+    const T dp_dh = PressureAtAltitude(model.atmosphere, T(h + 0.5)) -
+                    PressureAtAltitude(model.atmosphere, T(h - 0.5));
+    reading -= T(source.lag_s) * dp_dh * h_dot;
+  }
+  return reading;
+}
+
 /// What a channel reads at the point (the model's prediction).
 template <typename T>
 T Predict(const Unpacked<T>& u, const KinematicData& d, const KinematicPoint<T>& pt, int ch) {
@@ -160,9 +196,9 @@ T Predict(const Unpacked<T>& u, const KinematicData& d, const KinematicPoint<T>&
     case kFlightVz:
       return pt.v_planet_m_s[ch - kFlightVx];
     case kFlightAirspeed:
-      return AirAtPoint(u.model, pt).airspeed_m_s;
+      return AirspeedAtPoint(d.model->atmosphere, d.model->wind, pt);
     case kFlightStaticPressure:
-      return PredictStaticPressure(u.model, StateOfPoint(pt), d.options.static_source, u.k.data());
+      return StaticPressureAtPoint(*d.model, pt, d.options.static_source, u.k.data());
     case kFlightGnssNorth:
     case kFlightGnssEast:
     case kFlightGnssDown: {
@@ -205,6 +241,72 @@ inline bool ForceRowFitted(const KinematicData& d, RailPhase phase, int axis, st
   return ForceRowHolds(phase, axis) && !d.force_excluded[static_cast<std::size_t>(axis)][k];
 }
 
+/// Whether a pass of the Jets differentiates any of the path's parameters (for a
+/// double: the path is wanted in any case).
+template <typename T>
+bool PathIsSeeded(const KinematicData& d, T const* const* p) {
+  if constexpr (std::is_same_v<T, double>) {
+    return true;
+  } else {
+    const std::vector<int> sizes = d.PathBlockSizes();
+    for (std::size_t b = 0; b < sizes.size(); ++b)
+      for (int i = 0; i < sizes[b]; ++i)
+        if (!p[b][i].v.isZero()) return true;
+    return false;
+  }
+}
+
+template <typename T>
+Vec3<double> ValuesOf(const Vec3<T>& x) {
+  return Vec3<double>(dynamics::ScalarPart(x[0]), dynamics::ScalarPart(x[1]),
+                      dynamics::ScalarPart(x[2]));
+}
+
+/// The path of the evaluation: integrated in T where the Jets differentiate one of
+/// its parameters, else in double and carried as constants. Autodiff's passes over
+/// the static source's K and the force terms (two of four on the Hedy coast) then
+/// skip the Jet integration, which was 40 % of the fit's time there.
+template <typename T>
+std::vector<KinematicPoint<T>> PathOf(const KinematicData& d, const Unpacked<T>& u,
+                                      T const* const* p) {
+  std::vector<KinematicPoint<T>> path;
+  if (PathIsSeeded(d, p)) {
+    IntegrateKinematic<T>(d.readings, 0, d.readings.size() - 1, d.options.mounting, u.errors, u.r0,
+                          u.v0, u.eps0, d.model->gravity.g_m_s2, &path, d.Rail());
+    return path;
+  }
+  KinematicImuErrors<double> e;
+  e.gyro_bias = ValuesOf(u.errors.gyro_bias);
+  e.accel_bias = ValuesOf(u.errors.accel_bias);
+  e.gyro_scale = ValuesOf(u.errors.gyro_scale);
+  e.accel_scale = ValuesOf(u.errors.accel_scale);
+  e.time_offset_s = dynamics::ScalarPart(u.errors.time_offset_s);
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j)
+      e.misalignment(i, j) = dynamics::ScalarPart(u.errors.misalignment(i, j));
+  Vec4<double> eps0;
+  for (int i = 0; i < 4; ++i) eps0[i] = dynamics::ScalarPart(u.eps0[i]);
+  std::vector<KinematicPoint<double>> plain;
+  IntegrateKinematic<double>(d.readings, 0, d.readings.size() - 1, d.options.mounting, e,
+                             ValuesOf(u.r0), ValuesOf(u.v0), eps0, d.model->gravity.g_m_s2, &plain,
+                             d.Rail());
+  path.resize(plain.size());
+  for (std::size_t k = 0; k < plain.size(); ++k) {
+    const KinematicPoint<double>& a = plain[k];
+    KinematicPoint<T>& b = path[k];
+    b.t_s = T(a.t_s);
+    b.r_planet_m = a.r_planet_m.template cast<T>();
+    b.v_planet_m_s = a.v_planet_m_s.template cast<T>();
+    b.eps = a.eps.template cast<T>();
+    b.t_bp = a.t_bp.template cast<T>();
+    b.omega_body_rad_s = a.omega_body_rad_s.template cast<T>();
+    b.f_body_m_s2 = a.f_body_m_s2.template cast<T>();
+    b.lever_arm_m_s2 = a.lever_arm_m_s2.template cast<T>();
+    b.rail = a.rail;
+  }
+  return path;
+}
+
 /// The whole fit as one residual block: the path from the IMU, then every
 /// measurement row and every equation-error row. Rows are normalised (/ sigma).
 struct KinematicCost {
@@ -212,14 +314,12 @@ struct KinematicCost {
   template <typename T>
   bool operator()(T const* const* p, T* residual) const {
     const Unpacked<T> u = Unpack<T>(*d, p);
-    std::vector<KinematicPoint<T>> path;
-    IntegrateKinematic<T>(d->readings, 0, d->readings.size() - 1, d->options.mounting, u.errors,
-                          u.r0, u.v0, u.eps0, d->model->gravity.g_m_s2, &path, d->Rail());
+    const std::vector<KinematicPoint<T>> path = PathOf(*d, u, p);
     int row = 0;
     for (const Measurement& m : d->measurements) {
       std::size_t k = PointBefore(path, m.t_s);
       if (k + 1 >= path.size()) k = path.size() - 2;
-      const KinematicPoint<T> pt = InterpolatedPoint(path, k, m.t_s);
+      const KinematicPoint<T> pt = InterpolatedPoint(path, k, m.t_s, false);
       residual[row++] = (Predict(u, *d, pt, m.channel) - m.value) / m.sigma;
     }
     // The force rows in the sensor's own axes, as it reads them: the noise of a
@@ -230,7 +330,7 @@ struct KinematicCost {
         (u.errors.misalignment * d->options.mounting.body_from_sensor.cast<T>()).transpose();
     std::vector<Vec3<T>> reading(path.size());
     for (std::size_t k = 0; k < path.size(); ++k) {
-      const KinematicAir<T> air = AirAtPoint(u.model, path[k]);
+      const KinematicAir<T> air = AirAtPoint(u.model, d->model->wind, path[k]);
       Vec3<T> force = air.force_aero_body_n;
       T mass_inv = T(inv_mass);
       if (d->options.motor) MotorForce(*d, u, path[k].t_s, air, &force, &mass_inv);
@@ -438,7 +538,7 @@ double PointMassApogee(const dynamics::VehicleModel<double>& model, const Eigen:
     p.eps = dynamics::QuaternionFromBodyToPlanet<double>(t_bp);
     p.t_bp = t_bp;
     p.omega_body_rad_s.setZero();
-    const KinematicAir<double> air = AirAtPoint(model, p);
+    const KinematicAir<double> air = AirAtPoint(model, model.wind, p);
     return Eigen::Vector3d(t_bp * air.force_aero_body_n / m +
                            Eigen::Vector3d(0, 0, model.gravity.g_m_s2));
   };
@@ -954,7 +1054,7 @@ KinematicResult ReconstructKinematic(const FlightMeasurements& flight,
     row.phi_rad = e.phi_rad;
     row.theta_rad = e.theta_rad;
     row.psi_rad = e.psi_rad;
-    const KinematicAir<double> air = AirAtPoint(u.model, pt);
+    const KinematicAir<double> air = AirAtPoint(u.model, model.wind, pt);
     // With a motor: C_A = (s T - m f_x) / (q S) at the burning mass.
     double thrust_n = 0.0, mass_now = mass;
     if (options.motor) {
