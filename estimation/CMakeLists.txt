@@ -30,4 +30,16 @@ add_library(aerofit_estimation
   memory_estimate.cpp
 )
 add_library(aerofit::estimation ALIAS aerofit_estimation)
+# The translation units that instantiate the right-hand side in Jets (the fits'
+# Jacobians): the right-hand side is one function (AEROFIT_ALWAYS_INLINE, dynamics/
+# scalar.hpp), so large that GCC's growth limits for large functions left each Jet
+# operation's Eigen vector loop (24 doubles) out of line, 40 % of the default range
+# fit's time in calls. Past the limits they are inlined: the same arithmetic in the same
+# order, so the same results to the last bit, in 43 % less CPU time (docs/performance.md,
+# issue 24).
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  set_source_files_properties(range_continuation.cpp flight_problem.cpp flight_trajectory.cpp
+    PROPERTIES COMPILE_OPTIONS
+    "--param=large-function-growth=2000;--param=large-function-insns=200000;--param=inline-unit-growth=2000")
+endif()
 target_link_libraries(aerofit_estimation PUBLIC aerofit::dynamics Ceres::ceres)
