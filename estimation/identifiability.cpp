@@ -75,11 +75,11 @@ bool JacobianCrs(ceres::Problem& problem, const std::vector<double*>& order,
 
 Identifiability AnalyseJacobian(ceres::Problem& problem, const std::vector<double*>& order,
                                 const std::vector<ceres::ResidualBlockId>* residual_blocks,
-                                bool with_covariance) {
+                                bool with_covariance, int threads) {
   ceres::CRSMatrix crs;
   if (!JacobianCrs(problem, order,
-                   residual_blocks ? *residual_blocks : std::vector<ceres::ResidualBlockId>{}, 1,
-                   &crs))
+                   residual_blocks ? *residual_blocks : std::vector<ceres::ResidualBlockId>{},
+                   threads, &crs))
     return {};
   ScaledNormalMatrix sn;
   if (!ScaledNormalFromCrs(crs, &sn)) return {};

@@ -37,11 +37,11 @@ Identifiability AnalyseIdentifiability(const ScaledNormalMatrix& normal, bool wi
 
 /// The same of `problem`'s Jacobian with respect to the blocks of `order` in their
 /// tangent spaces (every other block held), over `residual_blocks` (all when null),
-/// without loss functions. Not ok when the Jacobian cannot be evaluated or is not
-/// finite.
+/// without loss functions, the residual blocks evaluated on `threads` threads. Not ok
+/// when the Jacobian cannot be evaluated or is not finite.
 Identifiability AnalyseJacobian(ceres::Problem& problem, const std::vector<double*>& order,
                                 const std::vector<ceres::ResidualBlockId>* residual_blocks,
-                                bool with_covariance);
+                                bool with_covariance, int threads = 1);
 
 /// A reconstruction's two analyses: over every residual block (the data and the
 /// smoothing), with the covariance, and over `data_blocks` alone, without: from one

@@ -153,7 +153,8 @@ StageProblem RunContinuation(const std::vector<ShotMeasurements>& shots,
       StageProblem trial =
           BuildProblem(shots, free, o, fractions[stage], structural_mask, false, &b);
       const Identifiability an =
-          pending ? AnalyseJacobian(*trial.problem, AnalysisOrder(trial, structure), nullptr, false)
+          pending ? AnalyseJacobian(*trial.problem, AnalysisOrder(trial, structure), nullptr, false,
+                                    threads)
                   : Identifiability{};
       for (std::size_t f = 0; f < free.size(); ++f)
         for (std::size_t k = 0; k < free[f].terms.size() && an.ok && !structural[f]; ++k) {

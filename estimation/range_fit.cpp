@@ -3,6 +3,7 @@
 
 #include <chrono>
 
+#include "estimation/parallel_for.hpp"
 #include "estimation/range_stages.hpp"
 
 namespace aerofit::estimation {
@@ -54,7 +55,8 @@ FitResult FitRange(const std::vector<ShotMeasurements>& shots_in,
   // Which parameters the data determine.
   Identifiability analysis;
   if (summary.termination_type != ceres::FAILURE && failed.empty())
-    analysis = AnalyseJacobian(*end.problem, AnalysisOrder(end, structure), nullptr, false);
+    analysis = AnalyseJacobian(*end.problem, AnalysisOrder(end, structure), nullptr, false,
+                               ThreadCount(o.threads));
   if (analysis.ok) {
     EstimatesWithCovariance(s.shots, s.free, s.blocks, structure, analysis, o, end, &res);
   } else {  // the Jacobian could not be evaluated: nothing is usable
