@@ -3,6 +3,7 @@
 #include <ceres/ceres.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 
@@ -42,45 +43,146 @@ struct TricyclicResidual {
   }
 };
 
-// For fixed turning rates (no damping), the best linear part by normal equations;
-// returns the weighted sum of squares (infinite where singular).
-double LinearPart(const std::vector<AttitudeSample>& samples, double s0,
-                  const std::vector<Complex>& basis_fast, const std::vector<Complex>& basis_slow,
-                  Eigen::Matrix<double, kLinear, 1>* z) {
-  Eigen::Matrix<double, kLinear, kLinear> ata = Eigen::Matrix<double, kLinear, kLinear>::Zero();
-  Eigen::Matrix<double, kLinear, 1> atb = Eigen::Matrix<double, kLinear, 1>::Zero();
-  double btb = 0.0;
-  for (std::size_t k = 0; k < samples.size(); ++k) {
-    const AttitudeSample& m = samples[k];
-    const double s = m.s_m - s0;
-    const Complex g[4] = {basis_fast[k], basis_slow[k], Complex(1.0, 0.0), Complex(s, 0.0)};
-    // Im D = sum (Re z Im g + Im z Re g); -Re D = -sum (Re z Re g - Im z Im g)
-    Eigen::Matrix<double, kLinear, 1> row_theta, row_psi;
-    for (int j = 0; j < 4; ++j) {
-      row_theta[2 * j] = g[j].imag();
-      row_theta[2 * j + 1] = g[j].real();
-      row_psi[2 * j] = -g[j].real();
-      row_psi[2 * j + 1] = g[j].imag();
+// The grid search's normal equations (for fixed turning rates, no damping, the best
+// linear part), summed once where they do not depend on the pair of rates. The linear
+// part is [K_F, K_S, c0, c1]: of the 8 x 8 normal matrix's lower triangle (all that
+// LDLT reads) only the 2 x 2 block between the two arms depends on the pair; each
+// arm's own block and its block with c0, c1 depend on its rate alone, and the rest on
+// neither. Each entry is the same sum, term by term in the same order, as in the whole
+// matrix summed per pair (which took 10 % of the default range fit's time), so the
+// search picks the same pair with the same numbers.
+class GridNormalEquations {
+ public:
+  GridNormalEquations(const std::vector<AttitudeSample>& samples, double s0,
+                      const std::vector<std::vector<Complex>>& basis)
+      : samples_(samples), basis_(basis) {
+    for (std::size_t k = 0; k < samples.size(); ++k) {
+      const Complex g[2] = {Complex(1.0, 0.0), Complex(samples[k].s_m - s0, 0.0)};
+      Rows c;  // the rows of c0, c1 (entries 4-7)
+      for (int j = 0; j < 2; ++j) c[j] = RowsOf(g[j]);
+      constant_rows_.push_back(c);
     }
-    if (m.has_theta) {
-      const double w = 1.0 / (m.sigma_theta_rad * m.sigma_theta_rad);
-      ata.noalias() += w * row_theta * row_theta.transpose();
-      atb += w * m.theta_rad * row_theta;
-      btb += w * m.theta_rad * m.theta_rad;
+    arm_.resize(basis.size());
+    for (std::size_t q = 0; q < basis.size(); ++q) SumArm(q);
+    SumConstant();
+  }
+
+  /// The weighted sum of squares of the best linear part for the fast arm's rate i and
+  /// the slow arm's j (infinite where singular), and that part in `z`.
+  double Solve(std::size_t i, std::size_t j, Eigen::Matrix<double, kLinear, 1>* z) const {
+    Eigen::Matrix<double, kLinear, kLinear> ata = constant_ata_;
+    Eigen::Matrix<double, kLinear, 1> atb = constant_atb_;
+    PlaceArm(arm_[i], 0, &ata, &atb);
+    PlaceArm(arm_[j], 2, &ata, &atb);
+    // The block between the arms: rows of the slow arm (2, 3), columns of the fast (0, 1).
+    double cross[2][2] = {{0.0, 0.0}, {0.0, 0.0}};
+    for (std::size_t k = 0; k < samples_.size(); ++k) {
+      const AttitudeSample& m = samples_[k];
+      const Row2 fast = RowsOf(basis_[i][k]), slow = RowsOf(basis_[j][k]);
+      if (m.has_theta) {
+        const double w = 1.0 / (m.sigma_theta_rad * m.sigma_theta_rad);
+        for (int a = 0; a < 2; ++a)
+          for (int b = 0; b < 2; ++b) cross[a][b] += (w * slow.theta[a]) * fast.theta[b];
+      }
+      if (m.has_psi) {
+        const double w = 1.0 / (m.sigma_psi_rad * m.sigma_psi_rad);
+        for (int a = 0; a < 2; ++a)
+          for (int b = 0; b < 2; ++b) cross[a][b] += (w * slow.psi[a]) * fast.psi[b];
+      }
     }
-    if (m.has_psi) {
-      const double w = 1.0 / (m.sigma_psi_rad * m.sigma_psi_rad);
-      ata.noalias() += w * row_psi * row_psi.transpose();
-      atb += w * m.psi_rad * row_psi;
-      btb += w * m.psi_rad * m.psi_rad;
+    for (int a = 0; a < 2; ++a)
+      for (int b = 0; b < 2; ++b) ata(2 + a, b) = cross[a][b];
+    const Eigen::LDLT<Eigen::Matrix<double, kLinear, kLinear>> ldlt(ata);
+    if (ldlt.info() != Eigen::Success) return std::numeric_limits<double>::infinity();
+    *z = ldlt.solve(atb);
+    if (!z->allFinite()) return std::numeric_limits<double>::infinity();
+    return std::max(0.0, btb_ - z->dot(atb));
+  }
+
+ private:
+  // One complex basis value's two entries in the theta row and in the psi row:
+  // Im D = sum (Re z Im g + Im z Re g); -Re D = -sum (Re z Re g - Im z Im g).
+  struct Row2 {
+    double theta[2], psi[2];
+  };
+  using Rows = std::array<Row2, 2>;
+  static Row2 RowsOf(const Complex& g) { return {{g.imag(), g.real()}, {-g.real(), g.imag()}}; }
+
+  // An arm's own lower 2 x 2 block, its rows against c0, c1 (c's rows, the arm's
+  // columns) and its right-hand side.
+  struct Arm {
+    double self[2][2] = {{0.0, 0.0}, {0.0, 0.0}};
+    double with_constant[4][2] = {};
+    double rhs[2] = {0.0, 0.0};
+  };
+
+  void SumArm(std::size_t q) {
+    Arm& arm = arm_[q];
+    for (std::size_t k = 0; k < samples_.size(); ++k) {
+      const AttitudeSample& m = samples_[k];
+      const Row2 r = RowsOf(basis_[q][k]);
+      const Rows& c = constant_rows_[k];
+      auto add = [&](const double* row, const double* c0, const double* c1, double w,
+                     double measured) {
+        for (int a = 0; a < 2; ++a)
+          for (int b = 0; b <= a; ++b) arm.self[a][b] += (w * row[a]) * row[b];
+        for (int a = 0; a < 2; ++a)
+          for (int b = 0; b < 2; ++b) {
+            arm.with_constant[a][b] += (w * c0[a]) * row[b];
+            arm.with_constant[2 + a][b] += (w * c1[a]) * row[b];
+          }
+        for (int a = 0; a < 2; ++a) arm.rhs[a] += (w * measured) * row[a];
+      };
+      if (m.has_theta)
+        add(r.theta, c[0].theta, c[1].theta, 1.0 / (m.sigma_theta_rad * m.sigma_theta_rad),
+            m.theta_rad);
+      if (m.has_psi)
+        add(r.psi, c[0].psi, c[1].psi, 1.0 / (m.sigma_psi_rad * m.sigma_psi_rad), m.psi_rad);
     }
   }
-  const Eigen::LDLT<Eigen::Matrix<double, kLinear, kLinear>> ldlt(ata);
-  if (ldlt.info() != Eigen::Success) return std::numeric_limits<double>::infinity();
-  *z = ldlt.solve(atb);
-  if (!z->allFinite()) return std::numeric_limits<double>::infinity();
-  return std::max(0.0, btb - z->dot(atb));
-}
+
+  void SumConstant() {
+    constant_ata_.setZero();
+    constant_atb_.setZero();
+    btb_ = 0.0;
+    for (std::size_t k = 0; k < samples_.size(); ++k) {
+      const AttitudeSample& m = samples_[k];
+      const Rows& c = constant_rows_[k];
+      auto add = [&](const double row[4], double w, double measured) {
+        for (int a = 0; a < 4; ++a)
+          for (int b = 0; b <= a; ++b) constant_ata_(4 + a, 4 + b) += (w * row[a]) * row[b];
+        for (int a = 0; a < 4; ++a) constant_atb_[4 + a] += (w * measured) * row[a];
+        btb_ += (w * measured) * measured;
+      };
+      if (m.has_theta) {
+        const double row[4] = {c[0].theta[0], c[0].theta[1], c[1].theta[0], c[1].theta[1]};
+        add(row, 1.0 / (m.sigma_theta_rad * m.sigma_theta_rad), m.theta_rad);
+      }
+      if (m.has_psi) {
+        const double row[4] = {c[0].psi[0], c[0].psi[1], c[1].psi[0], c[1].psi[1]};
+        add(row, 1.0 / (m.sigma_psi_rad * m.sigma_psi_rad), m.psi_rad);
+      }
+    }
+  }
+
+  // An arm's sums at columns `col`, `col` + 1 of the lower triangle.
+  static void PlaceArm(const Arm& arm, int col, Eigen::Matrix<double, kLinear, kLinear>* ata,
+                       Eigen::Matrix<double, kLinear, 1>* atb) {
+    for (int a = 0; a < 2; ++a) {
+      for (int b = 0; b <= a; ++b) (*ata)(col + a, col + b) = arm.self[a][b];
+      for (int c = 0; c < 4; ++c) (*ata)(4 + c, col + a) = arm.with_constant[c][a];
+      (*atb)[col + a] = arm.rhs[a];
+    }
+  }
+
+  const std::vector<AttitudeSample>& samples_;
+  const std::vector<std::vector<Complex>>& basis_;
+  std::vector<Rows> constant_rows_;
+  std::vector<Arm> arm_;
+  Eigen::Matrix<double, kLinear, kLinear> constant_ata_;
+  Eigen::Matrix<double, kLinear, 1> constant_atb_;
+  double btb_ = 0.0;
+};
 
 }  // namespace
 
@@ -131,9 +233,10 @@ TricyclicResult FitTricyclic(const std::vector<AttitudeSample>& samples, const T
   double best = std::numeric_limits<double>::infinity();
   std::size_t best_i = 0, best_j = 1;
   Eigen::Matrix<double, kLinear, 1> z, best_z = Eigen::Matrix<double, kLinear, 1>::Zero();
+  const GridNormalEquations normal(head, r.s0_m, basis);
   for (std::size_t i = 0; i < omegas.size(); ++i)
     for (std::size_t j = i + 2; j < omegas.size(); ++j) {
-      const double cost = LinearPart(head, r.s0_m, basis[i], basis[j], &z);
+      const double cost = normal.Solve(i, j, &z);
       if (cost < best) {
         best = cost;
         best_i = i;
