@@ -36,7 +36,9 @@ add_library(aerofit::estimation ALIAS aerofit_estimation)
 # operation's Eigen vector loop (24 doubles) out of line, 40 % of the default range
 # fit's time in calls. Past the limits they are inlined: the same arithmetic in the same
 # order, so the same results to the last bit, in 43 % less CPU time (docs/performance.md,
-# issue 24).
+# issue 24). range_continuation.cpp compiles in 45 s instead of 19; the kinematic fit's
+# milder limits (inline-unit-growth=400, large-function-growth=1000,
+# max-inline-insns-auto=100) take 29 s and leave the fit 12 % slower than these.
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
   set_source_files_properties(range_continuation.cpp flight_problem.cpp flight_trajectory.cpp
     PROPERTIES COMPILE_OPTIONS
