@@ -39,7 +39,8 @@ add_library(aerofit::estimation ALIAS aerofit_estimation)
 # issue 24). range_continuation.cpp compiles in 45 s instead of 19; the kinematic fit's
 # milder limits (inline-unit-growth=400, large-function-growth=1000,
 # max-inline-insns-auto=100) take 29 s and leave the fit 12 % slower than these.
-if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+# Not in the sanitizer build: it checks memory, not speed, and CI waits for its build.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND NOT AEROFIT_SANITIZE)
   set_source_files_properties(range_continuation.cpp flight_problem.cpp flight_trajectory.cpp
     PROPERTIES COMPILE_OPTIONS
     "--param=large-function-growth=2000;--param=large-function-insns=200000;--param=inline-unit-growth=2000")
@@ -50,7 +51,7 @@ target_link_libraries(aerofit_estimation PUBLIC aerofit::dynamics Ceres::ceres)
 # there (a call per Jet operation, 27 % of the Hedy coast's time in those calls alone),
 # and with larger limits they are inlined: the coast 0.70 s -> 0.44 s (docs/performance.md,
 # "The Hedy coast in the kinematic mode"). The file compiles in 65 s instead of 50.
-if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND NOT AEROFIT_SANITIZE)
   set_source_files_properties(kinematic_fit.cpp PROPERTIES COMPILE_OPTIONS
     "--param=inline-unit-growth=400;--param=large-function-growth=1000;--param=max-inline-insns-auto=100")
 endif()
