@@ -35,9 +35,11 @@ struct RhsWorkspace {
   Vec3<T> moment_aero_body_n_m;
   /// A motor's thrust and its moment about the centre of mass (zero without one),
   /// and the body's mass and centre of mass (from O) at this instant.
-  Vec3<T> force_thrust_body_n = Vec3<T>::Zero();
-  Vec3<T> moment_thrust_body_n_m = Vec3<T>::Zero();
-  T mass_kg = T(0);
+  /// (Set by every evaluation that keeps its workspace; not zero-filled here, as the
+  /// other members are not: a workspace is made per reading.)
+  Vec3<T> force_thrust_body_n;
+  Vec3<T> moment_thrust_body_n_m;
+  T mass_kg;
   Eigen::Vector3d r_cm_m = Eigen::Vector3d::Zero();
   /// The non-gravitational force over the mass (what an accelerometer at the centre
   /// of mass reads, body axes, m/s^2).
@@ -118,10 +120,11 @@ bool EvaluateRhsAt(const VehicleModel<T>& model, double t_s, const Eigen::Matrix
   // The motor (dynamics/motor.hpp): thrust s T(t - t_ign) along its line, and the
   // body with the propellant left, its centre of mass and inertia at this instant.
   // The aerodynamic moments are about that centre (eqs 85-87 at its r_CM).
+  // Its values exist only with a motor, as the wind's: zero-filled Jets on every
+  // evaluation cost a coasting body 3.5 % of the default range fit.
   std::optional<MassNow> now;
-  Vec3<T> force_thrust_body_n = Vec3<T>::Zero();
-  Vec3<T> moment_thrust_body_n_m = Vec3<T>::Zero();
-  T mass_now_kg = T(model.body.properties.mass_kg);
+  std::optional<Vec3<T>> force_thrust_body_n, moment_thrust_body_n_m;
+  std::optional<T> mass_now_kg;
   if (model.motor) {
     if (!std::isfinite(t_s))
       throw std::logic_error("EvaluateRhsAt: a model with a motor needs the time");
@@ -131,18 +134,20 @@ bool EvaluateRhsAt(const VehicleModel<T>& model, double t_s, const Eigen::Matrix
     motor.At(tau, &thrust, &burned);
     now.emplace(MassAt(motor, model.body.properties.mass_kg, model.r_cm_m, model.body.inertia,
                        ScalarPart(tau)));
-    mass_now_kg = model.body.properties.mass_kg + motor.propellant_mass_kg * (1.0 - burned);
-    force_thrust_body_n = (model.thrust_scale * thrust) * motor.ThrustDirectionBody().cast<T>();
+    mass_now_kg.emplace(model.body.properties.mass_kg + motor.propellant_mass_kg * (1.0 - burned));
+    force_thrust_body_n.emplace((model.thrust_scale * thrust) *
+                                motor.ThrustDirectionBody().cast<T>());
+    moment_thrust_body_n_m.emplace(Vec3<T>::Zero());
     if (std::isfinite(motor.nozzle_x_m)) {
       const Eigen::Vector3d arm = Eigen::Vector3d(motor.nozzle_x_m, 0, 0) - now->r_cm_m;
-      moment_thrust_body_n_m = arm.cast<T>().cross(force_thrust_body_n);
+      *moment_thrust_body_n_m = arm.cast<T>().cross(*force_thrust_body_n);
       // Jet damping: the exhaust leaves with the nozzle's transverse velocity
       // omega x l_e and carries its angular momentum away, -m' l_e^2 (0, q, r)
       // (the propulsive damping C2R = m' (L_ne - L_cg)^2 of model-rocket stability
       // analyses). Its roll part needs the nozzle's radius: left out.
       const double c2r = motor.BurnRateAt(ScalarPart(tau)) * arm.squaredNorm();
-      moment_thrust_body_n_m[1] -= c2r * q;
-      moment_thrust_body_n_m[2] -= c2r * r;
+      (*moment_thrust_body_n_m)[1] -= c2r * q;
+      (*moment_thrust_body_n_m)[2] -= c2r * r;
     }
   }
   const StaticCoefficients<T> coefficients =
@@ -165,7 +170,7 @@ bool EvaluateRhsAt(const VehicleModel<T>& model, double t_s, const Eigen::Matrix
     // through the mass kept), gravity per unit mass. The centre's own motion in the
     // body and the jet's damping are left out (docs/model.md, "The motor").
     const Vec3<T> g_body = model.gravity.template ForceBody<T>(1.0, t_bp);
-    const Vec3<T> a = (force_aero_body_n + force_thrust_body_n) / mass_now_kg + g_body;
+    const Vec3<T> a = (force_aero_body_n + *force_thrust_body_n) / *mass_now_kg + g_body;
     dv[0] = r * v_body[1] - q * v_body[2] + a[0];   // eq (6), corrected
     dv[1] = -r * v_body[0] + p * v_body[2] + a[1];  // eq (7)
     dv[2] = -p * v_body[1] + q * v_body[0] + a[2];  // eq (8)
@@ -202,7 +207,7 @@ bool EvaluateRhsAt(const VehicleModel<T>& model, double t_s, const Eigen::Matrix
   // moment of the burn (the rate of [A] and the jet's angular momentum left out).
   const Vec3<T> domega =
       now ? Vec3<T>(now->inertia_inverse *
-                    (moment_aero_body_n_m + moment_thrust_body_n_m - now->gyroscopic * quad))
+                    (moment_aero_body_n_m + *moment_thrust_body_n_m - now->gyroscopic * quad))
           : Vec3<T>(model.body.inertia_inverse *
                     (moment_aero_body_n_m - model.body.gyroscopic * quad));
 
@@ -214,9 +219,10 @@ bool EvaluateRhsAt(const VehicleModel<T>& model, double t_s, const Eigen::Matrix
     ws_out->coefficients = coefficients;
     ws_out->force_aero_body_n = force_aero_body_n;
     ws_out->force_gravity_body_n = force_gravity_body_n;
-    ws_out->force_thrust_body_n = force_thrust_body_n;
-    ws_out->moment_thrust_body_n_m = moment_thrust_body_n_m;
-    ws_out->mass_kg = mass_now_kg;
+    ws_out->force_thrust_body_n = force_thrust_body_n ? *force_thrust_body_n : Vec3<T>::Zero();
+    ws_out->moment_thrust_body_n_m =
+        moment_thrust_body_n_m ? *moment_thrust_body_n_m : Vec3<T>::Zero();
+    ws_out->mass_kg = mass_now_kg ? *mass_now_kg : T(model.body.properties.mass_kg);
     ws_out->r_cm_m = now ? now->r_cm_m : model.r_cm_m;
     ws_out->moment_aero_body_n_m = moment_aero_body_n_m;
     ws_out->angle_rates = angle_rates;

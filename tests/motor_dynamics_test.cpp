@@ -98,14 +98,20 @@ struct HandGrain {
   }
 };
 
-TEST(MotorDynamics, MisalignedThrustTurnsTheBurningBodyAboutItsMovingCentre) {
+// In vacuum, no gravity: 12 kg at burnout, its centre 1.1 m behind O.
+dynamics::VehicleModel<double> BurnoutBody() {
   auto model = testing::TorqueFreeBody();
   dynamics::MassProperties p;
   p.mass_kg = 12.0;
   p.ixx_kg_m2 = 0.04;
   p.iyy_kg_m2 = p.izz_kg_m2 = 3.0;
   model.body = dynamics::RigidBody(p);
-  model.r_cm_m = Eigen::Vector3d(-1.1, 0, 0);  // burnout centre 1.1 m behind O
+  model.r_cm_m = Eigen::Vector3d(-1.1, 0, 0);
+  return model;
+}
+
+TEST(MotorDynamics, MisalignedThrustTurnsTheBurningBodyAboutItsMovingCentre) {
+  auto model = BurnoutBody();
   const double m_p = 4.0, burn_s = 3.0, thrust_n = 800.0, delta = 0.2e-3;
   auto motor = std::make_shared<dynamics::Motor>();
   motor->time_s = {0.0, burn_s};
@@ -174,13 +180,7 @@ TEST(MotorDynamics, MisalignedThrustTurnsTheBurningBodyAboutItsMovingCentre) {
 TEST(MotorDynamics, TheJetDampsThePitchRateAsItsAngularMomentumLeaves) {
   // No misalignment: a pitch rate q0 decays as q0 exp(-int m' l_e(t)^2 / I_yy(t) dt)
   // (Simpson's rule here), l_e the nozzle's distance from the moving centre.
-  auto model = testing::TorqueFreeBody();
-  dynamics::MassProperties p;
-  p.mass_kg = 12.0;
-  p.ixx_kg_m2 = 0.04;
-  p.iyy_kg_m2 = p.izz_kg_m2 = 3.0;
-  model.body = dynamics::RigidBody(p);
-  model.r_cm_m = Eigen::Vector3d(-1.1, 0, 0);
+  auto model = BurnoutBody();
   const double m_p = 4.0, burn_s = 3.0;
   auto motor = std::make_shared<dynamics::Motor>();
   motor->time_s = {0.0, burn_s};
