@@ -121,7 +121,7 @@ bool EvaluateRhsAt(const VehicleModel<T>& model, double t_s, const Eigen::Matrix
   // body with the propellant left, its centre of mass and inertia at this instant.
   // The aerodynamic moments are about that centre (eqs 85-87 at its r_CM).
   // Its values exist only with a motor, as the wind's: zero-filled Jets on every
-  // evaluation cost a coasting body 3.5 % of the default range fit.
+  // evaluation cost a coasting body 2-4 % of the default range fit.
   std::optional<MassNow> now;
   std::optional<Vec3<T>> force_thrust_body_n, moment_thrust_body_n_m;
   std::optional<T> mass_now_kg;
