@@ -11,10 +11,12 @@
 
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <iterator>
 #include <map>
 #include <sstream>
 #include <string>
+#include <utility>
 
 #include "tests/app_run.hpp"
 #include "tests/json_reader.hpp"
@@ -67,6 +69,37 @@ TEST(AppBoostRocket, SixDofReconstructionThroughTheBurnRecoversTheDrag) {
   }
   EXPECT_EQ(checked, 3);
   fs::remove_all(dir);
+}
+
+// A simulation flies its motor as given: a free ignition, a power-on C_A offset or a
+// thrust sigma (the kinematic fit's) is refused at its key, exit 2, nothing written.
+TEST(AppBoostRocket, ASimulationRefusesWhatOnlyTheKinematicFitReads) {
+  const std::string truth = testing::Read(kCase / "truth" / "boost_truth.yaml");
+  const std::string held = "  ignition_s: {initial: 0}";
+  ASSERT_NE(truth.find(held), std::string::npos);
+  const std::pair<std::string, std::string> cases[] = {
+      {"  ignition_s: {free: true, initial: 0}", "motor.ignition_s.free"},
+      {held + "\n  power_on_c_a: {initial: 0.1}", "motor.power_on_c_a"},
+      {held + "\n  thrust_sigma_fraction: 0.03", "motor.thrust_sigma_fraction"}};
+  for (const auto& [edit, key] : cases) {
+    const fs::path dir = testing::FreshTempDir("app_boost_rocket_bad");
+    for (const char* f : {"rocket.aero.yaml", "rocket.C_A_T.csv"})
+      fs::copy_file(kCase / "truth" / f, dir / f);
+    fs::copy_file(kCase / "thrust.csv", dir / "thrust.csv");
+    std::string text = truth;
+    text.replace(text.find(held), held.size(), edit);
+    text.replace(text.find("../thrust.csv"), 13, "thrust.csv");
+    {
+      std::ofstream out(dir / "case.yaml");
+      out << text;
+    }
+    const auto r = testing::RunAerofit(dir, "simulate case.yaml -o out");
+    EXPECT_EQ(r.status, 2) << key << ": " << r.err;
+    EXPECT_NE(r.err.find("case.yaml:"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find(key), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(dir / "out")) << key;
+    fs::remove_all(dir);
+  }
 }
 
 }  // namespace
