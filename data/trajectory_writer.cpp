@@ -85,7 +85,8 @@ TrajectoryTable MakeTrajectoryTable(const dynamics::VehicleModel<double>& model,
     const auto& s = samples[i];
     if (s.kind == dynamics::SampleKind::kEnd && i > 0 && SameTime(s.t_s, samples[i - 1].t_s))
       continue;
-    const dynamics::FlightQuantities<double> f = dynamics::ComputeFlightQuantities(model, s.x, s.t_s);
+    const dynamics::FlightQuantities<double> f =
+        dynamics::ComputeFlightQuantities(model, s.x, s.t_s);
     const double values[] = {s.t_s,
                              s.x[0],
                              s.x[1],
