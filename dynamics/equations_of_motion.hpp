@@ -132,8 +132,9 @@ bool EvaluateRhsAt(const VehicleModel<T>& model, double t_s, const Eigen::Matrix
     const T tau = t_s - model.ignition_s;
     T thrust, burned;
     motor.At(tau, &thrust, &burned);
+    // One look-up of the table per evaluation: its values feed the mass properties.
     now.emplace(MassAt(motor, model.body.properties.mass_kg, model.r_cm_m, model.body.inertia,
-                       ScalarPart(tau)));
+                       ScalarPart(tau), ScalarPart(burned)));
     mass_now_kg.emplace(model.body.properties.mass_kg + motor.propellant_mass_kg * (1.0 - burned));
     force_thrust_body_n.emplace((model.thrust_scale * thrust) *
                                 motor.ThrustDirectionBody().cast<T>());
@@ -145,7 +146,7 @@ bool EvaluateRhsAt(const VehicleModel<T>& model, double t_s, const Eigen::Matrix
       // omega x l_e and carries its angular momentum away, -m' l_e^2 (0, q, r)
       // (the propulsive damping C2R = m' (L_ne - L_cg)^2 of model-rocket stability
       // analyses). Its roll part needs the nozzle's radius: left out.
-      const double c2r = motor.BurnRateAt(ScalarPart(tau)) * arm.squaredNorm();
+      const double c2r = motor.BurnRateAt(ScalarPart(tau), ScalarPart(thrust)) * arm.squaredNorm();
       (*moment_thrust_body_n_m)[1] -= c2r * q;
       (*moment_thrust_body_n_m)[2] -= c2r * r;
     }

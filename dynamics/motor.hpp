@@ -117,7 +117,8 @@ struct Motor {
   /// The propellant's burn rate m' (kg/s, >= 0) at the table's time tau: m_p T / I
   /// for the impulse burn (the unscaled table, as the burned fraction), m_p / t_burn
   /// at a constant flow, the flows of the tanks not yet empty.
-  double BurnRateAt(double tau) const {
+  /// `thrust_n` is the unscaled table's thrust at tau (At's), which the impulse burn needs.
+  double BurnRateAt(double tau, double thrust_n) const {
     if (!Burning(tau)) return 0.0;
     if (!tanks.empty()) {
       double rate = 0;
@@ -129,9 +130,7 @@ struct Motor {
       const double burn = burn_time_s > 0 ? burn_time_s : time_s.back() - time_s.front();
       return tau - time_s.front() < burn ? propellant_mass_kg / burn : 0.0;
     }
-    double thrust = 0, burned = 0;
-    At(tau, &thrust, &burned);
-    return propellant_mass_kg * thrust / impulse_ns.back();
+    return propellant_mass_kg * thrust_n / impulse_ns.back();
   }
   /// The thrust's unit direction in body axes: body x turned by the pitch
   /// misalignment about y, then by the yaw about z, R_z(yaw) R_y(pitch) (1, 0, 0).
@@ -171,13 +170,12 @@ inline Eigen::Matrix3d ParallelAxis(double m, const Eigen::Vector3d& d) {
 }
 
 /// The burnout body (mass m_b, centre r_b from O, [A_b] about r_b) with the
-/// propellant left at the table's time tau: tanks as point masses each at its place,
-/// a grain at its centre with its own inertia in proportion to the mass left, or
-/// (no place given) the propellant at the burnout centre.
+/// propellant left at the table's time tau, `burned` its burned fraction there
+/// (Motor::At's, which the caller has): tanks as point masses each at its place, a
+/// grain at its centre with its own inertia in proportion to the mass left, or (no
+/// place given) the propellant at the burnout centre.
 inline MassNow MassAt(const Motor& motor, double burnout_mass_kg, const Eigen::Vector3d& r_b,
-                      const Eigen::Matrix3d& inertia_b, double tau) {
-  double thrust = 0, burned = 0;
-  motor.At(tau, &thrust, &burned);
+                      const Eigen::Matrix3d& inertia_b, double tau, double burned) {
   const double m_p = motor.propellant_mass_kg * (1.0 - burned);
   MassNow out;
   out.mass_kg = burnout_mass_kg + m_p;
@@ -207,6 +205,14 @@ inline MassNow MassAt(const Motor& motor, double burnout_mass_kg, const Eigen::V
   out.inertia_inverse = out.inertia.inverse();
   out.gyroscopic = GyroscopicOf(out.inertia);
   return out;
+}
+
+/// MassAt with the burned fraction looked up.
+inline MassNow MassAt(const Motor& motor, double burnout_mass_kg, const Eigen::Vector3d& r_b,
+                      const Eigen::Matrix3d& inertia_b, double tau) {
+  double thrust = 0, burned = 0;
+  motor.At(tau, &thrust, &burned);
+  return MassAt(motor, burnout_mass_kg, r_b, inertia_b, tau, burned);
 }
 
 }  // namespace aerofit::dynamics
