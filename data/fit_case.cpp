@@ -135,7 +135,7 @@ void ReadFitSettings(const YamlMap& m, FitSettings* s) {
                "max_step_s", "max_steps", "max_iterations", "function_tolerance",
                "gradient_tolerance", "parameter_tolerance", "attitude_initial_guess_stations",
                "jacobian_relative_tolerance", "initial_state", "start_from_linear_theory",
-               "threads", "trust_region"});
+               "threads", "trust_region", "integration_frame"});
   dynamics::SimulationSettings& sim = s->simulation;
   if (m.Has("integrator")) {
     sim.integrator = m.Choice("integrator", IntegratorNames());
@@ -190,6 +190,17 @@ void ReadFitSettings(const YamlMap& m, FitSettings* s) {
     s->trust_region = m.String("trust_region");
     if (s->trust_region != "levenberg_marquardt" && s->trust_region != "dogleg")
       m.Fail("trust_region", "expected levenberg_marquardt or dogleg");
+  }
+  if (m.Has("integration_frame")) {
+    const std::string v = m.String("integration_frame");
+    if (v == "auto")
+      s->integration_frame = dynamics::IntegrationFrame::kAuto;
+    else if (v == "body")
+      s->integration_frame = dynamics::IntegrationFrame::kBody;
+    else if (v == "non_rolling")
+      s->integration_frame = dynamics::IntegrationFrame::kNonRolling;
+    else
+      m.Fail("integration_frame", "expected auto, body or non_rolling");
   }
 }
 

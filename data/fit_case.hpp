@@ -77,6 +77,9 @@ struct FitSettings {
   /// Ceres' trust-region strategy: "levenberg_marquardt" or "dogleg" (traditional);
   /// empty: Levenberg-Marquardt.
   std::string trust_region;
+  /// `integration_frame`: auto (the default), body or non_rolling
+  /// (estimation::FitOptions::frame, dynamics/non_rolling.hpp).
+  dynamics::IntegrationFrame integration_frame = dynamics::IntegrationFrame::kAuto;
 };
 
 /// The spin of a shot whose range data carry no roll (a shell's; docs/fit-case.md,

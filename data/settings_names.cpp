@@ -41,7 +41,8 @@ const NameTable<RateNondim>& RateNondimNames() {
 const NameTable<dynamics::DampingRates>& DampingRatesNames() {
   static const NameTable<dynamics::DampingRates> t = {
       {"non_rolling", dynamics::DampingRates::kNonRolling},
-      {"body_axes", dynamics::DampingRates::kBodyAxes}};
+      {"body_axes", dynamics::DampingRates::kBodyAxes},
+      {"aeroballistic", dynamics::DampingRates::kAeroballistic}};
   return t;
 }
 

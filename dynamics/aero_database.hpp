@@ -26,6 +26,15 @@ enum class DampingRates {
   /// The lecture's body-axis alpha_dot and beta_dot (eqs 74-75), which for a rolling
   /// body carry spurious moments proportional to the spin.
   kBodyAxes,
+  /// McCoy's aeroballistic form: the rates, in the non-rolling frame, of the
+  /// transverse components of the air velocity's direction (v/V, w/V), whose small-
+  /// angle complex form v/V + i w/V is his complex yaw: (w/V)' + p v/V and
+  /// (v/V)' - p w/V. kNonRolling to first order in the yaw; unlike it (whose angles,
+  /// alpha = atan(w/u) and beta = asin(v/V), are not the components of one vector),
+  /// the moment of a body of revolution then does not depend on its roll angle, so a
+  /// spinning shell's flight can be integrated in the non-rolling frame at the
+  /// yaw's step (docs/model.md, "The non-rolling frame").
+  kAeroballistic,
 };
 
 /// The static-coefficient model.

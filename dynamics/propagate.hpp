@@ -97,7 +97,7 @@ TrajectorySample<T, N> EventSample(Stepper& st, double t_root, int i, double tar
 
 template <typename T, int N>
 void Renormalise(Eigen::Matrix<T, N, 1>* x) {
-  if constexpr (N == kQuaternionStateSize) {
+  if constexpr (kHasQuaternion<N>) {
     x->template segment<4>(kAttitudeIndex) =
         RenormalisedQuaternion<T>(x->template segment<4>(kAttitudeIndex));  // eqs (38)-(39)
   }
@@ -190,7 +190,7 @@ Trajectory<T, N> Propagate(Stepper& st, double t0, const Eigen::Matrix<T, N, 1>&
       }
       return traj;
     }
-    if (plan.renormalise_quaternion && N == kQuaternionStateSize) {
+    if (plan.renormalise_quaternion && kHasQuaternion<N>) {
       Vec y = st.y();
       detail::Renormalise<T, N>(&y);
       st.Project(y);

@@ -16,6 +16,19 @@ struct RungeKuttaSettings {
   double fixed_step_s = 1e-4;  // RK4 only
 };
 
+/// The frame a body's rotational state is integrated in (dynamics/non_rolling.hpp).
+enum class IntegrationFrame {
+  /// The non-rolling frame for a body of revolution (its inertia and aerodynamics
+  /// independent of the roll angle, estimation::RollInvariant) that rolls more than
+  /// kNonRollingRevolutions over its flight at its starting spin; else the body axes.
+  kAuto,
+  kBody,        // the body axes, always
+  kNonRolling,  // the non-rolling frame, always (exact for any body)
+};
+
+/// kAuto's threshold: below it the body axes' steps are set by the yaw, not the roll.
+inline constexpr double kNonRollingRevolutions = 20.0;
+
 /// Status of an integration.
 enum class IntegrationStatus { kOk, kRhsFailed, kStepTooSmall, kTooManySteps, kNonFinite };
 

@@ -19,6 +19,9 @@ enum class AttitudeForm { kQuaternion, kEuler };
 
 inline constexpr int kQuaternionStateSize = 13;
 inline constexpr int kEulerStateSize = 12;
+/// The non-rolling frame's state (dynamics/non_rolling.hpp): the quaternion form's
+/// 13 in that frame, and the body's roll angle from it.
+inline constexpr int kNonRollingStateSize = 14;
 inline constexpr int kPositionIndex = 0;
 inline constexpr int kVelocityIndex = 3;
 inline constexpr int kRateIndex = 6;
@@ -28,6 +31,10 @@ template <typename T>
 using QuaternionState = Eigen::Matrix<T, kQuaternionStateSize, 1>;
 template <typename T>
 using EulerState = Eigen::Matrix<T, kEulerStateSize, 1>;
+
+/// Whether a state of size N carries Euler parameters at kAttitudeIndex.
+template <int N>
+inline constexpr bool kHasQuaternion = N == kQuaternionStateSize || N == kNonRollingStateSize;
 
 template <int N>
 inline constexpr AttitudeForm FormOfSize = (N == kQuaternionStateSize) ? AttitudeForm::kQuaternion

@@ -57,6 +57,8 @@ struct ShotMeasurements {
   dynamics::VehicleModel<double> model;
   std::vector<StationMeasurement> stations;
   GivenSpin spin;  // none unless the case or the shot gives a twist or p0
+  /// Flown in the non-rolling frame (set from FitOptions::frame when the fit starts).
+  bool non_rolling = false;
 
   int MeasuredValueCount() const {
     int n = 0;

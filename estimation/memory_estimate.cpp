@@ -99,12 +99,15 @@ MemoryEstimate EstimateRangeFitMemory(const std::vector<ShotMeasurements>& shots
   MemoryEstimate e;
   std::int64_t terms = 0;
   for (const auto& f : free) terms += static_cast<std::int64_t>(f.terms.size());
-  std::int64_t crs_entries = 0;
+  std::int64_t crs_entries = 0, memo_entries = 0;
   std::vector<std::int64_t> stations;
   for (const auto& s : shots) {
     const std::int64_t rows = static_cast<std::int64_t>(s.stations.size()) * kRangeChannels;
     e.residuals += rows;
     crs_entries += rows * (kStateTangent + terms);
+    // Each shot's JacobianMemo: its last Jacobian (13 state columns and the terms)
+    // and residuals, kept beside Ceres' own.
+    memo_entries += rows * (dynamics::kQuaternionStateSize + terms + 1);
     stations.push_back(static_cast<std::int64_t>(s.stations.size()));
   }
   e.columns = kStateTangent * static_cast<std::int64_t>(shots.size()) + terms;
@@ -119,6 +122,7 @@ MemoryEstimate EstimateRangeFitMemory(const std::vector<ShotMeasurements>& shots
   e.bytes = kBaseBytes + jet_stations * kShotJetBytesPerStation +
             kDenseCopies * 8ull * static_cast<std::uint64_t>(e.jacobian_entries) +
             kCrsBytesPerEntry * static_cast<std::uint64_t>(crs_entries) +
+            8ull * static_cast<std::uint64_t>(memo_entries) +
             kSquareCopies * 8ull * static_cast<std::uint64_t>(e.columns * e.columns);
   return e;
 }

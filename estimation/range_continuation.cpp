@@ -63,6 +63,11 @@ StageProblem BuildProblem(const std::vector<ShotMeasurements>& shots,
   po.loss_function_ownership = ceres::TAKE_OWNERSHIP;
   sp.problem = std::make_unique<ceres::Problem>(po);
   for (auto& a : b->aero) sp.aero_blocks.push_back(a.data());
+  if (b->memos.size() != shots.size()) {
+    b->memos.clear();
+    for (std::size_t s = 0; s < shots.size(); ++s)
+      b->memos.push_back(std::make_shared<JacobianMemo>());
+  }
   for (std::size_t s = 0; s < shots.size(); ++s) {
     const int last = LastStationOfArc(static_cast<int>(shots[s].stations.size()), fraction);
     std::vector<double*> blocks = {b->states[s].data()};
@@ -70,7 +75,8 @@ StageProblem BuildProblem(const std::vector<ShotMeasurements>& shots,
     // The robust loss is applied per residual inside the functor (see RobustLoss).
     sp.problem->AddResidualBlock(
         ShotResidual::Create(&shots[s], &free, o.tie_yaw_to_pitch, integration, last,
-                             o.numeric_jacobian, MakeLoss(o), jacobian_integration),
+                             o.numeric_jacobian, MakeLoss(o), jacobian_integration,
+                             shots[s].non_rolling, b->memos[s]),
         nullptr, blocks);
     const GivenSpin& spin = shots[s].spin;
     const bool twist = spin.source == GivenSpin::Source::kTwist;

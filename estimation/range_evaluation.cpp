@@ -44,10 +44,8 @@ std::string WhyShotFails(const ShotMeasurements& shot, const std::vector<FreeCoe
   plan.stop_at_ground = false;
   plan.t_end_s = shot.stations.back().t_s;
   for (const auto& m : shot.stations) plan.times_s.push_back(m.t_s);
-  ModelRhs<double> rhs{&model};
-  dynamics::Dop853<double, kRangeStateSize, ModelRhs<double>> stepper(rhs, integration);
   const auto traj =
-      dynamics::Propagate<double, kRangeStateSize>(stepper, shot.stations[0].t_s, x0, plan);
+      FlyShot<double>(model, integration, shot.stations[0].t_s, x0, plan, shot.non_rolling);
   for (const auto& smp : traj.samples)
     if (smp.kind == dynamics::SampleKind::kTime) states->push_back(smp.x);
   const std::size_t reached = states->size();

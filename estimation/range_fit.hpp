@@ -50,6 +50,9 @@ struct FitOptions {
     s.max_steps = 20000;
     return s;
   }();
+  /// The frame each shot is integrated in: kAuto takes the non-rolling one for a
+  /// spinning shell (docs/estimation.md, "The non-rolling frame").
+  dynamics::IntegrationFrame frame = dynamics::IntegrationFrame::kAuto;
   int max_iterations = 50;
   double function_tolerance = 1e-10;
   double gradient_tolerance = 1e-10;
@@ -176,6 +179,8 @@ struct FitResult {
   std::vector<std::string> shot_ids;
   std::vector<double> t0_s;
   std::vector<Eigen::Matrix<double, 13, 1>> initial_states;  // fitted, at t0
+  /// Per shot: integrated in the non-rolling frame (FitOptions::frame), or in the body axes.
+  std::vector<bool> non_rolling;
   std::vector<std::vector<ParameterEstimate>> states;        // per shot, 12 tangent params
   std::vector<ShotStatistics> shots;
   std::vector<ResidualRow> residuals;

@@ -71,6 +71,9 @@ struct SpinPriorResidual {
 struct RangeBlocks {
   std::vector<std::array<double, kRangeStateSize>> states;
   std::vector<std::vector<double>> aero;
+  /// Per shot, the last Jacobian its cost evaluated (ShotCostFunction), shared by the
+  /// stages' problems; made by the first BuildProblem.
+  std::vector<std::shared_ptr<JacobianMemo>> memos;
 };
 
 /// What the fit starts from: the shots flying the starting database (their free

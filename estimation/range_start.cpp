@@ -27,6 +27,7 @@ double StartCost(const ShotMeasurements& shot, const std::vector<FreeCoefficient
                  double fraction) {
   const int last = LastStationOfArc(static_cast<int>(shot.stations.size()), fraction);
   ShotResidual f{&shot, &free, o.tie_yaw_to_pitch, o.integration, last, MakeLoss(o)};
+  f.non_rolling = FliesNonRolling(shot, x0[6], o.frame, o.tie_yaw_to_pitch);
   std::vector<const double*> p = {x0.data()};
   for (const auto& c : free) p.push_back(c.initial.data());
   std::vector<double> r(f.NumResiduals());
@@ -81,7 +82,9 @@ RangeStart StartShots(const std::vector<ShotMeasurements>& shots_in,
     const GivenSpin& spin = s.shots[i].spin;
     if (spin.Given() && !MeasuresRoll(s.shots[i])) x0[6] = spin.P0(x0.segment<3>(3).norm());
     for (int k = 0; k < kRangeStateSize; ++k) s.blocks.states[i][k] = x0[k];
+    s.shots[i].non_rolling = FliesNonRolling(s.shots[i], x0[6], o.frame, o.tie_yaw_to_pitch);
   });
+  for (const auto& shot : s.shots) res->non_rolling.push_back(shot.non_rolling);
   res->linear_theory = std::move(reductions);
   return s;
 }

@@ -11,13 +11,16 @@
 
 #include <ceres/ceres.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <memory>
 #include <type_traits>
 #include <vector>
 
 #include "dynamics/dop853.hpp"
 #include "dynamics/equations_of_motion.hpp"
+#include "dynamics/non_rolling.hpp"
 #include "dynamics/propagate.hpp"
 #include "estimation/angle_wrap.hpp"
 #include "estimation/free_coefficients.hpp"
@@ -66,7 +69,54 @@ struct RobustLoss {
   }
 };
 
+/// A shot's flight from x0 (body axes) by DOP853, in the body axes or in the
+/// non-rolling frame (dynamics/non_rolling.hpp: the same equations, fewer steps for a
+/// spinning body); the samples are body-axis states either way.
+template <typename T>
+dynamics::Trajectory<T, dynamics::kQuaternionStateSize> FlyShot(
+    const dynamics::VehicleModel<T>& model, const dynamics::RungeKuttaSettings& settings,
+    double t0_s, const dynamics::QuaternionState<T>& x0, const dynamics::OutputPlan& plan,
+    bool non_rolling) {
+  ModelRhs<T> rhs{&model};
+  if (non_rolling)
+    return dynamics::PropagateNonRolling<dynamics::Dop853, T>(rhs, settings, t0_s, x0, plan);
+  dynamics::Dop853<T, dynamics::kQuaternionStateSize, ModelRhs<T>> stepper(rhs, settings);
+  return dynamics::Propagate<T, dynamics::kQuaternionStateSize>(stepper, t0_s, x0, plan);
+}
+
+/// Whether a shot's aerodynamics and inertia are those of a body of revolution,
+/// so that its equations in the non-rolling frame do not depend on the roll angle
+/// (docs/model.md, "The non-rolling frame"): I_yy = I_zz (to 1e-9) without products
+/// of inertia, no motor (its thrust line may be misaligned), the axisymmetric static
+/// model, no pure body-rate terms, equal pitch and yaw lengths, and damping terms
+/// (if any) with McCoy's aeroballistic rates and the yaw term tied to the pitch term.
+inline bool RollInvariant(const dynamics::VehicleModel<double>& model, bool tie_yaw_to_pitch) {
+  const dynamics::MassProperties& m = model.body.properties;
+  const bool revolution = std::abs(m.iyy_kg_m2 - m.izz_kg_m2) <= 1e-9 * m.iyy_kg_m2 &&
+                          m.ixy_kg_m2 == 0.0 && m.ixz_kg_m2 == 0.0 && m.iyz_kg_m2 == 0.0;
+  const auto& a = model.aero;
+  const bool damping = !a.c_m_q_plus_alpha_dot.IsZero() || !a.c_n_r_minus_beta_dot.IsZero();
+  return revolution && !model.motor && a.static_model == dynamics::StaticModel::kAxisymmetric &&
+         a.c_mq.IsZero() && a.c_nr.IsZero() && a.pitch_length_m == a.yaw_length_m &&
+         (!damping ||
+          (a.damping_rates == dynamics::DampingRates::kAeroballistic && tie_yaw_to_pitch));
+}
+
+/// Whether a shot is flown in the non-rolling frame (FitOptions::frame): kAuto takes
+/// it for a roll-invariant body (RollInvariant) that rolls more than
+/// kNonRollingRevolutions between its first and last stations at its starting spin
+/// `p0_rad_s`. (For any other body the frame is exact but saves nothing.)
+inline bool FliesNonRolling(const ShotMeasurements& shot, double p0_rad_s,
+                            dynamics::IntegrationFrame frame, bool tie_yaw_to_pitch) {
+  if (frame != dynamics::IntegrationFrame::kAuto)
+    return frame == dynamics::IntegrationFrame::kNonRolling;
+  if (!RollInvariant(shot.model, tie_yaw_to_pitch) || shot.stations.size() < 2) return false;
+  const double arc_s = shot.stations.back().t_s - shot.stations.front().t_s;
+  return std::abs(p0_rad_s) * arc_s > 2.0 * M_PI * dynamics::kNonRollingRevolutions;
+}
+
 class ShotCostFunction;
+struct JacobianMemo;
 
 struct ShotResidual {
   const ShotMeasurements* shot;
@@ -79,6 +129,8 @@ struct ShotResidual {
   /// residual's ten, and a looser tolerance means fewer steps under Jets, the cost
   /// of the fit. Unset (rtol 0) = `integration`. See ShotCostFunction.
   dynamics::RungeKuttaSettings jacobian_integration = NoSettings();
+  /// Integrate in the non-rolling frame (RangeFitOptions::frame).
+  bool non_rolling = false;
 
   static dynamics::RungeKuttaSettings NoSettings() {
     dynamics::RungeKuttaSettings s;
@@ -105,12 +157,10 @@ struct ShotResidual {
     plan.t_end_s = shot->stations[last_station].t_s;
     for (int k = 0; k <= last_station; ++k) plan.times_s.push_back(shot->stations[k].t_s);
     plan.reserve_samples = plan.times_s.size() + 1;  // every station and the end
-    ModelRhs<T> rhs{&model};
     const bool jet = !std::is_same_v<T, double>;
     const dynamics::RungeKuttaSettings& settings =
         (jet && SplitTolerance()) ? jacobian_integration : integration;
-    dynamics::Dop853<T, dynamics::kQuaternionStateSize, ModelRhs<T>> stepper(rhs, settings);
-    const auto traj = dynamics::Propagate<T, dynamics::kQuaternionStateSize>(stepper, t0, x0, plan);
+    const auto traj = FlyShot<T>(model, settings, t0, x0, plan, non_rolling);
     if (traj.status != dynamics::IntegrationStatus::kOk) return false;
     states->clear();
     states->reserve(static_cast<std::size_t>(last_station) + 1);
@@ -150,8 +200,25 @@ struct ShotResidual {
   static ceres::CostFunction* Create(
       const ShotMeasurements* shot, const std::vector<FreeCoefficient>* free, bool tie_yaw_to_pitch,
       const dynamics::RungeKuttaSettings& integration, int last_station, bool numeric = false,
-      RobustLoss loss = {},
-      const dynamics::RungeKuttaSettings& jacobian_integration = NoSettings());
+      RobustLoss loss = {}, const dynamics::RungeKuttaSettings& jacobian_integration = NoSettings(),
+      bool non_rolling = false, std::shared_ptr<JacobianMemo> memo = nullptr);
+};
+
+/// The last Jacobian (and residuals) a shot's cost evaluated, and where. The range
+/// fit evaluates the same Jacobian twice in a row in two places: each continuation
+/// stage's release analysis and the stage's first iteration (the same arc, the same
+/// point), and the end point's analysis and the covariance after it (docs/
+/// performance.md, "The default range fit"). Shared by the cost functions of one
+/// shot across the stages' problems; each shot's block is evaluated by one thread at
+/// a time, so it needs no lock. A memo serves a request only for the same arc, the
+/// same tolerances and bitwise the same parameters, and only for blocks it holds.
+struct JacobianMemo {
+  std::vector<double> at;  // the parameters, block after block
+  int last_station = -1;
+  double relative_tolerance = 0.0, jacobian_relative_tolerance = 0.0;
+  std::vector<bool> held;  // per block: its Jacobian is held
+  std::vector<double> residuals;
+  std::vector<std::vector<double>> jacobians;
 };
 
 /// The shot's cost with the residuals and the Jacobian integrated at their own
@@ -162,34 +229,92 @@ struct ShotResidual {
 /// forward sensitivities are of theirs: its relative error is of the order of that
 /// tolerance (shot_residual_jacobian_test), which moves an optimum by that fraction
 /// of a sigma at most, while the Jet integration, the cost of the fit, takes about
-/// half the steps (docs/estimation.md).
+/// half the steps (docs/estimation.md). With a memo, a Jacobian asked for again at
+/// the same point is copied, not integrated again (JacobianMemo).
 class ShotCostFunction final : public ceres::CostFunction {
  public:
   /// Takes ownership of `autodiff`, which owns `functor`.
-  ShotCostFunction(ceres::CostFunction* autodiff, const ShotResidual* functor)
-      : autodiff_(autodiff), functor_(functor) {
+  ShotCostFunction(ceres::CostFunction* autodiff, const ShotResidual* functor,
+                   std::shared_ptr<JacobianMemo> memo = nullptr)
+      : autodiff_(autodiff), functor_(functor), memo_(std::move(memo)) {
     *mutable_parameter_block_sizes() = autodiff->parameter_block_sizes();
     set_num_residuals(autodiff->num_residuals());
   }
 
   bool Evaluate(double const* const* parameters, double* residuals,
                 double** jacobians) const override {
-    if (jacobians != nullptr && !autodiff_->Evaluate(parameters, residuals, jacobians))
-      return false;
-    return (*functor_)(parameters, residuals);  // overwrites the Jet run's values
+    if (jacobians == nullptr) return (*functor_)(parameters, residuals);
+    if (memo_ && Recall(parameters, residuals, jacobians)) return true;
+    if (!autodiff_->Evaluate(parameters, residuals, jacobians)) return false;
+    // Overwrites the Jet run's values with the double run's.
+    if (!(*functor_)(parameters, residuals)) return false;
+    if (memo_) Remember(parameters, residuals, jacobians);
+    return true;
   }
 
  private:
+  const std::vector<int32_t>& Sizes() const { return parameter_block_sizes(); }
+
+  bool SamePoint(double const* const* parameters) const {
+    const JacobianMemo& m = *memo_;
+    if (m.last_station != functor_->last_station ||
+        m.relative_tolerance != functor_->integration.relative_tolerance ||
+        m.jacobian_relative_tolerance != functor_->jacobian_integration.relative_tolerance)
+      return false;
+    std::size_t i = 0;
+    for (std::size_t b = 0; b < Sizes().size(); ++b)
+      for (int k = 0; k < Sizes()[b]; ++k, ++i)
+        if (i >= m.at.size() || m.at[i] != parameters[b][k]) return false;
+    return i == m.at.size();
+  }
+
+  bool Recall(double const* const* parameters, double* residuals, double** jacobians) const {
+    if (!SamePoint(parameters)) return false;
+    const JacobianMemo& m = *memo_;
+    for (std::size_t b = 0; b < Sizes().size(); ++b)
+      if (jacobians[b] != nullptr && !m.held[b]) return false;
+    std::copy(m.residuals.begin(), m.residuals.end(), residuals);
+    for (std::size_t b = 0; b < Sizes().size(); ++b)
+      if (jacobians[b] != nullptr)
+        std::copy(m.jacobians[b].begin(), m.jacobians[b].end(), jacobians[b]);
+    return true;
+  }
+
+  void Remember(double const* const* parameters, const double* residuals,
+                double* const* jacobians) const {
+    JacobianMemo& m = *memo_;
+    const std::size_t blocks = Sizes().size();
+    const int rows = num_residuals();
+    m.at.clear();
+    for (std::size_t b = 0; b < blocks; ++b)
+      m.at.insert(m.at.end(), parameters[b], parameters[b] + Sizes()[b]);
+    m.last_station = functor_->last_station;
+    m.relative_tolerance = functor_->integration.relative_tolerance;
+    m.jacobian_relative_tolerance = functor_->jacobian_integration.relative_tolerance;
+    m.residuals.assign(residuals, residuals + rows);
+    m.held.assign(blocks, false);
+    m.jacobians.resize(blocks);
+    for (std::size_t b = 0; b < blocks; ++b) {
+      m.held[b] = jacobians[b] != nullptr;
+      if (m.held[b])
+        m.jacobians[b].assign(jacobians[b], jacobians[b] + std::size_t(rows) * Sizes()[b]);
+      else
+        m.jacobians[b].clear();
+    }
+  }
+
   std::unique_ptr<ceres::CostFunction> autodiff_;
   const ShotResidual* functor_;
+  std::shared_ptr<JacobianMemo> memo_;
 };
 
 inline ceres::CostFunction* ShotResidual::Create(
     const ShotMeasurements* shot, const std::vector<FreeCoefficient>* free, bool tie_yaw_to_pitch,
     const dynamics::RungeKuttaSettings& integration, int last_station, bool numeric,
-    RobustLoss loss, const dynamics::RungeKuttaSettings& jacobian_integration) {
-  auto* functor = new ShotResidual{shot,         free, tie_yaw_to_pitch,    integration,
-                                   last_station, loss, jacobian_integration};
+    RobustLoss loss, const dynamics::RungeKuttaSettings& jacobian_integration, bool non_rolling,
+    std::shared_ptr<JacobianMemo> memo) {
+  auto* functor = new ShotResidual{shot,         free, tie_yaw_to_pitch,     integration,
+                                   last_station, loss, jacobian_integration, non_rolling};
   auto setup = [&](auto* cost) {
     cost->AddParameterBlock(dynamics::kQuaternionStateSize);
     for (const auto& f : *free) cost->AddParameterBlock(static_cast<int>(f.terms.size()));
@@ -201,7 +326,7 @@ inline ceres::CostFunction* ShotResidual::Create(
   auto* autodiff =
       setup(new ceres::DynamicAutoDiffCostFunction<ShotResidual, kResidualStride>(functor));
   if (!functor->SplitTolerance()) return autodiff;
-  return new ShotCostFunction(autodiff, functor);
+  return new ShotCostFunction(autodiff, functor, std::move(memo));
 }
 
 }  // namespace aerofit::estimation

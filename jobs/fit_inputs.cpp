@@ -91,6 +91,7 @@ FitInputs MakeFitInputs(const data::FitCase& c, bool progress) {
   o.initial_guess_stations = c.settings.attitude_initial_guess_stations;
   o.jacobian_relative_tolerance = c.settings.jacobian_relative_tolerance;
   o.trust_region = estimation::TrustRegionFromName(c.settings.trust_region, o.trust_region);
+  o.frame = c.settings.integration_frame;
   o.initial_state = c.settings.initial_state_from_linear_theory
                         ? estimation::InitialStateSource::kLinearTheory
                         : estimation::InitialStateSource::kQuadratic;

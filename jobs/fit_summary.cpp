@@ -90,6 +90,10 @@ Json RangeFitSettingsJson(const estimation::FitOptions& o) {
   settings.Set("parameter_tolerance", Json::Number(o.parameter_tolerance));
   settings.Set("trust_region", Json::String(estimation::TrustRegionName(o.trust_region)));
   settings.Set("attitude_initial_guess_stations", Json::Integer(o.initial_guess_stations));
+  settings.Set("integration_frame",
+               Json::String(o.frame == dynamics::IntegrationFrame::kBody         ? "body"
+                            : o.frame == dynamics::IntegrationFrame::kNonRolling ? "non_rolling"
+                                                                                 : "auto"));
   return settings;
 }
 
@@ -207,6 +211,9 @@ std::string FitSummaryJson(const data::FitCase& c, const FitInputs& in,
     shot.Set("stations_evaluated",
              Json::Integer(s < r.shots.size() ? r.shots[s].stations_evaluated : 0));
     shot.Set("failure", Reason(s < r.shots.size() ? r.shots[s].failure : ""));
+    // The frame its flight was integrated in (settings.integration_frame).
+    shot.Set("integration_frame",
+             Json::String(s < r.non_rolling.size() && r.non_rolling[s] ? "non_rolling" : "body"));
     shot.Set("initial_state", StateJson(r.t0_s[s], r.initial_states[s]));
     Json sig = Json::Object();
     if (s < r.states.size())

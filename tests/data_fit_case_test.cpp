@@ -501,6 +501,19 @@ TEST_F(FitCaseTest, UnknownTrustRegionNamesTheChoices) {
   Expect(ReadError(), "fit.yaml", 31, "settings.trust_region", "levenberg_marquardt or dogleg");
 }
 
+TEST_F(FitCaseTest, IntegrationFrameIsAutoUnlessTheCaseSaysWhich) {
+  EXPECT_EQ(Read().settings.integration_frame, dynamics::IntegrationFrame::kAuto);
+  fit_.Insert(31, "  integration_frame: non_rolling");
+  EXPECT_EQ(Read().settings.integration_frame, dynamics::IntegrationFrame::kNonRolling);
+  fit_.Set(31, "  integration_frame: body");
+  EXPECT_EQ(Read().settings.integration_frame, dynamics::IntegrationFrame::kBody);
+}
+
+TEST_F(FitCaseTest, UnknownIntegrationFrameNamesTheChoices) {
+  fit_.Insert(31, "  integration_frame: rolling");
+  Expect(ReadError(), "fit.yaml", 31, "settings.integration_frame", "auto, body or non_rolling");
+}
+
 TEST_F(FitCaseTest, UnknownTopLevelKey) {
   fit_.Insert(12, "initial_state: {}");
   Expect(ReadError(), "fit.yaml", 12, "initial_state", "unknown key");

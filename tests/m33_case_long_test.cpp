@@ -200,6 +200,12 @@ TEST(M33Case, EveryRoundsFitWithinThreeSigmaOfTheTable) {
       ++compared;
     }
     EXPECT_EQ(compared, 5);
+    // A shell of revolution with McCoy's aeroballistic rates, 200-525 revolutions over
+    // its arc: integrated in the non-rolling frame (settings.integration_frame: auto).
+    const Json fit = Parse(work / ("out/group_" + id) / "fit_summary.json");
+    ASSERT_EQ(fit["shots"].items.size(), 1u);
+    EXPECT_EQ(fit["shots"].items[0]["integration_frame"].string, "non_rolling");
+    EXPECT_EQ(fit["settings"]["integration_frame"].string, "auto");
   }
   std::printf("6-DOF fits within 3 sigma of McCoy's table: %d of %d\n%s", all.within, all.total,
               all.misses.c_str());

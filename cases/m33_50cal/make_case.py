@@ -105,7 +105,7 @@ REFERENCE = f"""reference:
   length_m: {D}                   # d
   area_m2: {math.pi * D * D / 4.0!r}   # pi d^2 / 4
   rate_nondim: D/V                # McCoy's CMQ and CMPA as printed
-  damping_rates: non_rolling
+  damping_rates: aeroballistic   # McCoy's complex-yaw rates (docs/model.md, "The non-rolling frame")
   centre_of_mass_m: {{xi_m: 0, eta_m: 0, zeta_m: 0}}
 """
 

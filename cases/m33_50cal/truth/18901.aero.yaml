@@ -9,7 +9,7 @@ reference:
   length_m: 0.01295                   # d
   area_m2: 0.00013171323549716055   # pi d^2 / 4
   rate_nondim: D/V                # McCoy's CMQ and CMPA as printed
-  damping_rates: non_rolling
+  damping_rates: aeroballistic   # McCoy's complex-yaw rates (docs/model.md, "The non-rolling frame")
   centre_of_mass_m: {xi_m: 0, eta_m: 0, zeta_m: 0}
 static_model: axisymmetric
 static:
