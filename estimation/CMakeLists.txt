@@ -22,6 +22,8 @@ add_library(aerofit_estimation
   range_evaluation.cpp
   range_fit.cpp
   range_start.cpp
+  shot_flight_body_axes.cpp
+  shot_flight_non_rolling.cpp
   epicyclic.cpp
   tricyclic_fit.cpp
   linear_reduction.cpp
@@ -36,12 +38,15 @@ add_library(aerofit::estimation ALIAS aerofit_estimation)
 # operation's Eigen vector loop (24 doubles) out of line, 40 % of the default range
 # fit's time in calls. Past the limits they are inlined: the same arithmetic in the same
 # order, so the same results to the last bit, in 43 % less CPU time (docs/performance.md,
-# issue 24). range_continuation.cpp compiles in 45 s instead of 19; the kinematic fit's
+# issue 24). The range fit's flights are instantiated in shot_flight_*.cpp alone
+# (estimation/shot_flight.hpp); range_continuation.cpp, which held both frames' Jet
+# flights under these limits, took 93 s and 1.4 GB. The kinematic fit's
 # milder limits (inline-unit-growth=400, large-function-growth=1000,
 # max-inline-insns-auto=100) take 29 s and leave the fit 12 % slower than these.
 # Not in the sanitizer build: it checks memory, not speed, and CI waits for its build.
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND NOT AEROFIT_SANITIZE)
-  set_source_files_properties(range_continuation.cpp flight_problem.cpp flight_trajectory.cpp
+  set_source_files_properties(shot_flight_body_axes.cpp shot_flight_non_rolling.cpp
+    flight_problem.cpp flight_trajectory.cpp
     PROPERTIES COMPILE_OPTIONS
     "--param=large-function-growth=2000;--param=large-function-insns=200000;--param=inline-unit-growth=2000")
 endif()

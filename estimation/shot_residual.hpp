@@ -18,29 +18,15 @@
 #include <type_traits>
 #include <vector>
 
-#include "dynamics/dop853.hpp"
 #include "dynamics/equations_of_motion.hpp"
-#include "dynamics/non_rolling.hpp"
 #include "dynamics/propagate.hpp"
 #include "estimation/angle_wrap.hpp"
 #include "estimation/free_coefficients.hpp"
 #include "estimation/loss_kind.hpp"
 #include "estimation/measurements.hpp"
+#include "estimation/shot_flight.hpp"
 
 namespace aerofit::estimation {
-
-/// Jet width of the dynamic autodiff: one pass for up to 24 parameters per shot
-/// (13 state + 11 aero).
-inline constexpr int kResidualStride = 24;
-
-template <typename T>
-struct ModelRhs {
-  const dynamics::VehicleModel<T>* model;
-  bool operator()(double t_s, const dynamics::QuaternionState<T>& x,
-                  dynamics::QuaternionState<T>* xdot) const {
-    return dynamics::EvaluateRhsAt<T, dynamics::kQuaternionStateSize>(*model, t_s, x, xdot);
-  }
-};
 
 /// A robust loss applied residual by residual inside the functor. (A Ceres
 /// LossFunction on this block would act on the whole shot's squared norm at once and
@@ -68,21 +54,6 @@ struct RobustLoss {
     return r;
   }
 };
-
-/// A shot's flight from x0 (body axes) by DOP853, in the body axes or in the
-/// non-rolling frame (dynamics/non_rolling.hpp: the same equations, fewer steps for a
-/// spinning body); the samples are body-axis states either way.
-template <typename T>
-dynamics::Trajectory<T, dynamics::kQuaternionStateSize> FlyShot(
-    const dynamics::VehicleModel<T>& model, const dynamics::RungeKuttaSettings& settings,
-    double t0_s, const dynamics::QuaternionState<T>& x0, const dynamics::OutputPlan& plan,
-    bool non_rolling) {
-  ModelRhs<T> rhs{&model};
-  if (non_rolling)
-    return dynamics::PropagateNonRolling<dynamics::Dop853, T>(rhs, settings, t0_s, x0, plan);
-  dynamics::Dop853<T, dynamics::kQuaternionStateSize, ModelRhs<T>> stepper(rhs, settings);
-  return dynamics::Propagate<T, dynamics::kQuaternionStateSize>(stepper, t0_s, x0, plan);
-}
 
 /// Whether a shot's aerodynamics and inertia are those of a body of revolution,
 /// so that its equations in the non-rolling frame do not depend on the roll angle
