@@ -44,7 +44,10 @@ set(AEROFIT_PUBLIC_HEADERS
   dynamics/runge_kutta.hpp
   dynamics/scalar.hpp
   dynamics/simulate.hpp
+  dynamics/simulation_result.hpp
+  dynamics/simulation_settings.hpp
   dynamics/state.hpp
+  dynamics/trajectory.hpp
   dynamics/vehicle_model.hpp
   dynamics/wind.hpp
   dynamics/wind_angles.hpp

@@ -8,8 +8,9 @@
 
 #include "data/aero_database_io.hpp"
 #include "dynamics/propagate.hpp"
-#include "dynamics/simulate.hpp"
+#include "dynamics/simulation_settings.hpp"
 #include "dynamics/state.hpp"
+#include "dynamics/trajectory.hpp"
 #include "dynamics/vehicle_model.hpp"
 
 namespace aerofit::data {

@@ -13,7 +13,8 @@
 #include "data/aero_database_io.hpp"
 #include "data/dispersions.hpp"
 #include "data/range_data.hpp"
-#include "dynamics/simulate.hpp"
+#include "dynamics/rk_settings.hpp"
+#include "dynamics/simulation_settings.hpp"
 #include "dynamics/vehicle_model.hpp"
 
 namespace aerofit::data {

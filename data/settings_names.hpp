@@ -6,7 +6,8 @@
 #include <utility>
 #include <vector>
 
-#include "dynamics/simulate.hpp"
+#include "dynamics/aero_database.hpp"
+#include "dynamics/simulation_settings.hpp"
 
 namespace aerofit::data {
 

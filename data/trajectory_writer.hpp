@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "dynamics/simulate.hpp"
+#include "dynamics/simulation_result.hpp"
 #include "dynamics/vehicle_model.hpp"
 
 namespace aerofit::data {

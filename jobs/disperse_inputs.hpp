@@ -17,7 +17,7 @@
 
 #include "data/dispersions.hpp"
 #include "data/fitted_states.hpp"
-#include "dynamics/simulate.hpp"
+#include "dynamics/simulation_settings.hpp"
 #include "dynamics/vehicle_model.hpp"
 #include "estimation/free_coefficients.hpp"
 

@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "data/fit_case.hpp"
-#include "dynamics/simulate.hpp"
+#include "dynamics/simulation_settings.hpp"
 #include "estimation/range_fit.hpp"
 
 namespace aerofit::jobs {

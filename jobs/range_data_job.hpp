@@ -10,7 +10,7 @@
 
 #include "data/case_file.hpp"
 #include "data/range_data.hpp"
-#include "dynamics/simulate.hpp"
+#include "dynamics/simulation_result.hpp"
 
 namespace aerofit::jobs {
 

@@ -5,7 +5,7 @@
 #include <string>
 
 #include "data/case_file.hpp"
-#include "dynamics/simulate.hpp"
+#include "dynamics/simulation_result.hpp"
 
 namespace aerofit::jobs {
 
