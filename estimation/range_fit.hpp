@@ -61,8 +61,10 @@ struct FitOptions {
   /// 1e-4 (0.01 % of the cost per iteration): the first stage fits the states with the
   /// aero terms held at their guess, whose misfit no state can remove, and at 1e-6 it
   /// crept on for 34 of the default case's 63 iterations, lowering the cost by 0.04 %;
-  /// the end point moved by 1.2e-4 of a sigma (docs/performance.md, issue 24).
-  double early_stage_function_tolerance = 1e-4;
+  /// the end point moved by 1.2e-4 of a sigma (docs/performance.md, issue 24). 1e-2
+  /// (a stage stops once an iteration gains less than 1 % of the cost): 4 fewer
+  /// iterations again, the end point within 4e-8 of a sigma of 1e-4's.
+  double early_stage_function_tolerance = 1e-2;
   int early_stage_max_iterations = 50;
   /// Continuation over the arc: the fraction of each shot's stations fitted in
   /// successive stages. The first stage fits the initial states only (aero held at
