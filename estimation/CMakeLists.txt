@@ -24,6 +24,8 @@ add_library(aerofit_estimation
   range_start.cpp
   shot_flight_body_axes.cpp
   shot_flight_non_rolling.cpp
+  segment_sensitivities_40.cpp
+  segment_sensitivities_72.cpp
   epicyclic.cpp
   tricyclic_fit.cpp
   linear_reduction.cpp
@@ -46,7 +48,7 @@ add_library(aerofit::estimation ALIAS aerofit_estimation)
 # Not in the sanitizer build: it checks memory, not speed, and CI waits for its build.
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND NOT AEROFIT_SANITIZE)
   set_source_files_properties(shot_flight_body_axes.cpp shot_flight_non_rolling.cpp
-    flight_problem.cpp flight_trajectory.cpp
+    flight_problem.cpp segment_sensitivities_40.cpp segment_sensitivities_72.cpp
     PROPERTIES COMPILE_OPTIONS
     "--param=large-function-growth=2000;--param=large-function-insns=200000;--param=inline-unit-growth=2000")
 endif()

@@ -11,6 +11,7 @@
 #include "dynamics/simulate.hpp"
 #include "estimation/flight_stages.hpp"
 #include "estimation/parallel_for.hpp"
+#include "estimation/segment_sensitivities.hpp"
 #include "estimation/shot_residual.hpp"
 
 namespace aerofit::estimation {
@@ -18,76 +19,6 @@ namespace aerofit::estimation {
 namespace {
 
 constexpr int kStateSize = kFlightStateSize;
-
-/// Altitude, speed, Mach and alpha_T at `times` along one segment: their gradients
-/// with respect to the segment's 13-state (ambient), the free aero terms, the density
-/// scale and the free wind nodes (in that order), carried by a Jet of N lanes.
-using Gradients = std::vector<std::array<Eigen::VectorXd, 4>>;
-
-struct SegmentParameters {
-  const std::vector<FreeCoefficient>* free;
-  const std::vector<std::vector<double>>* aero;
-  bool tie = false, density_free = false;
-  double density = 1.0;
-  const std::array<std::vector<double>, 3>* wind = nullptr;  // free components' nodes
-  std::array<bool, 3> wind_free{};
-  int Lanes() const {
-    int lanes = kStateSize + (density_free ? 1 : 0);
-    for (const auto& f : *free) lanes += static_cast<int>(f.terms.size());
-    for (int c = 0; c < 3; ++c)
-      if (wind_free[c]) lanes += static_cast<int>((*wind)[c].size());
-    return lanes;
-  }
-};
-
-template <int N>
-bool SegmentSensitivitiesN(const dynamics::VehicleModel<double>& base, const SegmentParameters& sp,
-                           const std::array<double, kStateSize>& x0, double t0,
-                           const std::vector<double>& times, const dynamics::RungeKuttaSettings& rk,
-                           Gradients* out) {
-  using J = ceres::Jet<double, N>;
-  const int lanes = sp.Lanes();
-  dynamics::VehicleModel<J> model = base.cast<J>();
-  int lane = kStateSize;
-  for (std::size_t f = 0; f < sp.free->size(); ++f) {
-    std::vector<J> b;
-    for (double v : (*sp.aero)[f]) b.push_back(J(v, lane++));
-    ApplyFreeCoefficient((*sp.free)[f], b.data(), &model.aero);
-  }
-  if (sp.tie) TieYawToPitch(&model.aero);
-  model.scale_density = sp.density_free;
-  model.density_scale = sp.density_free ? J(sp.density, lane++) : J(1.0);
-  std::vector<J>* components[3] = {&model.wind.north_m_s, &model.wind.east_m_s,
-                                   &model.wind.down_m_s};
-  for (int c = 0; c < 3; ++c) {
-    if (!sp.wind_free[c]) continue;
-    components[c]->clear();
-    for (double v : (*sp.wind)[c]) components[c]->push_back(J(v, lane++));
-  }
-  dynamics::QuaternionState<J> x;
-  for (int i = 0; i < kStateSize; ++i) x[i] = J(x0[i], i);
-  dynamics::OutputPlan plan;
-  plan.stop_at_ground = false;
-  plan.times_s = times;
-  plan.t_end_s = times.back();
-  ModelRhs<J> rhs{&model};
-  dynamics::Dop853<J, kStateSize, ModelRhs<J>> stepper(rhs, rk);
-  const auto traj = dynamics::Propagate<J, kStateSize>(stepper, t0, x, plan);
-  if (traj.status != dynamics::IntegrationStatus::kOk) return false;
-  out->clear();
-  for (const auto& smp : traj.samples) {
-    if (smp.kind != dynamics::SampleKind::kTime) continue;
-    const J h = -smp.x[2];
-    const auto air = model.atmosphere.Evaluate(h);
-    const dynamics::Vec3<J> v = dynamics::AirVelocityBody<J, kStateSize>(model, smp.x);
-    const auto a = dynamics::ComputeWindAngles<J>(v, false);
-    const J q[4] = {h, a.airspeed_m_s, a.airspeed_m_s / air.speed_of_sound_m_s, a.alpha_total_rad};
-    std::array<Eigen::VectorXd, 4> g;
-    for (int k = 0; k < 4; ++k) g[k] = q[k].v.head(lanes);
-    out->push_back(std::move(g));
-  }
-  return out->size() == times.size();
-}
 
 /// As SegmentSensitivitiesN, on the narrowest Jet that holds every lane (40 for a
 /// database's terms; 72 with a wind profile). False with more lanes, or when the
