@@ -128,35 +128,39 @@ AEROFIT_ALWAYS_INLINE Vec3<T> AeroMomentBody(const AeroDatabase<T>& db, const Fl
   const T g_pitch = half_rho_v * (area * l_pitch * l_pitch / k);
   const T g_yaw = half_rho_v * (area * l_yaw * l_yaw / k);
   if (!db.c_lp.IsZero()) m[0] += g_roll * db.c_lp.Evaluate(f.point) * p;  // eq (61)
-  // The damping terms' angle rates (docs/model.md, "Damping rates of a rolling body").
-  T alpha_dot = alpha_dot_rad_s, beta_dot = beta_dot_rad_s;
-  if (db.damping_rates == DampingRates::kNonRolling) {
-    alpha_dot += p * f.angles.beta_rad;
-    beta_dot -= p * f.angles.alpha_rad;
-  } else if (db.damping_rates == DampingRates::kAeroballistic &&
-             (!db.c_m_q_plus_alpha_dot.IsZero() || !db.c_n_r_minus_beta_dot.IsZero())) {
-    // s = (v/V, w/V) = (sin beta, sin alpha cos beta), and its rate from eqs (74)-(75)'s
-    // exact alpha_dot, beta_dot: s_v' = cos beta beta_dot, s_w' = cos alpha cos beta
-    // alpha_dot - sin alpha sin beta beta_dot; then the rate in the non-rolling frame,
-    // s' + p e_x x s.
-    const T& u = v_body_m_s[0];
-    const T& v = v_body_m_s[1];
-    const T& w = v_body_m_s[2];
-    const T& speed = f.angles.airspeed_m_s;
-    const T uw = sqrt(u * u + w * w);
-    if (ScalarPart(uw) > 0.0 && ScalarPart(speed) > 0.0) {
-      const T inv_v = 1.0 / speed;
-      const T s_v = v * inv_v, s_w = w * inv_v;
-      const T ds_v = (uw * inv_v) * beta_dot_rad_s;
-      const T ds_w = (u * inv_v) * alpha_dot_rad_s - (w / uw) * s_v * beta_dot_rad_s;
-      alpha_dot = ds_w + p * s_v;
-      beta_dot = ds_v - p * s_w;
+  // The damping terms and their angle rates (docs/model.md, "Damping rates of a
+  // rolling body"), computed only for a database that has them (hot path in Jets).
+  const bool pitch_damping = !db.c_m_q_plus_alpha_dot.IsZero();
+  const bool yaw_damping = !db.c_n_r_minus_beta_dot.IsZero();
+  if (pitch_damping || yaw_damping) {
+    T alpha_dot = alpha_dot_rad_s, beta_dot = beta_dot_rad_s;
+    if (db.damping_rates == DampingRates::kNonRolling) {
+      alpha_dot += p * f.angles.beta_rad;
+      beta_dot -= p * f.angles.alpha_rad;
+    } else if (db.damping_rates == DampingRates::kAeroballistic) {
+      // s = (v/V, w/V) = (sin beta, sin alpha cos beta), and its rate from eqs
+      // (74)-(75)'s exact alpha_dot, beta_dot: s_v' = cos beta beta_dot, s_w' = cos
+      // alpha cos beta alpha_dot - sin alpha sin beta beta_dot; then the rate in the
+      // non-rolling frame, s' + p e_x x s.
+      const T& u = v_body_m_s[0];
+      const T& v = v_body_m_s[1];
+      const T& w = v_body_m_s[2];
+      const T& speed = f.angles.airspeed_m_s;
+      const T uw = sqrt(u * u + w * w);
+      if (ScalarPart(uw) > 0.0 && ScalarPart(speed) > 0.0) {
+        const T inv_v = 1.0 / speed;
+        const T s_v = v * inv_v, s_w = w * inv_v;
+        const T ds_v = (uw * inv_v) * beta_dot_rad_s;
+        const T ds_w = (u * inv_v) * alpha_dot_rad_s - (w / uw) * s_v * beta_dot_rad_s;
+        alpha_dot = ds_w + p * s_v;
+        beta_dot = ds_v - p * s_w;
+      }
     }
+    if (pitch_damping)  // eq (62)
+      m[1] += g_pitch * db.c_m_q_plus_alpha_dot.Evaluate(f.point) * ((q + alpha_dot) * 0.5);
+    if (yaw_damping)  // eq (63), corrected
+      m[2] += g_yaw * db.c_n_r_minus_beta_dot.Evaluate(f.point) * ((r - beta_dot) * 0.5);
   }
-  if (!db.c_m_q_plus_alpha_dot.IsZero())  // eq (62)
-    m[1] += g_pitch * db.c_m_q_plus_alpha_dot.Evaluate(f.point) * ((q + alpha_dot) * 0.5);
-  if (!db.c_n_r_minus_beta_dot.IsZero())  // eq (63), corrected
-    m[2] += g_yaw * db.c_n_r_minus_beta_dot.Evaluate(f.point) * ((r - beta_dot) * 0.5);
   if (!db.c_n_p_alpha.IsZero()) {  // Magnus moment: (rho / 2) S D^2 p C (v, w) / k
     const T g = (0.5 * area * d * d / k) * f.density_kg_m3 * p * db.c_n_p_alpha.Evaluate(f.point);
     m[1] += g * v_body_m_s[1];

@@ -78,18 +78,28 @@ Vec3<T> BodyToNonRolling(const Vec3<T>& a, const T& c, const T& s) {
 
 }  // namespace detail
 
+namespace detail {
+
+/// The body-axis state of a non-rolling one, with cos(phi_r) and sin(phi_r).
+template <typename T>
+QuaternionState<T> BodyState(const NonRollingState<T>& y, T* c, T* s) {
+  QuaternionState<T> x;
+  x.template segment<4>(kAttitudeIndex) = BodyQuaternionFromNonRolling(y, c, s);
+  x.template head<3>() = y.template head<3>();
+  x.template segment<3>(kVelocityIndex) =
+      NonRollingToBody<T>(y.template segment<3>(kVelocityIndex), *c, *s);
+  x.template segment<3>(kRateIndex) =
+      NonRollingToBody<T>(y.template segment<3>(kRateIndex), *c, *s);
+  return x;
+}
+
+}  // namespace detail
+
 /// The body-axis state (quaternion form) of a non-rolling one.
 template <typename T>
 QuaternionState<T> BodyFromNonRolling(const NonRollingState<T>& y) {
   T c, s;
-  QuaternionState<T> x;
-  x.template segment<4>(kAttitudeIndex) = detail::BodyQuaternionFromNonRolling(y, &c, &s);
-  x.template head<3>() = y.template head<3>();
-  x.template segment<3>(kVelocityIndex) =
-      detail::NonRollingToBody<T>(y.template segment<3>(kVelocityIndex), c, s);
-  x.template segment<3>(kRateIndex) =
-      detail::NonRollingToBody<T>(y.template segment<3>(kRateIndex), c, s);
-  return x;
+  return detail::BodyState(y, &c, &s);
 }
 
 /// dy/dt in the non-rolling frame from a body-axis right-hand side
@@ -102,13 +112,9 @@ struct NonRollingRhs {
   BodyRhs body;
   bool operator()(double t_s, const NonRollingState<T>& y, NonRollingState<T>* ydot) const {
     T c, s;
-    QuaternionState<T> x;
-    x.template segment<4>(kAttitudeIndex) = detail::BodyQuaternionFromNonRolling(y, &c, &s);
-    x.template head<3>() = y.template head<3>();
+    const QuaternionState<T> x = detail::BodyState(y, &c, &s);
     const Vec3<T> v_n = y.template segment<3>(kVelocityIndex);
     const Vec3<T> omega_n = y.template segment<3>(kRateIndex);
-    x.template segment<3>(kVelocityIndex) = detail::NonRollingToBody<T>(v_n, c, s);
-    x.template segment<3>(kRateIndex) = detail::NonRollingToBody<T>(omega_n, c, s);
     QuaternionState<T> xdot;
     if (!body(t_s, x, &xdot)) return false;
     const T& p = omega_n[0];

@@ -183,7 +183,7 @@ struct FitResult {
   std::vector<Eigen::Matrix<double, 13, 1>> initial_states;  // fitted, at t0
   /// Per shot: integrated in the non-rolling frame (FitOptions::frame), or in the body axes.
   std::vector<bool> non_rolling;
-  std::vector<std::vector<ParameterEstimate>> states;        // per shot, 12 tangent params
+  std::vector<std::vector<ParameterEstimate>> states;  // per shot, 12 tangent params
   std::vector<ShotStatistics> shots;
   std::vector<ResidualRow> residuals;
   std::vector<Outlier> outliers;
