@@ -106,8 +106,8 @@ MemoryEstimate EstimateRangeFitMemory(const std::vector<ShotMeasurements>& shots
     e.residuals += rows;
     crs_entries += rows * (kStateTangent + terms);
     // Each shot's JacobianMemo: its last Jacobian (13 state columns and the terms)
-    // and residuals, kept beside Ceres' own.
-    memo_entries += rows * (dynamics::kQuaternionStateSize + terms + 1);
+    // and residuals, and the residuals of its last cost, kept beside Ceres' own.
+    memo_entries += rows * (dynamics::kQuaternionStateSize + terms + 2);
     stations.push_back(static_cast<std::int64_t>(s.stations.size()));
   }
   e.columns = kStateTangent * static_cast<std::int64_t>(shots.size()) + terms;

@@ -175,6 +175,14 @@ struct ShotResidual {
       bool non_rolling = false, std::shared_ptr<JacobianMemo> memo = nullptr);
 };
 
+/// Where a memo's numbers were evaluated: the parameters, block after block, the arc
+/// and the two tolerances. A memo serves a request only at bitwise the same key.
+struct MemoPoint {
+  std::vector<double> at;
+  int last_station = -1;
+  double relative_tolerance = 0.0, jacobian_relative_tolerance = 0.0;
+};
+
 /// The last Jacobian (and residuals) a shot's cost evaluated, and where. The range
 /// fit evaluates the same Jacobian twice in a row in two places: each continuation
 /// stage's release analysis and the stage's first iteration (the same arc, the same
@@ -183,13 +191,18 @@ struct ShotResidual {
 /// shot across the stages' problems; each shot's block is evaluated by one thread at
 /// a time, so it needs no lock. A memo serves a request only for the same arc, the
 /// same tolerances and bitwise the same parameters, and only for blocks it holds.
+///
+/// It also keeps the residuals of the last evaluation without a Jacobian: Ceres
+/// evaluates a candidate step's cost, and when the step is taken the Jacobian at that
+/// same point, whose residuals (the double integration) are then those of the
+/// candidate, copied rather than integrated again.
 struct JacobianMemo {
-  std::vector<double> at;  // the parameters, block after block
-  int last_station = -1;
-  double relative_tolerance = 0.0, jacobian_relative_tolerance = 0.0;
+  MemoPoint point;         // of the Jacobian
   std::vector<bool> held;  // per block: its Jacobian is held
   std::vector<double> residuals;
   std::vector<std::vector<double>> jacobians;
+  MemoPoint cost_point;  // of the last evaluation without a Jacobian
+  std::vector<double> cost_residuals;
 };
 
 /// The shot's cost with the residuals and the Jacobian integrated at their own
@@ -214,11 +227,20 @@ class ShotCostFunction final : public ceres::CostFunction {
 
   bool Evaluate(double const* const* parameters, double* residuals,
                 double** jacobians) const override {
-    if (jacobians == nullptr) return (*functor_)(parameters, residuals);
+    if (jacobians == nullptr) {
+      if (!(*functor_)(parameters, residuals)) return false;
+      if (memo_) Keep(parameters, residuals, &memo_->cost_point, &memo_->cost_residuals);
+      return true;
+    }
     if (memo_ && Recall(parameters, residuals, jacobians)) return true;
     if (!autodiff_->Evaluate(parameters, residuals, jacobians)) return false;
-    // Overwrites the Jet run's values with the double run's.
-    if (!(*functor_)(parameters, residuals)) return false;
+    // Overwrites the Jet run's values with the double run's (those of the cost just
+    // evaluated at this point, if it was).
+    if (memo_ && SamePoint(memo_->cost_point, parameters)) {
+      std::copy(memo_->cost_residuals.begin(), memo_->cost_residuals.end(), residuals);
+    } else if (!(*functor_)(parameters, residuals)) {
+      return false;
+    }
     if (memo_) Remember(parameters, residuals, jacobians);
     return true;
   }
@@ -226,8 +248,7 @@ class ShotCostFunction final : public ceres::CostFunction {
  private:
   const std::vector<int32_t>& Sizes() const { return parameter_block_sizes(); }
 
-  bool SamePoint(double const* const* parameters) const {
-    const JacobianMemo& m = *memo_;
+  bool SamePoint(const MemoPoint& m, double const* const* parameters) const {
     if (m.last_station != functor_->last_station ||
         m.relative_tolerance != functor_->integration.relative_tolerance ||
         m.jacobian_relative_tolerance != functor_->jacobian_integration.relative_tolerance)
@@ -239,8 +260,20 @@ class ShotCostFunction final : public ceres::CostFunction {
     return i == m.at.size();
   }
 
+  /// Records the point and the residuals there.
+  void Keep(double const* const* parameters, const double* residuals, MemoPoint* m,
+            std::vector<double>* kept) const {
+    m->at.clear();
+    for (std::size_t b = 0; b < Sizes().size(); ++b)
+      m->at.insert(m->at.end(), parameters[b], parameters[b] + Sizes()[b]);
+    m->last_station = functor_->last_station;
+    m->relative_tolerance = functor_->integration.relative_tolerance;
+    m->jacobian_relative_tolerance = functor_->jacobian_integration.relative_tolerance;
+    kept->assign(residuals, residuals + num_residuals());
+  }
+
   bool Recall(double const* const* parameters, double* residuals, double** jacobians) const {
-    if (!SamePoint(parameters)) return false;
+    if (!SamePoint(memo_->point, parameters)) return false;
     const JacobianMemo& m = *memo_;
     for (std::size_t b = 0; b < Sizes().size(); ++b)
       if (jacobians[b] != nullptr && !m.held[b]) return false;
@@ -256,13 +289,7 @@ class ShotCostFunction final : public ceres::CostFunction {
     JacobianMemo& m = *memo_;
     const std::size_t blocks = Sizes().size();
     const int rows = num_residuals();
-    m.at.clear();
-    for (std::size_t b = 0; b < blocks; ++b)
-      m.at.insert(m.at.end(), parameters[b], parameters[b] + Sizes()[b]);
-    m.last_station = functor_->last_station;
-    m.relative_tolerance = functor_->integration.relative_tolerance;
-    m.jacobian_relative_tolerance = functor_->jacobian_integration.relative_tolerance;
-    m.residuals.assign(residuals, residuals + rows);
+    Keep(parameters, residuals, &m.point, &m.residuals);
     m.held.assign(blocks, false);
     m.jacobians.resize(blocks);
     for (std::size_t b = 0; b < blocks; ++b) {

@@ -43,6 +43,14 @@ class JacobianMemoTest : public ::testing::Test {
         &shot_, &free_, true, rk, last, false, {}, loose, false, std::move(memo)));
   }
 
+  /// The cost alone (no Jacobian), as Ceres evaluates a candidate step.
+  std::vector<double> Residuals(const ceres::CostFunction& cost) {
+    const double* params[3] = {x_.data(), a0_.data(), a1_.data()};
+    std::vector<double> r(cost.num_residuals());
+    EXPECT_TRUE(cost.Evaluate(params, r.data(), nullptr));
+    return r;
+  }
+
   Evaluation Evaluate(const ceres::CostFunction& cost, std::vector<bool> wanted) {
     const double* params[3] = {x_.data(), a0_.data(), a1_.data()};
     const int n = cost.num_residuals();
@@ -109,6 +117,33 @@ TEST_F(JacobianMemoTest, AnythingElseIsIntegratedAndEqualsTheCostWithoutAMemo) {
   const Evaluation t = Evaluate(*shorter_plain, {true, true, true});
   EXPECT_EQ(s.residuals, t.residuals);
   EXPECT_EQ(s.jacobians[0], t.jacobians[0]);
+}
+
+TEST_F(JacobianMemoTest, JacobianAtTheCostsPointTakesTheCostsResiduals) {
+  auto memo = std::make_shared<estimation::JacobianMemo>();
+  const auto cost = Cost(Last(), memo);
+  const auto plain = Cost(Last(), nullptr);
+  const std::vector<double> candidate = Residuals(*cost);
+  EXPECT_EQ(candidate, Residuals(*plain));
+  // Marked: the Jacobian's evaluation at the same point copies them.
+  memo->cost_residuals[0] += 1.0;
+  const Evaluation taken = Evaluate(*cost, {true, true, true});
+  const Evaluation truth = Evaluate(*plain, {true, true, true});
+  EXPECT_EQ(taken.residuals[0], truth.residuals[0] + 1.0);
+  for (int b = 0; b < 3; ++b) EXPECT_EQ(taken.jacobians[b], truth.jacobians[b]) << b;
+  // Another point, or another arc: integrated again.
+  Residuals(*cost);
+  memo->cost_residuals[0] += 1.0;
+  x_[9] += 0.25;
+  EXPECT_EQ(Evaluate(*cost, {true, true, true}).residuals,
+            Evaluate(*plain, {true, true, true}).residuals);
+  x_[9] -= 0.5;
+  Residuals(*cost);
+  memo->cost_residuals[0] += 1.0;
+  const auto shorter = Cost(Last() / 2, memo);
+  const auto shorter_plain = Cost(Last() / 2, nullptr);
+  EXPECT_EQ(Evaluate(*shorter, {true, true, true}).residuals,
+            Evaluate(*shorter_plain, {true, true, true}).residuals);
 }
 
 }  // namespace
