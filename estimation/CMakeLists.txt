@@ -9,6 +9,7 @@ add_library(aerofit_estimation
   kinematic_fit.cpp
   job_control.cpp
   flight_problem.cpp
+  segment_cost.cpp
   flight_trajectory.cpp
   flight_guess.cpp
   strapdown.cpp
@@ -22,6 +23,7 @@ add_library(aerofit_estimation
   range_evaluation.cpp
   range_fit.cpp
   range_start.cpp
+  shot_cost.cpp
   shot_flight_body_axes.cpp
   shot_flight_non_rolling.cpp
   segment_sensitivities_40.cpp
@@ -42,13 +44,14 @@ add_library(aerofit::estimation ALIAS aerofit_estimation)
 # order, so the same results to the last bit, in 43 % less CPU time (docs/performance.md,
 # issue 24). The range fit's flights are instantiated in shot_flight_*.cpp alone
 # (estimation/shot_flight.hpp); range_continuation.cpp, which held both frames' Jet
-# flights under these limits, took 93 s and 1.4 GB. The kinematic fit's
+# flights under these limits, took 93 s and 1.4 GB; the reconstruction's segment cost
+# (its Jet<40> autodiff) is segment_cost.cpp's alone. The kinematic fit's
 # milder limits (inline-unit-growth=400, large-function-growth=1000,
 # max-inline-insns-auto=100) take 29 s and leave the fit 12 % slower than these.
 # Not in the sanitizer build: it checks memory, not speed, and CI waits for its build.
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND NOT AEROFIT_SANITIZE)
   set_source_files_properties(shot_flight_body_axes.cpp shot_flight_non_rolling.cpp
-    flight_problem.cpp segment_sensitivities_40.cpp segment_sensitivities_72.cpp
+    segment_cost.cpp segment_sensitivities_40.cpp segment_sensitivities_72.cpp
     PROPERTIES COMPILE_OPTIONS
     "--param=large-function-growth=2000;--param=large-function-insns=200000;--param=inline-unit-growth=2000")
 endif()
