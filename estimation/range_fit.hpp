@@ -66,6 +66,19 @@ struct FitOptions {
   /// iterations again, the end point within 4e-8 of a sigma of 1e-4's.
   double early_stage_function_tolerance = 1e-2;
   int early_stage_max_iterations = 50;
+  /// The stages before the last fit by plain least squares, the last with `loss`
+  /// (a graduated start, as robust estimators start from the least-squares
+  /// solution). The robust loss is applied as sign(r) sqrt(rho(r^2)) per residual
+  /// (RobustLoss), and far from the optimum, where the held aero terms leave most
+  /// residuals tens of sigmas out, that is |r|-like: Gauss-Newton's model of it is
+  /// poor and Levenberg-Marquardt crept (the default case's first stage: 16
+  /// iterations, the cost 1 % lower per iteration at the end). Without it the early
+  /// stages take 2-4 iterations: the default case 37 -> 15 iterations, the end point
+  /// within 1e-7 of a sigma; with 10 or 15 blunders of 30-300 sigma, 2 and 3 of them
+  /// on the first stage's arc of each shot, the end points agree within 1.5e-4 of a
+  /// sigma (docs/performance.md, "Least squares before the robust loss"). true: every
+  /// stage with `loss`.
+  bool early_stage_robust_loss = false;
   /// Continuation over the arc: the fraction of each shot's stations fitted in
   /// successive stages. The first stage fits the initial states only (aero held at
   /// its guess); each later stage frees the aero terms its arc determines (1-sigma

@@ -32,7 +32,8 @@ bool ShotCostFunction::Evaluate(double const* const* parameters, double* residua
 bool ShotCostFunction::SamePoint(const MemoPoint& m, double const* const* parameters) const {
   if (m.last_station != functor_->last_station ||
       m.relative_tolerance != functor_->integration.relative_tolerance ||
-      m.jacobian_relative_tolerance != functor_->jacobian_integration.relative_tolerance)
+      m.jacobian_relative_tolerance != functor_->jacobian_integration.relative_tolerance ||
+      m.loss != functor_->loss.kind || m.loss_scale != functor_->loss.scale)
     return false;
   std::size_t i = 0;
   for (std::size_t b = 0; b < Sizes().size(); ++b)
@@ -49,6 +50,8 @@ void ShotCostFunction::Keep(double const* const* parameters, const double* resid
   m->last_station = functor_->last_station;
   m->relative_tolerance = functor_->integration.relative_tolerance;
   m->jacobian_relative_tolerance = functor_->jacobian_integration.relative_tolerance;
+  m->loss = functor_->loss.kind;
+  m->loss_scale = functor_->loss.scale;
   kept->assign(residuals, residuals + num_residuals());
 }
 

@@ -175,12 +175,15 @@ struct ShotResidual {
       bool non_rolling = false, std::shared_ptr<JacobianMemo> memo = nullptr);
 };
 
-/// Where a memo's numbers were evaluated: the parameters, block after block, the arc
-/// and the two tolerances. A memo serves a request only at bitwise the same key.
+/// Where a memo's numbers were evaluated: the parameters, block after block, the arc,
+/// the two tolerances and the loss (the continuation's early stages fit without the
+/// robust loss). A memo serves a request only at bitwise the same key.
 struct MemoPoint {
   std::vector<double> at;
   int last_station = -1;
   double relative_tolerance = 0.0, jacobian_relative_tolerance = 0.0;
+  LossKind loss = LossKind::kNone;
+  double loss_scale = 0.0;
 };
 
 /// The last Jacobian (and residuals) a shot's cost evaluated, and where. The range

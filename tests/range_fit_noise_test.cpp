@@ -9,6 +9,7 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <limits>
 
 #include "estimation/range_fit.hpp"
@@ -290,6 +291,52 @@ TEST_F(NoisySingleShot, HuberLossResistsOutlierAndListsIt) {
     EXPECT_LT(std::abs(shift_huber), 0.5) << clean.aero[i].name;
     EXPECT_LT(h.aero[i].sigma / s, 1.5) << clean.aero[i].name;
   }
+}
+
+// The continuation's stages before the last fit by least squares, the last with the
+// robust loss (FitOptions::early_stage_robust_loss = false). The optimum is the last
+// stage's, whatever the path: with blunders of 60 sigma on the first stage's arc
+// (stations 2 and 4 of the first 6 %, which plain least squares there follows) and one
+// of 20 sigma mid-shot, the end point is that of the fit with the loss in every stage,
+// to 1e-3 of each sigma (the bound for a change of path). The path itself may
+// differ: here least squares follows the blunders on the early arcs, and the 100 %
+// arc cannot be integrated from where the 60 % one ends, so a stage at 80 % is
+// inserted first (docs/performance.md, "Least squares before the robust loss").
+TEST_F(NoisySingleShot, LeastSquaresEarlyStagesReachTheRobustFitsEndPoint) {
+  ShotMeasurements bad = *shot_;
+  const double sigma_angle = RangeNoise().angle_rad;
+  bad.stations[2].value[estimation::kRangeTheta] += 60.0 * sigma_angle;
+  bad.stations[4].value[estimation::kRangePsi] -= 60.0 * sigma_angle;
+  bad.stations[bad.stations.size() / 2].value[estimation::kRangeTheta] += 20.0 * sigma_angle;
+
+  FitOptions o = NoisyOptions();
+  o.loss = estimation::LossKind::kHuber;
+  o.loss_scale = 3.0;
+  ASSERT_FALSE(o.early_stage_robust_loss);  // the default
+  // Converged far enough that the end points are defined to well below 1e-3 sigma (at
+  // the default 1e-10 they are to ~1e-2 sigma in the states, with chi2_nu 13).
+  o.function_tolerance = 1e-14;
+  o.progress = std::getenv("AEROFIT_TEST_PROGRESS") != nullptr;
+  FitOptions every = o;
+  every.early_stage_robust_loss = true;
+  const FitResult staged = Fit({bad}, truth_->aero, *free_, o, "least squares first");
+  const FitResult robust = Fit({bad}, truth_->aero, *free_, every, "loss in every stage");
+  ASSERT_TRUE(staged.converged) << staged.termination;
+  ASSERT_TRUE(robust.converged) << robust.termination;
+  std::printf("[early stages] iterations: least squares first %d, the loss in every stage %d\n",
+              staged.iterations, robust.iterations);
+  ASSERT_EQ(staged.aero.size(), robust.aero.size());
+  for (std::size_t i = 0; i < robust.aero.size(); ++i)
+    EXPECT_LT(std::abs(staged.aero[i].value - robust.aero[i].value), 1e-3 * robust.aero[i].sigma)
+        << robust.aero[i].name;
+  ASSERT_EQ(staged.states.size(), 1u);
+  for (std::size_t k = 0; k < robust.states[0].size(); ++k) {
+    const auto& a = staged.states[0][k];
+    const auto& b = robust.states[0][k];
+    if (b.determined) EXPECT_LT(std::abs(a.value - b.value), 1e-3 * b.sigma) << b.name;
+  }
+  EXPECT_EQ(staged.outliers.size(), robust.outliers.size());
+  ExpectWithinThreeSigma(staged, TruthValues(truth_->aero, *free_), "least squares first");
 }
 
 // A 5-shot multiple fit against its own single-shot fits. The shots share the aero
