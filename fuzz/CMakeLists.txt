@@ -104,3 +104,21 @@ aerofit_fuzz_target(fit_case INPUT fuzz.yaml
 aerofit_fuzz_target(flight_case INPUT fuzz.yaml FOLDERS capsule_descent capsule_descent_wind
                     SEEDS capsule_descent/capsule_descent.yaml
                           capsule_descent_wind/capsule_descent_wind.yaml)
+
+# The data layer's own tests, in the same clang ASan + UBSan build (.ci/fuzz runs them
+# before fuzzing): the readers' and writers' tests, which link aerofit::data alone.
+# CI's sanitizer pass over the code that takes a user's files, now that the suite's
+# whole sanitizer pass is .ci/sanitize (docs/decisions.md, "CI in 25 minutes").
+find_package(GTest QUIET)
+if(GTest_FOUND)
+  set(AEROFIT_DATA_LAYER_TESTS data_bad_input data_campaign_inputs data_fit_case
+      data_range_data data_readers text_lines curve)
+  set(sources "")
+  foreach(t IN LISTS AEROFIT_DATA_LAYER_TESTS)
+    list(APPEND sources ${PROJECT_SOURCE_DIR}/tests/${t}_test.cpp)
+  endforeach()
+  add_executable(data_layer_sanitized_test ${sources})
+  target_link_libraries(data_layer_sanitized_test PRIVATE aerofit::data GTest::gtest_main)
+  target_compile_definitions(data_layer_sanitized_test PRIVATE
+    AEROFIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}" AEROFIT_BINARY_DIR="${PROJECT_BINARY_DIR}")
+endif()

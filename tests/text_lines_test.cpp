@@ -79,8 +79,8 @@ std::string WriteFile(const std::string& name, const std::string& text) {
 }
 
 TEST(TextLines, GivesTheLinesOfTheWholeText) {
-  for (const std::string body : {std::string("a,b\n1,2\n\n# c\n3,4\n"), std::string("a,b\n1,2"),
-                                 std::string("\n\nx"), std::string("a\r\nb\r\n")}) {
+  for (const std::string& body : {std::string("a,b\n1,2\n\n# c\n3,4\n"), std::string("a,b\n1,2"),
+                                  std::string("\n\nx"), std::string("a\r\nb\r\n")}) {
     const std::string path = WriteFile("aerofit_text_lines.csv", "\xEF\xBB\xBF" + body);
     const std::vector<std::string> got = AllLines(path);
     EXPECT_EQ(got, SplitLines(body)) << body;
