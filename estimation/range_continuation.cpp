@@ -72,13 +72,11 @@ StageProblem BuildProblem(const std::vector<ShotMeasurements>& shots,
     const int last = LastStationOfArc(static_cast<int>(shots[s].stations.size()), fraction);
     std::vector<double*> blocks = {b->states[s].data()};
     for (double* a : sp.aero_blocks) blocks.push_back(a);
-    // The robust loss is applied per residual inside the functor (see RobustLoss),
-    // in the last stage only unless early_stage_robust_loss (FitOptions).
+    // The robust loss is applied per residual inside the functor (see RobustLoss).
     sp.problem->AddResidualBlock(
         ShotResidual::Create(&shots[s], &free, o.tie_yaw_to_pitch, integration, last,
-                             o.numeric_jacobian,
-                             last_stage || o.early_stage_robust_loss ? MakeLoss(o) : RobustLoss{},
-                             jacobian_integration, shots[s].non_rolling, b->memos[s]),
+                             o.numeric_jacobian, StageLoss(o, last_stage), jacobian_integration,
+                             shots[s].non_rolling, b->memos[s]),
         nullptr, blocks);
     const GivenSpin& spin = shots[s].spin;
     const bool twist = spin.source == GivenSpin::Source::kTwist;

@@ -30,6 +30,12 @@ inline RobustLoss MakeLoss(const FitOptions& o) {
   return l;
 }
 
+/// The loss of a continuation stage: the case's in the last, plain least squares in
+/// the stages before it unless early_stage_robust_loss (FitOptions).
+inline RobustLoss StageLoss(const FitOptions& o, bool last_stage) {
+  return last_stage || o.early_stage_robust_loss ? MakeLoss(o) : RobustLoss{};
+}
+
 /// The last station of a shot's first `fraction` of `stations`.
 inline int LastStationOfArc(int stations, double fraction) {
   // At least 6 stations: 13 state parameters need ~30 measured values.

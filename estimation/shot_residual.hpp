@@ -192,8 +192,8 @@ struct MemoPoint {
 /// point), and the end point's analysis and the covariance after it (docs/
 /// performance.md, "The default range fit"). Shared by the cost functions of one
 /// shot across the stages' problems; each shot's block is evaluated by one thread at
-/// a time, so it needs no lock. A memo serves a request only for the same arc, the
-/// same tolerances and bitwise the same parameters, and only for blocks it holds.
+/// a time, so it needs no lock. A memo serves a request only at the same MemoPoint,
+/// and only for blocks it holds.
 ///
 /// It also keeps the residuals of the last evaluation without a Jacobian: Ceres
 /// evaluates a candidate step's cost, and when the step is taken the Jacobian at that

@@ -9,7 +9,6 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <limits>
 
 #include "estimation/range_fit.hpp"
@@ -316,7 +315,6 @@ TEST_F(NoisySingleShot, LeastSquaresEarlyStagesReachTheRobustFitsEndPoint) {
   // Converged far enough that the end points are defined to well below 1e-3 sigma (at
   // the default 1e-10 they are to ~1e-2 sigma in the states, with chi2_nu 13).
   o.function_tolerance = 1e-14;
-  o.progress = std::getenv("AEROFIT_TEST_PROGRESS") != nullptr;
   FitOptions every = o;
   every.early_stage_robust_loss = true;
   const FitResult staged = Fit({bad}, truth_->aero, *free_, o, "least squares first");
