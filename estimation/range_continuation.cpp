@@ -40,10 +40,14 @@ double TermScale(const FreeCoefficient& f, std::size_t k, double value) {
 }
 
 /// The problem of one continuation stage: every shot on the first `fraction` of its
-/// stations; the aero terms marked in `held` are held at their current values.
+/// stations; the aero terms marked in `held` are held at their current values. The
+/// Jacobians are integrated over the first `next_fraction` (the next stage's arc; no
+/// longer than `fraction` in the last stage), so that the one the stage ends at also
+/// serves the next stage's start (ShotCostFunction).
 StageProblem BuildProblem(const std::vector<ShotMeasurements>& shots,
                           const std::vector<FreeCoefficient>& free, const FitOptions& o,
-                          double fraction, const TermMask& held, bool last_stage, RangeBlocks* b) {
+                          double fraction, double next_fraction, const TermMask& held,
+                          bool last_stage, RangeBlocks* b) {
   dynamics::RungeKuttaSettings integration = o.integration;
   if (!last_stage) {
     integration.relative_tolerance =
@@ -69,14 +73,16 @@ StageProblem BuildProblem(const std::vector<ShotMeasurements>& shots,
       b->memos.push_back(std::make_shared<JacobianMemo>());
   }
   for (std::size_t s = 0; s < shots.size(); ++s) {
-    const int last = LastStationOfArc(static_cast<int>(shots[s].stations.size()), fraction);
+    const int stations = static_cast<int>(shots[s].stations.size());
+    const int last = LastStationOfArc(stations, fraction);
+    const int lookahead = LastStationOfArc(stations, std::max(fraction, next_fraction));
     std::vector<double*> blocks = {b->states[s].data()};
     for (double* a : sp.aero_blocks) blocks.push_back(a);
     // The robust loss is applied per residual inside the functor (see RobustLoss).
     sp.problem->AddResidualBlock(
         ShotResidual::Create(&shots[s], &free, o.tie_yaw_to_pitch, integration, last,
                              o.numeric_jacobian, StageLoss(o, last_stage), jacobian_integration,
-                             shots[s].non_rolling, b->memos[s]),
+                             shots[s].non_rolling, b->memos[s], lookahead),
         nullptr, blocks);
     const GivenSpin& spin = shots[s].spin;
     const bool twist = spin.source == GivenSpin::Source::kTwist;
@@ -156,8 +162,8 @@ StageProblem RunContinuation(const std::vector<ShotMeasurements>& shots,
         for (std::size_t k = 0; k < free[f].terms.size(); ++k)
           pending = pending || (!structural[f] && !released[f][k]);
       // The arc's view of every term, all of them free.
-      StageProblem trial =
-          BuildProblem(shots, free, o, fractions[stage], structural_mask, false, &b);
+      StageProblem trial = BuildProblem(shots, free, o, fractions[stage], fractions[stage + 1],
+                                        structural_mask, false, &b);
       const Identifiability an =
           pending ? AnalyseJacobian(*trial.problem, AnalysisOrder(trial, structure), nullptr, false,
                                     threads)
@@ -172,7 +178,8 @@ StageProblem RunContinuation(const std::vector<ShotMeasurements>& shots,
         for (std::size_t k = 0; k < free[f].terms.size(); ++k)
           held[f][k] = structural[f] || !released[f][k];
     }
-    sp = BuildProblem(shots, free, o, fractions[stage], held, last_stage, &b);
+    sp = BuildProblem(shots, free, o, fractions[stage],
+                      last_stage ? fractions[stage] : fractions[stage + 1], held, last_stage, &b);
     ceres::Solver::Options so;
     so.linear_solver_type = ceres::DENSE_QR;
     so.max_num_iterations = last_stage ? o.max_iterations : o.early_stage_max_iterations;

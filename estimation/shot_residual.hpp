@@ -12,6 +12,7 @@
 #include <ceres/ceres.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <memory>
@@ -168,44 +169,50 @@ struct ShotResidual {
   ///            comparison only: slower and less accurate).
   /// \param[in] jacobian_integration  the Jet integration's settings (rtol 0: the
   ///            same as `integration`); see ShotCostFunction.
+  /// \param[in] lookahead_last_station  with a memo and split tolerances, the last
+  ///            station of a longer arc to integrate the Jacobian over (the next
+  ///            continuation stage's); -1 or not beyond `last_station`: none.
   static ceres::CostFunction* Create(
       const ShotMeasurements* shot, const std::vector<FreeCoefficient>* free, bool tie_yaw_to_pitch,
       const dynamics::RungeKuttaSettings& integration, int last_station, bool numeric = false,
       RobustLoss loss = {}, const dynamics::RungeKuttaSettings& jacobian_integration = NoSettings(),
-      bool non_rolling = false, std::shared_ptr<JacobianMemo> memo = nullptr);
+      bool non_rolling = false, std::shared_ptr<JacobianMemo> memo = nullptr,
+      int lookahead_last_station = -1);
 };
 
-/// Where a memo's numbers were evaluated: the parameters, block after block, the arc,
-/// the two tolerances and the loss (the continuation's early stages fit without the
-/// robust loss). A memo serves a request only at bitwise the same key.
+/// Where a memo's numbers were evaluated: the parameters, block after block, the
+/// arc integrated (its last station) and the integration's relative tolerance. A memo
+/// serves a request only at bitwise the same point and tolerance.
 struct MemoPoint {
   std::vector<double> at;
   int last_station = -1;
-  double relative_tolerance = 0.0, jacobian_relative_tolerance = 0.0;
-  LossKind loss = LossKind::kNone;
-  double loss_scale = 0.0;
+  double relative_tolerance = 0.0;
 };
 
-/// The last Jacobian (and residuals) a shot's cost evaluated, and where. The range
-/// fit evaluates the same Jacobian twice in a row in two places: each continuation
-/// stage's release analysis and the stage's first iteration (the same arc, the same
-/// point), and the end point's analysis and the covariance after it (docs/
-/// performance.md, "The default range fit"). Shared by the cost functions of one
-/// shot across the stages' problems; each shot's block is evaluated by one thread at
-/// a time, so it needs no lock. A memo serves a request only at the same MemoPoint,
-/// and only for blocks it holds.
-///
-/// It also keeps the residuals of the last evaluation without a Jacobian: Ceres
-/// evaluates a candidate step's cost, and when the step is taken the Jacobian at that
-/// same point, whose residuals (the double integration) are then those of the
-/// candidate, copied rather than integrated again.
+/// The last Jacobian and the last residuals a shot's cost evaluated, and where, both
+/// before the robust loss (ShotCostFunction applies it), so that a stage fitted by
+/// least squares and the last, robust stage share them. Shared by the cost functions
+/// of one shot across the stages' problems; each shot's block is evaluated by one
+/// thread at a time, so it needs no lock. Where the range fit asks for the same
+/// numbers twice (docs/performance.md, "The default range fit"):
+/// - each continuation stage's release analysis and the stage's first iteration (the
+///   same arc, the same point), the end point's analysis and the covariance after it;
+/// - the Jacobian an early stage ends at and the next stage's first: an early stage
+///   integrates its Jacobians over the next stage's arc (ShotCostFunction), and a
+///   Jacobian over an arc serves every shorter one at the same point;
+/// - a candidate step's cost and, when the step is taken, the Jacobian's residuals at
+///   that same point.
 struct JacobianMemo {
-  MemoPoint point;         // of the Jacobian
-  std::vector<bool> held;  // per block: its Jacobian is held
-  std::vector<double> residuals;
+  MemoPoint jacobian_point;  // last_station: the arc the Jets were integrated over
+  std::vector<bool> held;    // per block: its Jacobian is held
+  /// Per block, row-major: (jacobian_point.last_station + 1) * kRangeChannels rows.
   std::vector<std::vector<double>> jacobians;
-  MemoPoint cost_point;  // of the last evaluation without a Jacobian
-  std::vector<double> cost_residuals;
+  /// The last two residual evaluations, the one used less recently overwritten: a
+  /// candidate step's, and that of the point before it, whose Jacobian the end
+  /// point's analysis asks for again when the last candidate was not taken.
+  std::array<MemoPoint, 2> residual_points;
+  std::array<std::vector<double>, 2> residuals;
+  int recent = 0;  // the slot used last
 };
 
 /// The shot's cost with the residuals and the Jacobian integrated at their own
@@ -216,17 +223,26 @@ struct JacobianMemo {
 /// forward sensitivities are of theirs: its relative error is of the order of that
 /// tolerance (shot_residual_jacobian_test), which moves an optimum by that fraction
 /// of a sigma at most, while the Jet integration, the cost of the fit, takes about
-/// half the steps (docs/estimation.md). With a memo, a Jacobian asked for again at
-/// the same point is copied, not integrated again (JacobianMemo).
+/// half the steps (docs/estimation.md).
+///
+/// Both are evaluated before the robust loss, which is applied here, residual by
+/// residual (RobustLoss: r' = L(r), dr'/dp = L'(r) dr/dp, with r the double
+/// integration's). With a memo, numbers asked for again at the same point are copied,
+/// not integrated again (JacobianMemo); and with a `lookahead` arc longer than the
+/// cost's own (an early continuation stage given the next stage's arc), a Jacobian
+/// is integrated over the lookahead arc and its first rows taken, so that the one an
+/// early stage ends at is the next stage's first (its analysis's and its first
+/// iteration's): the longer Jets cost the arcs' ratio, and the next arc's Jacobian at
+/// that point is not integrated again. Where the longer arc cannot be integrated the
+/// cost falls back to its own, and stays there.
 class ShotCostFunction final : public ceres::CostFunction {
  public:
-  /// Takes ownership of `autodiff`, which owns `functor`.
-  ShotCostFunction(ceres::CostFunction* autodiff, const ShotResidual* functor,
-                   std::shared_ptr<JacobianMemo> memo = nullptr)
-      : autodiff_(autodiff), functor_(functor), memo_(std::move(memo)) {
-    *mutable_parameter_block_sizes() = autodiff->parameter_block_sizes();
-    set_num_residuals(autodiff->num_residuals());
-  }
+  /// `residual`: the double residuals on the cost's own arc, without a loss;
+  /// `autodiff`: the Jet autodiff over the same arc (of a functor without a loss);
+  /// `lookahead`: null, or the same over a longer arc. Takes ownership of all three.
+  ShotCostFunction(std::unique_ptr<ShotResidual> residual, ceres::CostFunction* autodiff,
+                   ceres::CostFunction* lookahead, RobustLoss loss,
+                   std::shared_ptr<JacobianMemo> memo = nullptr);
 
   bool Evaluate(double const* const* parameters, double* residuals,
                 double** jacobians) const override;
@@ -234,16 +250,23 @@ class ShotCostFunction final : public ceres::CostFunction {
  private:
   const std::vector<int32_t>& Sizes() const { return parameter_block_sizes(); }
   bool SamePoint(const MemoPoint& m, double const* const* parameters) const;
-  /// Records the point and the residuals there.
-  void Keep(double const* const* parameters, const double* residuals, MemoPoint* m,
-            std::vector<double>* kept) const;
-  bool Recall(double const* const* parameters, double* residuals, double** jacobians) const;
-  void Remember(double const* const* parameters, const double* residuals,
-                double* const* jacobians) const;
+  void Keep(double const* const* parameters, int last_station, double relative_tolerance,
+            MemoPoint* m) const;
+  /// The residuals before the loss, from the memo or integrated (and kept).
+  bool RawResiduals(double const* const* parameters, double* raw) const;
+  /// The Jacobian's rows before the loss into the requested blocks of `jacobians`.
+  bool RawJacobians(double const* const* parameters, double** jacobians) const;
+  /// Evaluates `cost` (over its arc) into the memo; every block where that adds no
+  /// Jet pass, so that the next stage's analysis (every term free) is served too.
+  bool JacobiansIntoMemo(const ceres::CostFunction& cost, int last_station,
+                         double const* const* parameters, double** jacobians) const;
 
-  std::unique_ptr<ceres::CostFunction> autodiff_;
-  const ShotResidual* functor_;
+  std::unique_ptr<ShotResidual> residual_;
+  std::unique_ptr<ceres::CostFunction> autodiff_, lookahead_;
+  int lookahead_last_station_ = -1;
+  RobustLoss loss_;
   std::shared_ptr<JacobianMemo> memo_;
+  mutable bool lookahead_failed_ = false;
 };
 
 }  // namespace aerofit::estimation
