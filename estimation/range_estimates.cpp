@@ -1,8 +1,9 @@
-// The range fit's estimates: degrees of freedom, the covariance (Ceres, dense SVD)
+// The range fit's estimates: degrees of freedom, the covariance (Ceres: sparse QR, or dense SVD)
 // and the reported values, sigmas and correlations; or, when the Jacobian at the
 // end point cannot be evaluated, the values reached without them.
 #include <cmath>
 #include <limits>
+#include <memory>
 
 #include "estimation/parallel_for.hpp"
 #include "estimation/parameter_estimates.hpp"
@@ -80,24 +81,37 @@ void EstimatesWithCovariance(const std::vector<ShotMeasurements>& shots,
                                 : (res->dof > 0 ? 2.0 * res->final_cost / res->dof : kNotComputed);
   const double sigma_scale = res->sigmas_scaled ? std::sqrt(res->scaling_chi_square) : 1.0;
 
-  // Covariance (Ceres, dense SVD). Only exactly null directions are dropped: the
-  // threshold is on the eigenvalues of the unscaled J^T J, whose spread between a
-  // position in metres and a damping coefficient is legitimately ~1e-15 (the
-  // singular values of J, ~3e-8 apart, are still far above round-off). Parameters
-  // that the data cannot determine are named by the column-scaled analysis.
-  ceres::Covariance::Options co;
-  co.algorithm_type = ceres::DENSE_SVD;
-  co.num_threads = ThreadCount(o.threads);
-  co.null_space_rank = -1;
-  co.min_reciprocal_condition_number = 1e-24;
-  co.apply_loss_function = true;
-  ceres::Covariance cov(co);
+  // Covariance. Only exactly null directions are dropped. With every column
+  // determined (the analysis found no null direction) by sparse QR of the Jacobian
+  // (SuiteSparse): the default case's 3,030 x 67 Jacobian in 3 ms, where the dense SVD
+  // takes 20 ms (docs/performance.md, "The covariance by sparse QR"). Otherwise, or where
+  // QR finds the Jacobian rank-deficient, by dense SVD, with the threshold on the
+  // eigenvalues of the unscaled J^T J, whose spread between a position in metres and a
+  // damping coefficient is legitimately ~1e-15 (the singular values of J, ~3e-8 apart,
+  // are still far above round-off). Parameters that the data cannot determine are
+  // named by the column-scaled analysis.
   std::vector<std::pair<const double*, const double*>> pairs;
   for (double* s : sp.state_blocks) pairs.push_back({s, s});
   for (std::size_t i = 0; i < sp.aero_blocks.size(); ++i)
     for (std::size_t j = i; j < sp.aero_blocks.size(); ++j)
       pairs.push_back({sp.aero_blocks[i], sp.aero_blocks[j]});
-  const bool computed = cov.Compute(pairs, sp.problem.get());
+  const auto covariance = [&](ceres::CovarianceAlgorithmType type) {
+    ceres::Covariance::Options co;
+    co.algorithm_type = type;
+    co.num_threads = ThreadCount(o.threads);
+    co.null_space_rank = -1;
+    co.min_reciprocal_condition_number = 1e-24;
+    co.apply_loss_function = true;
+    auto cov = std::make_unique<ceres::Covariance>(co);
+    if (!cov->Compute(pairs, sp.problem.get())) cov.reset();
+    return cov;
+  };
+  std::unique_ptr<ceres::Covariance> computed_cov;
+  if (determined_count == static_cast<int>(undetermined.size()))
+    computed_cov = covariance(ceres::SPARSE_QR);
+  if (!computed_cov) computed_cov = covariance(ceres::DENSE_SVD);
+  const bool computed = computed_cov != nullptr;
+  const ceres::Covariance* cov = computed_cov.get();
   res->usable = res->converged && computed;
   // A covariance at a point that is not the optimum is no covariance: no sigma and
   // no correlation then (flags and numbers agree).
@@ -122,7 +136,7 @@ void EstimatesWithCovariance(const std::vector<ShotMeasurements>& shots,
         const int ni = static_cast<int>(free[i].terms.size()),
                   nj = static_cast<int>(free[j].terms.size());
         Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> blk(ni, nj);
-        cov.GetCovarianceBlock(sp.aero_blocks[i], sp.aero_blocks[j], blk.data());
+        cov->GetCovarianceBlock(sp.aero_blocks[i], sp.aero_blocks[j], blk.data());
         c_aero.block(offset[i], offset[j], ni, nj) = blk;
         c_aero.block(offset[j], offset[i], nj, ni) = blk.transpose();
       }
@@ -151,7 +165,7 @@ void EstimatesWithCovariance(const std::vector<ShotMeasurements>& shots,
   for (std::size_t s = 0; s < shots.size(); ++s) {
     Eigen::Matrix<double, kRangeStateTangent, kRangeStateTangent, Eigen::RowMajor> cs;
     cs.setZero();
-    if (cov_ok) cov.GetCovarianceMatrixInTangentSpace({sp.state_blocks[s]}, cs.data());
+    if (cov_ok) cov->GetCovarianceMatrixInTangentSpace({sp.state_blocks[s]}, cs.data());
     std::vector<ParameterEstimate> ps;
     for (int k = 0; k < kRangeStateTangent; ++k) {
       const int col = kRangeStateTangent * static_cast<int>(s) + k;
