@@ -2,13 +2,13 @@
 
 #include <filesystem>
 
+#include "aerofit/data/input_error.hpp"
+#include "aerofit/data/output_guard.hpp"
+#include "aerofit/jobs/disperse_job.hpp"
+#include "aerofit/jobs/job_error.hpp"
 #include "app/option_checks.hpp"
 #include "app/report_command.hpp"
 #include "app/simulate_command.hpp"
-#include "data/input_error.hpp"
-#include "data/output_guard.hpp"
-#include "jobs/disperse_job.hpp"
-#include "jobs/job_error.hpp"
 #ifdef AEROFIT_HAVE_MPI
 #include "jobs/disperse_mpi.hpp"
 #endif

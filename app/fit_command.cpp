@@ -6,24 +6,24 @@
 #include <optional>
 #include <stdexcept>
 
+#include "aerofit/data/aero_database_io.hpp"
+#include "aerofit/data/atomic_file.hpp"
+#include "aerofit/data/fit_case.hpp"
+#include "aerofit/data/input_error.hpp"
+#include "aerofit/data/numbers.hpp"
+#include "aerofit/data/output_guard.hpp"
+#include "aerofit/estimation/range_fit.hpp"
+#include "aerofit/jobs/fit_inputs.hpp"
+#include "aerofit/jobs/fit_job.hpp"
+#include "aerofit/jobs/fit_summary.hpp"
+#include "aerofit/jobs/fit_trajectories.hpp"
+#include "aerofit/jobs/job_error.hpp"
 #include "app/group_fit.hpp"
 #include "app/report_command.hpp"
 #include "app/simulate_command.hpp"
-#include "data/aero_database_io.hpp"
-#include "data/atomic_file.hpp"
 #include "data/created_directories.hpp"
-#include "data/fit_case.hpp"
-#include "data/input_error.hpp"
 #include "data/input_record.hpp"
-#include "data/numbers.hpp"
-#include "data/output_guard.hpp"
 #include "estimation/memory_estimate.hpp"
-#include "estimation/range_fit.hpp"
-#include "jobs/fit_inputs.hpp"
-#include "jobs/fit_job.hpp"
-#include "jobs/fit_summary.hpp"
-#include "jobs/fit_trajectories.hpp"
-#include "jobs/job_error.hpp"
 
 namespace aerofit::app {
 

@@ -4,7 +4,7 @@
 
 #include <CLI/CLI.hpp>
 
-#include "jobs/flight_data_job.hpp"
+#include "aerofit/jobs/flight_data_job.hpp"
 
 namespace aerofit::app {
 

@@ -4,12 +4,12 @@
 #include <functional>
 #include <optional>
 
+#include "aerofit/data/input_error.hpp"
+#include "aerofit/data/output_guard.hpp"
+#include "aerofit/jobs/campaign_job.hpp"
+#include "aerofit/jobs/job_error.hpp"
 #include "app/report_command.hpp"
 #include "app/simulate_command.hpp"
-#include "data/input_error.hpp"
-#include "data/output_guard.hpp"
-#include "jobs/campaign_job.hpp"
-#include "jobs/job_error.hpp"
 
 namespace aerofit::app {
 

@@ -5,8 +5,8 @@
 
 #include <ostream>
 
+#include "aerofit/data/fit_case.hpp"
 #include "app/fit_command.hpp"
-#include "data/fit_case.hpp"
 
 namespace aerofit::app {
 

@@ -3,18 +3,18 @@
 #include <filesystem>
 #include <optional>
 
+#include "aerofit/data/atomic_file.hpp"
+#include "aerofit/data/input_error.hpp"
+#include "aerofit/data/output_guard.hpp"
+#include "aerofit/data/result_manifest.hpp"
+#include "aerofit/jobs/fit_inputs.hpp"
+#include "aerofit/jobs/fit_summary.hpp"
+#include "aerofit/jobs/job_error.hpp"
+#include "aerofit/jobs/lintheory_job.hpp"
 #include "app/report_command.hpp"
 #include "app/simulate_command.hpp"
-#include "data/atomic_file.hpp"
 #include "data/created_directories.hpp"
-#include "data/input_error.hpp"
 #include "data/input_record.hpp"
-#include "data/output_guard.hpp"
-#include "data/result_manifest.hpp"
-#include "jobs/fit_inputs.hpp"
-#include "jobs/fit_summary.hpp"
-#include "jobs/job_error.hpp"
-#include "jobs/lintheory_job.hpp"
 
 namespace aerofit::app {
 

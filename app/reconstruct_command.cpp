@@ -3,14 +3,14 @@
 #include <filesystem>
 #include <optional>
 
+#include "aerofit/data/input_error.hpp"
+#include "aerofit/data/output_guard.hpp"
+#include "aerofit/jobs/job_error.hpp"
+#include "aerofit/jobs/kinematic_job.hpp"
+#include "aerofit/jobs/reconstruct_job.hpp"
 #include "app/report_command.hpp"
 #include "app/simulate_command.hpp"
-#include "data/input_error.hpp"
 #include "data/input_record.hpp"
-#include "data/output_guard.hpp"
-#include "jobs/job_error.hpp"
-#include "jobs/kinematic_job.hpp"
-#include "jobs/reconstruct_job.hpp"
 
 namespace aerofit::app {
 

@@ -2,12 +2,12 @@
 
 #include <filesystem>
 
+#include "aerofit/data/input_error.hpp"
+#include "aerofit/data/output_guard.hpp"
+#include "aerofit/jobs/job_error.hpp"
+#include "aerofit/jobs/replay_job.hpp"
 #include "app/report_command.hpp"
 #include "app/simulate_command.hpp"
-#include "data/input_error.hpp"
-#include "data/output_guard.hpp"
-#include "jobs/job_error.hpp"
-#include "jobs/replay_job.hpp"
 
 namespace aerofit::app {
 

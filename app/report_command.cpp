@@ -2,9 +2,9 @@
 
 #include <filesystem>
 
+#include "aerofit/data/input_error.hpp"
+#include "aerofit/jobs/job_error.hpp"
 #include "app/simulate_command.hpp"
-#include "data/input_error.hpp"
-#include "jobs/job_error.hpp"
 
 namespace aerofit::app {
 

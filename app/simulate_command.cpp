@@ -4,12 +4,12 @@
 #include <stdexcept>
 #include <vector>
 
-#include "data/case_file.hpp"
-#include "data/input_error.hpp"
+#include "aerofit/data/case_file.hpp"
+#include "aerofit/data/input_error.hpp"
+#include "aerofit/data/numbers.hpp"
+#include "aerofit/jobs/job_error.hpp"
+#include "aerofit/jobs/simulate_job.hpp"
 #include "data/input_record.hpp"
-#include "data/numbers.hpp"
-#include "jobs/job_error.hpp"
-#include "jobs/simulate_job.hpp"
 
 namespace aerofit::app {
 

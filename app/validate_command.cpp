@@ -3,13 +3,13 @@
 #include <cmath>
 #include <filesystem>
 
+#include "aerofit/data/input_error.hpp"
+#include "aerofit/data/numbers.hpp"
+#include "aerofit/data/output_guard.hpp"
+#include "aerofit/jobs/job_error.hpp"
+#include "aerofit/jobs/validate_job.hpp"
 #include "app/report_command.hpp"
 #include "app/simulate_command.hpp"
-#include "data/input_error.hpp"
-#include "data/numbers.hpp"
-#include "data/output_guard.hpp"
-#include "jobs/job_error.hpp"
-#include "jobs/validate_job.hpp"
 
 namespace aerofit::app {
 

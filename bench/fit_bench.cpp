@@ -19,8 +19,8 @@
 #include <random>
 #include <string>
 
-#include "estimation/range_fit.hpp"
-#include "jobs/fit_job.hpp"
+#include "aerofit/estimation/range_fit.hpp"
+#include "aerofit/jobs/fit_job.hpp"
 #include "tests/range_shots.hpp"
 
 namespace {

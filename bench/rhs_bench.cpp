@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "dynamics/equations_of_motion.hpp"
 #include "tests/test_models.hpp"
 
 namespace aerofit {

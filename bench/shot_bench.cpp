@@ -24,9 +24,11 @@
 #include <string>
 #include <vector>
 
-#include "data/case_file.hpp"
+#include "aerofit/data/case_file.hpp"
+#include "aerofit/dynamics/simulate.hpp"
 #include "dynamics/dop853.hpp"
-#include "dynamics/simulate.hpp"
+#include "dynamics/propagate.hpp"
+#include "dynamics/runge_kutta.hpp"
 #include "dynamics/verner98.hpp"
 #include "tests/test_models.hpp"
 

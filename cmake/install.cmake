@@ -1,6 +1,7 @@
 # `cmake --install build [--prefix P]` (docs/library.md, "Installed package"):
 #   P/lib/libaerofit_{dynamics,data,estimation,jobs}.a
 #   P/include/aerofit/{dynamics,data,estimation,jobs}/: the public headers only
+#     (include/aerofit/ of the source tree), included as <aerofit/jobs/fit_job.hpp>
 #   P/lib/cmake/aerofit/aerofitConfig.cmake (targets aerofit::jobs, ::data, ...)
 #   P/bin/aerofit
 #   P/share/aerofit/report/*.py (the report's scripts)
@@ -14,14 +15,10 @@ install(TARGETS aerofit_dynamics aerofit_data aerofit_estimation aerofit_jobs
         EXPORT aerofitTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
-# The public headers (cmake/public_headers.cmake): what a library user includes and
-# what those include in turn, each in its folder as in the source tree, so that
-# "jobs/fit_job.hpp" is found through include/aerofit. The internal headers stay out.
-include(${PROJECT_SOURCE_DIR}/cmake/public_headers.cmake)
-foreach(header IN LISTS AEROFIT_PUBLIC_HEADERS)
-  get_filename_component(dir ${header} DIRECTORY)
-  install(FILES ${PROJECT_SOURCE_DIR}/${header} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/aerofit/${dir})
-endforeach()
+# The public headers (cmake/public_headers.cmake): include/aerofit/ as it is, so that
+# "aerofit/jobs/fit_job.hpp" is found through P/include. The internal headers stay out.
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/include/aerofit DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
+        FILES_MATCHING PATTERN "*.hpp")
 install(EXPORT aerofitTargets NAMESPACE aerofit::
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/aerofit)
 configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/aerofitConfig.cmake.in

@@ -1,99 +1,12 @@
 # The public headers of the installed package (docs/library.md, "Public and internal
-# headers"): what a user's program includes, the jobs (jobs/) and the data/ readers
-# and structs they take, with every header of ours these include in turn. Only these
-# are installed; the others are internal, as Ceres keeps internal/ apart from
-# include/. tests/public_headers.cmake (ctest public_headers.closed) fails when a
-# public header includes one that is not listed here.
-set(AEROFIT_PUBLIC_HEADERS
-  data/aero_database_io.hpp
-  data/atomic_file.hpp
-  data/case_file.hpp
-  data/dispersions.hpp
-  data/file_identity.hpp
-  data/fit_case.hpp
-  data/fitted_states.hpp
-  data/flight_case.hpp
-  data/flight_data.hpp
-  data/imu_mounting.hpp
-  data/motor.hpp
-  data/geodetic.hpp
-  data/input_error.hpp
-  data/numbers.hpp
-  data/output_guard.hpp
-  data/range_data.hpp
-  data/reanalysis.hpp
-  data/result_manifest.hpp
-  data/sensor_log.hpp
-  data/trajectory_writer.hpp
-  dynamics/adaptive_stepper.hpp
-  dynamics/aero_curves.hpp
-  dynamics/aero_database.hpp
-  dynamics/aerodynamics.hpp
-  dynamics/atan_kernel.hpp
-  dynamics/atmosphere.hpp
-  dynamics/curve.hpp
-  dynamics/equations_of_motion.hpp
-  dynamics/gravity.hpp
-  dynamics/hermite.hpp
-  dynamics/mass_properties.hpp
-  dynamics/measured_channels.hpp
-  dynamics/motor.hpp
-  dynamics/propagate.hpp
-  dynamics/rk_settings.hpp
-  dynamics/rotation.hpp
-  dynamics/runge_kutta.hpp
-  dynamics/scalar.hpp
-  dynamics/simulate.hpp
-  dynamics/simulation_result.hpp
-  dynamics/simulation_settings.hpp
-  dynamics/state.hpp
-  dynamics/trajectory.hpp
-  dynamics/vehicle_model.hpp
-  dynamics/wind.hpp
-  dynamics/wind_angles.hpp
-  estimation/epicyclic.hpp
-  estimation/flight_fit.hpp
-  estimation/flight_measurements.hpp
-  estimation/flight_verdict.hpp
-  estimation/free_coefficients.hpp
-  estimation/flight_outputs.hpp
-  estimation/imu_model.hpp
-  estimation/kinematic_fit.hpp
-  estimation/kinematic_model.hpp
-  estimation/static_source.hpp
-  estimation/linear_reduction.hpp
-  estimation/loss_kind.hpp
-  estimation/trust_region.hpp
-  estimation/measurements.hpp
-  estimation/range_fit.hpp
-  estimation/residual_statistics.hpp
-  estimation/parameter_priors.hpp
-  estimation/strapdown.hpp
-  estimation/tricyclic_fit.hpp
-  jobs/campaign_job.hpp
-  jobs/fit_inputs.hpp
-  jobs/fit_job.hpp
-  jobs/fit_summary.hpp
-  jobs/fit_trajectories.hpp
-  jobs/flight_data_job.hpp
-  jobs/flight_estimates_json.hpp
-  jobs/group_table.hpp
-  jobs/job_error.hpp
-  jobs/kinematic_job.hpp
-  jobs/json.hpp
-  jobs/lintheory_job.hpp
-  jobs/lintheory_table.hpp
-  jobs/range_data_job.hpp
-  jobs/reconstruct_inputs.hpp
-  jobs/reconstruct_job.hpp
-  jobs/reconstruct_summary.hpp
-  jobs/reference_json.hpp
-  jobs/disperse_envelope.hpp
-  jobs/disperse_inputs.hpp
-  jobs/disperse_job.hpp
-  jobs/replay_job.hpp
-  jobs/report_curves.hpp
-  jobs/simulate_job.hpp
-  jobs/simulate_summary.hpp
-  jobs/validate_job.hpp
-)
+# headers"): every header under include/aerofit/, included as "aerofit/<folder>/<name>"
+# (<aerofit/...> from a user's program). They are what a user's program includes, the
+# jobs (jobs/) and the data/ readers and structs they take, with every header of ours
+# these include in turn; the templated forward model, the integrators and the
+# estimators' residuals are not among them (a consumer that fits sees no Jet
+# template). The others are internal and stay beside their sources, as Ceres keeps
+# internal/ apart from include/. tests/public_headers.cmake (ctest
+# public_headers.closed) fails when a public header includes an internal one.
+file(GLOB_RECURSE AEROFIT_PUBLIC_HEADERS RELATIVE ${CMAKE_CURRENT_LIST_DIR}/../include
+     ${CMAKE_CURRENT_LIST_DIR}/../include/aerofit/*.hpp)
+list(SORT AEROFIT_PUBLIC_HEADERS)

@@ -48,8 +48,11 @@ add_library(aerofit_data
   yaml_text.cpp
 )
 add_library(aerofit::data ALIAS aerofit_data)
-target_include_directories(aerofit_data PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
-                           $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/aerofit>)
+# The public headers are include/aerofit/..., included as "aerofit/..." (installed at
+# P/include); the internal ones are found from the project root, in the build only.
+target_include_directories(aerofit_data PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+                           $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
+                           $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 # yaml-cpp is PUBLIC because yaml_map.hpp (used by later readers in estimation/)
 # exposes YAML::Node.
 target_link_libraries(aerofit_data PUBLIC aerofit::dynamics yaml-cpp)

@@ -1,4 +1,4 @@
-#include "data/aero_database_io.hpp"
+#include "aerofit/data/aero_database_io.hpp"
 
 #include <filesystem>
 #include <initializer_list>
@@ -6,10 +6,10 @@
 #include <utility>
 #include <vector>
 
-#include "data/atomic_file.hpp"
+#include "aerofit/data/atomic_file.hpp"
+#include "aerofit/data/input_error.hpp"
+#include "aerofit/data/numbers.hpp"
 #include "data/curve_io.hpp"
-#include "data/input_error.hpp"
-#include "data/numbers.hpp"
 #include "data/settings_names.hpp"
 #include "data/yaml_map.hpp"
 #include "data/yaml_text.hpp"

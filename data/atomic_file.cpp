@@ -1,4 +1,4 @@
-#include "data/atomic_file.hpp"
+#include "aerofit/data/atomic_file.hpp"
 
 #include <fcntl.h>
 #include <sys/stat.h>
@@ -9,7 +9,7 @@
 #include <cstring>
 #include <stdexcept>
 
-#include "data/result_manifest.hpp"
+#include "aerofit/data/result_manifest.hpp"
 
 namespace aerofit::data {
 namespace {

@@ -2,10 +2,10 @@
 // aero database with its centre-of-mass check against the vehicle.
 #include <cctype>
 
-#include "data/aero_database_io.hpp"
+#include "aerofit/data/aero_database_io.hpp"
+#include "aerofit/data/numbers.hpp"
 #include "data/case_sections.hpp"
 #include "data/database_check.hpp"
-#include "data/numbers.hpp"
 #include "data/text_file.hpp"
 
 namespace aerofit::data::case_sections {

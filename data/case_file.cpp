@@ -1,11 +1,11 @@
-#include "data/case_file.hpp"
+#include "aerofit/data/case_file.hpp"
 
 #include <cctype>
 
+#include "aerofit/data/input_error.hpp"
+#include "aerofit/data/motor.hpp"
+#include "aerofit/data/numbers.hpp"
 #include "data/case_sections.hpp"
-#include "data/input_error.hpp"
-#include "data/motor.hpp"
-#include "data/numbers.hpp"
 #include "data/text_file.hpp"
 
 namespace aerofit::data {

@@ -3,10 +3,10 @@
 // Euler angles and body rates, converted to the 13-state quaternion form.
 #include <vector>
 
+#include "aerofit/data/input_error.hpp"
+#include "aerofit/data/numbers.hpp"
+#include "aerofit/dynamics/rotation.hpp"
 #include "data/case_sections.hpp"
-#include "data/input_error.hpp"
-#include "data/numbers.hpp"
-#include "dynamics/rotation.hpp"
 #include "dynamics/wind_angles.hpp"
 
 namespace aerofit::data::case_sections {

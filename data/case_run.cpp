@@ -2,9 +2,9 @@
 // integrate.
 #include <cmath>
 
+#include "aerofit/data/input_error.hpp"
+#include "aerofit/data/numbers.hpp"
 #include "data/case_sections.hpp"
-#include "data/input_error.hpp"
-#include "data/numbers.hpp"
 #include "data/settings_names.hpp"
 
 namespace aerofit::data::case_sections {

@@ -5,7 +5,7 @@
 #include <cstddef>
 #include <string>
 
-#include "data/case_file.hpp"
+#include "aerofit/data/case_file.hpp"
 #include "data/yaml_map.hpp"
 
 namespace aerofit::data::case_sections {

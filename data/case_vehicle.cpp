@@ -1,11 +1,11 @@
 // The vehicle and environment blocks of a case file.
 #include <cmath>
 
+#include "aerofit/data/input_error.hpp"
+#include "aerofit/data/numbers.hpp"
+#include "aerofit/data/reanalysis.hpp"
 #include "data/case_sections.hpp"
 #include "data/csv_table.hpp"
-#include "data/input_error.hpp"
-#include "data/numbers.hpp"
-#include "data/reanalysis.hpp"
 #include "data/text_file.hpp"
 
 namespace aerofit::data::case_sections {

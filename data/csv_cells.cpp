@@ -3,8 +3,8 @@
 #include <cmath>
 #include <cstdlib>
 
+#include "aerofit/data/input_error.hpp"
 #include "data/echo_value.hpp"
-#include "data/input_error.hpp"
 
 namespace aerofit::data {
 

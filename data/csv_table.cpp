@@ -5,10 +5,10 @@
 #include <limits>
 #include <sstream>
 
+#include "aerofit/data/input_error.hpp"
+#include "aerofit/data/numbers.hpp"
 #include "data/csv_cells.hpp"
 #include "data/echo_value.hpp"
-#include "data/input_error.hpp"
-#include "data/numbers.hpp"
 #include "data/text_file.hpp"
 
 namespace aerofit::data {

@@ -5,10 +5,10 @@
 #include <map>
 #include <stdexcept>
 
+#include "aerofit/data/input_error.hpp"
+#include "aerofit/data/numbers.hpp"
 #include "data/csv_table.hpp"
-#include "data/input_error.hpp"
 #include "data/key_suggestion.hpp"
-#include "data/numbers.hpp"
 #include "data/text_file.hpp"
 #include "data/yaml_text.hpp"
 

@@ -6,9 +6,9 @@
 #include <string>
 #include <string_view>
 
-#include "data/atomic_file.hpp"
+#include "aerofit/data/atomic_file.hpp"
+#include "aerofit/dynamics/curve.hpp"
 #include "data/yaml_map.hpp"
-#include "dynamics/curve.hpp"
 
 namespace aerofit::data {
 

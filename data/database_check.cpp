@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "data/numbers.hpp"
+#include "aerofit/data/numbers.hpp"
 #include "data/settings_names.hpp"
 #include "data/yaml_map.hpp"
 

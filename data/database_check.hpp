@@ -7,10 +7,10 @@
 #include <Eigen/Core>
 #include <string>
 
-#include "data/aero_database_io.hpp"
-#include "data/fit_case.hpp"
-#include "data/flight_case.hpp"
-#include "dynamics/aero_database.hpp"
+#include "aerofit/data/aero_database_io.hpp"
+#include "aerofit/data/fit_case.hpp"
+#include "aerofit/data/flight_case.hpp"
+#include "aerofit/dynamics/aero_database.hpp"
 
 namespace aerofit::data {
 

@@ -1,11 +1,11 @@
-#include "data/dispersions.hpp"
+#include "aerofit/data/dispersions.hpp"
 
 #include <optional>
 #include <string>
 #include <vector>
 
-#include "data/input_error.hpp"
-#include "data/numbers.hpp"
+#include "aerofit/data/input_error.hpp"
+#include "aerofit/data/numbers.hpp"
 #include "data/yaml_map.hpp"
 
 namespace aerofit::data {

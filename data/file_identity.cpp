@@ -1,4 +1,4 @@
-#include "data/file_identity.hpp"
+#include "aerofit/data/file_identity.hpp"
 
 #include <sys/stat.h>
 

@@ -1,14 +1,14 @@
-#include "data/fit_case.hpp"
+#include "aerofit/data/fit_case.hpp"
 
 #include <algorithm>
 #include <cctype>
 #include <map>
 
+#include "aerofit/data/dispersions.hpp"
+#include "aerofit/data/input_error.hpp"
+#include "aerofit/data/numbers.hpp"
 #include "data/case_sections.hpp"
-#include "data/dispersions.hpp"
 #include "data/fit_case_sections.hpp"
-#include "data/input_error.hpp"
-#include "data/numbers.hpp"
 #include "data/settings_names.hpp"
 #include "data/text_file.hpp"
 

@@ -4,10 +4,10 @@
 #include <limits>
 #include <map>
 
+#include "aerofit/data/input_error.hpp"
+#include "aerofit/data/numbers.hpp"
 #include "data/echo_value.hpp"
 #include "data/fit_case_sections.hpp"
-#include "data/input_error.hpp"
-#include "data/numbers.hpp"
 
 namespace aerofit::data {
 namespace {

@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "data/fit_case.hpp"
+#include "aerofit/data/fit_case.hpp"
 #include "data/yaml_map.hpp"
 
 namespace aerofit::data::fit_case_sections {

@@ -5,10 +5,10 @@
 #include <map>
 #include <optional>
 
+#include "aerofit/data/input_error.hpp"
 #include "data/case_sections.hpp"
 #include "data/echo_value.hpp"
 #include "data/fit_case_sections.hpp"
-#include "data/input_error.hpp"
 #include "data/text_file.hpp"
 
 namespace aerofit::data::fit_case_sections {

@@ -1,9 +1,9 @@
-#include "data/fitted_states.hpp"
+#include "aerofit/data/fitted_states.hpp"
 
 #include <algorithm>
 #include <cmath>
 
-#include "data/numbers.hpp"
+#include "aerofit/data/numbers.hpp"
 #include "data/yaml_map.hpp"
 
 namespace aerofit::data {

@@ -1,4 +1,4 @@
-#include "data/flight_case.hpp"
+#include "aerofit/data/flight_case.hpp"
 
 #include <algorithm>
 #include <array>
@@ -6,18 +6,18 @@
 #include <map>
 #include <utility>
 
+#include "aerofit/data/dispersions.hpp"
+#include "aerofit/data/input_error.hpp"
+#include "aerofit/data/numbers.hpp"
+#include "aerofit/data/range_data.hpp"
+#include "aerofit/data/sensor_log.hpp"
 #include "data/case_sections.hpp"
-#include "data/dispersions.hpp"
 #include "data/echo_value.hpp"
 #include "data/fit_case_sections.hpp"
 #include "data/flight_case_exclusions.hpp"
 #include "data/flight_case_kinematic.hpp"
 #include "data/flight_case_priors.hpp"
 #include "data/flight_case_sensors.hpp"
-#include "data/input_error.hpp"
-#include "data/numbers.hpp"
-#include "data/range_data.hpp"
-#include "data/sensor_log.hpp"
 #include "data/text_file.hpp"
 
 namespace aerofit::data {

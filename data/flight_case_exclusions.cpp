@@ -1,7 +1,7 @@
 #include "data/flight_case_exclusions.hpp"
 
-#include "data/flight_data.hpp"
-#include "data/numbers.hpp"
+#include "aerofit/data/flight_data.hpp"
+#include "aerofit/data/numbers.hpp"
 
 namespace aerofit::data::flight_case_exclusions {
 

@@ -4,7 +4,7 @@
 // table's transients in the force rows). Internal to data/ (flight_case.cpp).
 #pragma once
 
-#include "data/flight_case.hpp"
+#include "aerofit/data/flight_case.hpp"
 #include "data/yaml_map.hpp"
 
 namespace aerofit::data::flight_case_exclusions {

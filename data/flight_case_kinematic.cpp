@@ -2,8 +2,8 @@
 
 #include <string>
 
-#include "data/input_error.hpp"
-#include "dynamics/measured_channels.hpp"
+#include "aerofit/data/input_error.hpp"
+#include "aerofit/dynamics/measured_channels.hpp"
 
 namespace aerofit::data::flight_case_kinematic {
 

@@ -3,7 +3,7 @@
 #include <cmath>
 #include <map>
 
-#include "data/input_error.hpp"
+#include "aerofit/data/input_error.hpp"
 
 namespace aerofit::data {
 

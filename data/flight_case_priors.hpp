@@ -5,7 +5,7 @@
 
 #include <string>
 
-#include "data/flight_case.hpp"
+#include "aerofit/data/flight_case.hpp"
 #include "data/yaml_map.hpp"
 
 namespace aerofit::data {

@@ -3,9 +3,9 @@
 #include <cmath>
 #include <optional>
 
+#include "aerofit/data/input_error.hpp"
+#include "aerofit/data/numbers.hpp"
 #include "data/csv_cells.hpp"
-#include "data/input_error.hpp"
-#include "data/numbers.hpp"
 
 namespace aerofit::data::flight_case_sensors {
 namespace {

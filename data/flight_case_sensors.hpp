@@ -3,7 +3,7 @@
 // the planet frame. Internal to data/ (flight_case.cpp).
 #pragma once
 
-#include "data/flight_case.hpp"
+#include "aerofit/data/flight_case.hpp"
 #include "data/yaml_map.hpp"
 
 namespace aerofit::data::flight_case_sensors {

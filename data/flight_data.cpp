@@ -1,16 +1,16 @@
-#include "data/flight_data.hpp"
+#include "aerofit/data/flight_data.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
 
-#include "data/atomic_file.hpp"
+#include "aerofit/data/atomic_file.hpp"
+#include "aerofit/data/input_error.hpp"
+#include "aerofit/data/numbers.hpp"
 #include "data/csv_cells.hpp"
 #include "data/echo_value.hpp"
-#include "data/input_error.hpp"
 #include "data/key_suggestion.hpp"
-#include "data/numbers.hpp"
 #include "data/text_file.hpp"
 
 namespace aerofit::data {

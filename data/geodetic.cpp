@@ -1,4 +1,4 @@
-#include "data/geodetic.hpp"
+#include "aerofit/data/geodetic.hpp"
 
 #include <cmath>
 

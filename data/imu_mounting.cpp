@@ -1,11 +1,11 @@
-#include "data/imu_mounting.hpp"
+#include "aerofit/data/imu_mounting.hpp"
 
 #include <Eigen/Geometry>
 #include <Eigen/LU>
 #include <cmath>
 
-#include "data/input_error.hpp"
-#include "data/numbers.hpp"
+#include "aerofit/data/input_error.hpp"
+#include "aerofit/data/numbers.hpp"
 #include "data/yaml_map.hpp"
 
 namespace aerofit::data {

@@ -1,4 +1,4 @@
-#include "data/input_error.hpp"
+#include "aerofit/data/input_error.hpp"
 
 #include <string_view>
 

@@ -1,4 +1,4 @@
-#include "data/motor.hpp"
+#include "aerofit/data/motor.hpp"
 
 #include <yaml-cpp/yaml.h>
 
@@ -7,12 +7,12 @@
 #include <optional>
 #include <sstream>
 
+#include "aerofit/data/input_error.hpp"
+#include "aerofit/data/numbers.hpp"
+#include "aerofit/dynamics/vehicle_model.hpp"
 #include "data/csv_table.hpp"
-#include "data/input_error.hpp"
-#include "data/numbers.hpp"
 #include "data/text_file.hpp"
 #include "data/yaml_map.hpp"
-#include "dynamics/vehicle_model.hpp"
 
 namespace aerofit::data {
 

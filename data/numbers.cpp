@@ -1,4 +1,4 @@
-#include "data/numbers.hpp"
+#include "aerofit/data/numbers.hpp"
 
 #include <charconv>
 #include <cmath>

@@ -1,8 +1,8 @@
-#include "data/output_guard.hpp"
+#include "aerofit/data/output_guard.hpp"
 
 #include <sys/stat.h>
 
-#include "data/input_error.hpp"
+#include "aerofit/data/input_error.hpp"
 
 namespace aerofit::data {
 

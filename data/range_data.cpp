@@ -1,4 +1,4 @@
-#include "data/range_data.hpp"
+#include "aerofit/data/range_data.hpp"
 
 #include <algorithm>
 #include <cctype>
@@ -8,12 +8,12 @@
 #include <stdexcept>
 #include <string_view>
 
-#include "data/atomic_file.hpp"
+#include "aerofit/data/atomic_file.hpp"
+#include "aerofit/data/input_error.hpp"
+#include "aerofit/data/numbers.hpp"
 #include "data/csv_cells.hpp"
 #include "data/echo_value.hpp"
-#include "data/input_error.hpp"
 #include "data/key_suggestion.hpp"
-#include "data/numbers.hpp"
 #include "data/text_file.hpp"
 
 namespace aerofit::data {

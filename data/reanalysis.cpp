@@ -1,6 +1,6 @@
 // A reanalysis on pressure levels (ERA5 in netCDF, CF conventions) as one profile at
 // a site and time: data/reanalysis.hpp. Read with Debian's libnetcdf (the C API).
-#include "data/reanalysis.hpp"
+#include "aerofit/data/reanalysis.hpp"
 
 #include <netcdf.h>
 
@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "data/input_error.hpp"
+#include "aerofit/data/input_error.hpp"
 #include "data/input_record.hpp"
 
 namespace aerofit::data {

@@ -1,4 +1,4 @@
-#include "data/result_manifest.hpp"
+#include "aerofit/data/result_manifest.hpp"
 
 #include <sys/stat.h>
 #include <yaml-cpp/yaml.h>
@@ -7,8 +7,8 @@
 #include <cstdio>
 #include <system_error>
 
+#include "aerofit/data/input_error.hpp"
 #include "data/echo_value.hpp"
-#include "data/input_error.hpp"
 #include "data/text_file.hpp"
 #include "data/yaml_map.hpp"
 

@@ -1,5 +1,5 @@
 // A log as recorded, merged into one FlightData: data/sensor_log.hpp.
-#include "data/sensor_log.hpp"
+#include "aerofit/data/sensor_log.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -9,10 +9,10 @@
 #include <utility>
 #include <vector>
 
+#include "aerofit/data/input_error.hpp"
+#include "aerofit/data/numbers.hpp"
 #include "data/csv_table.hpp"
-#include "data/input_error.hpp"
 #include "data/key_suggestion.hpp"
-#include "data/numbers.hpp"
 #include "data/text_file.hpp"
 #include "data/yaml_map.hpp"
 

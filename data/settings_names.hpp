@@ -6,8 +6,8 @@
 #include <utility>
 #include <vector>
 
-#include "dynamics/aero_database.hpp"
-#include "dynamics/simulation_settings.hpp"
+#include "aerofit/dynamics/aero_database.hpp"
+#include "aerofit/dynamics/simulation_settings.hpp"
 
 namespace aerofit::data {
 

@@ -9,7 +9,7 @@
 #include <mutex>
 #include <utility>
 
-#include "data/input_error.hpp"
+#include "aerofit/data/input_error.hpp"
 #include "data/input_record.hpp"
 
 namespace aerofit::data {

@@ -1,11 +1,11 @@
-#include "data/trajectory_writer.hpp"
+#include "aerofit/data/trajectory_writer.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <iterator>
 
-#include "data/atomic_file.hpp"
-#include "data/numbers.hpp"
+#include "aerofit/data/atomic_file.hpp"
+#include "aerofit/data/numbers.hpp"
 #include "dynamics/derived.hpp"
 
 namespace aerofit::data {

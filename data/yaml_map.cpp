@@ -5,10 +5,10 @@
 #include <filesystem>
 #include <set>
 
+#include "aerofit/data/input_error.hpp"
+#include "aerofit/data/numbers.hpp"
 #include "data/echo_value.hpp"
-#include "data/input_error.hpp"
 #include "data/key_suggestion.hpp"
-#include "data/numbers.hpp"
 #include "data/text_file.hpp"
 
 namespace aerofit::data {

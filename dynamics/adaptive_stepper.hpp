@@ -10,8 +10,8 @@
 #include <algorithm>
 #include <cmath>
 
-#include "dynamics/rk_settings.hpp"
-#include "dynamics/scalar.hpp"
+#include "aerofit/dynamics/rk_settings.hpp"
+#include "aerofit/dynamics/scalar.hpp"
 
 namespace aerofit::dynamics {
 

@@ -5,7 +5,7 @@
 // alpha_dot and beta_dot (eqs 62-63), which come from u', v', w' (eqs 74-75).
 #pragma once
 
-#include "dynamics/aero_database.hpp"
+#include "aerofit/dynamics/aero_database.hpp"
 #include "dynamics/wind_angles.hpp"
 
 namespace aerofit::dynamics {

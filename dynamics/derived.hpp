@@ -4,6 +4,7 @@
 
 #include <limits>
 
+#include "dynamics/aerodynamics.hpp"
 #include "dynamics/equations_of_motion.hpp"
 
 namespace aerofit::dynamics {

@@ -15,9 +15,10 @@
 #include <optional>
 #include <stdexcept>
 
+#include "aerofit/dynamics/state.hpp"
+#include "aerofit/dynamics/vehicle_model.hpp"
 #include "dynamics/aerodynamics.hpp"
-#include "dynamics/state.hpp"
-#include "dynamics/vehicle_model.hpp"
+#include "dynamics/wind_angles.hpp"
 
 namespace aerofit::dynamics {
 

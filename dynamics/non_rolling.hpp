@@ -24,9 +24,9 @@
 
 #include <vector>
 
+#include "aerofit/dynamics/rotation.hpp"
+#include "aerofit/dynamics/state.hpp"
 #include "dynamics/propagate.hpp"
-#include "dynamics/rotation.hpp"
-#include "dynamics/state.hpp"
 
 namespace aerofit::dynamics {
 

@@ -12,10 +12,10 @@
 #include <string>
 #include <vector>
 
-#include "dynamics/rotation.hpp"
+#include "aerofit/dynamics/rotation.hpp"
+#include "aerofit/dynamics/state.hpp"
+#include "aerofit/dynamics/trajectory.hpp"
 #include "dynamics/runge_kutta.hpp"
-#include "dynamics/state.hpp"
-#include "dynamics/trajectory.hpp"
 
 namespace aerofit::dynamics {
 

@@ -5,7 +5,7 @@
 #include <Eigen/Core>
 #include <utility>
 
-#include "dynamics/scalar.hpp"
+#include "aerofit/dynamics/scalar.hpp"
 
 namespace aerofit::dynamics {
 

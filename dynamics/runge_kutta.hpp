@@ -15,9 +15,9 @@
 #include <cmath>
 #include <limits>
 
+#include "aerofit/dynamics/rk_settings.hpp"
+#include "aerofit/dynamics/scalar.hpp"
 #include "dynamics/adaptive_stepper.hpp"
-#include "dynamics/rk_settings.hpp"
-#include "dynamics/scalar.hpp"
 
 namespace aerofit::dynamics {
 

@@ -1,6 +1,6 @@
 // Simulate(): the runtime choice of attitude form, formulation and integrator, each
 // combination driven by the same Propagate (propagate.hpp).
-#include "dynamics/simulate.hpp"
+#include "aerofit/dynamics/simulate.hpp"
 
 #include <cmath>
 #include <cstdio>
@@ -9,9 +9,13 @@
 #include <utility>
 #include <vector>
 
+#include "dynamics/aerodynamics.hpp"
 #include "dynamics/derived.hpp"
 #include "dynamics/dop853.hpp"
+#include "dynamics/equations_of_motion.hpp"
+#include "dynamics/propagate.hpp"
 #include "dynamics/pseudo_explicit.hpp"
+#include "dynamics/runge_kutta.hpp"
 #include "dynamics/sundials_cvodes.hpp"
 #include "dynamics/sundials_idas.hpp"
 #include "dynamics/verner98.hpp"

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <string>
 
-#include "dynamics/simulate.hpp"
+#include "aerofit/dynamics/simulate.hpp"
 
 namespace aerofit::dynamics {
 

@@ -15,7 +15,7 @@
 //     cos = 1, sin = 0, and its rate 0; alpha_T = 0 or pi.
 #pragma once
 
-#include "dynamics/rotation.hpp"
+#include "aerofit/dynamics/rotation.hpp"
 
 namespace aerofit::dynamics {
 

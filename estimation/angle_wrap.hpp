@@ -8,7 +8,7 @@
 // difference's own, and T = double gives the same number the fit minimised.
 #include <cmath>
 
-#include "dynamics/scalar.hpp"
+#include "aerofit/dynamics/scalar.hpp"
 
 namespace aerofit::estimation {
 

@@ -1,4 +1,4 @@
-#include "estimation/epicyclic.hpp"
+#include "aerofit/estimation/epicyclic.hpp"
 
 #include <Eigen/Eigenvalues>
 #include <cmath>

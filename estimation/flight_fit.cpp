@@ -1,5 +1,5 @@
 // The flight reconstruction as a sequence of its stages (estimation/flight_stages.hpp).
-#include "estimation/flight_fit.hpp"
+#include "aerofit/estimation/flight_fit.hpp"
 
 #include <algorithm>
 #include <chrono>

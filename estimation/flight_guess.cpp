@@ -4,8 +4,8 @@
 #include <algorithm>
 #include <cmath>
 
-#include "dynamics/rotation.hpp"
-#include "estimation/flight_fit.hpp"
+#include "aerofit/dynamics/rotation.hpp"
+#include "aerofit/estimation/flight_fit.hpp"
 
 namespace aerofit::estimation {
 

@@ -6,9 +6,10 @@
 #include <array>
 #include <limits>
 
+#include "aerofit/dynamics/rotation.hpp"
+#include "aerofit/estimation/flight_measurements.hpp"
 #include "dynamics/equations_of_motion.hpp"
-#include "dynamics/rotation.hpp"
-#include "estimation/flight_measurements.hpp"
+#include "dynamics/wind_angles.hpp"
 
 namespace aerofit::estimation {
 

@@ -5,8 +5,10 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "dynamics/simulate.hpp"
+#include "aerofit/dynamics/simulate.hpp"
+#include "aerofit/estimation/trust_region.hpp"
 #include "estimation/flight_stages.hpp"
+#include "estimation/imu_prediction.hpp"
 #include "estimation/job_control.hpp"
 #include "estimation/named_scalars.hpp"
 #include "estimation/parallel_for.hpp"
@@ -15,7 +17,7 @@
 #include "estimation/smoothness_residual.hpp"
 #include "estimation/solver_totals.hpp"
 #include "estimation/term_bounds.hpp"
-#include "estimation/trust_region.hpp"
+#include "estimation/trust_region_options.hpp"
 
 namespace aerofit::estimation {
 

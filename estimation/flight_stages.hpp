@@ -14,8 +14,8 @@
 #include <string>
 #include <vector>
 
+#include "aerofit/estimation/flight_fit.hpp"
 #include "estimation/coloured_residuals.hpp"
-#include "estimation/flight_fit.hpp"
 #include "estimation/segment_cost.hpp"
 
 namespace aerofit::estimation {

@@ -8,7 +8,9 @@
 #include <exception>
 #include <limits>
 
-#include "dynamics/simulate.hpp"
+#include "aerofit/dynamics/simulate.hpp"
+#include "dynamics/equations_of_motion.hpp"
+#include "dynamics/wind_angles.hpp"
 #include "estimation/flight_stages.hpp"
 #include "estimation/parallel_for.hpp"
 #include "estimation/segment_sensitivities.hpp"

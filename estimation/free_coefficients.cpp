@@ -1,4 +1,4 @@
-#include "estimation/free_coefficients.hpp"
+#include "aerofit/estimation/free_coefficients.hpp"
 
 #include <array>
 #include <cmath>

@@ -5,7 +5,7 @@
 #include <cstddef>
 #include <limits>
 
-#include "estimation/free_coefficients.hpp"
+#include "aerofit/estimation/free_coefficients.hpp"
 
 namespace aerofit::estimation {
 

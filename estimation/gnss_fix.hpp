@@ -9,8 +9,8 @@
 
 #include <array>
 
-#include "dynamics/rotation.hpp"
-#include "dynamics/state.hpp"
+#include "aerofit/dynamics/rotation.hpp"
+#include "aerofit/dynamics/state.hpp"
 
 namespace aerofit::estimation {
 

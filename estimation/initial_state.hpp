@@ -6,8 +6,8 @@
 // shot's given spin (a twist or p0, ShotMeasurements::spin), else 0 (no spin).
 #pragma once
 
-#include "dynamics/state.hpp"
-#include "estimation/measurements.hpp"
+#include "aerofit/dynamics/state.hpp"
+#include "aerofit/estimation/measurements.hpp"
 
 namespace aerofit::estimation {
 

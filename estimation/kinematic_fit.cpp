@@ -1,4 +1,4 @@
-#include "estimation/kinematic_fit.hpp"
+#include "aerofit/estimation/kinematic_fit.hpp"
 
 #include <ceres/ceres.h>
 
@@ -13,15 +13,18 @@
 #include <stdexcept>
 #include <type_traits>
 
+#include "aerofit/estimation/flight_fit.hpp"
+#include "aerofit/estimation/imu_model.hpp"
 #include "dynamics/equations_of_motion.hpp"
 #include "estimation/coloured_residuals.hpp"
-#include "estimation/flight_fit.hpp"
 #include "estimation/free_term_mach.hpp"
 #include "estimation/gnss_fix.hpp"
-#include "estimation/imu_model.hpp"
+#include "estimation/imu_prediction.hpp"
 #include "estimation/job_control.hpp"
+#include "estimation/kinematic_model.hpp"
 #include "estimation/parameter_estimates.hpp"
 #include "estimation/progress_printer.hpp"
+#include "estimation/static_pressure.hpp"
 
 namespace aerofit::estimation {
 

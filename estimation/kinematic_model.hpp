@@ -43,24 +43,17 @@
 #include <type_traits>
 #include <vector>
 
+#include "aerofit/dynamics/rotation.hpp"
+#include "aerofit/dynamics/state.hpp"
+#include "aerofit/dynamics/vehicle_model.hpp"
+#include "aerofit/estimation/kinematic_inputs.hpp"
 #include "dynamics/aerodynamics.hpp"
-#include "dynamics/rotation.hpp"
-#include "dynamics/state.hpp"
-#include "dynamics/vehicle_model.hpp"
 
 namespace aerofit::estimation {
 
 using dynamics::Mat3;
 using dynamics::Vec3;
 using dynamics::Vec4;
-
-/// One IMU reading as logged: sensor axes, SI.
-struct KinematicImuReading {
-  double t_s = 0.0;
-  int line = 0;
-  Eigen::Vector3d gyro_rad_s = Eigen::Vector3d::Zero();
-  Eigen::Vector3d accel_m_s2 = Eigen::Vector3d::Zero();
-};
 
 /// The IMU's error parameters (sensor axes), in the scalar of the fit.
 template <typename T>
@@ -97,21 +90,6 @@ Mat3<T> RotationOfVector(const Vec3<T>& a) {
   return Mat3<T>::Identity() + s * k + c * (k * k);
 }
 
-/// The motor in the force rows (dynamics/motor.hpp): thrust along body x, s T(t - t_ign),
-/// and the burning mass; the path does not need it (the IMU reads the thrust).
-using KinematicMotor = dynamics::Motor;
-
-/// The launch rail in the kinematic path (docs/kinematic.md, "The rail").
-struct KinematicRail {
-  /// Lift-off: the body is at rest on the rail before it (the reading's time).
-  double liftoff_s = 0.0;
-  /// The travel left to the last button's release, from where the path starts.
-  double remaining_m = 0.0;
-  /// At rest, the body starts to move when u . a exceeds this (m/s^2): below it the
-  /// reading's noise, not thrust (the strapdown's lift-off excess).
-  double start_threshold_m_s2 = 2.0;
-};
-
 /// Where a kinematic point is: free, moving along the rail, or at rest on it.
 enum class RailPhase { kFree, kOnRail, kAtRest };
 
@@ -130,14 +108,6 @@ struct KinematicPoint {
   /// reads beyond the centre of mass's specific force (body axes).
   Vec3<T> lever_arm_m_s2 = Vec3<T>::Zero();
   RailPhase rail = RailPhase::kFree;
-};
-
-/// The mounting and lever arm, fixed; or the lever arm per reading (its index in the
-/// readings) where the centre of mass moves over a burn.
-struct KinematicMounting {
-  Eigen::Matrix3d body_from_sensor = Eigen::Matrix3d::Identity();
-  Eigen::Vector3d lever_arm_body_m = Eigen::Vector3d::Zero();
-  std::vector<Eigen::Vector3d> lever_arm_by_reading;
 };
 
 /// exp of eqs (24)-(27) over one step at the constant rate w (body axes).

@@ -1,4 +1,4 @@
-#include "estimation/linear_reduction.hpp"
+#include "aerofit/estimation/linear_reduction.hpp"
 
 #include <ceres/ceres.h>
 
@@ -6,7 +6,7 @@
 #include <cmath>
 #include <tuple>
 
-#include "dynamics/rotation.hpp"
+#include "aerofit/dynamics/rotation.hpp"
 #include "estimation/angle_wrap.hpp"
 
 namespace aerofit::estimation {

@@ -7,9 +7,9 @@
 #include <string>
 #include <vector>
 
-#include "dynamics/aero_database.hpp"
-#include "estimation/free_coefficients.hpp"
-#include "estimation/linear_reduction.hpp"
+#include "aerofit/dynamics/aero_database.hpp"
+#include "aerofit/estimation/free_coefficients.hpp"
+#include "aerofit/estimation/linear_reduction.hpp"
 
 namespace aerofit::estimation {
 

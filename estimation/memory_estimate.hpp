@@ -10,11 +10,11 @@
 #include <string>
 #include <vector>
 
-#include "estimation/flight_fit.hpp"
-#include "estimation/flight_measurements.hpp"
-#include "estimation/free_coefficients.hpp"
-#include "estimation/measurements.hpp"
-#include "estimation/range_fit.hpp"
+#include "aerofit/estimation/flight_fit.hpp"
+#include "aerofit/estimation/flight_measurements.hpp"
+#include "aerofit/estimation/free_coefficients.hpp"
+#include "aerofit/estimation/measurements.hpp"
+#include "aerofit/estimation/range_fit.hpp"
 
 namespace aerofit::estimation {
 

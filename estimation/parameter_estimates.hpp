@@ -11,7 +11,7 @@
 #include <utility>
 #include <vector>
 
-#include "estimation/range_fit.hpp"
+#include "aerofit/estimation/range_fit.hpp"
 
 namespace aerofit::estimation {
 

@@ -7,8 +7,8 @@
 #include <ceres/autodiff_cost_function.h>
 #include <ceres/cost_function.h>
 
-#include "dynamics/rotation.hpp"
-#include "dynamics/state.hpp"
+#include "aerofit/dynamics/rotation.hpp"
+#include "aerofit/dynamics/state.hpp"
 #include "estimation/angle_wrap.hpp"
 
 namespace aerofit::estimation {

@@ -13,6 +13,7 @@
 #include "estimation/solver_totals.hpp"
 #include "estimation/state_chart.hpp"
 #include "estimation/term_bounds.hpp"
+#include "estimation/trust_region_options.hpp"
 
 namespace aerofit::estimation {
 

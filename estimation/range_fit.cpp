@@ -1,5 +1,5 @@
 // The range multiple fit as a sequence of its stages (estimation/range_stages.hpp).
-#include "estimation/range_fit.hpp"
+#include "aerofit/estimation/range_fit.hpp"
 
 #include <chrono>
 

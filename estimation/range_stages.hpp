@@ -13,8 +13,8 @@
 #include <string>
 #include <vector>
 
+#include "aerofit/estimation/range_fit.hpp"
 #include "estimation/identifiability.hpp"
-#include "estimation/range_fit.hpp"
 #include "estimation/shot_residual.hpp"
 
 namespace aerofit::estimation {

@@ -3,8 +3,8 @@
 #include <cmath>
 #include <limits>
 
+#include "aerofit/estimation/linear_reduction.hpp"
 #include "estimation/initial_state.hpp"
-#include "estimation/linear_reduction.hpp"
 #include "estimation/linear_start.hpp"
 #include "estimation/parallel_for.hpp"
 #include "estimation/range_stages.hpp"

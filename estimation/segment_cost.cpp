@@ -7,6 +7,8 @@
 
 #include <algorithm>
 
+#include "estimation/flight_outputs.hpp"
+
 namespace aerofit::estimation {
 
 SegmentCost::SegmentCost(SegmentModel* model, bool gyro_bias, bool accel_bias, bool gyro_scale,

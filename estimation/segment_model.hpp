@@ -20,14 +20,16 @@
 #include <utility>
 #include <vector>
 
+#include "aerofit/estimation/free_coefficients.hpp"
+#include "aerofit/estimation/imu_model.hpp"
+#include "aerofit/estimation/static_source.hpp"
 #include "dynamics/dop853.hpp"
 #include "dynamics/propagate.hpp"
 #include "estimation/flight_outputs.hpp"
-#include "estimation/free_coefficients.hpp"
 #include "estimation/gnss_fix.hpp"
-#include "estimation/imu_model.hpp"
+#include "estimation/imu_prediction.hpp"
 #include "estimation/shot_residual.hpp"
-#include "estimation/static_source.hpp"
+#include "estimation/static_pressure.hpp"
 
 namespace aerofit::estimation {
 

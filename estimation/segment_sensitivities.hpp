@@ -9,10 +9,10 @@
 #include <array>
 #include <vector>
 
-#include "dynamics/rk_settings.hpp"
-#include "dynamics/state.hpp"
-#include "dynamics/vehicle_model.hpp"
-#include "estimation/free_coefficients.hpp"
+#include "aerofit/dynamics/rk_settings.hpp"
+#include "aerofit/dynamics/state.hpp"
+#include "aerofit/dynamics/vehicle_model.hpp"
+#include "aerofit/estimation/free_coefficients.hpp"
 
 namespace aerofit::estimation {
 

@@ -1,5 +1,6 @@
 // FlyShotInBodyAxes for the range fit's scalars (estimation/shot_flight.hpp).
 #include "dynamics/dop853.hpp"
+#include "dynamics/propagate.hpp"
 #include "estimation/shot_flight.hpp"
 
 namespace aerofit::estimation {

@@ -19,12 +19,12 @@
 #include <type_traits>
 #include <vector>
 
+#include "aerofit/estimation/free_coefficients.hpp"
+#include "aerofit/estimation/loss_kind.hpp"
+#include "aerofit/estimation/measurements.hpp"
 #include "dynamics/equations_of_motion.hpp"
 #include "dynamics/propagate.hpp"
 #include "estimation/angle_wrap.hpp"
-#include "estimation/free_coefficients.hpp"
-#include "estimation/loss_kind.hpp"
-#include "estimation/measurements.hpp"
 #include "estimation/shot_flight.hpp"
 
 namespace aerofit::estimation {

@@ -12,7 +12,7 @@
 
 #include <vector>
 
-#include "estimation/free_coefficients.hpp"
+#include "aerofit/estimation/free_coefficients.hpp"
 
 namespace aerofit::estimation {
 

@@ -7,8 +7,8 @@
 #include <Eigen/Geometry>
 #include <cmath>
 
-#include "dynamics/scalar.hpp"
-#include "dynamics/state.hpp"
+#include "aerofit/dynamics/scalar.hpp"
+#include "aerofit/dynamics/state.hpp"
 
 namespace aerofit::estimation {
 

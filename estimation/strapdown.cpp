@@ -1,12 +1,12 @@
 // The strapdown start from the launch rail: see strapdown.hpp and
 // docs/reconstruct.md, "Initial guesses".
-#include "estimation/strapdown.hpp"
+#include "aerofit/estimation/strapdown.hpp"
 
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
 
-#include "dynamics/rotation.hpp"
+#include "aerofit/dynamics/rotation.hpp"
 
 namespace aerofit::estimation {
 

@@ -8,7 +8,7 @@
 #include <cmath>
 #include <vector>
 
-#include "estimation/free_coefficients.hpp"
+#include "aerofit/estimation/free_coefficients.hpp"
 
 namespace aerofit::estimation {
 

@@ -1,4 +1,4 @@
-#include "estimation/tricyclic_fit.hpp"
+#include "aerofit/estimation/tricyclic_fit.hpp"
 
 #include <ceres/ceres.h>
 

@@ -23,7 +23,7 @@ add_link_options(-fsanitize=address,undefined)
 # are not built here.
 add_library(aerofit_dynamics STATIC ${PROJECT_SOURCE_DIR}/dynamics/simulation_settings.cpp)
 add_library(aerofit::dynamics ALIAS aerofit_dynamics)
-target_include_directories(aerofit_dynamics PUBLIC ${PROJECT_SOURCE_DIR})
+target_include_directories(aerofit_dynamics PUBLIC ${PROJECT_SOURCE_DIR}/include ${PROJECT_SOURCE_DIR})
 target_link_libraries(aerofit_dynamics PUBLIC Eigen3::Eigen)
 add_subdirectory(${PROJECT_SOURCE_DIR}/data ${CMAKE_CURRENT_BINARY_DIR}/data)
 

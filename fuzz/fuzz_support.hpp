@@ -9,7 +9,7 @@
 #include <cstdio>
 #include <string>
 
-#include "data/input_error.hpp"
+#include "aerofit/data/input_error.hpp"
 
 namespace aerofit::fuzz {
 

@@ -35,8 +35,11 @@ add_library(aerofit_jobs
   validate_range.cpp
 )
 add_library(aerofit::jobs ALIAS aerofit_jobs)
-target_include_directories(aerofit_jobs PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
-                           $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/aerofit>)
+# The public headers are include/aerofit/..., included as "aerofit/..." (installed at
+# P/include); the internal ones are found from the project root, in the build only.
+target_include_directories(aerofit_jobs PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+                           $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
+                           $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(aerofit_jobs PUBLIC aerofit::data aerofit::dynamics aerofit::estimation)
 # The report job runs app/report/aerofit_report.py: the installed copy beside the
 # running program, else this source tree's, else the one at the install prefix

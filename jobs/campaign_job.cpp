@@ -1,4 +1,4 @@
-#include "jobs/campaign_job.hpp"
+#include "aerofit/jobs/campaign_job.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -6,16 +6,16 @@
 #include <mutex>
 #include <sstream>
 
-#include "data/atomic_file.hpp"
+#include "aerofit/data/atomic_file.hpp"
+#include "aerofit/data/output_guard.hpp"
+#include "aerofit/data/result_manifest.hpp"
+#include "aerofit/jobs/fit_inputs.hpp"
+#include "aerofit/jobs/fit_summary.hpp"
+#include "aerofit/jobs/job_error.hpp"
 #include "data/created_directories.hpp"
 #include "data/input_record.hpp"
-#include "data/output_guard.hpp"
-#include "data/result_manifest.hpp"
 #include "estimation/memory_estimate.hpp"
 #include "estimation/parallel_for.hpp"
-#include "jobs/fit_inputs.hpp"
-#include "jobs/fit_summary.hpp"
-#include "jobs/job_error.hpp"
 
 namespace aerofit::jobs {
 namespace {

@@ -1,9 +1,9 @@
-#include "jobs/disperse_envelope.hpp"
+#include "aerofit/jobs/disperse_envelope.hpp"
 
 #include <cmath>
 #include <limits>
 
-#include "data/numbers.hpp"
+#include "aerofit/data/numbers.hpp"
 
 namespace aerofit::jobs {
 

@@ -1,19 +1,19 @@
-#include "jobs/disperse_inputs.hpp"
+#include "aerofit/jobs/disperse_inputs.hpp"
 
 #include <cmath>
 #include <filesystem>
 
+#include "aerofit/data/fit_case.hpp"
+#include "aerofit/data/flight_case.hpp"
+#include "aerofit/data/input_error.hpp"
+#include "aerofit/data/result_manifest.hpp"
+#include "aerofit/jobs/fit_inputs.hpp"
 #include "data/csv_table.hpp"
 #include "data/database_check.hpp"
-#include "data/fit_case.hpp"
-#include "data/flight_case.hpp"
-#include "data/input_error.hpp"
 #include "data/input_record.hpp"
-#include "data/result_manifest.hpp"
 #include "data/text_file.hpp"
 #include "data/yaml_map.hpp"
 #include "estimation/gaussian_draws.hpp"
-#include "jobs/fit_inputs.hpp"
 
 namespace aerofit::jobs {
 namespace {

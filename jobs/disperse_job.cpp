@@ -1,4 +1,4 @@
-#include "jobs/disperse_job.hpp"
+#include "aerofit/jobs/disperse_job.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -8,21 +8,23 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "data/atomic_file.hpp"
+#include "aerofit/data/atomic_file.hpp"
+#include "aerofit/data/numbers.hpp"
+#include "aerofit/data/output_guard.hpp"
+#include "aerofit/data/result_manifest.hpp"
+#include "aerofit/dynamics/simulate.hpp"
+#include "aerofit/jobs/disperse_envelope.hpp"
+#include "aerofit/jobs/job_error.hpp"
+#include "aerofit/jobs/json.hpp"
 #include "data/created_directories.hpp"
-#include "data/numbers.hpp"
-#include "data/output_guard.hpp"
-#include "data/result_manifest.hpp"
 #include "dynamics/derived.hpp"
-#include "dynamics/simulate.hpp"
+#include "dynamics/equations_of_motion.hpp"
+#include "dynamics/wind_angles.hpp"
 #include "estimation/gaussian_draws.hpp"
 #include "estimation/job_control.hpp"
 #include "estimation/memory_estimate.hpp"
 #include "estimation/parallel_for.hpp"
 #include "estimation/state_chart.hpp"
-#include "jobs/disperse_envelope.hpp"
-#include "jobs/job_error.hpp"
-#include "jobs/json.hpp"
 
 namespace aerofit::jobs {
 namespace {

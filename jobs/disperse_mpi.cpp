@@ -9,8 +9,8 @@
 #include <iterator>
 #include <vector>
 
-#include "data/input_error.hpp"
-#include "jobs/job_error.hpp"
+#include "aerofit/data/input_error.hpp"
+#include "aerofit/jobs/job_error.hpp"
 
 namespace aerofit::jobs {
 namespace {

@@ -11,7 +11,7 @@
 #include <ostream>
 #include <string>
 
-#include "jobs/disperse_job.hpp"
+#include "aerofit/jobs/disperse_job.hpp"
 
 namespace aerofit::jobs {
 

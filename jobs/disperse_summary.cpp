@@ -3,10 +3,10 @@
 #include <iomanip>
 #include <sstream>
 
-#include "data/numbers.hpp"
-#include "jobs/disperse_envelope.hpp"
-#include "jobs/disperse_job.hpp"
-#include "jobs/json.hpp"
+#include "aerofit/data/numbers.hpp"
+#include "aerofit/jobs/disperse_envelope.hpp"
+#include "aerofit/jobs/disperse_job.hpp"
+#include "aerofit/jobs/json.hpp"
 
 namespace aerofit::jobs {
 namespace {

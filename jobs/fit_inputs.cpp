@@ -1,10 +1,10 @@
-#include "jobs/fit_inputs.hpp"
+#include "aerofit/jobs/fit_inputs.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <string>
 
-#include "data/input_error.hpp"
+#include "aerofit/data/input_error.hpp"
 #include "data/settings_names.hpp"
 #include "data/yaml_map.hpp"
 

@@ -1,16 +1,16 @@
-#include "jobs/fit_job.hpp"
+#include "aerofit/jobs/fit_job.hpp"
 
 #include <sstream>
 #include <stdexcept>
 #include <system_error>
 
-#include "data/aero_database_io.hpp"
-#include "data/atomic_file.hpp"
+#include "aerofit/data/aero_database_io.hpp"
+#include "aerofit/data/atomic_file.hpp"
+#include "aerofit/data/result_manifest.hpp"
+#include "aerofit/jobs/job_error.hpp"
 #include "data/created_directories.hpp"
 #include "data/input_record.hpp"
-#include "data/result_manifest.hpp"
 #include "estimation/memory_estimate.hpp"
-#include "jobs/job_error.hpp"
 
 namespace aerofit::jobs {
 namespace {

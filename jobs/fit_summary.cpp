@@ -1,4 +1,4 @@
-#include "jobs/fit_summary.hpp"
+#include "aerofit/jobs/fit_summary.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -10,15 +10,15 @@
 #include <system_error>
 #include <utility>
 
-#include "data/fitted_states.hpp"
-#include "data/numbers.hpp"
+#include "aerofit/data/fitted_states.hpp"
+#include "aerofit/data/numbers.hpp"
+#include "aerofit/dynamics/rotation.hpp"
+#include "aerofit/dynamics/state.hpp"
+#include "aerofit/jobs/json.hpp"
+#include "aerofit/jobs/reference_json.hpp"
+#include "aerofit/jobs/report_curves.hpp"
 #include "data/settings_names.hpp"
-#include "dynamics/rotation.hpp"
-#include "dynamics/state.hpp"
-#include "jobs/json.hpp"
 #include "jobs/published_names.hpp"
-#include "jobs/reference_json.hpp"
-#include "jobs/report_curves.hpp"
 
 namespace aerofit::jobs {
 namespace {

@@ -1,13 +1,14 @@
-#include "jobs/fit_trajectories.hpp"
+#include "aerofit/jobs/fit_trajectories.hpp"
 
 #include <cmath>
 #include <limits>
 #include <stdexcept>
 
-#include "data/numbers.hpp"
-#include "data/range_data.hpp"
+#include "aerofit/data/numbers.hpp"
+#include "aerofit/data/range_data.hpp"
+#include "aerofit/dynamics/rotation.hpp"
+#include "aerofit/dynamics/simulate.hpp"
 #include "dynamics/derived.hpp"
-#include "dynamics/rotation.hpp"
 #include "dynamics/wind_angles.hpp"
 
 namespace aerofit::jobs {

@@ -1,16 +1,18 @@
-#include "jobs/flight_data_job.hpp"
+#include "aerofit/jobs/flight_data_job.hpp"
 
 #include <cmath>
 #include <map>
 #include <random>
 
-#include "data/geodetic.hpp"
-#include "data/imu_mounting.hpp"
-#include "data/numbers.hpp"
-#include "dynamics/measured_channels.hpp"
+#include "aerofit/data/geodetic.hpp"
+#include "aerofit/data/imu_mounting.hpp"
+#include "aerofit/data/numbers.hpp"
+#include "aerofit/dynamics/measured_channels.hpp"
+#include "aerofit/estimation/static_source.hpp"
 #include "estimation/flight_outputs.hpp"
+#include "estimation/imu_prediction.hpp"
 #include "estimation/job_control.hpp"
-#include "estimation/static_source.hpp"
+#include "estimation/static_pressure.hpp"
 
 namespace aerofit::jobs {
 

@@ -1,4 +1,4 @@
-#include "jobs/flight_estimates_json.hpp"
+#include "aerofit/jobs/flight_estimates_json.hpp"
 
 #include <vector>
 

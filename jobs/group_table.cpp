@@ -1,4 +1,4 @@
-#include "jobs/group_table.hpp"
+#include "aerofit/jobs/group_table.hpp"
 
 #include <Eigen/Dense>
 #include <array>
@@ -7,11 +7,11 @@
 #include <initializer_list>
 #include <string_view>
 
-#include "data/numbers.hpp"
+#include "aerofit/data/numbers.hpp"
+#include "aerofit/jobs/json.hpp"
+#include "aerofit/jobs/reference_json.hpp"
 #include "data/settings_names.hpp"
-#include "jobs/json.hpp"
 #include "jobs/published_names.hpp"
-#include "jobs/reference_json.hpp"
 
 namespace aerofit::jobs {
 namespace {

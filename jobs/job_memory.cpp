@@ -2,9 +2,9 @@
 
 #include <algorithm>
 
-#include "jobs/fit_trajectories.hpp"
-#include "jobs/job_error.hpp"
-#include "jobs/validate_job.hpp"
+#include "aerofit/jobs/fit_trajectories.hpp"
+#include "aerofit/jobs/job_error.hpp"
+#include "aerofit/jobs/validate_job.hpp"
 
 namespace aerofit::jobs {
 namespace {

@@ -6,8 +6,8 @@
 // docs/performance.md), rounded up.
 #include <cstdint>
 
-#include "data/case_file.hpp"
-#include "data/fit_case.hpp"
+#include "aerofit/data/case_file.hpp"
+#include "aerofit/data/fit_case.hpp"
 #include "estimation/memory_estimate.hpp"
 
 namespace aerofit::jobs {

@@ -1,23 +1,23 @@
-#include "jobs/kinematic_job.hpp"
+#include "aerofit/jobs/kinematic_job.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
-#include "data/aero_database_io.hpp"
-#include "data/atomic_file.hpp"
+#include "aerofit/data/aero_database_io.hpp"
+#include "aerofit/data/atomic_file.hpp"
+#include "aerofit/data/input_error.hpp"
+#include "aerofit/data/numbers.hpp"
+#include "aerofit/data/output_guard.hpp"
+#include "aerofit/data/result_manifest.hpp"
+#include "aerofit/jobs/fit_summary.hpp"
+#include "aerofit/jobs/job_error.hpp"
+#include "aerofit/jobs/json.hpp"
+#include "aerofit/jobs/reconstruct_inputs.hpp"
+#include "aerofit/jobs/reconstruct_job.hpp"
 #include "data/created_directories.hpp"
-#include "data/input_error.hpp"
 #include "data/input_record.hpp"
-#include "data/numbers.hpp"
-#include "data/output_guard.hpp"
-#include "data/result_manifest.hpp"
 #include "data/yaml_map.hpp"
-#include "jobs/fit_summary.hpp"
-#include "jobs/job_error.hpp"
-#include "jobs/json.hpp"
-#include "jobs/reconstruct_inputs.hpp"
-#include "jobs/reconstruct_job.hpp"
 #include "jobs/sensor_summary.hpp"
 
 namespace aerofit::jobs {

@@ -1,9 +1,9 @@
-#include "jobs/lintheory_job.hpp"
+#include "aerofit/jobs/lintheory_job.hpp"
 
+#include "aerofit/jobs/fit_summary.hpp"
+#include "aerofit/jobs/lintheory_table.hpp"
 #include "estimation/job_control.hpp"
-#include "jobs/fit_summary.hpp"
 #include "jobs/job_memory.hpp"
-#include "jobs/lintheory_table.hpp"
 
 namespace aerofit::jobs {
 

@@ -1,4 +1,4 @@
-#include "jobs/lintheory_table.hpp"
+#include "aerofit/jobs/lintheory_table.hpp"
 
 #include <cmath>
 #include <cstdio>
@@ -6,10 +6,10 @@
 #include <limits>
 #include <string_view>
 
-#include "data/numbers.hpp"
-#include "jobs/json.hpp"
+#include "aerofit/data/numbers.hpp"
+#include "aerofit/jobs/json.hpp"
+#include "aerofit/jobs/reference_json.hpp"
 #include "jobs/published_names.hpp"
-#include "jobs/reference_json.hpp"
 
 namespace aerofit::jobs {
 namespace {

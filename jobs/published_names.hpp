@@ -6,8 +6,8 @@
 
 #include <string>
 
-#include "dynamics/aero_database.hpp"
-#include "jobs/json.hpp"
+#include "aerofit/dynamics/aero_database.hpp"
+#include "aerofit/jobs/json.hpp"
 
 namespace aerofit::jobs {
 

@@ -1,13 +1,13 @@
-#include "jobs/range_data_job.hpp"
+#include "aerofit/jobs/range_data_job.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <random>
 
+#include "aerofit/data/numbers.hpp"
+#include "aerofit/dynamics/rotation.hpp"
+#include "aerofit/dynamics/state.hpp"
 #include "data/echo_value.hpp"
-#include "data/numbers.hpp"
-#include "dynamics/rotation.hpp"
-#include "dynamics/state.hpp"
 
 namespace aerofit::jobs {
 

@@ -1,10 +1,10 @@
-#include "jobs/reconstruct_inputs.hpp"
+#include "aerofit/jobs/reconstruct_inputs.hpp"
 
 #include <algorithm>
 
-#include "data/input_error.hpp"
+#include "aerofit/data/input_error.hpp"
+#include "aerofit/jobs/fit_inputs.hpp"
 #include "data/key_suggestion.hpp"
-#include "jobs/fit_inputs.hpp"
 
 namespace aerofit::jobs {
 

@@ -1,17 +1,17 @@
-#include "jobs/reconstruct_job.hpp"
+#include "aerofit/jobs/reconstruct_job.hpp"
 
 #include <stdexcept>
 
-#include "data/aero_database_io.hpp"
-#include "data/atomic_file.hpp"
+#include "aerofit/data/aero_database_io.hpp"
+#include "aerofit/data/atomic_file.hpp"
+#include "aerofit/data/numbers.hpp"
+#include "aerofit/data/result_manifest.hpp"
+#include "aerofit/jobs/fit_summary.hpp"
+#include "aerofit/jobs/job_error.hpp"
+#include "aerofit/jobs/reconstruct_summary.hpp"
 #include "data/created_directories.hpp"
 #include "data/input_record.hpp"
-#include "data/numbers.hpp"
-#include "data/result_manifest.hpp"
 #include "estimation/memory_estimate.hpp"
-#include "jobs/fit_summary.hpp"
-#include "jobs/job_error.hpp"
-#include "jobs/reconstruct_summary.hpp"
 
 namespace aerofit::jobs {
 

@@ -1,4 +1,4 @@
-#include "jobs/reconstruct_summary.hpp"
+#include "aerofit/jobs/reconstruct_summary.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -6,14 +6,14 @@
 #include <limits>
 #include <sstream>
 
-#include "data/numbers.hpp"
-#include "dynamics/rotation.hpp"
+#include "aerofit/data/numbers.hpp"
+#include "aerofit/dynamics/rotation.hpp"
+#include "aerofit/estimation/free_coefficients.hpp"
+#include "aerofit/jobs/flight_estimates_json.hpp"
+#include "aerofit/jobs/json.hpp"
+#include "aerofit/jobs/reference_json.hpp"
+#include "aerofit/jobs/report_curves.hpp"
 #include "estimation/coloured_residuals.hpp"
-#include "estimation/free_coefficients.hpp"
-#include "jobs/flight_estimates_json.hpp"
-#include "jobs/json.hpp"
-#include "jobs/reference_json.hpp"
-#include "jobs/report_curves.hpp"
 #include "jobs/sensor_summary.hpp"
 
 namespace aerofit::jobs {

@@ -1,4 +1,4 @@
-#include "jobs/reference_json.hpp"
+#include "aerofit/jobs/reference_json.hpp"
 
 #include "data/settings_names.hpp"
 

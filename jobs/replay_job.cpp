@@ -1,28 +1,28 @@
-#include "jobs/replay_job.hpp"
+#include "aerofit/jobs/replay_job.hpp"
 
 #include <sstream>
 #include <stdexcept>
 
-#include "data/atomic_file.hpp"
+#include "aerofit/data/atomic_file.hpp"
+#include "aerofit/data/input_error.hpp"
+#include "aerofit/data/numbers.hpp"
+#include "aerofit/data/output_guard.hpp"
+#include "aerofit/data/result_manifest.hpp"
+#include "aerofit/data/trajectory_writer.hpp"
+#include "aerofit/dynamics/rotation.hpp"
+#include "aerofit/dynamics/simulate.hpp"
+#include "aerofit/estimation/measurements.hpp"
+#include "aerofit/jobs/fit_inputs.hpp"
+#include "aerofit/jobs/fit_summary.hpp"
+#include "aerofit/jobs/job_error.hpp"
+#include "aerofit/jobs/json.hpp"
 #include "data/created_directories.hpp"
 #include "data/database_check.hpp"
-#include "data/input_error.hpp"
 #include "data/input_record.hpp"
-#include "data/numbers.hpp"
-#include "data/output_guard.hpp"
-#include "data/result_manifest.hpp"
 #include "data/text_file.hpp"
-#include "data/trajectory_writer.hpp"
-#include "dynamics/rotation.hpp"
-#include "dynamics/simulate.hpp"
 #include "estimation/angle_wrap.hpp"
 #include "estimation/job_control.hpp"
-#include "estimation/measurements.hpp"
-#include "jobs/fit_inputs.hpp"
-#include "jobs/fit_summary.hpp"
-#include "jobs/job_error.hpp"
 #include "jobs/job_memory.hpp"
-#include "jobs/json.hpp"
 
 namespace aerofit::jobs {
 namespace {

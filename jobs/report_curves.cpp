@@ -1,13 +1,13 @@
-#include "jobs/report_curves.hpp"
+#include "aerofit/jobs/report_curves.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
 
+#include "aerofit/data/input_error.hpp"
+#include "aerofit/data/numbers.hpp"
+#include "aerofit/estimation/free_coefficients.hpp"
 #include "data/csv_table.hpp"
-#include "data/input_error.hpp"
-#include "data/numbers.hpp"
-#include "estimation/free_coefficients.hpp"
 
 namespace aerofit::jobs {
 namespace {

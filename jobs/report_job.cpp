@@ -18,15 +18,15 @@
 #include <system_error>
 #include <vector>
 
-#include "data/aero_database_io.hpp"
-#include "data/atomic_file.hpp"
-#include "data/input_error.hpp"
-#include "data/result_manifest.hpp"
+#include "aerofit/data/aero_database_io.hpp"
+#include "aerofit/data/atomic_file.hpp"
+#include "aerofit/data/input_error.hpp"
+#include "aerofit/data/result_manifest.hpp"
+#include "aerofit/estimation/free_coefficients.hpp"
+#include "aerofit/jobs/disperse_job.hpp"
+#include "aerofit/jobs/report_curves.hpp"
 #include "data/text_file.hpp"
 #include "data/yaml_map.hpp"
-#include "estimation/free_coefficients.hpp"
-#include "jobs/disperse_job.hpp"
-#include "jobs/report_curves.hpp"
 
 extern char** environ;
 

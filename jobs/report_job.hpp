@@ -20,8 +20,8 @@
 #include <string>
 #include <vector>
 
-#include "data/output_guard.hpp"
-#include "jobs/job_error.hpp"
+#include "aerofit/data/output_guard.hpp"
+#include "aerofit/jobs/job_error.hpp"
 
 namespace aerofit::jobs {
 

@@ -3,7 +3,7 @@
 #include <cmath>
 #include <cstdio>
 
-#include "estimation/static_source.hpp"
+#include "aerofit/estimation/static_source.hpp"
 
 namespace aerofit::jobs {
 namespace {

@@ -5,9 +5,9 @@
 
 #include <string>
 
-#include "data/flight_case.hpp"
-#include "estimation/flight_fit.hpp"
-#include "jobs/json.hpp"
+#include "aerofit/data/flight_case.hpp"
+#include "aerofit/estimation/flight_fit.hpp"
+#include "aerofit/jobs/json.hpp"
 
 namespace aerofit::jobs {
 

@@ -1,21 +1,21 @@
-#include "jobs/simulate_job.hpp"
+#include "aerofit/jobs/simulate_job.hpp"
 
 #include <chrono>
 #include <sstream>
 #include <system_error>
 
-#include "data/atomic_file.hpp"
+#include "aerofit/data/atomic_file.hpp"
+#include "aerofit/data/input_error.hpp"
+#include "aerofit/data/numbers.hpp"
+#include "aerofit/data/output_guard.hpp"
+#include "aerofit/jobs/job_error.hpp"
+#include "aerofit/jobs/simulate_summary.hpp"
 #include "data/created_directories.hpp"
-#include "data/input_error.hpp"
 #include "data/input_record.hpp"
-#include "data/numbers.hpp"
-#include "data/output_guard.hpp"
 #include "data/settings_names.hpp"
 #include "dynamics/derived.hpp"
 #include "estimation/job_control.hpp"
-#include "jobs/job_error.hpp"
 #include "jobs/job_memory.hpp"
-#include "jobs/simulate_summary.hpp"
 
 namespace aerofit::jobs {
 

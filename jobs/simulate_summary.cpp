@@ -1,10 +1,10 @@
-#include "jobs/simulate_summary.hpp"
+#include "aerofit/jobs/simulate_summary.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 
-#include "data/numbers.hpp"
+#include "aerofit/data/numbers.hpp"
 #include "data/settings_names.hpp"
 
 namespace aerofit::jobs {

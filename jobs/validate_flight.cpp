@@ -8,14 +8,14 @@
 #include <map>
 #include <sstream>
 
-#include "data/numbers.hpp"
-#include "estimation/flight_fit.hpp"
-#include "jobs/fit_summary.hpp"
-#include "jobs/flight_estimates_json.hpp"
-#include "jobs/job_error.hpp"
-#include "jobs/json.hpp"
-#include "jobs/reconstruct_summary.hpp"
-#include "jobs/reference_json.hpp"
+#include "aerofit/data/numbers.hpp"
+#include "aerofit/estimation/flight_fit.hpp"
+#include "aerofit/jobs/fit_summary.hpp"
+#include "aerofit/jobs/flight_estimates_json.hpp"
+#include "aerofit/jobs/job_error.hpp"
+#include "aerofit/jobs/json.hpp"
+#include "aerofit/jobs/reconstruct_summary.hpp"
+#include "aerofit/jobs/reference_json.hpp"
 #include "jobs/validate_kinds.hpp"
 #include "jobs/validate_summary.hpp"
 

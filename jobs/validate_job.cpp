@@ -1,19 +1,19 @@
-#include "jobs/validate_job.hpp"
+#include "aerofit/jobs/validate_job.hpp"
 
 #include <cmath>
 
-#include "data/atomic_file.hpp"
+#include "aerofit/data/atomic_file.hpp"
+#include "aerofit/data/input_error.hpp"
+#include "aerofit/data/numbers.hpp"
+#include "aerofit/data/output_guard.hpp"
+#include "aerofit/data/result_manifest.hpp"
+#include "aerofit/estimation/free_coefficients.hpp"
+#include "aerofit/jobs/job_error.hpp"
 #include "data/created_directories.hpp"
 #include "data/database_check.hpp"
-#include "data/input_error.hpp"
 #include "data/input_record.hpp"
-#include "data/numbers.hpp"
-#include "data/output_guard.hpp"
-#include "data/result_manifest.hpp"
 #include "data/text_file.hpp"
 #include "data/yaml_map.hpp"
-#include "estimation/free_coefficients.hpp"
-#include "jobs/job_error.hpp"
 #include "jobs/job_memory.hpp"
 #include "jobs/validate_kinds.hpp"
 

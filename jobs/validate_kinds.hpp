@@ -2,7 +2,7 @@
 // jobs/validate_flight.cpp); Validate (jobs/validate_job.cpp) picks one.
 #pragma once
 
-#include "jobs/validate_job.hpp"
+#include "aerofit/jobs/validate_job.hpp"
 
 namespace aerofit::jobs {
 

@@ -7,13 +7,13 @@
 #include <sstream>
 #include <vector>
 
-#include "data/numbers.hpp"
+#include "aerofit/data/numbers.hpp"
+#include "aerofit/estimation/range_fit.hpp"
+#include "aerofit/jobs/fit_summary.hpp"
+#include "aerofit/jobs/job_error.hpp"
+#include "aerofit/jobs/json.hpp"
+#include "aerofit/jobs/reference_json.hpp"
 #include "estimation/job_control.hpp"
-#include "estimation/range_fit.hpp"
-#include "jobs/fit_summary.hpp"
-#include "jobs/job_error.hpp"
-#include "jobs/json.hpp"
-#include "jobs/reference_json.hpp"
 #include "jobs/validate_kinds.hpp"
 #include "jobs/validate_summary.hpp"
 

@@ -12,8 +12,8 @@
 #include <utility>
 #include <vector>
 
-#include "data/aero_database_io.hpp"
-#include "jobs/json.hpp"
+#include "aerofit/data/aero_database_io.hpp"
+#include "aerofit/jobs/json.hpp"
 
 namespace aerofit::jobs {
 

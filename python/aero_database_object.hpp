@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "data/aero_database_io.hpp"
+#include "aerofit/data/aero_database_io.hpp"
 
 namespace aerofit::python {
 

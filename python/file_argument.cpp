@@ -9,8 +9,8 @@
 #include <limits>
 #include <vector>
 
-#include "data/aero_database_io.hpp"
-#include "data/input_error.hpp"
+#include "aerofit/data/aero_database_io.hpp"
+#include "aerofit/data/input_error.hpp"
 #include "data/yaml_map.hpp"
 #include "python/aero_database_object.hpp"
 

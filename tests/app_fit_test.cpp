@@ -13,9 +13,9 @@
 #include <map>
 #include <sstream>
 
-#include "data/aero_database_io.hpp"
-#include "data/numbers.hpp"
-#include "data/range_data.hpp"
+#include "aerofit/data/aero_database_io.hpp"
+#include "aerofit/data/numbers.hpp"
+#include "aerofit/data/range_data.hpp"
 #include "tests/app_run.hpp"
 #include "tests/json_reader.hpp"
 

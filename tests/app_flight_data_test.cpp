@@ -17,11 +17,11 @@
 #include <map>
 #include <sstream>
 
-#include "data/flight_data.hpp"
-#include "data/geodetic.hpp"
-#include "data/numbers.hpp"
-#include "dynamics/atmosphere.hpp"
-#include "dynamics/rotation.hpp"
+#include "aerofit/data/flight_data.hpp"
+#include "aerofit/data/geodetic.hpp"
+#include "aerofit/data/numbers.hpp"
+#include "aerofit/dynamics/atmosphere.hpp"
+#include "aerofit/dynamics/rotation.hpp"
 #include "tests/app_run.hpp"
 
 namespace aerofit {

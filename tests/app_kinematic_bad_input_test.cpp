@@ -12,8 +12,8 @@
 #include <utility>
 #include <vector>
 
-#include "data/input_error.hpp"
-#include "data/motor.hpp"
+#include "aerofit/data/input_error.hpp"
+#include "aerofit/data/motor.hpp"
 #include "tests/app_run.hpp"
 
 namespace aerofit {

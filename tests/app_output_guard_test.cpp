@@ -17,10 +17,10 @@
 #include <map>
 #include <string>
 
-#include "data/input_error.hpp"
+#include "aerofit/data/input_error.hpp"
+#include "aerofit/data/numbers.hpp"
+#include "aerofit/data/output_guard.hpp"
 #include "data/input_record.hpp"
-#include "data/numbers.hpp"
-#include "data/output_guard.hpp"
 #include "data/text_file.hpp"
 #include "tests/app_run.hpp"
 #include "tests/output_cases.hpp"

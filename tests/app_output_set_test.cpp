@@ -15,9 +15,9 @@
 #include <map>
 #include <string>
 
-#include "data/atomic_file.hpp"
-#include "data/input_error.hpp"
-#include "data/result_manifest.hpp"
+#include "aerofit/data/atomic_file.hpp"
+#include "aerofit/data/input_error.hpp"
+#include "aerofit/data/result_manifest.hpp"
 #include "tests/app_run.hpp"
 #include "tests/output_cases.hpp"
 

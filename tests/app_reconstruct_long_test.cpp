@@ -14,9 +14,9 @@
 #include <fstream>
 #include <sstream>
 
-#include "data/aero_database_io.hpp"
-#include "data/fit_case.hpp"
-#include "dynamics/wind.hpp"
+#include "aerofit/data/aero_database_io.hpp"
+#include "aerofit/data/fit_case.hpp"
+#include "aerofit/dynamics/wind.hpp"
 #include "tests/json_reader.hpp"
 
 namespace aerofit {

@@ -5,7 +5,7 @@
 #include <filesystem>
 #include <fstream>
 
-#include "data/trajectory_writer.hpp"
+#include "aerofit/data/trajectory_writer.hpp"
 #include "tests/app_run.hpp"
 
 namespace aerofit {

@@ -9,7 +9,7 @@
 #include <limits>
 #include <random>
 
-#include "dynamics/scalar.hpp"
+#include "aerofit/dynamics/scalar.hpp"
 
 namespace aerofit {
 namespace {

@@ -1,7 +1,7 @@
 // Atmosphere models against independent truth: the printed tables of the U.S.
 // Standard Atmosphere 1976 (NOAA-S/T 76-1562), the closed form of the exponential
 // model, the analytic lapse-rate derivative of a layer, and finite differences.
-#include "dynamics/atmosphere.hpp"
+#include "aerofit/dynamics/atmosphere.hpp"
 
 #include <ceres/jet.h>
 #include <gtest/gtest.h>
@@ -17,10 +17,11 @@
 #include <string>
 #include <vector>
 
-#include "data/case_file.hpp"
-#include "data/input_error.hpp"
-#include "data/reanalysis.hpp"
-#include "estimation/static_source.hpp"
+#include "aerofit/data/case_file.hpp"
+#include "aerofit/data/input_error.hpp"
+#include "aerofit/data/reanalysis.hpp"
+#include "aerofit/estimation/static_source.hpp"
+#include "estimation/static_pressure.hpp"
 
 namespace aerofit {
 namespace {

@@ -3,6 +3,8 @@
 // accuracy.
 #include <gtest/gtest.h>
 
+#include "dynamics/propagate.hpp"
+#include "dynamics/runge_kutta.hpp"
 #include "tests/test_models.hpp"
 
 namespace aerofit {

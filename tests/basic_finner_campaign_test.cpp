@@ -15,8 +15,8 @@
 #include <map>
 #include <sstream>
 
-#include "data/aero_database_io.hpp"
-#include "data/fit_case.hpp"
+#include "aerofit/data/aero_database_io.hpp"
+#include "aerofit/data/fit_case.hpp"
 #include "tests/app_run.hpp"
 #include "tests/json_reader.hpp"
 

@@ -17,8 +17,8 @@
 #include <filesystem>
 #include <string>
 
-#include "data/aero_database_io.hpp"
-#include "data/fit_case.hpp"
+#include "aerofit/data/aero_database_io.hpp"
+#include "aerofit/data/fit_case.hpp"
 #include "tests/app_run.hpp"
 #include "tests/json_reader.hpp"
 

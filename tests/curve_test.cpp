@@ -1,6 +1,6 @@
 // Coefficient curves and the C1 Hermite interpolant against exact polynomials,
 // one-sided derivatives and finite differences.
-#include "dynamics/curve.hpp"
+#include "aerofit/dynamics/curve.hpp"
 
 #include <ceres/jet.h>
 #include <gtest/gtest.h>
@@ -12,7 +12,7 @@
 #include <utility>
 #include <vector>
 
-#include "dynamics/hermite.hpp"
+#include "aerofit/dynamics/hermite.hpp"
 
 namespace aerofit {
 namespace {

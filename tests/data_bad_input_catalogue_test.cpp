@@ -23,9 +23,9 @@
 #include <string>
 #include <vector>
 
-#include "data/case_file.hpp"
-#include "data/fit_case.hpp"
-#include "data/input_error.hpp"
+#include "aerofit/data/case_file.hpp"
+#include "aerofit/data/fit_case.hpp"
+#include "aerofit/data/input_error.hpp"
 #include "data/text_file.hpp"
 #include "tests/app_run.hpp"
 #include "tests/test_lines.hpp"

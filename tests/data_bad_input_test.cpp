@@ -8,10 +8,10 @@
 #include <functional>
 #include <sstream>
 
-#include "data/aero_database_io.hpp"
-#include "data/case_file.hpp"
+#include "aerofit/data/aero_database_io.hpp"
+#include "aerofit/data/case_file.hpp"
+#include "aerofit/data/input_error.hpp"
 #include "data/csv_table.hpp"
-#include "data/input_error.hpp"
 #include "tests/test_lines.hpp"
 
 namespace aerofit {

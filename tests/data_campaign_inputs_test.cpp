@@ -9,9 +9,9 @@
 #include <fstream>
 #include <string>
 
-#include "data/aero_database_io.hpp"
-#include "data/fit_case.hpp"
-#include "data/input_error.hpp"
+#include "aerofit/data/aero_database_io.hpp"
+#include "aerofit/data/fit_case.hpp"
+#include "aerofit/data/input_error.hpp"
 
 namespace aerofit {
 namespace {

@@ -12,9 +12,9 @@
 #include <functional>
 #include <limits>
 
-#include "data/fit_case.hpp"
-#include "data/input_error.hpp"
-#include "data/numbers.hpp"
+#include "aerofit/data/fit_case.hpp"
+#include "aerofit/data/input_error.hpp"
+#include "aerofit/data/numbers.hpp"
 #include "tests/test_lines.hpp"
 
 namespace aerofit {

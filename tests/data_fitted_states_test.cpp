@@ -15,11 +15,11 @@
 #include <random>
 #include <sstream>
 
-#include "data/aero_database_io.hpp"
+#include "aerofit/data/aero_database_io.hpp"
+#include "aerofit/data/fit_case.hpp"
+#include "aerofit/data/fitted_states.hpp"
+#include "aerofit/data/input_error.hpp"
 #include "data/database_check.hpp"
-#include "data/fit_case.hpp"
-#include "data/fitted_states.hpp"
-#include "data/input_error.hpp"
 #include "tests/app_run.hpp"
 
 namespace aerofit::data {

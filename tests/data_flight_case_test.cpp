@@ -17,12 +17,12 @@
 #include <regex>
 #include <sstream>
 
-#include "data/case_file.hpp"
-#include "data/flight_case.hpp"
-#include "data/input_error.hpp"
-#include "data/numbers.hpp"
-#include "dynamics/rotation.hpp"
-#include "jobs/reconstruct_inputs.hpp"
+#include "aerofit/data/case_file.hpp"
+#include "aerofit/data/flight_case.hpp"
+#include "aerofit/data/input_error.hpp"
+#include "aerofit/data/numbers.hpp"
+#include "aerofit/dynamics/rotation.hpp"
+#include "aerofit/jobs/reconstruct_inputs.hpp"
 #include "tests/test_lines.hpp"
 
 namespace aerofit {

@@ -10,11 +10,11 @@
 #include <functional>
 #include <random>
 
-#include "data/flight_data.hpp"
-#include "data/geodetic.hpp"
-#include "data/input_error.hpp"
-#include "data/numbers.hpp"
-#include "estimation/flight_measurements.hpp"
+#include "aerofit/data/flight_data.hpp"
+#include "aerofit/data/geodetic.hpp"
+#include "aerofit/data/input_error.hpp"
+#include "aerofit/data/numbers.hpp"
+#include "aerofit/estimation/flight_measurements.hpp"
 #include "tests/test_lines.hpp"
 
 namespace aerofit {

@@ -11,9 +11,9 @@
 #include <random>
 #include <sstream>
 
-#include "data/input_error.hpp"
-#include "data/numbers.hpp"
-#include "data/range_data.hpp"
+#include "aerofit/data/input_error.hpp"
+#include "aerofit/data/numbers.hpp"
+#include "aerofit/data/range_data.hpp"
 #include "tests/test_lines.hpp"
 
 namespace aerofit {

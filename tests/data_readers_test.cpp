@@ -9,13 +9,13 @@
 #include <memory>
 #include <vector>
 
-#include "data/aero_database_io.hpp"
-#include "data/case_file.hpp"
+#include "aerofit/data/aero_database_io.hpp"
+#include "aerofit/data/case_file.hpp"
+#include "aerofit/data/input_error.hpp"
+#include "aerofit/data/numbers.hpp"
+#include "aerofit/data/trajectory_writer.hpp"
 #include "data/csv_table.hpp"
-#include "data/input_error.hpp"
-#include "data/numbers.hpp"
 #include "data/text_file.hpp"
-#include "data/trajectory_writer.hpp"
 #include "dynamics/wind_angles.hpp"
 
 namespace aerofit {

@@ -13,17 +13,17 @@
 #include <regex>
 #include <sstream>
 
+#include "aerofit/data/input_error.hpp"
+#include "aerofit/dynamics/simulate.hpp"
+#include "aerofit/jobs/disperse_envelope.hpp"
+#include "aerofit/jobs/disperse_job.hpp"
+#include "aerofit/jobs/fit_inputs.hpp"
+#include "aerofit/jobs/fit_job.hpp"
+#include "aerofit/jobs/job_error.hpp"
+#include "aerofit/jobs/reconstruct_job.hpp"
 #include "app_run.hpp"
-#include "data/input_error.hpp"
 #include "dynamics/derived.hpp"
-#include "dynamics/simulate.hpp"
 #include "estimation/gaussian_draws.hpp"
-#include "jobs/disperse_envelope.hpp"
-#include "jobs/disperse_job.hpp"
-#include "jobs/fit_inputs.hpp"
-#include "jobs/fit_job.hpp"
-#include "jobs/job_error.hpp"
-#include "jobs/reconstruct_job.hpp"
 
 namespace aerofit {
 namespace {

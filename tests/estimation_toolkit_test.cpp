@@ -12,10 +12,10 @@
 #include <Eigen/Dense>
 #include <cmath>
 
+#include "aerofit/estimation/range_fit.hpp"
+#include "aerofit/estimation/residual_statistics.hpp"
 #include "estimation/identifiability.hpp"
 #include "estimation/parameter_estimates.hpp"
-#include "estimation/range_fit.hpp"
-#include "estimation/residual_statistics.hpp"
 
 namespace aerofit::estimation {
 namespace {

@@ -13,8 +13,8 @@
 #include <string>
 #include <vector>
 
-#include "dynamics/simulate.hpp"
-#include "estimation/flight_measurements.hpp"
+#include "aerofit/dynamics/simulate.hpp"
+#include "aerofit/estimation/flight_measurements.hpp"
 #include "tests/test_models.hpp"
 
 namespace aerofit::testing {

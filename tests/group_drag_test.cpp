@@ -11,7 +11,7 @@
 #include <Eigen/Dense>
 #include <cmath>
 
-#include "jobs/group_table.hpp"
+#include "aerofit/jobs/group_table.hpp"
 
 namespace aerofit::jobs {
 namespace {

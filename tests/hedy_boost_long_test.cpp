@@ -16,8 +16,8 @@
 #include <cstdio>
 #include <filesystem>
 
-#include "data/flight_case.hpp"
-#include "jobs/kinematic_job.hpp"
+#include "aerofit/data/flight_case.hpp"
+#include "aerofit/jobs/kinematic_job.hpp"
 
 namespace aerofit {
 namespace {

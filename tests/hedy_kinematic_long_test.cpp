@@ -21,8 +21,8 @@
 #include <fstream>
 #include <sstream>
 
-#include "data/flight_case.hpp"
-#include "jobs/kinematic_job.hpp"
+#include "aerofit/data/flight_case.hpp"
+#include "aerofit/jobs/kinematic_job.hpp"
 
 namespace aerofit {
 namespace {

@@ -9,7 +9,8 @@
 #include <iostream>
 #include <string>
 
-#include "dynamics/simulate.hpp"
+#include "aerofit/dynamics/simulate.hpp"
+#include "dynamics/runge_kutta.hpp"
 #include "tests/test_models.hpp"
 
 namespace aerofit {

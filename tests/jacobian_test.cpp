@@ -9,6 +9,7 @@
 #include <sstream>
 #include <vector>
 
+#include "dynamics/equations_of_motion.hpp"
 #include "tests/test_models.hpp"
 
 namespace aerofit {

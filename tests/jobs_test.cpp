@@ -8,16 +8,16 @@
 #include <fstream>
 #include <string>
 
-#include "data/case_file.hpp"
-#include "data/input_error.hpp"
+#include "aerofit/data/case_file.hpp"
+#include "aerofit/data/input_error.hpp"
+#include "aerofit/jobs/campaign_job.hpp"
+#include "aerofit/jobs/fit_job.hpp"
+#include "aerofit/jobs/job_error.hpp"
+#include "aerofit/jobs/reconstruct_job.hpp"
+#include "aerofit/jobs/replay_job.hpp"
+#include "aerofit/jobs/simulate_job.hpp"
+#include "aerofit/jobs/validate_job.hpp"
 #include "estimation/memory_estimate.hpp"
-#include "jobs/campaign_job.hpp"
-#include "jobs/fit_job.hpp"
-#include "jobs/job_error.hpp"
-#include "jobs/reconstruct_job.hpp"
-#include "jobs/replay_job.hpp"
-#include "jobs/simulate_job.hpp"
-#include "jobs/validate_job.hpp"
 #include "tests/app_run.hpp"
 
 namespace aerofit {

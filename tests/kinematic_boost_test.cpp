@@ -18,7 +18,8 @@
 #include <cstdio>
 #include <random>
 
-#include "estimation/kinematic_fit.hpp"
+#include "aerofit/estimation/kinematic_fit.hpp"
+#include "estimation/kinematic_model.hpp"
 
 namespace aerofit {
 namespace {

@@ -4,7 +4,7 @@
 // sensor point's velocity, exact time shifts): the IMU's biases, scale factors and
 // time offset and the axial force's Mach nodes recovered within 3 sigma, and its
 // C_A against the 6-DOF reconstruction's on the same data.
-#include "estimation/kinematic_fit.hpp"
+#include "aerofit/estimation/kinematic_fit.hpp"
 
 #include <gtest/gtest.h>
 
@@ -12,7 +12,7 @@
 #include <cstdio>
 #include <random>
 
-#include "estimation/flight_fit.hpp"
+#include "aerofit/estimation/flight_fit.hpp"
 #include "tests/imu_flight_data.hpp"
 
 namespace aerofit {

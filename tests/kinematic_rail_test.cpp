@@ -10,7 +10,7 @@
 
 #include <cmath>
 
-#include "dynamics/rotation.hpp"
+#include "aerofit/dynamics/rotation.hpp"
 #include "estimation/kinematic_model.hpp"
 
 namespace aerofit::estimation {

@@ -22,6 +22,8 @@
 #include <Eigen/Dense>
 #include <cstdio>
 
+#include "dynamics/propagate.hpp"
+#include "dynamics/runge_kutta.hpp"
 #include "tests/test_models.hpp"
 
 namespace aerofit {

@@ -11,11 +11,11 @@
 #include <sstream>
 #include <string>
 
-#include "data/case_file.hpp"
-#include "data/flight_case.hpp"
-#include "data/input_error.hpp"
-#include "dynamics/atmosphere.hpp"
-#include "dynamics/simulate.hpp"
+#include "aerofit/data/case_file.hpp"
+#include "aerofit/data/flight_case.hpp"
+#include "aerofit/data/input_error.hpp"
+#include "aerofit/dynamics/atmosphere.hpp"
+#include "aerofit/dynamics/simulate.hpp"
 #include "tests/test_models.hpp"
 
 namespace aerofit {

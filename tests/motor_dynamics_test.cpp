@@ -14,9 +14,9 @@
 #include <cmath>
 #include <memory>
 
+#include "aerofit/dynamics/simulate.hpp"
 #include "dynamics/derived.hpp"
 #include "dynamics/equations_of_motion.hpp"
-#include "dynamics/simulate.hpp"
 #include "tests/test_models.hpp"
 
 namespace aerofit {

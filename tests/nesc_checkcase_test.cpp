@@ -32,9 +32,9 @@
 #include <sstream>
 #include <vector>
 
-#include "data/case_file.hpp"
+#include "aerofit/data/case_file.hpp"
+#include "aerofit/dynamics/simulate.hpp"
 #include "dynamics/derived.hpp"
-#include "dynamics/simulate.hpp"
 
 namespace aerofit {
 namespace {

@@ -11,6 +11,8 @@
 #include <cmath>
 
 #include "dynamics/dop853.hpp"
+#include "dynamics/equations_of_motion.hpp"
+#include "dynamics/propagate.hpp"
 #include "estimation/shot_residual.hpp"
 #include "tests/spin_models.hpp"
 

@@ -7,7 +7,7 @@
 #include <map>
 #include <string>
 
-#include "data/numbers.hpp"
+#include "aerofit/data/numbers.hpp"
 #include "tests/app_run.hpp"
 
 namespace aerofit::testing {

@@ -1,19 +1,23 @@
 cmake_minimum_required(VERSION 3.20)
 # ctest public_headers.closed (cmake -DSOURCE_DIR=... -P tests/public_headers.cmake):
-# every project header that a public header (cmake/public_headers.cmake) includes is
-# public too, so that the installed tree compiles; and every public header exists.
+# the public headers (include/aerofit/, cmake/public_headers.cmake) include no project
+# header but public ones, as "aerofit/...", so that the installed tree compiles on its
+# own; and none includes a Ceres header (a consumer that fits sees no Jet template:
+# the forward model, the residuals and the solver's options are internal).
 include(${SOURCE_DIR}/cmake/public_headers.cmake)
 set(failures "")
 foreach(header IN LISTS AEROFIT_PUBLIC_HEADERS)
-  if(NOT EXISTS ${SOURCE_DIR}/${header})
-    string(APPEND failures "  ${header}: listed, but there is no such file\n")
-    continue()
-  endif()
-  file(STRINGS ${SOURCE_DIR}/${header} includes REGEX "^#include \"[^\"]+\"")
+  file(STRINGS ${SOURCE_DIR}/include/${header} includes REGEX "^#include [\"<][^\">]+[\">]")
   foreach(line IN LISTS includes)
-    string(REGEX REPLACE "^#include \"([^\"]+)\".*" "\\1" included "${line}")
-    if(EXISTS ${SOURCE_DIR}/${included} AND NOT included IN_LIST AEROFIT_PUBLIC_HEADERS)
+    string(REGEX REPLACE "^#include [\"<]([^\">]+)[\">].*" "\\1" included "${line}")
+    if(included MATCHES "^aerofit/")
+      if(NOT included IN_LIST AEROFIT_PUBLIC_HEADERS)
+        string(APPEND failures "  ${header} includes ${included}, which is not there\n")
+      endif()
+    elseif(EXISTS ${SOURCE_DIR}/${included})
       string(APPEND failures "  ${header} includes the internal ${included}\n")
+    elseif(included MATCHES "^ceres/")
+      string(APPEND failures "  ${header} includes Ceres' ${included}\n")
     endif()
   endforeach()
 endforeach()
@@ -21,4 +25,7 @@ if(failures)
   message(FATAL_ERROR "public headers that are not closed:\n${failures}")
 endif()
 list(LENGTH AEROFIT_PUBLIC_HEADERS n)
+if(n EQUAL 0)
+  message(FATAL_ERROR "no public header found under ${SOURCE_DIR}/include/aerofit")
+endif()
 message(STATUS "${n} public headers, closed under their includes")

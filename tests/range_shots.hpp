@@ -8,8 +8,8 @@
 #include <string>
 #include <vector>
 
-#include "dynamics/simulate.hpp"
-#include "estimation/measurements.hpp"
+#include "aerofit/dynamics/simulate.hpp"
+#include "aerofit/estimation/measurements.hpp"
 #include "tests/test_models.hpp"
 
 namespace aerofit::testing {

@@ -17,10 +17,10 @@
 #include <random>
 #include <sstream>
 
+#include "aerofit/estimation/flight_fit.hpp"
+#include "aerofit/estimation/strapdown.hpp"
+#include "aerofit/jobs/reconstruct_job.hpp"
 #include "estimation/coloured_residuals.hpp"
-#include "estimation/flight_fit.hpp"
-#include "estimation/strapdown.hpp"
-#include "jobs/reconstruct_job.hpp"
 #include "tests/flight_data.hpp"
 #include "tests/imu_flight_data.hpp"
 

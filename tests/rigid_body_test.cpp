@@ -4,6 +4,8 @@
 
 #include <random>
 
+#include "dynamics/propagate.hpp"
+#include "dynamics/runge_kutta.hpp"
 #include "tests/test_models.hpp"
 
 namespace aerofit {

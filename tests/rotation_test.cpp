@@ -2,7 +2,7 @@
 // quaternion built from the three elementary rotations by the Hamilton product,
 // Eigen's axis-angle matrices, the exponential map of a constant body rate, and
 // the closed forms of the gravity components.
-#include "dynamics/rotation.hpp"
+#include "aerofit/dynamics/rotation.hpp"
 
 #include <gtest/gtest.h>
 
@@ -11,7 +11,7 @@
 #include <random>
 #include <vector>
 
-#include "dynamics/gravity.hpp"
+#include "aerofit/dynamics/gravity.hpp"
 
 namespace aerofit {
 namespace {

@@ -7,8 +7,8 @@
 #include <complex>
 #include <vector>
 
-#include "dynamics/simulate.hpp"
-#include "estimation/epicyclic.hpp"
+#include "aerofit/dynamics/simulate.hpp"
+#include "aerofit/estimation/epicyclic.hpp"
 #include "tests/test_models.hpp"
 
 namespace aerofit::testing {

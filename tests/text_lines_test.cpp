@@ -20,8 +20,8 @@
 #include <string>
 #include <vector>
 
-#include "data/input_error.hpp"
-#include "data/range_data.hpp"
+#include "aerofit/data/input_error.hpp"
+#include "aerofit/data/range_data.hpp"
 #include "data/text_file.hpp"
 
 // The heap in use and its peak, counted by this program's operator new.

@@ -7,6 +7,9 @@
 // integrator); the 6-DOF run with strong pitch damping must end there.
 #include <gtest/gtest.h>
 
+#include "dynamics/propagate.hpp"
+#include "dynamics/runge_kutta.hpp"
+#include "dynamics/wind_angles.hpp"
 #include "tests/test_models.hpp"
 
 namespace aerofit {

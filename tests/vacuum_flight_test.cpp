@@ -5,7 +5,7 @@
 // fly X(t) = X0 + V0 t + g t^2 / 2 k_P in the planet frame.
 #include <gtest/gtest.h>
 
-#include "dynamics/simulate.hpp"
+#include "aerofit/dynamics/simulate.hpp"
 #include "tests/test_models.hpp"
 
 namespace aerofit {

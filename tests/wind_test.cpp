@@ -17,10 +17,12 @@
 #include <fstream>
 #include <string>
 
-#include "data/case_file.hpp"
-#include "data/input_error.hpp"
+#include "aerofit/data/case_file.hpp"
+#include "aerofit/data/input_error.hpp"
+#include "aerofit/dynamics/simulate.hpp"
 #include "dynamics/derived.hpp"
-#include "dynamics/simulate.hpp"
+#include "dynamics/equations_of_motion.hpp"
+#include "dynamics/wind_angles.hpp"
 
 namespace aerofit::dynamics {
 namespace {

@@ -11,17 +11,16 @@
 //
 // Exit 0 when the job did what its case asks; 1 when it did not (a fit that did not
 // converge, a replay that disagrees with its fit); 2 with the error line on bad input.
+#include <aerofit/data/case_file.hpp>
+#include <aerofit/data/input_error.hpp>
+#include <aerofit/jobs/fit_job.hpp>
+#include <aerofit/jobs/reconstruct_job.hpp>
+#include <aerofit/jobs/replay_job.hpp>
+#include <aerofit/jobs/simulate_job.hpp>
 #include <cmath>
 #include <cstdio>
 #include <exception>
 #include <string>
-
-#include "data/case_file.hpp"
-#include "data/input_error.hpp"
-#include "jobs/fit_job.hpp"
-#include "jobs/reconstruct_job.hpp"
-#include "jobs/replay_job.hpp"
-#include "jobs/simulate_job.hpp"
 
 namespace {
 
