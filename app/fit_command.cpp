@@ -12,7 +12,7 @@
 #include "aerofit/data/input_error.hpp"
 #include "aerofit/data/numbers.hpp"
 #include "aerofit/data/output_guard.hpp"
-#include "aerofit/estimation/range_fit.hpp"
+#include "aerofit/estimation/range/range_fit.hpp"
 #include "aerofit/jobs/fit_inputs.hpp"
 #include "aerofit/jobs/fit_job.hpp"
 #include "aerofit/jobs/fit_summary.hpp"
@@ -23,7 +23,7 @@
 #include "app/simulate_command.hpp"
 #include "data/created_directories.hpp"
 #include "data/input_record.hpp"
-#include "estimation/memory_estimate.hpp"
+#include "estimation/toolkit/memory_estimate.hpp"
 
 namespace aerofit::app {
 

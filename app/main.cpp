@@ -24,7 +24,7 @@
 #include "app/validate_command.hpp"
 #include "data/echo_value.hpp"
 #include "data/text_file.hpp"
-#include "estimation/memory_estimate.hpp"
+#include "estimation/toolkit/memory_estimate.hpp"
 
 namespace {
 

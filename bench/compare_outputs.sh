@@ -32,9 +32,12 @@ jobs=(
   "validate cases/basic_finner/basic_finner.yaml --aero cases/capsule_range/truth/capsule.aero.yaml"
   "simulate cases/capsule_descent/truth/descent.yaml --flight-data OUT/descent.csv --imu-rate-hz 100 --position-rate-hz 1 --altitude-rate-hz 2 --altitude-noise-m 3 --noise-seed 2024 --gyro-bias-deg-s=0.005,-0.004,0.003 --gyro-noise-deg-s 0.02 --accel-bias-m-s2=0.01,-0.008,0.006 --accel-noise-m-s2 0.01 --position-noise-m 5"
 )
-# The time of the run and wall-clock figures, which differ from run to run.
+# The time of the run and wall-clock figures, which differ from run to run; and the
+# sizes and digests in a result's manifest (*_manifest.json), which cover the files'
+# times too: the files they list are compared themselves.
 filter() {
   sed -e "s#$work/\(old\|new\)/[0-9]*#RUN#g" \
+      -e 's/"bytes": [0-9]*, "fnv1a64": "[0-9a-f]*"/"bytes": N, "fnv1a64": H/' \
       -e '/time_utc\|wall_time_s\|_time_s"\|"wall_s"\|generated/d' \
       -e 's/20[0-9][0-9]-[0-9][0-9]-[0-9][0-9]T[0-9:]*Z/TIME/g' \
       -e 's/[0-9][0-9.]* s\([ ,)]\)/TIME\1/g; s/evaluations, [0-9.e-]* s$/evaluations/; s/ [0-9.]* s)$/)/; s/ *[0-9.]* s$//' "$1"

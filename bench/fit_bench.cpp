@@ -19,7 +19,7 @@
 #include <random>
 #include <string>
 
-#include "aerofit/estimation/range_fit.hpp"
+#include "aerofit/estimation/range/range_fit.hpp"
 #include "aerofit/jobs/fit_job.hpp"
 #include "tests/range_shots.hpp"
 

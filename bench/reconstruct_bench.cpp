@@ -20,7 +20,7 @@
 #include <cstdlib>
 #include <random>
 
-#include "aerofit/estimation/flight_fit.hpp"
+#include "aerofit/estimation/flight/flight_fit.hpp"
 #include "tests/flight_data.hpp"
 
 int main(int argc, char** argv) {

@@ -14,8 +14,8 @@
 #include "aerofit/jobs/job_error.hpp"
 #include "data/created_directories.hpp"
 #include "data/input_record.hpp"
-#include "estimation/memory_estimate.hpp"
-#include "estimation/parallel_for.hpp"
+#include "estimation/toolkit/memory_estimate.hpp"
+#include "estimation/toolkit/parallel_for.hpp"
 
 namespace aerofit::jobs {
 namespace {
@@ -157,7 +157,7 @@ CampaignRun FitCampaign(const data::FitCase& c, int threads,
   // threads (a shell's rounds, each reduced on its own) left cores idle one after the
   // other: then several are fitted at once, each on its share of the threads, as
   // long as that many of the largest fit in memory too. The results do not depend on
-  // it (estimation/parallel_for.hpp; tests/range_fit_threads_test.cpp).
+  // it (estimation/toolkit/parallel_for.hpp; tests/range_fit_threads_test.cpp).
   const int total_threads = estimation::ThreadCount(threads >= 0 ? threads : c.settings.threads);
   int workers = std::max(
       1, std::min(static_cast<int>(names.size()), total_threads / static_cast<int>(largest_shots)));

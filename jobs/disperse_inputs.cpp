@@ -13,7 +13,7 @@
 #include "data/input_record.hpp"
 #include "data/text_file.hpp"
 #include "data/yaml_map.hpp"
-#include "estimation/gaussian_draws.hpp"
+#include "estimation/toolkit/gaussian_draws.hpp"
 
 namespace aerofit::jobs {
 namespace {

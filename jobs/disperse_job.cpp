@@ -20,11 +20,11 @@
 #include "dynamics/derived.hpp"
 #include "dynamics/equations_of_motion.hpp"
 #include "dynamics/wind_angles.hpp"
-#include "estimation/gaussian_draws.hpp"
-#include "estimation/job_control.hpp"
-#include "estimation/memory_estimate.hpp"
-#include "estimation/parallel_for.hpp"
-#include "estimation/state_chart.hpp"
+#include "estimation/range/state_chart.hpp"
+#include "estimation/toolkit/gaussian_draws.hpp"
+#include "estimation/toolkit/job_control.hpp"
+#include "estimation/toolkit/memory_estimate.hpp"
+#include "estimation/toolkit/parallel_for.hpp"
 
 namespace aerofit::jobs {
 namespace {
@@ -66,7 +66,7 @@ ShotDeviation DeviationOf(const data::Dispersions& d, const double* z) {
     s.state[k] = d.position_m[k] * z[k];
     s.state[3 + k] = d.velocity_body_m_s[k] * z[3 + k];
     s.state[6 + k] = d.rates_rad_s[k] * z[6 + k];
-    // The chart turns the body by twice its step (estimation/state_chart.hpp).
+    // The chart turns the body by twice its step (estimation/range/state_chart.hpp).
     s.state[9 + k] = 0.5 * d.attitude_rad[k] * z[9 + k];
   }
   s.density_scale = 1.0 + d.density_relative * z[12];
@@ -482,7 +482,7 @@ std::string DisperseRun::ScatterCsv(std::size_t j) const {
     for (Eigen::Index k = 0; k < aero_draws.cols(); ++k) cells.push_back(aero_draws(s, k));
     const ShotDeviation& d = deviations[s][j];
     for (double v : d.state) cells.push_back(v);
-    // The chart's attitude step is half the rotation (estimation/state_chart.hpp).
+    // The chart's attitude step is half the rotation (estimation/range/state_chart.hpp).
     for (int k = 9; k < 12; ++k) cells[cells.size() - 12 + k] = 2.0 * d.state[k];
     for (double v : {d.density_scale, d.mass_scale, d.inertia_scale}) cells.push_back(v);
     for (double v : d.centre_of_mass_m) cells.push_back(v);

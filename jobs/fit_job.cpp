@@ -10,7 +10,7 @@
 #include "aerofit/jobs/job_error.hpp"
 #include "data/created_directories.hpp"
 #include "data/input_record.hpp"
-#include "estimation/memory_estimate.hpp"
+#include "estimation/toolkit/memory_estimate.hpp"
 
 namespace aerofit::jobs {
 namespace {

@@ -8,11 +8,11 @@
 #include "aerofit/data/imu_mounting.hpp"
 #include "aerofit/data/numbers.hpp"
 #include "aerofit/dynamics/measured_channels.hpp"
-#include "aerofit/estimation/static_source.hpp"
-#include "estimation/flight_outputs.hpp"
-#include "estimation/imu_prediction.hpp"
-#include "estimation/job_control.hpp"
-#include "estimation/static_pressure.hpp"
+#include "aerofit/estimation/flight/static_source.hpp"
+#include "estimation/flight/flight_outputs.hpp"
+#include "estimation/flight/imu_prediction.hpp"
+#include "estimation/flight/static_pressure.hpp"
+#include "estimation/toolkit/job_control.hpp"
 
 namespace aerofit::jobs {
 

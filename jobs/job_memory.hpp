@@ -8,7 +8,7 @@
 
 #include "aerofit/data/case_file.hpp"
 #include "aerofit/data/fit_case.hpp"
-#include "estimation/memory_estimate.hpp"
+#include "estimation/toolkit/memory_estimate.hpp"
 
 namespace aerofit::jobs {
 

@@ -2,7 +2,7 @@
 
 #include "aerofit/jobs/fit_summary.hpp"
 #include "aerofit/jobs/lintheory_table.hpp"
-#include "estimation/job_control.hpp"
+#include "estimation/toolkit/job_control.hpp"
 #include "jobs/job_memory.hpp"
 
 namespace aerofit::jobs {

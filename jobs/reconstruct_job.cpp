@@ -11,7 +11,7 @@
 #include "aerofit/jobs/reconstruct_summary.hpp"
 #include "data/created_directories.hpp"
 #include "data/input_record.hpp"
-#include "estimation/memory_estimate.hpp"
+#include "estimation/toolkit/memory_estimate.hpp"
 
 namespace aerofit::jobs {
 

@@ -8,12 +8,12 @@
 
 #include "aerofit/data/numbers.hpp"
 #include "aerofit/dynamics/rotation.hpp"
-#include "aerofit/estimation/free_coefficients.hpp"
+#include "aerofit/estimation/toolkit/free_coefficients.hpp"
 #include "aerofit/jobs/flight_estimates_json.hpp"
 #include "aerofit/jobs/json.hpp"
 #include "aerofit/jobs/reference_json.hpp"
 #include "aerofit/jobs/report_curves.hpp"
-#include "estimation/coloured_residuals.hpp"
+#include "estimation/flight/coloured_residuals.hpp"
 #include "jobs/sensor_summary.hpp"
 
 namespace aerofit::jobs {
@@ -391,7 +391,7 @@ std::string ReconstructReport(const data::FlightCase& c, const ReconstructInputs
           << coloured(fe.accel_bias_sigma_coloured, 1.0) << "\n";
     {
       // The IMU's scale factors and time offsets, by the names of the covariance
-      // (estimation/flight_estimates.cpp); one the data cannot see is named, not printed.
+      // (estimation/flight/flight_estimates.cpp); one the data cannot see is named, not printed.
       const auto& imu = in.options.imu;
       auto imu_line = [&](const std::string& name, double value, double sigma, double unit,
                           const char* unit_name) {

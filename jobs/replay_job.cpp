@@ -11,7 +11,7 @@
 #include "aerofit/data/trajectory_writer.hpp"
 #include "aerofit/dynamics/rotation.hpp"
 #include "aerofit/dynamics/simulate.hpp"
-#include "aerofit/estimation/measurements.hpp"
+#include "aerofit/estimation/range/measurements.hpp"
 #include "aerofit/jobs/fit_inputs.hpp"
 #include "aerofit/jobs/fit_summary.hpp"
 #include "aerofit/jobs/job_error.hpp"
@@ -20,8 +20,8 @@
 #include "data/database_check.hpp"
 #include "data/input_record.hpp"
 #include "data/text_file.hpp"
-#include "estimation/angle_wrap.hpp"
-#include "estimation/job_control.hpp"
+#include "estimation/toolkit/angle_wrap.hpp"
+#include "estimation/toolkit/job_control.hpp"
 #include "jobs/job_memory.hpp"
 
 namespace aerofit::jobs {

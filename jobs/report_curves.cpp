@@ -6,7 +6,7 @@
 
 #include "aerofit/data/input_error.hpp"
 #include "aerofit/data/numbers.hpp"
-#include "aerofit/estimation/free_coefficients.hpp"
+#include "aerofit/estimation/toolkit/free_coefficients.hpp"
 #include "data/csv_table.hpp"
 
 namespace aerofit::jobs {

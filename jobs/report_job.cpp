@@ -22,7 +22,7 @@
 #include "aerofit/data/atomic_file.hpp"
 #include "aerofit/data/input_error.hpp"
 #include "aerofit/data/result_manifest.hpp"
-#include "aerofit/estimation/free_coefficients.hpp"
+#include "aerofit/estimation/toolkit/free_coefficients.hpp"
 #include "aerofit/jobs/disperse_job.hpp"
 #include "aerofit/jobs/report_curves.hpp"
 #include "data/text_file.hpp"

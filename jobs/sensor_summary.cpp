@@ -3,7 +3,7 @@
 #include <cmath>
 #include <cstdio>
 
-#include "aerofit/estimation/static_source.hpp"
+#include "aerofit/estimation/flight/static_source.hpp"
 
 namespace aerofit::jobs {
 namespace {

@@ -6,7 +6,7 @@
 #include <string>
 
 #include "aerofit/data/flight_case.hpp"
-#include "aerofit/estimation/flight_fit.hpp"
+#include "aerofit/estimation/flight/flight_fit.hpp"
 #include "aerofit/jobs/json.hpp"
 
 namespace aerofit::jobs {

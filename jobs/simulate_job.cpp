@@ -14,7 +14,7 @@
 #include "data/input_record.hpp"
 #include "data/settings_names.hpp"
 #include "dynamics/derived.hpp"
-#include "estimation/job_control.hpp"
+#include "estimation/toolkit/job_control.hpp"
 #include "jobs/job_memory.hpp"
 
 namespace aerofit::jobs {

@@ -9,7 +9,7 @@
 #include <sstream>
 
 #include "aerofit/data/numbers.hpp"
-#include "aerofit/estimation/flight_fit.hpp"
+#include "aerofit/estimation/flight/flight_fit.hpp"
 #include "aerofit/jobs/fit_summary.hpp"
 #include "aerofit/jobs/flight_estimates_json.hpp"
 #include "aerofit/jobs/job_error.hpp"

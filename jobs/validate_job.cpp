@@ -7,7 +7,7 @@
 #include "aerofit/data/numbers.hpp"
 #include "aerofit/data/output_guard.hpp"
 #include "aerofit/data/result_manifest.hpp"
-#include "aerofit/estimation/free_coefficients.hpp"
+#include "aerofit/estimation/toolkit/free_coefficients.hpp"
 #include "aerofit/jobs/job_error.hpp"
 #include "data/created_directories.hpp"
 #include "data/database_check.hpp"

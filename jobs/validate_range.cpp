@@ -8,12 +8,12 @@
 #include <vector>
 
 #include "aerofit/data/numbers.hpp"
-#include "aerofit/estimation/range_fit.hpp"
+#include "aerofit/estimation/range/range_fit.hpp"
 #include "aerofit/jobs/fit_summary.hpp"
 #include "aerofit/jobs/job_error.hpp"
 #include "aerofit/jobs/json.hpp"
 #include "aerofit/jobs/reference_json.hpp"
-#include "estimation/job_control.hpp"
+#include "estimation/toolkit/job_control.hpp"
 #include "jobs/validate_kinds.hpp"
 #include "jobs/validate_summary.hpp"
 

@@ -3,7 +3,7 @@
 // while the calling thread (Python's main thread, where signals are handled) polls
 // every 50 ms: it passes the solver's iterations to the `progress` callable, and on
 // Ctrl-C (or an exception from the callable) sets the job's cancel flag
-// (estimation/job_control.hpp), waits for the job to stop at its next iteration or
+// (estimation/toolkit/job_control.hpp), waits for the job to stop at its next iteration or
 // sample, and raises the KeyboardInterrupt (or the callable's exception).
 #pragma once
 
@@ -17,7 +17,7 @@
 #include <thread>
 #include <vector>
 
-#include "estimation/job_control.hpp"
+#include "estimation/toolkit/job_control.hpp"
 
 namespace aerofit::python {
 

@@ -1,7 +1,7 @@
-// estimation/angle_wrap.hpp, the one angle wrap of the estimator: the wrapped
+// estimation/toolkit/angle_wrap.hpp, the one angle wrap of the estimator: the wrapped
 // difference lies in [-pi, pi], differs from the difference by whole turns, and a
 // Jet keeps the difference's derivative (the turns are a constant of the step).
-#include "estimation/angle_wrap.hpp"
+#include "estimation/toolkit/angle_wrap.hpp"
 
 #include <ceres/jet.h>
 #include <gtest/gtest.h>

@@ -20,8 +20,8 @@
 #include "aerofit/data/case_file.hpp"
 #include "aerofit/data/input_error.hpp"
 #include "aerofit/data/reanalysis.hpp"
-#include "aerofit/estimation/static_source.hpp"
-#include "estimation/static_pressure.hpp"
+#include "aerofit/estimation/flight/static_source.hpp"
+#include "estimation/flight/static_pressure.hpp"
 
 namespace aerofit {
 namespace {

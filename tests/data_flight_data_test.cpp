@@ -14,7 +14,7 @@
 #include "aerofit/data/geodetic.hpp"
 #include "aerofit/data/input_error.hpp"
 #include "aerofit/data/numbers.hpp"
-#include "aerofit/estimation/flight_measurements.hpp"
+#include "aerofit/estimation/flight/flight_measurements.hpp"
 #include "tests/test_lines.hpp"
 
 namespace aerofit {

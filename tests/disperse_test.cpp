@@ -23,7 +23,7 @@
 #include "aerofit/jobs/reconstruct_job.hpp"
 #include "app_run.hpp"
 #include "dynamics/derived.hpp"
-#include "estimation/gaussian_draws.hpp"
+#include "estimation/toolkit/gaussian_draws.hpp"
 
 namespace aerofit {
 namespace {

@@ -1,10 +1,10 @@
 // The estimation toolkit shared by the range fit and the reconstruction, against
 // linear algebra and sums done independently:
-//  - the identifiability analysis (estimation/identifiability.hpp): the inverse of
+//  - the identifiability analysis (estimation/toolkit/identifiability.hpp): the inverse of
 //    J^T J for a full-rank Jacobian, the null space of a Jacobian with two equal
 //    columns, a data-only residual selection;
-//  - the estimate and correlation rules (estimation/parameter_estimates.hpp);
-//  - the one residual-statistics type (estimation/residual_statistics.hpp) and the
+//  - the estimate and correlation rules (estimation/toolkit/parameter_estimates.hpp);
+//  - the one residual-statistics type (estimation/toolkit/residual_statistics.hpp) and the
 //    shot statistics of the fit, the replay and the validation (ShotStatisticsOf).
 #include <ceres/ceres.h>
 #include <gtest/gtest.h>
@@ -12,10 +12,10 @@
 #include <Eigen/Dense>
 #include <cmath>
 
-#include "aerofit/estimation/range_fit.hpp"
-#include "aerofit/estimation/residual_statistics.hpp"
-#include "estimation/identifiability.hpp"
-#include "estimation/parameter_estimates.hpp"
+#include "aerofit/estimation/range/range_fit.hpp"
+#include "aerofit/estimation/toolkit/residual_statistics.hpp"
+#include "estimation/toolkit/identifiability.hpp"
+#include "estimation/toolkit/parameter_estimates.hpp"
 
 namespace aerofit::estimation {
 namespace {

@@ -14,7 +14,7 @@
 #include <vector>
 
 #include "aerofit/dynamics/simulate.hpp"
-#include "aerofit/estimation/flight_measurements.hpp"
+#include "aerofit/estimation/flight/flight_measurements.hpp"
 #include "tests/test_models.hpp"
 
 namespace aerofit::testing {

@@ -1,4 +1,4 @@
-// The range fit's Jacobian memo (estimation/shot_residual.hpp, JacobianMemo): a
+// The range fit's Jacobian memo (estimation/range/shot_residual.hpp, JacobianMemo): a
 // Jacobian asked for again at the same point is the memo's, and anything else (another
 // point, another arc) is integrated afresh and equals what a cost function without a
 // memo gives; a Jacobian integrated over a longer arc (the next stage's) serves the
@@ -8,7 +8,7 @@
 
 #include <memory>
 
-#include "estimation/shot_residual.hpp"
+#include "estimation/range/shot_residual.hpp"
 #include "tests/range_shots.hpp"
 
 namespace aerofit {

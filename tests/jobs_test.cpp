@@ -17,7 +17,7 @@
 #include "aerofit/jobs/replay_job.hpp"
 #include "aerofit/jobs/simulate_job.hpp"
 #include "aerofit/jobs/validate_job.hpp"
-#include "estimation/memory_estimate.hpp"
+#include "estimation/toolkit/memory_estimate.hpp"
 #include "tests/app_run.hpp"
 
 namespace aerofit {

@@ -1,4 +1,4 @@
-// The kinematic fit's functions of the altitude (estimation/kinematic_model.hpp,
+// The kinematic fit's functions of the altitude (estimation/flight/kinematic_model.hpp,
 // AirAtAltitude and PressureAtAltitude): evaluated in double with their slopes and
 // carried into the fit's Jets by the chain rule, they must give the values and the
 // derivatives of the model's own Jet evaluation (the atmosphere on the Jet, the wind
@@ -10,7 +10,7 @@
 #include <cmath>
 #include <vector>
 
-#include "estimation/kinematic_model.hpp"
+#include "estimation/flight/kinematic_model.hpp"
 
 namespace aerofit {
 namespace {

@@ -1,10 +1,10 @@
-// The kinematic mode (estimation/kinematic_fit.hpp, docs/kinematic.md) against
+// The kinematic mode (estimation/flight/kinematic_fit.hpp, docs/kinematic.md) against
 // synthetic flights made apart from it (tests/imu_flight_data.hpp: the 6-DOF truth
 // by Dormand-Prince at rtol 1e-12, the accelerometer from differences of the
 // sensor point's velocity, exact time shifts): the IMU's biases, scale factors and
 // time offset and the axial force's Mach nodes recovered within 3 sigma, and its
 // C_A against the 6-DOF reconstruction's on the same data.
-#include "aerofit/estimation/kinematic_fit.hpp"
+#include "aerofit/estimation/flight/kinematic_fit.hpp"
 
 #include <gtest/gtest.h>
 
@@ -12,7 +12,7 @@
 #include <cstdio>
 #include <random>
 
-#include "aerofit/estimation/flight_fit.hpp"
+#include "aerofit/estimation/flight/flight_fit.hpp"
 #include "tests/imu_flight_data.hpp"
 
 namespace aerofit {

@@ -1,4 +1,4 @@
-// The launch rail in the kinematic path (estimation/kinematic_model.hpp,
+// The launch rail in the kinematic path (estimation/flight/kinematic_model.hpp,
 // KinematicRail) against the closed form of constant thrust along a rail: from rest
 // at t_i with the along-rail acceleration a = T/m - g sin(elevation), the travel is
 // a (t - t_i)^2 / 2, so the rail of length L is left at t_i + sqrt(2 L / a) with the
@@ -11,7 +11,7 @@
 #include <cmath>
 
 #include "aerofit/dynamics/rotation.hpp"
-#include "estimation/kinematic_model.hpp"
+#include "estimation/flight/kinematic_model.hpp"
 
 namespace aerofit::estimation {
 namespace {

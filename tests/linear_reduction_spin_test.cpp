@@ -8,7 +8,7 @@
 #include <cstdio>
 #include <random>
 
-#include "aerofit/estimation/linear_reduction.hpp"
+#include "aerofit/estimation/linear/linear_reduction.hpp"
 #include "tests/spin_models.hpp"
 
 namespace aerofit {

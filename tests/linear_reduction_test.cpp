@@ -3,7 +3,7 @@
 // reduction's closed forms): the coefficients it recovers against the truth the
 // data were flown with. Small yaw, so that linear theory holds; the truth's curves
 // are linear in alpha_T.
-#include "aerofit/estimation/linear_reduction.hpp"
+#include "aerofit/estimation/linear/linear_reduction.hpp"
 
 #include <gtest/gtest.h>
 

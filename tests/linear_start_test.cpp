@@ -1,6 +1,6 @@
 // A group's start from its shots' linear theory (estimation/linear_start): the robust
 // weighted mean no single shot dominates, against the plain numbers it is made of.
-#include "estimation/linear_start.hpp"
+#include "estimation/linear/linear_start.hpp"
 
 #include <gtest/gtest.h>
 

@@ -16,7 +16,7 @@
 #include <Eigen/Dense>
 #include <cstdio>
 
-#include "aerofit/estimation/epicyclic.hpp"
+#include "aerofit/estimation/linear/epicyclic.hpp"
 #include "tests/spin_models.hpp"
 
 namespace aerofit {

@@ -14,9 +14,9 @@
 #include <cmath>
 #include <random>
 
-#include "estimation/initial_state.hpp"
-#include "estimation/memory_estimate.hpp"
-#include "estimation/normal_matrix.hpp"
+#include "estimation/range/initial_state.hpp"
+#include "estimation/toolkit/memory_estimate.hpp"
+#include "estimation/toolkit/normal_matrix.hpp"
 
 namespace aerofit::estimation {
 namespace {

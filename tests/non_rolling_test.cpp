@@ -13,7 +13,7 @@
 #include "dynamics/dop853.hpp"
 #include "dynamics/equations_of_motion.hpp"
 #include "dynamics/propagate.hpp"
-#include "estimation/shot_residual.hpp"
+#include "estimation/range/shot_residual.hpp"
 #include "tests/spin_models.hpp"
 
 namespace aerofit {

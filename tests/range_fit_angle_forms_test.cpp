@@ -7,7 +7,7 @@
 #include <limits>
 #include <random>
 
-#include "aerofit/estimation/range_fit.hpp"
+#include "aerofit/estimation/range/range_fit.hpp"
 #include "tests/range_shots.hpp"
 
 namespace aerofit {

@@ -14,7 +14,7 @@
 #include <random>
 #include <vector>
 
-#include "aerofit/estimation/range_fit.hpp"
+#include "aerofit/estimation/range/range_fit.hpp"
 #include "tests/range_shots.hpp"
 
 namespace aerofit {

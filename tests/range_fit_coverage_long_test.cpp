@@ -9,7 +9,7 @@
 #include <limits>
 #include <vector>
 
-#include "aerofit/estimation/range_fit.hpp"
+#include "aerofit/estimation/range/range_fit.hpp"
 #include "tests/range_shots.hpp"
 
 namespace aerofit {

@@ -11,7 +11,7 @@
 #include <cstdio>
 #include <limits>
 
-#include "aerofit/estimation/range_fit.hpp"
+#include "aerofit/estimation/range/range_fit.hpp"
 #include "tests/range_shots.hpp"
 
 namespace aerofit {

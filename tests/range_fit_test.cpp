@@ -1,6 +1,6 @@
 // The range fit recovers known coefficients from synthetic data made by a separate
 // integration path (tests/range_shots.hpp).
-#include "aerofit/estimation/range_fit.hpp"
+#include "aerofit/estimation/range/range_fit.hpp"
 
 #include <gtest/gtest.h>
 

@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "aerofit/dynamics/simulate.hpp"
-#include "aerofit/estimation/measurements.hpp"
+#include "aerofit/estimation/range/measurements.hpp"
 #include "tests/test_models.hpp"
 
 namespace aerofit::testing {

@@ -14,7 +14,7 @@
 #include <memory>
 #include <random>
 
-#include "aerofit/estimation/flight_fit.hpp"
+#include "aerofit/estimation/flight/flight_fit.hpp"
 #include "tests/flight_data.hpp"
 
 namespace aerofit {

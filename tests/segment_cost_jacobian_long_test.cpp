@@ -6,14 +6,14 @@
 // and GNSS latency; constant
 // columns for the sensor biases and the next segment's state) against central
 // differences of the same residuals, on a synthetic entry flight; and again with the
-// IMU mounted (estimation/imu_model.hpp: rotated, a lever arm, free time offsets as
+// IMU mounted (estimation/flight/imu_model.hpp: rotated, a lever arm, free time offsets as
 // Jet lanes, free scale factors as linear columns).
 #include <ceres/manifold.h>
 #include <gtest/gtest.h>
 
 #include <random>
 
-#include "estimation/segment_cost.hpp"
+#include "estimation/flight/segment_cost.hpp"
 #include "tests/flight_data.hpp"
 
 namespace aerofit {

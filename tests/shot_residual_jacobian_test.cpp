@@ -5,7 +5,7 @@
 #include <ceres/manifold.h>
 #include <gtest/gtest.h>
 
-#include "estimation/shot_residual.hpp"
+#include "estimation/range/shot_residual.hpp"
 #include "tests/range_shots.hpp"
 
 namespace aerofit {

@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "aerofit/dynamics/simulate.hpp"
-#include "aerofit/estimation/epicyclic.hpp"
+#include "aerofit/estimation/linear/epicyclic.hpp"
 #include "tests/test_models.hpp"
 
 namespace aerofit::testing {

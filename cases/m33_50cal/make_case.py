@@ -57,7 +57,7 @@ def rounds():
 
 def arms(r):
     """The body-axis exponents (1/m) of linear theory for round r at its twist's spin
-    (docs/linear-theory.md, "The linear system"; estimation/epicyclic.cpp), and the
+    (docs/linear-theory.md, "The linear system"; estimation/linear/epicyclic.cpp), and the
     arms' amplitudes for a launch at unit yaw with no transverse rate."""
     c_a, c_n_alpha = truth_coefficients(r)
     rs = RHO * math.pi * D * D / 4.0

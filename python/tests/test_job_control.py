@@ -1,4 +1,4 @@
-# Ctrl-C and progress from Python (python/run_job.hpp, estimation/job_control.hpp):
+# Ctrl-C and progress from Python (python/run_job.hpp, estimation/toolkit/job_control.hpp):
 # a job runs on a worker thread while Python's main thread polls for signals; a
 # SIGINT stops it within a second and raises KeyboardInterrupt; progress= is called
 # after each solver iteration; an exception in the callable stops the job and is

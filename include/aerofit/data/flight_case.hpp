@@ -73,7 +73,7 @@ struct FlightCaseFlight {
 };
 
 /// The strapdown start from the launch rail (docs/flight-case.md, "start"): the
-/// rail, SI, and when the vehicle rests on it (estimation/strapdown.hpp).
+/// rail, SI, and when the vehicle rests on it (estimation/flight/strapdown.hpp).
 struct StrapdownStart {
   bool given = false;
   int line = 0;  // of the strapdown block
@@ -84,7 +84,7 @@ struct StrapdownStart {
 };
 
 /// The static port of the p_pa channel (docs/flight-case.md, "static_source";
-/// estimation/static_source.hpp): K's Mach nodes (empty: one constant K), its
+/// estimation/flight/static_source.hpp): K's Mach nodes (empty: one constant K), its
 /// initial (or held) value at each, free or held, and the lag (s, held).
 struct StaticSourceSpec {
   bool given = false;
@@ -131,7 +131,7 @@ struct ParameterPriorSpec {
 
 /// How `reconstruct` models the flight (docs/kinematic.md): the 6-DOF output-error
 /// fit with an aero database's moments, or the kinematic mode with the IMU as its
-/// input (estimation/kinematic_fit.hpp).
+/// input (estimation/flight/kinematic_fit.hpp).
 enum class FlightMode { kSixDof, kKinematic };
 
 /// The optional `kinematic:` block (docs/kinematic.md).

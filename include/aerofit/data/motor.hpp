@@ -4,7 +4,7 @@
 // OpenRocket's assumption for a solid grain, or at constant flow, a pressure-fed
 // liquid), the log's time of the table's zero (the ignition, free or held) and a
 // thrust scale (free or held). The kinematic mode's force rows read it
-// (estimation/kinematic_model.hpp, KinematicMotor).
+// (estimation/flight/kinematic_model.hpp, KinematicMotor).
 #pragma once
 
 #include <string>

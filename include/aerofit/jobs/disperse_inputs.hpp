@@ -19,7 +19,7 @@
 #include "aerofit/data/fitted_states.hpp"
 #include "aerofit/dynamics/simulation_settings.hpp"
 #include "aerofit/dynamics/vehicle_model.hpp"
-#include "aerofit/estimation/free_coefficients.hpp"
+#include "aerofit/estimation/toolkit/free_coefficients.hpp"
 
 namespace aerofit::jobs {
 

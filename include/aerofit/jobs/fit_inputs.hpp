@@ -9,7 +9,7 @@
 
 #include "aerofit/data/fit_case.hpp"
 #include "aerofit/dynamics/simulation_settings.hpp"
-#include "aerofit/estimation/range_fit.hpp"
+#include "aerofit/estimation/range/range_fit.hpp"
 
 namespace aerofit::jobs {
 

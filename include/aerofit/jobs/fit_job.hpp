@@ -12,7 +12,7 @@
 #include "aerofit/data/atomic_file.hpp"
 #include "aerofit/data/fit_case.hpp"
 #include "aerofit/data/output_guard.hpp"
-#include "aerofit/estimation/range_fit.hpp"
+#include "aerofit/estimation/range/range_fit.hpp"
 #include "aerofit/jobs/fit_inputs.hpp"
 #include "aerofit/jobs/fit_summary.hpp"
 #include "aerofit/jobs/fit_trajectories.hpp"
@@ -46,7 +46,7 @@ std::vector<std::filesystem::path> FitOutputPaths(const std::filesystem::path& d
                                                   const data::FitCase& c);
 
 /// Fits the case with `in` (MakeFitInputs of it, threads as wanted). Throws
-/// JobError: kBadInput when the memory limit refuses it (estimation/memory_estimate.hpp),
+/// JobError: kBadInput when the memory limit refuses it (estimation/toolkit/memory_estimate.hpp),
 /// before anything is built; kFailed when the fit throws or a converged shot cannot be
 /// flown from its fitted state. A fit that does not converge is a result
 /// (result.converged false), not an error.

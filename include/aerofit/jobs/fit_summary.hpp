@@ -13,7 +13,7 @@
 #include <vector>
 
 #include "aerofit/data/fit_case.hpp"
-#include "aerofit/estimation/range_fit.hpp"
+#include "aerofit/estimation/range/range_fit.hpp"
 #include "aerofit/jobs/fit_inputs.hpp"
 #include "aerofit/jobs/json.hpp"
 

@@ -3,7 +3,7 @@
 // names are in docs/reconstruct.md, "Output files").
 #pragma once
 
-#include "aerofit/estimation/flight_fit.hpp"
+#include "aerofit/estimation/flight/flight_fit.hpp"
 #include "aerofit/jobs/json.hpp"
 
 namespace aerofit::jobs {

@@ -8,8 +8,8 @@
 #include <vector>
 
 #include "aerofit/data/fit_case.hpp"
-#include "aerofit/estimation/linear_reduction.hpp"
-#include "aerofit/estimation/range_fit.hpp"
+#include "aerofit/estimation/linear/linear_reduction.hpp"
+#include "aerofit/estimation/range/range_fit.hpp"
 
 namespace aerofit::jobs {
 

@@ -1,5 +1,5 @@
 // The kinematic reconstruction job (docs/kinematic.md): a flight case with `mode:
-// kinematic` reconstructed with the IMU as the input (estimation/kinematic_fit.hpp).
+// kinematic` reconstructed with the IMU as the input (estimation/flight/kinematic_fit.hpp).
 // `aerofit reconstruct`, the Python module and a user's program call it.
 #pragma once
 
@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "aerofit/data/flight_case.hpp"
-#include "aerofit/estimation/kinematic_fit.hpp"
+#include "aerofit/estimation/flight/kinematic_fit.hpp"
 
 namespace aerofit::jobs {
 

@@ -6,7 +6,7 @@
 #include <vector>
 
 #include "aerofit/data/fit_case.hpp"
-#include "aerofit/estimation/linear_reduction.hpp"
+#include "aerofit/estimation/linear/linear_reduction.hpp"
 
 namespace aerofit::jobs {
 

@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "aerofit/data/flight_case.hpp"
-#include "aerofit/estimation/flight_fit.hpp"
+#include "aerofit/estimation/flight/flight_fit.hpp"
 
 namespace aerofit::jobs {
 

@@ -10,7 +10,7 @@
 
 #include "aerofit/data/flight_case.hpp"
 #include "aerofit/data/output_guard.hpp"
-#include "aerofit/estimation/flight_fit.hpp"
+#include "aerofit/estimation/flight/flight_fit.hpp"
 #include "aerofit/jobs/reconstruct_inputs.hpp"
 
 namespace aerofit::jobs {

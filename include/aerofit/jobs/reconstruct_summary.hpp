@@ -9,7 +9,7 @@
 
 #include "aerofit/data/flight_case.hpp"
 #include "aerofit/dynamics/atmosphere.hpp"
-#include "aerofit/estimation/flight_fit.hpp"
+#include "aerofit/estimation/flight/flight_fit.hpp"
 #include "aerofit/jobs/reconstruct_inputs.hpp"
 
 namespace aerofit::jobs {

@@ -14,7 +14,7 @@
 #include "aerofit/data/fit_case.hpp"
 #include "aerofit/data/fitted_states.hpp"
 #include "aerofit/dynamics/aero_database.hpp"
-#include "aerofit/estimation/range_fit.hpp"
+#include "aerofit/estimation/range/range_fit.hpp"
 #include "aerofit/jobs/fit_trajectories.hpp"
 
 namespace aerofit::jobs {

@@ -77,7 +77,7 @@ std::string CheckSimulateJobOptions(const data::CaseFile& c, const SimulateJobOp
 /// case's file, key `output`) when the flight has no station or time sample for range
 /// data or ends before the first flight-data sample; JobError (kFailed) as Simulate
 /// does, for the first flight and for the flight flown again at the flight-data
-/// times. Stops with estimation::JobCancelled (estimation/job_control.hpp) between
+/// times. Stops with estimation::JobCancelled (estimation/toolkit/job_control.hpp) between
 /// the flights and within the data's per-sample loops when the job is cancelled.
 SimulateRun RunSimulateJob(const data::CaseFile& c, const SimulateJobOptions& options);
 

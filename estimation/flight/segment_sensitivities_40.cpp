@@ -1,0 +1,8 @@
+// SegmentSensitivitiesN<40> (estimation/flight/segment_sensitivities.hpp).
+#include "estimation/flight/segment_sensitivities_impl.hpp"
+
+namespace aerofit::estimation {
+
+AEROFIT_SEGMENT_SENSITIVITIES(, 40)
+
+}  // namespace aerofit::estimation

@@ -1,8 +1,0 @@
-// SegmentSensitivitiesN<40> (estimation/segment_sensitivities.hpp).
-#include "estimation/segment_sensitivities_impl.hpp"
-
-namespace aerofit::estimation {
-
-AEROFIT_SEGMENT_SENSITIVITIES(, 40)
-
-}  // namespace aerofit::estimation

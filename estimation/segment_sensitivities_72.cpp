@@ -1,8 +1,0 @@
-// SegmentSensitivitiesN<72> (estimation/segment_sensitivities.hpp).
-#include "estimation/segment_sensitivities_impl.hpp"
-
-namespace aerofit::estimation {
-
-AEROFIT_SEGMENT_SENSITIVITIES(, 72)
-
-}  // namespace aerofit::estimation
