@@ -1,5 +1,5 @@
 // The options of `aerofit simulate CASE.yaml --flight-data OUT.csv ...`: the flight
-// data made from the simulation (jobs/flight_data_job.hpp).
+// data made from the simulation (aerofit/jobs/flight_data_job.hpp).
 #pragma once
 
 #include <CLI/CLI.hpp>

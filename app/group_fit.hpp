@@ -1,5 +1,5 @@
 // `aerofit fit` on a case whose shots carry a `group` (docs/fit-case.md, "Groups"):
-// the campaign job (jobs/campaign_job.hpp), each group's files in
+// the campaign job (aerofit/jobs/campaign_job.hpp), each group's files in
 // OUT_DIR/group_<name>/ and the campaign table OUT_DIR/groups.csv, groups.json.
 #pragma once
 

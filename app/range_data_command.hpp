@@ -1,5 +1,5 @@
 // The options of `aerofit simulate CASE.yaml --range-data OUT.csv ...`: the range
-// data made from the simulation (jobs/range_data_job.hpp).
+// data made from the simulation (aerofit/jobs/range_data_job.hpp).
 #pragma once
 
 #include <CLI/CLI.hpp>

@@ -35,7 +35,7 @@ CLI::App* AddReportCommand(CLI::App& app, ReportOptions* options);
 /// matplotlib missing, the script failed, or the output could not be written; 2 bad
 /// input: RUN_DIR is not the output of fit, replay, reconstruct or validate, an
 /// output of the report would replace one of the run's files it reads (every file
-/// in RUN_DIR but report.html: data/output_guard.hpp), or a file the report needs
+/// in RUN_DIR but report.html: aerofit/data/output_guard.hpp), or a file the report needs
 /// is missing or malformed (one line "aerofit: error:
 /// FILE[:LINE]: message"). All figures and the page are made in a temporary folder
 /// in RUN_DIR and moved into place together (report.html last, by a rename), so a

@@ -1,8 +1,8 @@
 // `aerofit simulate CASE.yaml [-o OUT_DIR] [--range-data OUT.csv ...]
 // [--flight-data OUT.csv ...]`: read a case, fly it, write OUT_DIR/trajectory.csv and
 // OUT_DIR/simulate_summary.json, and on request the station samples as noisy range
-// data (jobs/range_data_job.hpp) or the flight as noisy IMU, position and
-// altitude measurements (jobs/flight_data_job.hpp).
+// data (aerofit/jobs/range_data_job.hpp) or the flight as noisy IMU, position and
+// altitude measurements (aerofit/jobs/flight_data_job.hpp).
 #pragma once
 
 #include <CLI/CLI.hpp>

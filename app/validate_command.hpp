@@ -4,7 +4,7 @@
 // free coefficient), the fitted state is flown through every station, and the
 // residuals are judged per shot and channel against the stated sigmas
 // (docs/validate.md). For a flight case (`flights:`) every flight is reconstructed
-// with the database held and judged the same way (jobs/validate_job.hpp). Writes
+// with the database held and judged the same way (aerofit/jobs/validate_job.hpp). Writes
 // OUT_DIR/validate_summary.json and OUT_DIR/validate_residuals.csv (the columns of the fit's
 // residuals.csv), and with --report OUT_DIR/report.html (docs/report.md).
 #pragma once

@@ -25,7 +25,7 @@ using dynamics::StaticModel;
 using CurveMember = Curve<double> AeroDatabase<double>::*;
 using NamedCurves = std::vector<std::pair<std::string, CurveMember>>;
 
-// The curves of one part of the file, in the registry's order (dynamics/aero_curves.hpp).
+// The curves of one part of the file, in the registry's order (aerofit/dynamics/aero_curves.hpp).
 NamedCurves CurvesOf(std::initializer_list<dynamics::CurveSection> sections) {
   NamedCurves curves;
   for (const dynamics::AeroCurve<double>& c : dynamics::AeroCurves<double>())

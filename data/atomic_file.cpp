@@ -51,7 +51,7 @@ int CreateTemporary(const std::string& tmp) {
 
 // Writes all of `contents` to `fd` and closes it; throws. No fsync: a set whose
 // files a power cut left short no longer matches its manifest's sizes and hashes,
-// and readers refuse it (data/result_manifest.hpp), so the manifest, not the disk's
+// and readers refuse it (aerofit/data/result_manifest.hpp), so the manifest, not the disk's
 // ordering, is what keeps a mix from being read; and a study of 10^4 sample files
 // would pay for 10^4 flushes.
 void WriteAll(int fd, const std::string& tmp, const std::string& contents) {

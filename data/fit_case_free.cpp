@@ -27,7 +27,7 @@ struct NamedCurve {
   Group group;
 };
 
-// The database's curves (dynamics/aero_curves.hpp) with the model each may be freed in.
+// The database's curves (aerofit/dynamics/aero_curves.hpp) with the model each may be freed in.
 const std::vector<NamedCurve>& AllCurves() {
   static const std::vector<NamedCurve> curves = [] {
     std::vector<NamedCurve> all;

@@ -346,7 +346,7 @@ void ReadFlights(const YamlMap& root, FlightCase* c) {
       flight.window_to_s = to_s;
     }
     if (item.Has("sensors")) {
-      // A log as recorded (data/sensor_log.hpp): its files merged into one table.
+      // A log as recorded (aerofit/data/sensor_log.hpp): its files merged into one table.
       flight.data = ReadSensorLog(item, "sensors", from_s, to_s, &flight.log_files);
       for (const SensorLogStats& st : flight.log_files)
         flight.data_path += (flight.data_path.empty() ? "" : ", ") + st.path;

@@ -2,7 +2,7 @@
 // every file read through data::ReadTextFile (every reader of data/: case files, fit
 // and flight cases, aero databases and the CSV tables they name, range and flight
 // data, fitted states) is noted in it, so that a command knows all the inputs its
-// outputs must not replace (data/output_guard.hpp) without each reader listing its
+// outputs must not replace (aerofit/data/output_guard.hpp) without each reader listing its
 // own.
 #pragma once
 

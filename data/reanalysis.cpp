@@ -1,5 +1,5 @@
 // A reanalysis on pressure levels (ERA5 in netCDF, CF conventions) as one profile at
-// a site and time: data/reanalysis.hpp. Read with Debian's libnetcdf (the C API).
+// a site and time: aerofit/data/reanalysis.hpp. Read with Debian's libnetcdf (the C API).
 #include "aerofit/data/reanalysis.hpp"
 
 #include <netcdf.h>

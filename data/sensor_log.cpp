@@ -1,4 +1,4 @@
-// A log as recorded, merged into one FlightData: data/sensor_log.hpp.
+// A log as recorded, merged into one FlightData: aerofit/data/sensor_log.hpp.
 #include "aerofit/data/sensor_log.hpp"
 
 #include <algorithm>
@@ -105,7 +105,7 @@ struct TimeUnit {
 };
 const TimeUnit kTimeUnits[] = {{"s", 1.0}, {"ms", 1e-3}, {"us", 1e-6}, {"ns", 1e-9}};
 
-/// The GNSS fix's cells (FlightDataRow::gnss, data/flight_data.hpp), which are no
+/// The GNSS fix's cells (FlightDataRow::gnss, aerofit/data/flight_data.hpp), which are no
 /// channels: the flight case turns them into gnss_n_m ... at its site.
 constexpr int kLatitude = -1, kLongitude = -2, kGnssHeight = -3, kSatellites = -4;
 int GnssCell(const std::string& channel) {

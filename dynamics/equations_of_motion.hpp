@@ -118,7 +118,7 @@ bool EvaluateRhsAt(const VehicleModel<T>& model, double t_s, const Eigen::Matrix
   const FlowState<T> flow =
       MakeFlowState(v_air, air.density_kg_m3, air.speed_of_sound_m_s, ws_out != nullptr);
 
-  // The motor (dynamics/motor.hpp): thrust s T(t - t_ign) along its line, and the
+  // The motor (aerofit/dynamics/motor.hpp): thrust s T(t - t_ign) along its line, and the
   // body with the propellant left, its centre of mass and inertia at this instant.
   // The aerodynamic moments are about that centre (eqs 85-87 at its r_CM).
   // Its values exist only with a motor, as the wind's: zero-filled Jets on every

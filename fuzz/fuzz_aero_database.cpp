@@ -1,5 +1,5 @@
 // libFuzzer target: an aero database (and the curve tables it names) through
-// ReadAeroDatabaseFile(path) (data/aero_database_io.hpp). An InputError is the expected outcome;
+// ReadAeroDatabaseFile(path) (aerofit/data/aero_database_io.hpp). An InputError is the expected outcome;
 // anything else is a finding (docs/fuzzing.md).
 #include <cstddef>
 #include <cstdint>

@@ -1,5 +1,5 @@
 // libFuzzer target: a case file (and the aero database it names) through ReadCase(path)
-// (data/case_file.hpp). An InputError is the expected outcome; anything else is a finding
+// (aerofit/data/case_file.hpp). An InputError is the expected outcome; anything else is a finding
 // (docs/fuzzing.md).
 #include <cstddef>
 #include <cstdint>

@@ -1,5 +1,5 @@
 // libFuzzer target: a fit case (and its aero database and range data) through ReadFitCase(path)
-// (data/fit_case.hpp). An InputError is the expected outcome; anything else is a finding
+// (aerofit/data/fit_case.hpp). An InputError is the expected outcome; anything else is a finding
 // (docs/fuzzing.md).
 #include <cstddef>
 #include <cstdint>

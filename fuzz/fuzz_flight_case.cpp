@@ -1,5 +1,5 @@
 // libFuzzer target: a flight case (and its aero database, tables and flight data) through
-// ReadFlightCase(path) (data/flight_case.hpp). An InputError is the expected outcome; anything else
+// ReadFlightCase(path) (aerofit/data/flight_case.hpp). An InputError is the expected outcome; anything else
 // is a finding (docs/fuzzing.md).
 #include <cstddef>
 #include <cstdint>

@@ -1,4 +1,4 @@
-// libFuzzer target: flight data (CSV) through ReadFlightData(path) (data/flight_data.hpp).
+// libFuzzer target: flight data (CSV) through ReadFlightData(path) (aerofit/data/flight_data.hpp).
 // An InputError is the expected outcome; anything else is a finding (docs/fuzzing.md).
 #include <cstddef>
 #include <cstdint>

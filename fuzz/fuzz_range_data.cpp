@@ -1,4 +1,4 @@
-// libFuzzer target: range data (CSV) through ReadRangeFile(path, "shot") (data/range_data.hpp).
+// libFuzzer target: range data (CSV) through ReadRangeFile(path, "shot") (aerofit/data/range_data.hpp).
 // An InputError is the expected outcome; anything else is a finding (docs/fuzzing.md).
 #include <cstddef>
 #include <cstdint>

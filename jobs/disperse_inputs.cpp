@@ -280,7 +280,7 @@ DisperseInputs ReadDisperseInputs(const std::string& case_path, const std::strin
     throw data::InputError(from_dir, 0, "--from",
                            "not a folder (the -o folder of aerofit fit or aerofit reconstruct)");
   const bool reconstruct = fs::exists(dir / "reconstruct_summary.json");
-  // Only a whole set, as its manifest names it (data/result_manifest.hpp).
+  // Only a whole set, as its manifest names it (aerofit/data/result_manifest.hpp).
   data::CheckResultSet(dir, reconstruct ? "reconstruct" : "fit");
   if (reconstruct)
     ReadReconstructRun(case_path, dir, &in);

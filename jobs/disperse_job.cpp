@@ -33,7 +33,7 @@ namespace fs = std::filesystem;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kDegPerRad = 180.0 / 3.14159265358979323846;
 // Intervals per station interval where the peak alpha_T is sought (as the fit's
-// trajectory file samples, jobs/fit_trajectories.hpp).
+// trajectory file samples, aerofit/jobs/fit_trajectories.hpp).
 constexpr int kPeakSubdivisions = 10;
 
 // The names of a shot's deviations in the scatter file, in ShotDeviation's order.

@@ -1,7 +1,7 @@
 // `aerofit disperse` across the processes of an MPI launch (issue 13, item 5;
 // docs/disperse.md, "On a cluster"). Every rank reads the case and the fit, the ranks
 // check that they read the same bytes, each flies a contiguous index range of the
-// samples (sample i's numbers depend on (seed, i) alone, jobs/disperse_job.hpp), and
+// samples (sample i's numbers depend on (seed, i) alone, aerofit/jobs/disperse_job.hpp), and
 // rank 0 gathers the ranges in order (MPI_Gatherv) into the study one process would
 // have made, digit for digit, and writes it. Built only when CMake finds MPI
 // (AEROFIT_HAVE_MPI); the command, not the Python module, links it.

@@ -49,7 +49,7 @@ FitInputs MakeFitInputs(const data::FitCase& c, bool progress) {
       st.station = r.station;
       st.line = r.line;
       st.t_s = r.t_s;
-      // One channel enum for both (dynamics/measured_channels.hpp).
+      // One channel enum for both (aerofit/dynamics/measured_channels.hpp).
       st.value = r.value;
       st.present = r.present;
       st.sigma = r.sigma;  // resolved by the reader: the row's or the case's default

@@ -149,7 +149,7 @@ std::string FitSummaryJson(const data::FitCase& c, const FitInputs& in,
   settings.Set("early_stage_function_tolerance", Json::Number(o.early_stage_function_tolerance));
   settings.Set("early_stage_relative_tolerance", Json::Number(o.early_stage_relative_tolerance));
   // The loss above is the last stage's; the stages before it fit by least squares
-  // unless early_stage_robust_loss (estimation/range/range_fit.hpp).
+  // unless early_stage_robust_loss (aerofit/estimation/range/range_fit.hpp).
   settings.Set("early_stage_robust_loss", Json::Bool(o.early_stage_robust_loss));
   settings.Set(
       "jacobian_relative_tolerance",

@@ -194,7 +194,7 @@ ReplayInputs ReadReplayInputs(const std::string& case_path, const std::string& a
                            "that aerofit fit writes beside fitted.aero.yaml (or give --states)");
   in.states = data::ReadFittedStates(states_file, in.fit_case);
   // A database or states file of a result set is read only as the set's manifest
-  // names it (data/result_manifest.hpp): not one of two runs mixed in one folder.
+  // names it (aerofit/data/result_manifest.hpp): not one of two runs mixed in one folder.
   for (const std::string& f : {aero_path, states_file}) {
     const fs::path p(f);
     const fs::path folder = p.parent_path().empty() ? fs::path(".") : p.parent_path();

@@ -340,7 +340,7 @@ ReportRun Report(const std::string& run_dir, const std::string& kind_given, bool
   // script reads them by name): none of its outputs may replace one.
   try {
     // A set the manifest does not vouch for (a commit cut short, parts of two runs)
-    // is not read (data/result_manifest.hpp).
+    // is not read (aerofit/data/result_manifest.hpp).
     data::CheckResultSet(dir, kind);
     data::OutputGuard guard({});
     for (const auto& e : fs::directory_iterator(dir))

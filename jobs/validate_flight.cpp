@@ -1,4 +1,4 @@
-// The flight-case kind of the validate job (jobs/validate_job.hpp): every flight
+// The flight-case kind of the validate job (aerofit/jobs/validate_job.hpp): every flight
 // reconstructed with the database held (estimation::Reconstruct with no free
 // coefficient: the segment states, and the sensor biases where the case estimates
 // them), its residuals judged per flight and channel with the rule of range cases.

@@ -1,4 +1,4 @@
-// The range-case kind of the validate job (jobs/validate_job.hpp): each shot's
+// The range-case kind of the validate job (aerofit/jobs/validate_job.hpp): each shot's
 // initial state fitted alone with the database held, then judged per channel.
 #include <algorithm>
 #include <array>

@@ -1,4 +1,4 @@
-// No input is ever written over or deleted (data/output_guard.hpp): every output of
+// No input is ever written over or deleted (aerofit/data/output_guard.hpp): every output of
 // a command, its temporary PATH.tmp included, is checked against every file the run
 // read, and a run that would replace one is refused before it runs, with exit
 // status 2 and one line naming both paths. The reproducers of the defects (range

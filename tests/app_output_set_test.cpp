@@ -1,5 +1,5 @@
 // Outputs that cannot be hijacked, and result sets that are whole or not at all
-// (data/atomic_file.hpp, data/result_manifest.hpp; docs/case-format.md, "Outputs
+// (aerofit/data/atomic_file.hpp, aerofit/data/result_manifest.hpp; docs/case-format.md, "Outputs
 // cannot be hijacked"). The reproducers of issue 26: a symbolic link at an output's
 // temporary name (the file it points to is never written), a FIFO there (no hang), a
 // directory at an output's name in a converged folder (the refit is refused before

@@ -1,4 +1,4 @@
-// The inlined atan2 of the right-hand side (dynamics/scalar.hpp, atan_kernel.hpp),
+// The inlined atan2 of the right-hand side (aerofit/dynamics/scalar.hpp, atan_kernel.hpp),
 // with y / x or with a given 1 / x, against glibc's atan2, the independent reference:
 // within 2 or 3 ulp where the kernel is used, identical elsewhere, and the special
 // values passed through.

@@ -249,7 +249,7 @@ TEST(Atmosphere, TableIsValidRejectsBadTables) {
 }
 
 // ---------------------------------------------------------------------------------
-// The atmosphere and wind of a reanalysis (data/reanalysis.hpp): a small netCDF file
+// The atmosphere and wind of a reanalysis (aerofit/data/reanalysis.hpp): a small netCDF file
 // of ERA5's layout written here with fields linear in time, latitude and longitude
 // (so the reader's linear-in-time, bilinear-in-space interpolation must return them
 // exactly), and ERA5's own file of the Hedy flight (../shared) against the

@@ -1,4 +1,4 @@
-// data/fitted_states.hpp and data/database_check.hpp (issue 12, "one of each"):
+// aerofit/data/fitted_states.hpp and data/database_check.hpp (issue 12, "one of each"):
 //  - fitted_states.yaml round-trips every number exactly (FormatExact), so a replay
 //    flies the fitted state and not a rounding of it;
 //  - its bad inputs are refused at the file, line and key;

@@ -609,7 +609,7 @@ TEST_F(FlightCaseTest, FewerSamplesThanParameters) {
   Expect(ReadError(), 12, "free", "the reconstruction has 39 parameters");
 }
 
-// A log as recorded (`sensors:`, data/sensor_log.hpp): two files with their own clocks
+// A log as recorded (`sensors:`, aerofit/data/sensor_log.hpp): two files with their own clocks
 // and units, a text column, a sign; merged at their common times, cut to the window,
 // converted to SI by the factors of the units' definitions (1 ft = 0.3048 m, 1 g =
 // 9.80665 m/s^2, exact; deg to rad).

@@ -89,7 +89,7 @@ class FlightDataTest : public ::testing::Test {
 
 TEST_F(FlightDataTest, EveryChannelIsReadUnderItsSiName) {
   // One channel enum for the reader and the estimators
-  // (dynamics/measured_channels.hpp): each SI name is a column the reader takes,
+  // (aerofit/dynamics/measured_channels.hpp): each SI name is a column the reader takes,
   // first of the channel's names, read back to that channel without conversion.
   for (int c = 0; c < data::kFlightChannels; ++c) {
     EXPECT_EQ(data::FlightChannelColumnNames(c).front(), data::kFlightChannelSiNames[c]);

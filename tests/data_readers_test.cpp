@@ -184,7 +184,7 @@ TEST_F(DataReaders, BodyAxesDatabaseRoundTrip) {
   ExpectSameDatabase(db, data::ReadAeroDatabase(Path("brick.yaml")));
 }
 
-// The curve registry (dynamics/aero_curves.hpp) against the keys of
+// The curve registry (aerofit/dynamics/aero_curves.hpp) against the keys of
 // docs/aero-database.md, member by member: each curve, given its own constant, is
 // written under its own key and read back into its own member.
 TEST_F(DataReaders, EveryCurveIsWrittenUnderItsKey) {

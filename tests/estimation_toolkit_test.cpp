@@ -4,7 +4,7 @@
 //    J^T J for a full-rank Jacobian, the null space of a Jacobian with two equal
 //    columns, a data-only residual selection;
 //  - the estimate and correlation rules (estimation/toolkit/parameter_estimates.hpp);
-//  - the one residual-statistics type (estimation/toolkit/residual_statistics.hpp) and the
+//  - the one residual-statistics type (aerofit/estimation/toolkit/residual_statistics.hpp) and the
 //    shot statistics of the fit, the replay and the validation (ShotStatisticsOf).
 #include <ceres/ceres.h>
 #include <gtest/gtest.h>

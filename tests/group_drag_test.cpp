@@ -1,4 +1,4 @@
-// A group's tables beyond its fit (jobs/group_table.hpp). Table VII's CD0 and CDSQ
+// A group's tables beyond its fit (aerofit/jobs/group_table.hpp). Table VII's CD0 and CDSQ
 // (FitDragAcrossShots):
 //  - shots on an exact line C_D = C_D0 + C_D_delta2 delta^2 + C_DM (M - M_mean) give
 //    its three numbers back (the truth), and their sigmas are the weighted normal

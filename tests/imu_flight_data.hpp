@@ -1,6 +1,6 @@
 // A synthetic flight of the entry capsule (tests/flight_data.hpp) as a mounted IMU
 // reads it, made by a path apart from the estimator's IMU model
-// (estimation/flight/imu_model.hpp): the flight from dynamics::Simulate (Dormand-Prince at
+// (aerofit/estimation/flight/imu_model.hpp): the flight from dynamics::Simulate (Dormand-Prince at
 // rtol 1e-12), each sensor sampled at its own shifted time t + dt exactly (not to
 // first order), and the accelerometer from kinematics alone: the planet-frame
 // velocity of the sensor's point, V_P + T_BP (omega x r), differenced centrally,

@@ -1,4 +1,4 @@
-// The boost in the kinematic mode (estimation/flight/kinematic_fit.hpp, KinematicMotor)
+// The boost in the kinematic mode (aerofit/estimation/flight/kinematic_fit.hpp, KinematicMotor)
 // against a vertical thrust-minus-drag flight made apart from it: the point-mass
 // equation m(t) h'' = s T(t) - q S C_A - m(t) g integrated by RK4 at 0.1 ms (the
 // kinematic mode steps at 10 ms with the IMU), a propellant burned at constant flow,

@@ -1,4 +1,4 @@
-// The kinematic mode (estimation/flight/kinematic_fit.hpp, docs/kinematic.md) against
+// The kinematic mode (aerofit/estimation/flight/kinematic_fit.hpp, docs/kinematic.md) against
 // synthetic flights made apart from it (tests/imu_flight_data.hpp: the 6-DOF truth
 // by Dormand-Prince at rtol 1e-12, the accelerometer from differences of the
 // sensor point's velocity, exact time shifts): the IMU's biases, scale factors and

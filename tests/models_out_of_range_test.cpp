@@ -77,7 +77,7 @@ TEST(ModelsOutOfRange, Us1976HoldsItsBottomValuesBelowMinus5Km) {
   }
 }
 
-// A table holds its end values (dynamics/hermite.hpp), as docs/case-format.md says.
+// A table holds its end values (aerofit/dynamics/hermite.hpp), as docs/case-format.md says.
 TEST(ModelsOutOfRange, TableAtmosphereHoldsItsEndValues) {
   const Atmosphere atm =
       Atmosphere::Table({0.0, 1000.0, 3000.0}, {1.2, 1.1, 0.9}, {340.0, 336.0, 328.0});

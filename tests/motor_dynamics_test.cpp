@@ -1,4 +1,4 @@
-// The motor in the 6-DOF equations of motion (dynamics/motor.hpp, EvaluateRhsAt)
+// The motor in the 6-DOF equations of motion (aerofit/dynamics/motor.hpp, EvaluateRhsAt)
 // against independent truth:
 //  - Tsiolkovsky: in vacuum, straight up, a body that burns its propellant in
 //    proportion to the impulse delivered gains dv = (I / m_p) ln(m_0 / m_b) - g t_b

@@ -1,5 +1,5 @@
 // The 6-DOF reconstruction through a boost (the motor in the forward model,
-// dynamics/motor.hpp): a sounding rocket leaves the rail 0.4 s after ignition, burns
+// aerofit/dynamics/motor.hpp): a sounding rocket leaves the rail 0.4 s after ignition, burns
 // to 2.7 s with its centre of mass moving forward 0.12 m, and coasts to 7 s. Its
 // IMU data are made by a separate path (tests/flight_data.hpp: Dormand-Prince at
 // rtol 1e-12, the specific force from central differences of the velocity, which

@@ -5,7 +5,7 @@
 // recovery within 3 sigma, multiple shooting
 // against single shooting from the same far-off start, and Mach-table nodes the
 // flight never reaches reported as undetermined, or as held by the regularisation;
-// and the strapdown start's pieces (estimation/flight/strapdown.hpp: the roll from the rest
+// and the strapdown start's pieces (aerofit/estimation/flight/strapdown.hpp: the roll from the rest
 // specific force, biases from rest samples, the rail phase, the integration's order
 // on noise-free data) and its use: a rail launch's coast reconstructed from it on 20
 // noise seeds.
@@ -427,7 +427,7 @@ TEST(ReconstructPriors, HeldTableNodeStaysWhileItsNeighbourIsFitted) {
   EXPECT_EQ(r.parameters, 4 + 12 + 3 + 3 - 1);
 }
 
-// ---- The strapdown start (estimation/flight/strapdown.hpp) ----
+// ---- The strapdown start (aerofit/estimation/flight/strapdown.hpp) ----
 
 // Attitude error angle between two Euler-parameter sets (rad).
 double AngleBetween(const Eigen::Vector4d& a, const Eigen::Vector4d& b) {
@@ -1191,7 +1191,7 @@ TEST(ReconstructVerdict, WindNodesTooCoarseForAShearAreNamed) {
   EXPECT_NE(fe.wind_spacing_note.find("ax_m_s2"), std::string::npos) << fe.wind_spacing_note;
 }
 
-// --- the IMU as mounted (estimation/flight/imu_model.hpp) -----------------------------------
+// --- the IMU as mounted (aerofit/estimation/flight/imu_model.hpp) -----------------------------------
 
 // The flight computer of Hedy: its -Y axis to the nose (body x = -Y_sensor), X to
 // the right, Z down; 0.35 m ahead of the centre of mass and a little off the axis.

@@ -6,7 +6,7 @@
 // and GNSS latency; constant
 // columns for the sensor biases and the next segment's state) against central
 // differences of the same residuals, on a synthetic entry flight; and again with the
-// IMU mounted (estimation/flight/imu_model.hpp: rotated, a lever arm, free time offsets as
+// IMU mounted (aerofit/estimation/flight/imu_model.hpp: rotated, a lever arm, free time offsets as
 // Jet lanes, free scale factors as linear columns).
 #include <ceres/manifold.h>
 #include <gtest/gtest.h>

@@ -1,4 +1,4 @@
-// Wind in the forward model (dynamics/wind.hpp, docs/model.md "Wind") against
+// Wind in the forward model (aerofit/dynamics/wind.hpp, docs/model.md "Wind") against
 // independent truth:
 //  - Galilean invariance: in a steady wind W, a body flies in the air mass as it
 //    flies in still air, started with the same air-relative velocity; over the

@@ -12,7 +12,7 @@ from report_common import bad, np, number, plt, read_csv
 
 FLIGHT_RESIDUAL_COLUMNS = ["flight", "line", "t_s", "channel", "measured", "simulated",
                            "residual", "sigma", "normalized_residual"]
-# The channels of estimation/flight/flight_measurements.hpp, in their order.
+# The channels of aerofit/estimation/flight/flight_measurements.hpp, in their order.
 FLIGHT_CHANNELS = ["x_m", "y_m", "z_m", "h_m", "vx_m_s", "vy_m_s", "vz_m_s", "phi_rad",
                    "theta_rad", "psi_rad", "p_rad_s", "q_rad_s", "r_rad_s", "ax_m_s2",
                    "ay_m_s2", "az_m_s2", "airspeed_m_s", "alpha_rad", "beta_rad", "p_pa",

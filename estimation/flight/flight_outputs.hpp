@@ -1,4 +1,4 @@
-// What each flight channel (estimation/flight/flight_measurements.hpp) reads for a given
+// What each flight channel (aerofit/estimation/flight/flight_measurements.hpp) reads for a given
 // 13-state, in the scalar of the state: the measurement model of a reconstruction,
 // before sensor biases (added by the caller).
 #pragma once

@@ -1,4 +1,4 @@
-// The reconstruction's verdict per channel (estimation/flight/flight_verdict.hpp,
+// The reconstruction's verdict per channel (aerofit/estimation/flight/flight_verdict.hpp,
 // docs/reconstruct.md "Verdict per channel"): the residual series of every fitted
 // channel and their colour, the 1-sigma corrected for it (Morelli and Klein,
 // estimation/flight/coloured_residuals.hpp), the nodes outside the flown range, and the

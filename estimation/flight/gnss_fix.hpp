@@ -1,6 +1,6 @@
 // What a GNSS receiver reports (the flight channels gnss_n_m, gnss_e_m, gnss_d_m):
 // the position of the CM (the antenna is taken at the CM) in the planet frame,
-// north-east-down from the case's site (data/geodetic.hpp converts the file's
+// north-east-down from the case's site (aerofit/data/geodetic.hpp converts the file's
 // latitude, longitude and ellipsoidal height), `latency_s` late: the fix logged at
 // time t is the position at t - latency, predicted to first order as
 // x(t) - latency v_P(t) (the error, latency^2 |dV/dt| / 2, is 5 cm for a 0.1 s

@@ -1,4 +1,4 @@
-// What a mounted IMU reads (estimation/flight/imu_model.hpp's ImuModel) at a state, in the
+// What a mounted IMU reads (aerofit/estimation/flight/imu_model.hpp's ImuModel) at a state, in the
 // state's scalar, and the readings turned into body axes: the reconstruction's
 // measurement model of the IMU channels. Internal: the templated model behind it
 // (dynamics/equations_of_motion.hpp) reaches no public header.
@@ -127,7 +127,7 @@ inline FlightMeasurements GyrosInBodyAxes(const FlightMeasurements& flight, cons
 
 /// The samples with a mounted IMU's gyro and accelerometer readings rotated into body
 /// axes (v_body = M v_sensor; the lever arm and scale factors left as they are): what
-/// the strapdown start integrates (estimation/flight/strapdown.hpp). A sample with only some
+/// the strapdown start integrates (aerofit/estimation/flight/strapdown.hpp). A sample with only some
 /// of a sensor's three axes keeps them as they are.
 inline std::vector<FlightSample> ImuInBodyAxes(const std::vector<FlightSample>& samples,
                                                const ImuModel& imu) {

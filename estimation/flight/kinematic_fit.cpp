@@ -161,7 +161,7 @@ Unpacked<T> Unpack(const KinematicData& d, T const* const* p) {
 }
 
 /// The static port's reading at a kinematic point: PredictStaticPressure's model
-/// (estimation/flight/static_source.hpp, reading = p(h) + K(M) q_c(p, M) - tau dp/dt) in
+/// (aerofit/estimation/flight/static_source.hpp, reading = p(h) + K(M) q_c(p, M) - tau dp/dt) in
 /// planet axes, where the Mach number is |v_P - W_P(h)| / a(h) and dh/dt = -v_down:
 /// the same numbers without the body axes, and the atmosphere and the held wind
 /// carried as functions of the altitude (AirAtAltitude).

@@ -8,7 +8,7 @@
 //   r' = v_P,   v_P' = T_BP f_B + (0, 0, g),   eps' = Q(eps) omega_B   (eqs 24-27)
 //
 // with the body-axis rate and specific force at the centre of mass from the sensor's
-// readings (estimation/flight/imu_model.hpp's error model, inverted):
+// readings (aerofit/estimation/flight/imu_model.hpp's error model, inverted):
 //
 //   omega_B = M ((omega_m - b_g) / (1 + s_g)),
 //   f_B     = M ((f_m - b_a) / (1 + s_a)) - omega_B' x r - omega_B x (omega_B x r),
@@ -296,7 +296,7 @@ std::size_t PointBefore(const std::vector<KinematicPoint<T>>& path, double t_s) 
 }
 
 /// The 13-state of a kinematic point (eq 22 inverted for the body velocity), for the
-/// sensor models that read one (the static port, estimation/flight/static_source.hpp).
+/// sensor models that read one (the static port, aerofit/estimation/flight/static_source.hpp).
 template <typename T>
 dynamics::QuaternionState<T> StateOfPoint(const KinematicPoint<T>& p) {
   dynamics::QuaternionState<T> x;
@@ -329,7 +329,7 @@ T OfAltitude(const T& h_m, double value, double slope) {
 /// and the wind and the atmosphere were a quarter of the fit's time on the Hedy
 /// coast (docs/performance.md).
 /// The same kind of Jet with one derivative (a slope d/dh), named without Ceres:
-/// data/motor.hpp includes this header, and aerofit_data does not link Ceres.
+/// aerofit/data/motor.hpp includes this header, and aerofit_data does not link Ceres.
 template <typename J>
 struct WithOneDerivative;
 template <template <typename, int> class Jet, typename S, int N>

@@ -1,7 +1,7 @@
 // The residuals of one multiple-shooting segment: (measured - read) / sigma for
 // every fitted sample and channel, a sensor's scale factor and constant bias applied
 // to what the model reads ((1 + s) y + b; gyros: p, q, r; accelerometers: ax, ay,
-// az; estimation/flight/imu_model.hpp), and, when another segment
+// az; aerofit/estimation/flight/imu_model.hpp), and, when another segment
 // follows, the continuity residuals (x(t_end) - x_next) / sigma_continuity that join
 // the segments into one trajectory.
 //

@@ -8,7 +8,7 @@
 // coefficient blocks (shared by every segment and flight), then the density scale
 // factor (1) when it is estimated, then one block per free wind component (north,
 // east, down: its node values, `wind_nodes` each) when the wind is estimated, then
-// the IMU's free time offsets (gyro, accelerometer: 1 each; estimation/flight/imu_model.hpp),
+// the IMU's free time offsets (gyro, accelerometer: 1 each; aerofit/estimation/flight/imu_model.hpp),
 // the static-source K (its Mach nodes' values) when free, then the GNSS latency (1)
 // when free.
 // Sensor biases, scale factors and the next segment's state enter
@@ -45,7 +45,7 @@ struct SegmentModel {
   /// The IMU as mounted; null: the ideal IMU in body axes at the centre of mass
   /// (PredictFlightChannels alone).
   const ImuModel* imu = nullptr;
-  /// The static port (p_pa; estimation/flight/static_source.hpp): K a parameter block when
+  /// The static port (p_pa; aerofit/estimation/flight/static_source.hpp): K a parameter block when
   /// static_k_free, else held at static_k_held (static_source.KCount() values).
   StaticSourceModel static_source;
   bool static_k_free = false;

@@ -1,4 +1,4 @@
-// What a static-pressure port reads (estimation/flight/static_source.hpp's model), in the
+// What a static-pressure port reads (aerofit/estimation/flight/static_source.hpp's model), in the
 // state's scalar: the impact pressure, K at a Mach number and the port's reading.
 // Internal: the templated model behind it reaches no public header.
 #pragma once

@@ -3,7 +3,7 @@
 // station time and return (measured - simulated) / sigma per channel and station.
 //
 // Parameter blocks: [0] the shot's state at its first station (dim 13: X_P, Y_P,
-// Z_P, u, v, w, p, q, r, e1..e4, see dynamics/state.hpp; the Euler parameters live
+// Z_P, u, v, w, p, q, r, e1..e4, see aerofit/dynamics/state.hpp; the Euler parameters live
 // on a quaternion manifold), [1..] one block per free aero coefficient (shared by
 // all shots: the multiple fit). Missing channels give a zero residual, so the
 // residual count is fixed per shot.

@@ -12,7 +12,7 @@
 
 namespace aerofit::data {
 
-class AtomicFileSet;  // data/atomic_file.hpp
+class AtomicFileSet;  // aerofit/data/atomic_file.hpp
 
 /// What the file says besides the dynamics::AeroDatabase itself.
 struct AeroDatabaseMetadata {
@@ -60,7 +60,7 @@ std::vector<FileText> AeroDatabaseTexts(const std::string& path,
 
 /// Every file WriteAeroDatabase(path, ...) may write, whatever the database: `path`
 /// and PATHSTEM.KEY.csv beside it for every curve key (static, either model, and
-/// dynamic), for the outputs a run declares before it runs (data/output_guard.hpp).
+/// dynamic), for the outputs a run declares before it runs (aerofit/data/output_guard.hpp).
 std::vector<std::string> AeroDatabaseFiles(const std::string& path);
 
 }  // namespace aerofit::data

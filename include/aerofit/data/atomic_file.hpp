@@ -4,7 +4,7 @@
 // through a symbolic link, a FIFO or another file that stood at that name), and
 // renamed into place on Commit(). A set sealed with a manifest (Seal()) writes that
 // manifest last: it names every file of the set with its size and hash, so a reader
-// can tell a complete set from a mix (data/result_manifest.hpp). Commit() moves each
+// can tell a complete set from a mix (aerofit/data/result_manifest.hpp). Commit() moves each
 // file it replaces or removes aside first and puts them all back if any step fails,
 // so on failure the previous set, and its manifest, are as they were. Whatever was
 // not committed is removed when the set goes out of scope.
@@ -33,7 +33,7 @@ class AtomicFileSet {
   /// where it was if the commit fails.
   void Remove(const std::string& path);
 
-  /// Commit() then writes the manifest `manifest_path` (data/result_manifest.hpp)
+  /// Commit() then writes the manifest `manifest_path` (aerofit/data/result_manifest.hpp)
   /// last, naming every file written under its folder; `command` is what wrote it.
   void Seal(const std::filesystem::path& manifest_path, const std::string& command);
 

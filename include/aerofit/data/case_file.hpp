@@ -25,7 +25,7 @@ struct CaseFile {
   dynamics::VehicleModel<double> model;
   double t0_s = 0.0;
   /// Position (planet frame, z down), body velocity, body rates (rad/s), Euler
-  /// parameters (dim 13), see dynamics/state.hpp.
+  /// parameters (dim 13), see aerofit/dynamics/state.hpp.
   dynamics::QuaternionState<double> initial_state = dynamics::QuaternionState<double>::Zero();
   dynamics::OutputPlan plan;
   dynamics::SimulationSettings settings;

@@ -2,7 +2,7 @@
 // for a file that exists (so a `..`, a symbolic link or a hard link is seen
 // through), and by the weakly canonical path (std::filesystem::weakly_canonical:
 // symbolic links of the existing part resolved, the rest normalised) for one not yet
-// written. Used by the rule that no output replaces an input (data/output_guard.hpp).
+// written. Used by the rule that no output replaces an input (aerofit/data/output_guard.hpp).
 #pragma once
 
 #include <cstdint>

@@ -33,7 +33,7 @@ struct FlightCaseFlight {
   std::string id;         // a plain name, unique in the case
   int line = 0;           // line of the flight's entry in the case
   std::string data_path;  // resolved against the case file's directory (a log: its files, ", ")
-  /// A log read through `sensors:` (data/sensor_log.hpp): per file, its rows and steps.
+  /// A log read through `sensors:` (aerofit/data/sensor_log.hpp): per file, its rows and steps.
   std::vector<SensorLogStats> log_files;
   /// The flight's `window_s` (rows outside it are not read); +-inf when none.
   double window_from_s = -INFINITY, window_to_s = INFINITY;
@@ -73,7 +73,7 @@ struct FlightCaseFlight {
 };
 
 /// The strapdown start from the launch rail (docs/flight-case.md, "start"): the
-/// rail, SI, and when the vehicle rests on it (estimation/flight/strapdown.hpp).
+/// rail, SI, and when the vehicle rests on it (aerofit/estimation/flight/strapdown.hpp).
 struct StrapdownStart {
   bool given = false;
   int line = 0;  // of the strapdown block
@@ -84,7 +84,7 @@ struct StrapdownStart {
 };
 
 /// The static port of the p_pa channel (docs/flight-case.md, "static_source";
-/// estimation/flight/static_source.hpp): K's Mach nodes (empty: one constant K), its
+/// aerofit/estimation/flight/static_source.hpp): K's Mach nodes (empty: one constant K), its
 /// initial (or held) value at each, free or held, and the lag (s, held).
 struct StaticSourceSpec {
   bool given = false;
@@ -131,7 +131,7 @@ struct ParameterPriorSpec {
 
 /// How `reconstruct` models the flight (docs/kinematic.md): the 6-DOF output-error
 /// fit with an aero database's moments, or the kinematic mode with the IMU as its
-/// input (estimation/flight/kinematic_fit.hpp).
+/// input (aerofit/estimation/flight/kinematic_fit.hpp).
 enum class FlightMode { kSixDof, kKinematic };
 
 /// The optional `kinematic:` block (docs/kinematic.md).
@@ -168,7 +168,7 @@ struct FlightCase {
   bool gyro_bias = false;
   bool accel_bias = false;
   /// The optional `imu:` block: the IMU's mounting (sensor to body axes), lever arm,
-  /// and which scale factors and time offsets are estimated (data/imu_mounting.hpp).
+  /// and which scale factors and time offsets are estimated (aerofit/data/imu_mounting.hpp).
   /// The gyro and accelerometer channels and their biases are in sensor axes.
   ImuSpec imu;
   /// The density scale k (rho = k rho_model): estimated when free, else held at
@@ -203,7 +203,7 @@ struct FlightCase {
   FlightMode mode = FlightMode::kSixDof;
   int mode_line = 0;
   KinematicSpec kinematic;
-  /// The optional `motor:` block (data/motor.hpp; the kinematic mode reads it).
+  /// The optional `motor:` block (aerofit/data/motor.hpp; the kinematic mode reads it).
   MotorSpec motor;
   /// The optional `dispersions:` block (docs/fit-case.md, "dispersions"), for
   /// `aerofit disperse`; the reconstruction ignores it.

@@ -18,7 +18,7 @@
 namespace aerofit::data {
 
 /// The channels of a flight-data row, in the order of FlightDataRow::value: the
-/// estimators' own (dynamics/measured_channels.hpp).
+/// estimators' own (aerofit/dynamics/measured_channels.hpp).
 using dynamics::FlightChannel;
 using enum dynamics::FlightChannel;
 using dynamics::kFlightChannels;

@@ -74,7 +74,7 @@ struct MotorSpec {
 /// than the table, a thrust sigma not in [0, 1).
 MotorSpec ReadMotorSpec(const YamlMap& root, const std::string& case_path);
 
-/// The forward model's motor (dynamics/motor.hpp) of a case's block, Prepare()d.
+/// The forward model's motor (aerofit/dynamics/motor.hpp) of a case's block, Prepare()d.
 dynamics::Motor MotorOf(const MotorSpec& spec);
 
 /// Puts the motor of `spec` (if given) into `model`, held at its initial ignition

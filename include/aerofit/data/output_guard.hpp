@@ -1,10 +1,10 @@
 // The rule that no output of a run replaces one of its inputs (docs/case-format.md,
 // "Outputs never replace inputs"). A command lists every file it may write or remove
-// (each written through PATH.tmp renamed onto PATH, data/atomic_file.hpp, so the
+// (each written through PATH.tmp renamed onto PATH, aerofit/data/atomic_file.hpp, so the
 // temporary counts too) and every folder it may replace as a whole, and Check()
 // refuses the run, before anything runs or is written, when one of them is a file
 // the run read (data/input_record.hpp), or when two outputs would share a file.
-// Paths are compared by file identity (data/file_identity.hpp), so that aliasing
+// Paths are compared by file identity (aerofit/data/file_identity.hpp), so that aliasing
 // through `..`, a symbolic link or a hard link is caught.
 #pragma once
 

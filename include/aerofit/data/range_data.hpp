@@ -15,7 +15,7 @@
 namespace aerofit::data {
 
 /// The measured channels of a station, in the order of RangeStation::value: the
-/// estimators' own (dynamics/measured_channels.hpp).
+/// estimators' own (aerofit/dynamics/measured_channels.hpp).
 using dynamics::RangeChannel;
 using enum dynamics::RangeChannel;
 using dynamics::kRangeChannels;

@@ -36,7 +36,7 @@ inline constexpr std::size_t kAeroCurveCount = 17;
 /// Every curve, in the order of estimation::CurveId and of the files: body axes
 /// (C_A, C_Y, C_N, C_l, C_m, C_n), axisymmetric (C_A_T, C_N_T, C_l0_T, C_m0_T),
 /// dynamic (C_lp, C_m_q_plus_alpha_dot, C_n_r_minus_beta_dot, C_mq, C_nr), Magnus
-/// (C_Y_p_alpha, C_n_p_alpha). Defined in dynamics/aero_database.hpp.
+/// (C_Y_p_alpha, C_n_p_alpha). Defined in aerofit/dynamics/aero_database.hpp.
 template <typename T>
 const std::array<AeroCurve<T>, kAeroCurveCount>& AeroCurves();
 

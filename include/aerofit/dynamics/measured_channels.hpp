@@ -19,9 +19,9 @@ inline constexpr std::array<const char*, kRangeChannels> kRangeChannelSiNames = 
 /// planet-frame velocity; Euler angles of eq (23); body rates (gyros); body-axis
 /// specific force at the CM (accelerometer: aerodynamic force / mass, gravity
 /// excluded); air data: airspeed, alpha and beta (eqs (66)-(67)); the static
-/// pressure a static port reads (estimation/flight/static_source.hpp); a GNSS fix as the
+/// pressure a static port reads (aerofit/estimation/flight/static_source.hpp); a GNSS fix as the
 /// planet-frame position of the antenna (= CM), north-east-down from the case's
-/// site (data/geodetic.hpp; the file gives lat_deg, lon_deg, gnss_h_m).
+/// site (aerofit/data/geodetic.hpp; the file gives lat_deg, lon_deg, gnss_h_m).
 enum FlightChannel : int {
   kFlightX = 0,     // x_m, m
   kFlightY,         // y_m, m

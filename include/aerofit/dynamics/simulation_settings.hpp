@@ -1,6 +1,6 @@
 // How a flight is simulated: attitude form, formulation and integrator, with their
 // tolerances. A light header (no integrator, no equations of motion), so that the
-// case readers and the jobs' option types need not include dynamics/simulate.hpp.
+// case readers and the jobs' option types need not include aerofit/dynamics/simulate.hpp.
 #pragma once
 
 #include <limits>

@@ -30,7 +30,7 @@ struct VehicleModel {
   /// reconstruction may estimate how far the day's atmosphere is from the model's.
   bool scale_density = false;
   T density_scale = T(1.0);
-  /// A motor (dynamics/motor.hpp), or none. With one, `body` and `r_cm_m` are the
+  /// A motor (aerofit/dynamics/motor.hpp), or none. With one, `body` and `r_cm_m` are the
   /// burnout body's, the propellant left is added at each instant (MassAt), and the
   /// right-hand side needs the time (EvaluateRhsAt). The ignition (the time of the
   /// table's zero) and the thrust scale are templated: a fit may estimate them.

@@ -41,7 +41,7 @@ struct FlightDataOptions {
   std::vector<double> accel_scale = {0.0, 0.0, 0.0};
   double gyro_time_offset_s = 0.0, accel_time_offset_s = 0.0;
   /// The static port (p_pa): rate (0: none), white noise, and its static-source
-  /// position error K (the reading is p + K q_c; estimation/flight/static_source.hpp).
+  /// position error K (the reading is p + K q_c; aerofit/estimation/flight/static_source.hpp).
   double pressure_rate_hz = 0.0;
   double pressure_noise_pa = 0.0;
   double static_source_k = 0.0;

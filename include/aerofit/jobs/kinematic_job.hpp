@@ -1,5 +1,5 @@
 // The kinematic reconstruction job (docs/kinematic.md): a flight case with `mode:
-// kinematic` reconstructed with the IMU as the input (estimation/flight/kinematic_fit.hpp).
+// kinematic` reconstructed with the IMU as the input (aerofit/estimation/flight/kinematic_fit.hpp).
 // `aerofit reconstruct`, the Python module and a user's program call it.
 #pragma once
 

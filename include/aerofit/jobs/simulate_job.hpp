@@ -1,6 +1,6 @@
 // The `simulate` job (docs/case-format.md): fly one case, and on request make
-// synthetic range data of its station and time samples (jobs/range_data_job.hpp)
-// and flight data of the flight sampled at sensor rates (jobs/flight_data_job.hpp).
+// synthetic range data of its station and time samples (aerofit/jobs/range_data_job.hpp)
+// and flight data of the flight sampled at sensor rates (aerofit/jobs/flight_data_job.hpp).
 // `aerofit simulate`, the Python module's aerofit.simulate and a user's program call
 // it; what the command writes (trajectory.csv, simulate_summary.json, the data
 // files) and prints comes from the result.
@@ -91,7 +91,7 @@ std::vector<std::filesystem::path> SimulateOutputPaths(const std::filesystem::pa
                                                        const SimulateJobOptions& options);
 
 /// Throws data::InputError (keys -o, --range-data, --flight-data) when an output of
-/// SimulateOutputPaths would replace one of `inputs` or another output (data/output_guard.hpp).
+/// SimulateOutputPaths would replace one of `inputs` or another output (aerofit/data/output_guard.hpp).
 void CheckSimulateOutputs(const std::vector<std::string>& inputs, const std::filesystem::path& dir,
                           const SimulateJobOptions& options);
 

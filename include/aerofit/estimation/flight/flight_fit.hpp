@@ -39,11 +39,11 @@ struct ReconstructOptions {
   std::vector<double> wind_altitude_m;
   std::array<bool, 3> wind_free{};
   double wind_smoothness_m_s = 0.0;
-  /// The IMU as mounted (estimation/flight/imu_model.hpp): axes, lever arm, which scale
+  /// The IMU as mounted (aerofit/estimation/flight/imu_model.hpp): axes, lever arm, which scale
   /// factors and time offsets are estimated (per flight). The default is the ideal
   /// IMU in body axes at the centre of mass.
   ImuModel imu;
-  /// The static port of the p_pa channel (estimation/flight/static_source.hpp,
+  /// The static port of the p_pa channel (aerofit/estimation/flight/static_source.hpp,
   /// docs/reconstruct.md "Static pressure"): K's Mach nodes (none: one constant K),
   /// the starting (or held) K at each, free or held (free: a block per flight), and
   /// the lag tau (s, held).
@@ -66,7 +66,7 @@ struct ReconstructOptions {
   /// the gyros). Off: from one integration of the starting model from the first
   /// state (what single shooting would fly).
   bool segment_states_from_data = true;
-  /// A strapdown start from the launch rail (estimation/flight/strapdown.hpp): each
+  /// A strapdown start from the launch rail (aerofit/estimation/flight/strapdown.hpp): each
   /// flight's first state and every segment start are the strapdown trajectory's
   /// (of FlightMeasurements::start_samples, or `samples`), and estimated gyro and
   /// accelerometer biases start at its rest estimates. Overrides `initial_guess` and

@@ -13,7 +13,7 @@
 
 namespace aerofit::estimation {
 
-/// Measured channels of a flight (dynamics/measured_channels.hpp), the readers' own.
+/// Measured channels of a flight (aerofit/dynamics/measured_channels.hpp), the readers' own.
 using dynamics::FlightChannel;
 using enum dynamics::FlightChannel;
 using dynamics::kFlightChannels;

@@ -51,7 +51,7 @@ struct KinematicOptions {
   /// the quantities at t + dt): held at `time_offset_initial_s`, or free.
   bool time_offset_free = false;
   double time_offset_initial_s = 0.0;
-  /// The static port of p_pa (estimation/flight/static_source.hpp).
+  /// The static port of p_pa (aerofit/estimation/flight/static_source.hpp).
   StaticSourceModel static_source;
   std::vector<double> static_k_initial = {0.0};
   bool static_k_free = false;

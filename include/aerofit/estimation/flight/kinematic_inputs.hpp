@@ -37,7 +37,7 @@ struct KinematicMounting {
   std::vector<Eigen::Vector3d> lever_arm_by_reading;
 };
 
-/// The motor in the force rows (dynamics/motor.hpp): thrust along body x, s T(t - t_ign),
+/// The motor in the force rows (aerofit/dynamics/motor.hpp): thrust along body x, s T(t - t_ign),
 /// and the burning mass; the path does not need it (the IMU reads the thrust).
 using KinematicMotor = dynamics::Motor;
 

@@ -12,7 +12,7 @@
 namespace aerofit::estimation {
 
 /// Measured channels at a station: planet-frame position of the CM (Z down) and the
-/// Euler angles of eq (23); the readers' own (dynamics/measured_channels.hpp).
+/// Euler angles of eq (23); the readers' own (aerofit/dynamics/measured_channels.hpp).
 using dynamics::RangeChannel;
 using enum dynamics::RangeChannel;
 using dynamics::kRangeChannels;

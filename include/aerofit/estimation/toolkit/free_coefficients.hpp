@@ -10,7 +10,7 @@
 
 namespace aerofit::estimation {
 
-/// The curves in the order of dynamics::AeroCurves() (dynamics/aero_curves.hpp),
+/// The curves in the order of dynamics::AeroCurves() (aerofit/dynamics/aero_curves.hpp),
 /// which gives each its key and member.
 enum class CurveId {
   kCA,
