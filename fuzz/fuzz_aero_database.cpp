@@ -1,6 +1,6 @@
 // libFuzzer target: an aero database (and the curve tables it names) through
-// ReadAeroDatabaseFile(path) (aerofit/data/aero_database_io.hpp). An InputError is the expected outcome;
-// anything else is a finding (docs/fuzzing.md).
+// ReadAeroDatabaseFile(path) (aerofit/data/aero_database_io.hpp). An InputError is the expected
+// outcome; anything else is a finding (docs/fuzzing.md).
 #include <cstddef>
 #include <cstdint>
 

@@ -1,6 +1,6 @@
 // libFuzzer target: a flight case (and its aero database, tables and flight data) through
-// ReadFlightCase(path) (aerofit/data/flight_case.hpp). An InputError is the expected outcome; anything else
-// is a finding (docs/fuzzing.md).
+// ReadFlightCase(path) (aerofit/data/flight_case.hpp). An InputError is the expected outcome;
+// anything else is a finding (docs/fuzzing.md).
 #include <cstddef>
 #include <cstdint>
 

@@ -1,5 +1,6 @@
-// libFuzzer target: range data (CSV) through ReadRangeFile(path, "shot") (aerofit/data/range_data.hpp).
-// An InputError is the expected outcome; anything else is a finding (docs/fuzzing.md).
+// libFuzzer target: range data (CSV) through ReadRangeFile(path, "shot")
+// (aerofit/data/range_data.hpp). An InputError is the expected outcome; anything else is a finding
+// (docs/fuzzing.md).
 #include <cstddef>
 #include <cstdint>
 

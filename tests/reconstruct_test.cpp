@@ -1191,7 +1191,8 @@ TEST(ReconstructVerdict, WindNodesTooCoarseForAShearAreNamed) {
   EXPECT_NE(fe.wind_spacing_note.find("ax_m_s2"), std::string::npos) << fe.wind_spacing_note;
 }
 
-// --- the IMU as mounted (aerofit/estimation/flight/imu_model.hpp) -----------------------------------
+// --- the IMU as mounted (aerofit/estimation/flight/imu_model.hpp)
+// -----------------------------------
 
 // The flight computer of Hedy: its -Y axis to the nose (body x = -Y_sensor), X to
 // the right, Z down; 0.35 m ahead of the centre of mass and a little off the axis.
