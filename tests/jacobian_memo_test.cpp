@@ -119,7 +119,7 @@ TEST_F(JacobianMemoTest, AnythingElseIsIntegratedAndEqualsTheCostWithoutAMemo) {
   const auto plain = Cost(Last(), nullptr);
   // Asked for blocks 0 and 2 only, the memo holds every block: all fit in one Jet pass.
   Evaluate(*cost, {true, false, true});
-  EXPECT_EQ(memo->held, std::vector<bool>({true, true, true}));
+  for (std::size_t b = 0; b < 3; ++b) EXPECT_TRUE(memo->Holds(b)) << b;
   const Evaluation all = Evaluate(*cost, {true, true, true});
   const Evaluation truth = Evaluate(*plain, {true, true, true});
   EXPECT_EQ(all.residuals, truth.residuals);

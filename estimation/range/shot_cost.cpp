@@ -77,7 +77,7 @@ bool ShotCostFunction::RawJacobians(double const* const* parameters, double** ja
       m.jacobian_point.last_station >= residual_->last_station &&
       m.jacobian_point.relative_tolerance == residual_->jacobian_integration.relative_tolerance &&
       SamePoint(m.jacobian_point, parameters);
-  for (std::size_t b = 0; b < blocks && served; ++b) served = jacobians[b] == nullptr || m.held[b];
+  for (std::size_t b = 0; b < blocks && served; ++b) served = jacobians[b] == nullptr || m.Holds(b);
   if (!served) {
     bool ok = false;
     if (lookahead_ && !lookahead_failed_) {
@@ -110,12 +110,10 @@ bool ShotCostFunction::JacobiansIntoMemo(const ceres::CostFunction& cost, int la
   const auto passes = [](int n) { return (n + kResidualStride - 1) / kResidualStride; };
   const bool every_block = passes(all) == passes(asked);
   m.jacobian_point.last_station = -1;  // invalid until evaluated
-  m.held.assign(blocks, false);
   m.jacobians.resize(blocks);
   std::vector<double*> into(blocks, nullptr);
   for (std::size_t b = 0; b < blocks; ++b) {
-    m.held[b] = every_block || jacobians[b] != nullptr;
-    if (!m.held[b]) {
+    if (!every_block && jacobians[b] == nullptr) {
       m.jacobians[b].clear();
       continue;
     }

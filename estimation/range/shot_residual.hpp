@@ -204,9 +204,12 @@ struct MemoPoint {
 ///   that same point.
 struct JacobianMemo {
   MemoPoint jacobian_point;  // last_station: the arc the Jets were integrated over
-  std::vector<bool> held;    // per block: its Jacobian is held
-  /// Per block, row-major: (jacobian_point.last_station + 1) * kRangeChannels rows.
+  /// Per block, row-major: (jacobian_point.last_station + 1) * kRangeChannels rows;
+  /// empty where the block's Jacobian is not held.
   std::vector<std::vector<double>> jacobians;
+  bool Holds(std::size_t block) const {
+    return block < jacobians.size() && !jacobians[block].empty();
+  }
   /// The last two residual evaluations, the one used less recently overwritten: a
   /// candidate step's, and that of the point before it, whose Jacobian the end
   /// point's analysis asks for again when the last candidate was not taken.
