@@ -1,6 +1,7 @@
 # The aerofit command line program: wires data/, dynamics/ and estimation/ together.
 add_executable(aerofit
   main.cpp
+  command_phases.cpp
   disperse_command.cpp
   fit_command.cpp
   group_fit.cpp

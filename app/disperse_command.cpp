@@ -6,6 +6,7 @@
 #include "aerofit/data/output_guard.hpp"
 #include "aerofit/jobs/disperse_job.hpp"
 #include "aerofit/jobs/job_error.hpp"
+#include "app/command_phases.hpp"
 #include "app/option_checks.hpp"
 #include "app/report_command.hpp"
 #include "app/simulate_command.hpp"
@@ -60,30 +61,31 @@ CLI::App* AddDisperseCommand(CLI::App& app, DisperseCommandOptions* options) {
 
 namespace {
 
-// Writes and prints a study; the exit status.
+// Writes and prints a study (the skeleton's write and print phases, here apart for
+// the MPI run's last rank); the exit status.
 int Finish(const DisperseRun& run, const fs::path& dir, const DisperseCommandOptions& options,
            std::ostream& out, std::ostream& err) {
-  try {
-    RequireFlownSamples(run);
-  } catch (const JobError& e) {
-    err << "aerofit: error: " << e.what() << "\n";
-    return kExitFailure;
-  }
-  try {
-    WriteDisperse(run, dir);
-  } catch (const std::exception& e) {
-    err << "aerofit: error: cannot write the output: " << e.what() << "\n";
-    return kExitFailure;
-  }
-  out << run.FullReport();
-  const std::vector<fs::path> written = DisperseOutputPaths(dir, run);
-  const std::size_t shown = std::min<std::size_t>(written.size(), 12);
-  for (std::size_t k = 0; k < shown; ++k)
-    out << (k ? "        " : "  wrote ") << written[k].string() << "\n";
-  if (written.size() > shown) out << "        ... (" << written.size() - shown << " more)\n";
-  if (options.report && RunReport({dir.string(), false, ""}, out, err) != kExitOk)
-    return kExitFailure;
-  return kExitOk;
+  return RunPhases(
+      options.case_path,
+      {.write =
+           [&] {
+             RequireFlownSamples(run);
+             WriteDisperse(run, dir);
+           },
+       .print =
+           [&] {
+             out << run.FullReport();
+             const std::vector<fs::path> written = DisperseOutputPaths(dir, run);
+             const std::size_t shown = std::min<std::size_t>(written.size(), 12);
+             for (std::size_t k = 0; k < shown; ++k)
+               out << (k ? "        " : "  wrote ") << written[k].string() << "\n";
+             if (written.size() > shown)
+               out << "        ... (" << written.size() - shown << " more)\n";
+             if (options.report && RunReport({dir.string(), false, ""}, out, err) != kExitOk)
+               return int{kExitFailure};
+             return int{kExitOk};
+           }},
+      err);
 }
 
 }  // namespace
@@ -105,13 +107,9 @@ int RunDisperse(const DisperseCommandOptions& options, std::ostream& out, std::o
   fs::path dir;
   // No output may replace an input; the folder is named for the case.
   const auto prepare = [&](const DisperseInputs& in) {
-    dir = options.out_dir.empty() ? fs::path("out") / (in.case_name + "-disperse")
-                                  : fs::path(options.out_dir);
+    dir = OutputFolder(options.out_dir, in.case_name + "-disperse");
     CheckDisperseMemory(in, o);  // before its outputs are listed (one per sample file)
-    data::OutputGuard guard(in.files);
-    for (const fs::path& p : DisperseOutputPaths(dir, in, o)) guard.AddFile(p, "-o");
-    if (options.report) AddReportOutputs(dir, "--report", &guard);
-    guard.Check();
+    GuardedOutputs(in.files, DisperseOutputPaths(dir, in, o), ReportDirs(options.report, dir));
   };
   const auto finish = [&](const DisperseRun& run) { return Finish(run, dir, options, out, err); };
 #ifdef AEROFIT_HAVE_MPI
@@ -119,27 +117,16 @@ int RunDisperse(const DisperseCommandOptions& options, std::ostream& out, std::o
     return DisperseOverMpi(options.case_path, options.from_dir, o, prepare, finish, err);
 #endif
   DisperseInputs in;
-  try {
-    in = ReadDisperseInputs(options.case_path, options.from_dir);
-    prepare(in);
-  } catch (const data::InputError& e) {
-    err << "aerofit: error: " << e.what() << "\n";
-    return kExitBadInput;
-  } catch (const JobError& e) {  // the memory estimate: names --samples
-    err << "aerofit: error: " << e.what() << "\n";
-    return e.kind() == JobError::Kind::kBadInput ? kExitBadInput : kExitFailure;
-  } catch (const std::exception& e) {
-    err << "aerofit: error: " << options.case_path << ": " << e.what() << "\n";
-    return kExitFailure;
-  }
   DisperseRun run;
-  try {
-    run = Disperse(in, o);
-  } catch (const JobError& e) {
-    err << "aerofit: error: " << e.what() << "\n";
-    return e.kind() == JobError::Kind::kBadInput ? kExitBadInput : kExitFailure;
-  }
-  return finish(run);
+  return RunPhases(options.case_path,
+                   {.read = [&]() -> std::optional<int> {
+                      in = ReadDisperseInputs(options.case_path, options.from_dir);
+                      return std::nullopt;
+                    },
+                    .guard = [&] { prepare(in); },
+                    .run = [&] { run = Disperse(in, o); },
+                    .print = [&] { return finish(run); }},
+                   err);
 }
 
 }  // namespace aerofit::app

@@ -18,6 +18,7 @@
 #include "aerofit/jobs/fit_summary.hpp"
 #include "aerofit/jobs/fit_trajectories.hpp"
 #include "aerofit/jobs/job_error.hpp"
+#include "app/command_phases.hpp"
 #include "app/group_fit.hpp"
 #include "app/report_command.hpp"
 #include "app/simulate_command.hpp"
@@ -33,12 +34,34 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// Every file a fit into `dir` may write or remove (the database and states only when
-// it converges, removed as stale when it does not), and with --report the report's.
-void AddFitOutputs(const fs::path& dir, const data::FitCase& c, bool report,
-                   data::OutputGuard* guard) {
-  for (const fs::path& p : FitOutputPaths(dir, c)) guard->AddFile(p, "-o");
-  if (report) AddReportOutputs(dir, "--report", guard);
+// What `aerofit fit` prints of a written fit, then its report; the exit status.
+int PrintFit(const FitRun& run, const data::FitCase& c, const fs::path& dir,
+             const FitCommandOptions& options, std::ostream& out, std::ostream& err) {
+  const estimation::FitResult& r = run.result;
+  if (!options.quiet) {
+    out << run.FullReport();
+    out << "  wrote " << (dir / kFitSummaryFile).string() << "\n"
+        << "        " << (dir / kResidualsFile).string() << "\n";
+    if (r.converged)
+      out << "        " << (dir / kFittedDatabaseFile).string() << "\n"
+          << "        " << (dir / kFittedStatesFile).string() << "\n"
+          << "        " << (dir / "fit_trajectory_<shot>.csv").string()
+          << ", fit_stations_<shot>.csv (every shot)\n";
+  }
+  // The report of a fit that did not converge still shows its residuals.
+  const int report_status =
+      options.report ? RunReport({dir.string(), options.quiet, ""}, out, err) : kExitOk;
+  if (!r.converged) {
+    err << "aerofit: error: " << c.path << ": the fit did not converge after " << r.iterations
+        << " iteration" << (r.iterations == 1 ? "" : "s") << ": " << r.termination
+        << (r.failure.empty() ? "" : "; " + r.failure) << "; last cost "
+        << (std::isfinite(r.final_cost) ? data::FormatG(r.final_cost, 6)
+                                        : "not computed: " + r.cost_not_computed)
+        << "; no database written (" << (dir / kFitSummaryFile).string()
+        << " says \"converged\": false)\n";
+    return kExitFailure;
+  }
+  return report_status == kExitOk ? kExitOk : kExitFailure;
 }
 
 }  // namespace
@@ -77,73 +100,41 @@ int RunFit(const FitCommandOptions& options, std::ostream& out, std::ostream& er
   data::InputRecord inputs;  // the case, its database and tables, the range data
   std::optional<data::OutputGuard> guard;
   fs::path dir;
-  try {
+  FitRun run;
+  const auto read = [&]() -> std::optional<int> {
     c = data::ReadFitCase(options.case_path);
     in = MakeFitInputs(c, !options.quiet);
     if (options.threads >= 0) in.options.threads = options.threads;
-    dir = options.out_dir.empty() ? fs::path("out") / (c.name + "-fit") : fs::path(options.out_dir);
+    dir = OutputFolder(options.out_dir, c.name + "-fit");
     // A campaign of Mach groups: one multiple fit per group (docs/fit-case.md).
     if (HasGroups(c)) return RunGroupFits(c, dir.string(), inputs.files(), options, out, err);
-    // No output may replace an input (docs/case-format.md): a refit of a fit's own
-    // database into its folder is refused here, before it runs.
-    guard.emplace(inputs.files());
-    AddFitOutputs(dir, c, options.report, &*guard);
-    guard->Check();
-  } catch (const data::InputError& e) {
-    err << "aerofit: error: " << e.what() << "\n";
-    return kExitBadInput;
-  } catch (const std::exception& e) {
-    err << "aerofit: error: " << options.case_path << ": " << e.what() << "\n";
-    return kExitFailure;
-  }
-
-  if (!options.quiet) {
-    int free_terms = 0;
-    for (const auto& f : in.free) free_terms += static_cast<int>(f.terms.size());
-    out << "aerofit fit: " << c.name << ": " << in.shots.size() << " shot"
-        << (in.shots.size() == 1 ? "" : "s") << ", " << free_terms
-        << " free aero terms, 12 state parameters per shot\n";
-    out.flush();  // the progress lines come from printf
-  }
-  FitRun run;
-  try {
+    return std::nullopt;
+  };
+  // No output may replace an input (docs/case-format.md): a refit of a fit's own
+  // database into its folder is refused here, before it runs. Every file a fit may
+  // write or remove is listed: the database and states only when it converges,
+  // removed as stale when it does not.
+  const auto guard_outputs = [&] {
+    guard = GuardedOutputs(inputs.files(), FitOutputPaths(dir, c), ReportDirs(options.report, dir));
+  };
+  const auto fit = [&] {
+    if (!options.quiet) {
+      int free_terms = 0;
+      for (const auto& f : in.free) free_terms += static_cast<int>(f.terms.size());
+      out << "aerofit fit: " << c.name << ": " << in.shots.size() << " shot"
+          << (in.shots.size() == 1 ? "" : "s") << ", " << free_terms
+          << " free aero terms, 12 state parameters per shot\n";
+      out.flush();  // the progress lines come from printf
+    }
     run = Fit(c, std::move(in));
-  } catch (const JobError& e) {
-    err << "aerofit: error: " << e.what() << "\n";
-    return e.kind() == JobError::Kind::kBadInput ? kExitBadInput : kExitFailure;
-  }
-  const estimation::FitResult& r = run.result;
-  try {
-    WriteFit(run, dir, *guard);
-  } catch (const std::exception& e) {
-    err << "aerofit: error: cannot write the output: " << e.what() << "\n";
-    return kExitFailure;
-  }
-
-  if (!options.quiet) {
-    out << run.FullReport();
-    out << "  wrote " << (dir / kFitSummaryFile).string() << "\n"
-        << "        " << (dir / kResidualsFile).string() << "\n";
-    if (r.converged)
-      out << "        " << (dir / kFittedDatabaseFile).string() << "\n"
-          << "        " << (dir / kFittedStatesFile).string() << "\n"
-          << "        " << (dir / "fit_trajectory_<shot>.csv").string()
-          << ", fit_stations_<shot>.csv (every shot)\n";
-  }
-  // The report of a fit that did not converge still shows its residuals.
-  const int report_status =
-      options.report ? RunReport({dir.string(), options.quiet, ""}, out, err) : kExitOk;
-  if (!r.converged) {
-    err << "aerofit: error: " << c.path << ": the fit did not converge after " << r.iterations
-        << " iteration" << (r.iterations == 1 ? "" : "s") << ": " << r.termination
-        << (r.failure.empty() ? "" : "; " + r.failure) << "; last cost "
-        << (std::isfinite(r.final_cost) ? data::FormatG(r.final_cost, 6)
-                                        : "not computed: " + r.cost_not_computed)
-        << "; no database written (" << (dir / kFitSummaryFile).string()
-        << " says \"converged\": false)\n";
-    return kExitFailure;
-  }
-  return report_status == kExitOk ? kExitOk : kExitFailure;
+  };
+  return RunPhases(options.case_path,
+                   {.read = read,
+                    .guard = guard_outputs,
+                    .run = fit,
+                    .write = [&] { WriteFit(run, dir, *guard); },
+                    .print = [&] { return PrintFit(run, c, dir, options, out, err); }},
+                   err);
 }
 
 }  // namespace aerofit::app

@@ -11,6 +11,7 @@
 #include "aerofit/jobs/fit_summary.hpp"
 #include "aerofit/jobs/job_error.hpp"
 #include "aerofit/jobs/lintheory_job.hpp"
+#include "app/command_phases.hpp"
 #include "app/report_command.hpp"
 #include "app/simulate_command.hpp"
 #include "data/created_directories.hpp"
@@ -48,34 +49,12 @@ int RunLintheory(const LintheoryOptions& options, std::ostream& out, std::ostrea
   FitInputs in;
   data::InputRecord inputs;
   fs::path dir;
-  try {
-    c = data::ReadFitCase(options.case_path);
-    in = MakeFitInputs(c, false);
-    dir = options.out_dir.empty() ? fs::path("out") / (c.name + "-lintheory")
-                                  : fs::path(options.out_dir);
-    data::OutputGuard guard(inputs.files());
-    guard.AddFile(dir / kCsvFile, "-o");
-    guard.AddFile(dir / kJsonFile, "-o");
-    guard.AddFile(dir / data::ManifestFileName("lintheory"), "-o");
-    if (options.report) AddReportOutputs(dir, "--report", &guard);
-    guard.Check();
-  } catch (const data::InputError& e) {
-    err << "aerofit: error: " << e.what() << "\n";
-    return kExitBadInput;
-  } catch (const std::exception& e) {
-    err << "aerofit: error: " << options.case_path << ": " << e.what() << "\n";
-    return kExitFailure;
-  }
   LinearTheoryRun run;
-  try {
-    run = LinearTheory(c, std::move(in));
-  } catch (const JobError& e) {
-    err << "aerofit: error: " << e.what() << "\n";
-    return e.kind() == JobError::Kind::kBadInput ? kExitBadInput : kExitFailure;
-  }
-  const std::vector<estimation::LinearReduction>& shots = run.shots;
-  const bool all_ok = run.AllReduced();
-  try {
+  const auto outputs = [&] {
+    return std::vector<fs::path>{dir / kCsvFile, dir / kJsonFile,
+                                 dir / data::ManifestFileName("lintheory")};
+  };
+  const auto write = [&] {
     data::CreatedDirectories created(dir);
     data::AtomicFileSet files;
     files.Write((dir / kCsvFile).string(), run.TableCsv());
@@ -83,21 +62,33 @@ int RunLintheory(const LintheoryOptions& options, std::ostream& out, std::ostrea
     files.Seal(dir / data::ManifestFileName("lintheory"), "lintheory");
     files.Commit();
     created.Keep();
-  } catch (const std::exception& e) {
-    err << "aerofit: error: " << dir.string() << ": " << e.what() << "\n";
-    return kExitFailure;
-  }
-  if (!options.quiet) {
-    out << run.FullReport() << "  written: " << (dir / kCsvFile).string() << ", "
-        << (dir / kJsonFile).string() << "\n";
-  }
-  for (const auto& r : shots)
-    if (!r.ok)
-      err << "aerofit: shot " << r.shot
-          << ": not reduced: " << (r.notes.empty() ? "" : r.notes.back()) << "\n";
-  const int report_status =
-      options.report ? RunReport({dir.string(), options.quiet, "lintheory"}, out, err) : kExitOk;
-  return all_ok && report_status == kExitOk ? kExitOk : kExitFailure;
+  };
+  const auto print = [&] {
+    if (!options.quiet) {
+      out << run.FullReport() << "  written: " << (dir / kCsvFile).string() << ", "
+          << (dir / kJsonFile).string() << "\n";
+    }
+    for (const auto& r : run.shots)
+      if (!r.ok)
+        err << "aerofit: shot " << r.shot
+            << ": not reduced: " << (r.notes.empty() ? "" : r.notes.back()) << "\n";
+    const int report_status =
+        options.report ? RunReport({dir.string(), options.quiet, "lintheory"}, out, err) : kExitOk;
+    return run.AllReduced() && report_status == kExitOk ? kExitOk : kExitFailure;
+  };
+  return RunPhases(
+      options.case_path,
+      {.read = [&]() -> std::optional<int> {
+         c = data::ReadFitCase(options.case_path);
+         in = MakeFitInputs(c, false);
+         dir = OutputFolder(options.out_dir, c.name + "-lintheory");
+         return std::nullopt;
+       },
+       .guard = [&] { GuardedOutputs(inputs.files(), outputs(), ReportDirs(options.report, dir)); },
+       .run = [&] { run = LinearTheory(c, std::move(in)); },
+       .write = write,
+       .print = print},
+      err);
 }
 
 }  // namespace aerofit::app

@@ -8,6 +8,7 @@
 #include "aerofit/jobs/job_error.hpp"
 #include "aerofit/jobs/kinematic_job.hpp"
 #include "aerofit/jobs/reconstruct_job.hpp"
+#include "app/command_phases.hpp"
 #include "app/report_command.hpp"
 #include "app/simulate_command.hpp"
 #include "data/input_record.hpp"
@@ -50,18 +51,18 @@ namespace {
 int RunKinematicReconstruct(const data::FlightCase& c, const ReconstructCommandOptions& options,
                             const std::vector<std::string>& input_files, std::ostream& out,
                             std::ostream& err) {
-  const fs::path dir = options.out_dir.empty() ? fs::path("out") / (c.name + "-reconstruct")
-                                               : fs::path(options.out_dir);
+  const fs::path dir = OutputFolder(options.out_dir, c.name + "-reconstruct");
   KinematicRun run;
-  try {
+  const auto guard = [&] {
     if (options.report)
       throw data::InputError(c.path, c.mode_line, "--report",
                              "the report reads 6-DOF reconstructions; the kinematic mode's "
                              "tables are its trajectory and summary files");
-    // Checked before the fit as after it: nothing may replace an input.
-    data::OutputGuard guard(input_files);
-    for (const fs::path& p : ReconstructOutputPaths(dir, c)) guard.AddFile(p, "-o");
-    guard.Check();
+    // Checked before the fit as after it (WriteKinematicChecked): nothing may
+    // replace an input.
+    GuardedOutputs(input_files, ReconstructOutputPaths(dir, c));
+  };
+  const auto reconstruct = [&] {
     if (!options.quiet) {
       out << "aerofit reconstruct: " << c.name << ": kinematic mode (the IMU as the input), flight "
           << c.flights.at(0).id << "\n";
@@ -69,85 +70,34 @@ int RunKinematicReconstruct(const data::FlightCase& c, const ReconstructCommandO
     }
     run = ReconstructKinematic(c, MakeKinematicInputs(c, !options.quiet));
     run.input_files = input_files;
-  } catch (const data::InputError& e) {
-    err << "aerofit: error: " << e.what() << "\n";
-    return kExitBadInput;
-  } catch (const JobError& e) {
-    err << "aerofit: error: " << e.what() << "\n";
-    return e.kind() == JobError::Kind::kBadInput ? kExitBadInput : kExitFailure;
-  }
-  try {
-    WriteKinematicChecked(run, dir);
-  } catch (const data::InputError& e) {
-    err << "aerofit: error: " << e.what() << "\n";
-    return kExitBadInput;
-  } catch (const std::exception& e) {
-    err << "aerofit: error: cannot write the output: " << e.what() << "\n";
-    return kExitFailure;
-  }
-  if (!options.quiet) {
-    out << run.FullReport();
-    out << "  wrote " << (dir / kReconstructSummaryFile).string() << "\n";
-  }
-  if (!run.result.converged) {
-    err << "aerofit: error: " << c.path << ": the kinematic reconstruction did not converge after "
-        << run.result.iterations << " iterations: " << run.result.termination
-        << "; no database written\n";
-    return kExitFailure;
-  }
-  return kExitOk;
+  };
+  const auto print = [&] {
+    if (!options.quiet) {
+      out << run.FullReport();
+      out << "  wrote " << (dir / kReconstructSummaryFile).string() << "\n";
+    }
+    if (!run.result.converged) {
+      err << "aerofit: error: " << c.path
+          << ": the kinematic reconstruction did not converge after " << run.result.iterations
+          << " iterations: " << run.result.termination << "; no database written\n";
+      return int{kExitFailure};
+    }
+    return int{kExitOk};
+  };
+  return RunPhases(options.case_path,
+                   {.guard = guard,
+                    .run = reconstruct,
+                    .write = [&] { WriteKinematicChecked(run, dir); },
+                    .print = print},
+                   err);
 }
 
-}  // namespace
-
-int RunReconstruct(const ReconstructCommandOptions& options, std::ostream& out, std::ostream& err) {
-  data::FlightCase c;
-  ReconstructInputs in;
-  data::InputRecord inputs;  // the case, its database and tables, the flight data
-  std::optional<data::OutputGuard> guard;
-  fs::path dir;
-  try {
-    c = data::ReadFlightCase(options.case_path);
-    if (c.mode == data::FlightMode::kKinematic) {
-      const std::vector<std::string> files = inputs.files();
-      return RunKinematicReconstruct(c, options, files, out, err);
-    }
-    in = MakeReconstructInputs(c, !options.quiet);
-    in.options.threads = options.threads;
-    // No output may replace an input (docs/case-format.md), the database that a
-    // reconstruction that does not converge removes as stale among them.
-    dir = options.out_dir.empty() ? fs::path("out") / (c.name + "-reconstruct")
-                                  : fs::path(options.out_dir);
-    guard.emplace(inputs.files());
-    for (const fs::path& p : ReconstructOutputPaths(dir, c)) guard->AddFile(p, "-o");
-    if (options.report) AddReportOutputs(dir, "--report", &*guard);
-    guard->Check();
-  } catch (const data::InputError& e) {
-    err << "aerofit: error: " << e.what() << "\n";
-    return kExitBadInput;
-  } catch (const std::exception& e) {
-    err << "aerofit: error: " << options.case_path << ": " << e.what() << "\n";
-    return kExitFailure;
-  }
-  if (!options.quiet) {
-    out << "aerofit reconstruct: " << c.name << ": " << in.flights.size() << " flight"
-        << (in.flights.size() == 1 ? "" : "s") << ", " << in.options.segments << " segments each\n";
-    out.flush();
-  }
-  ReconstructRun run;
-  try {
-    run = Reconstruct(c, std::move(in));
-  } catch (const JobError& e) {
-    err << "aerofit: error: " << e.what() << "\n";
-    return e.kind() == JobError::Kind::kBadInput ? kExitBadInput : kExitFailure;
-  }
+// What `aerofit reconstruct` prints of a written reconstruction, then its report; the
+// exit status.
+int PrintReconstruct(const ReconstructRun& run, const data::FlightCase& c, const fs::path& dir,
+                     const ReconstructCommandOptions& options, std::ostream& out,
+                     std::ostream& err) {
   const estimation::ReconstructResult& r = run.result;
-  try {
-    WriteReconstruct(run, dir, *guard);
-  } catch (const std::exception& e) {
-    err << "aerofit: error: cannot write the output: " << e.what() << "\n";
-    return kExitFailure;
-  }
   if (!options.quiet) {
     out << run.FullReport();
     out << "  wrote " << (dir / kReconstructSummaryFile).string() << "\n        "
@@ -165,6 +115,50 @@ int RunReconstruct(const ReconstructCommandOptions& options, std::ostream& out, 
     return kExitFailure;
   }
   return report_status == kExitOk ? kExitOk : kExitFailure;
+}
+
+}  // namespace
+
+int RunReconstruct(const ReconstructCommandOptions& options, std::ostream& out, std::ostream& err) {
+  data::FlightCase c;
+  ReconstructInputs in;
+  data::InputRecord inputs;  // the case, its database and tables, the flight data
+  std::optional<data::OutputGuard> guard;
+  fs::path dir;
+  ReconstructRun run;
+  const auto read = [&]() -> std::optional<int> {
+    c = data::ReadFlightCase(options.case_path);
+    if (c.mode == data::FlightMode::kKinematic) {
+      const std::vector<std::string> files = inputs.files();
+      return RunKinematicReconstruct(c, options, files, out, err);
+    }
+    in = MakeReconstructInputs(c, !options.quiet);
+    in.options.threads = options.threads;
+    dir = OutputFolder(options.out_dir, c.name + "-reconstruct");
+    return std::nullopt;
+  };
+  const auto reconstruct = [&] {
+    if (!options.quiet) {
+      out << "aerofit reconstruct: " << c.name << ": " << in.flights.size() << " flight"
+          << (in.flights.size() == 1 ? "" : "s") << ", " << in.options.segments
+          << " segments each\n";
+      out.flush();
+    }
+    run = Reconstruct(c, std::move(in));
+  };
+  return RunPhases(options.case_path,
+                   {.read = read,
+                    // No output may replace an input (docs/case-format.md), the database that a
+                    // reconstruction that does not converge removes as stale among them.
+                    .guard =
+                        [&] {
+                          guard = GuardedOutputs(inputs.files(), ReconstructOutputPaths(dir, c),
+                                                 ReportDirs(options.report, dir));
+                        },
+                    .run = reconstruct,
+                    .write = [&] { WriteReconstruct(run, dir, *guard); },
+                    .print = [&] { return PrintReconstruct(run, c, dir, options, out, err); }},
+                   err);
 }
 
 }  // namespace aerofit::app

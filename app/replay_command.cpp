@@ -6,6 +6,7 @@
 #include "aerofit/data/output_guard.hpp"
 #include "aerofit/jobs/job_error.hpp"
 #include "aerofit/jobs/replay_job.hpp"
+#include "app/command_phases.hpp"
 #include "app/report_command.hpp"
 #include "app/simulate_command.hpp"
 
@@ -44,42 +45,33 @@ CLI::App* AddReplayCommand(CLI::App& app, ReplayOptions* options) {
 int RunReplay(const ReplayOptions& options, std::ostream& out, std::ostream& err) {
   ReplayInputs in;
   fs::path dir;
-  try {
-    in = ReadReplayInputs(options.case_path, options.aero_path, options.states_path);
-    // No output may replace an input (docs/case-format.md).
-    dir = options.out_dir.empty() ? fs::path("out") / (in.fit_case.name + "-replay")
-                                  : fs::path(options.out_dir);
-    data::OutputGuard guard(in.files);
-    for (const fs::path& p : ReplayOutputPaths(dir, in.fit_case)) guard.AddFile(p, "-o");
-    if (options.report) AddReportOutputs(dir, "--report", &guard);
-    guard.Check();
-  } catch (const data::InputError& e) {
-    err << "aerofit: error: " << e.what() << "\n";
-    return kExitBadInput;
-  } catch (const std::exception& e) {
-    err << "aerofit: error: " << options.case_path << ": " << e.what() << "\n";
-    return kExitFailure;
-  }
   ReplayRun run;
-  try {
-    run = Replay(in.fit_case, in.database.database, in.states, options.aero_path);
-  } catch (const JobError& e) {
-    err << "aerofit: error: " << e.what() << "\n";
-    return e.kind() == JobError::Kind::kBadInput ? kExitBadInput : kExitFailure;
-  }
-  try {
-    WriteReplay(run, dir);
-  } catch (const std::exception& e) {
-    err << "aerofit: error: cannot write the output: " << e.what() << "\n";
-    return kExitFailure;
-  }
-  out << run.FullReport();
-  const std::vector<fs::path> written = ReplayOutputPaths(dir, run.fit_case);
-  for (std::size_t k = 0; k < written.size(); ++k)
-    out << (k ? "        " : "  wrote ") << written[k].string() << "\n";
-  if (options.report && RunReport({dir.string(), false, ""}, out, err) != kExitOk)
-    return kExitFailure;
-  return kExitOk;
+  const auto print = [&] {
+    out << run.FullReport();
+    const std::vector<fs::path> written = ReplayOutputPaths(dir, run.fit_case);
+    for (std::size_t k = 0; k < written.size(); ++k)
+      out << (k ? "        " : "  wrote ") << written[k].string() << "\n";
+    if (options.report && RunReport({dir.string(), false, ""}, out, err) != kExitOk)
+      return int{kExitFailure};
+    return int{kExitOk};
+  };
+  return RunPhases(
+      options.case_path,
+      {.read = [&]() -> std::optional<int> {
+         in = ReadReplayInputs(options.case_path, options.aero_path, options.states_path);
+         dir = OutputFolder(options.out_dir, in.fit_case.name + "-replay");
+         return std::nullopt;
+       },
+       .guard =
+           [&] {
+             GuardedOutputs(in.files, ReplayOutputPaths(dir, in.fit_case),
+                            ReportDirs(options.report, dir));
+           },
+       .run =
+           [&] { run = Replay(in.fit_case, in.database.database, in.states, options.aero_path); },
+       .write = [&] { WriteReplay(run, dir); },
+       .print = print},
+      err);
 }
 
 }  // namespace aerofit::app

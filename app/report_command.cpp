@@ -4,6 +4,7 @@
 
 #include "aerofit/data/input_error.hpp"
 #include "aerofit/jobs/job_error.hpp"
+#include "app/command_phases.hpp"
 #include "app/simulate_command.hpp"
 
 namespace aerofit::app {
@@ -47,17 +48,16 @@ int RunReport(const ReportOptions& options, std::ostream& out, std::ostream& err
       const int s = RunReport({g.string(), true, "fit"}, out, err);
       if (s != kExitOk) group_status = s;
     }
-  try {
-    const ReportRun run = Report(options.run_dir, kind, /*group_pages=*/false);
-    for (const std::string& w : run.warnings) err << w << "\n";
-    if (!options.quiet) out << run.FullReport();
-  } catch (const data::InputError& e) {
-    err << "aerofit: error: " << e.what() << "\n";
-    return kExitBadInput;
-  } catch (const JobError& e) {
-    err << "aerofit: error: " << e.what() << "\n";
-    return e.kind() == JobError::Kind::kBadInput ? kExitBadInput : kExitFailure;
-  }
+  const int status = RunPhases(options.run_dir,
+                               {.run =
+                                    [&] {
+                                      const ReportRun run =
+                                          Report(options.run_dir, kind, /*group_pages=*/false);
+                                      for (const std::string& w : run.warnings) err << w << "\n";
+                                      if (!options.quiet) out << run.FullReport();
+                                    }},
+                               err);
+  if (status != kExitOk) return status;
   return group_status;
 }
 

@@ -50,66 +50,45 @@ CLI::App* AddSimulateCommand(CLI::App& app, SimulateOptions* options) {
 int RunSimulate(const SimulateOptions& options, std::ostream& out, std::ostream& err) {
   data::CaseFile c;
   data::InputRecord inputs;  // the case, its database and tables
-  try {
-    c = data::ReadCase(options.case_path);
-  } catch (const data::InputError& e) {
-    err << "aerofit: error: " << e.what() << "\n";
-    return kExitBadInput;
-  } catch (const std::exception& e) {
-    // Not expected (every reader reports InputError); a bug, but still one line.
-    err << "aerofit: error: " << options.case_path << ": " << e.what() << "\n";
-    return kExitFailure;
-  }
   const RangeDataOptions& range = options.range_data;
   const FlightDataOptions& flight = options.flight_data;
   SimulateJobOptions job;
-  if (!range.path.empty()) job.range_data = range;
-  if (!flight.path.empty()) job.flight_data = flight;
-  job.noise_seed = range.noise_seed;  // --noise-seed, for both
-  if (const std::string bad = CheckSimulateJobOptions(c, job); !bad.empty()) {
-    err << "aerofit: error: " << bad << " (see aerofit simulate --help)\n";
-    return kExitBadInput;
-  }
-  const fs::path dir =
-      options.out_dir.empty() ? fs::path("out") / c.name : fs::path(options.out_dir);
-  // No output may replace an input, nor another output (docs/case-format.md).
-  try {
-    CheckSimulateOutputs(inputs.files(), dir, job);
-  } catch (const data::InputError& e) {
-    err << "aerofit: error: " << e.what() << "\n";
-    return kExitBadInput;
-  }
-
+  fs::path dir;
   SimulateRun run;
-  try {
-    run = RunSimulateJob(c, job);
-  } catch (const data::InputError& e) {
-    err << "aerofit: error: " << e.what() << "\n";
-    return kExitBadInput;
-  } catch (const JobError& e) {
-    err << "aerofit: error: " << e.what() << "\n";
-    return e.kind() == JobError::Kind::kBadInput ? kExitBadInput : kExitFailure;
-  } catch (const std::exception& e) {
-    err << "aerofit: error: " << e.what() << "\n";
-    return kExitFailure;
-  }
-  try {
-    WriteSimulate(run, dir);
-  } catch (const std::exception& e) {
-    err << "aerofit: error: cannot write the output: " << e.what() << "\n";
-    return kExitFailure;
-  }
-  const std::vector<fs::path> written = SimulateOutputPaths(dir, job);
-  out << run.FullReport() << "  wrote " << written[0].string() << "\n"
-      << "        " << written[1].string() << "\n";
-  if (run.range_data)
-    out << "        " << range.path << " (range data, " << run.range_data->stations.size()
-        << " stations, shot " << run.range_data->shot << ")\n";
-  if (run.flight_data)
-    out << "        " << flight.path << " (flight data, " << run.flight_data->rows.size()
-        << " rows, " << data::FormatG(run.flight_data->rows.front().t_s, 6) << " to "
-        << data::FormatG(run.flight_data->rows.back().t_s, 6) << " s)\n";
-  return kExitOk;
+  return RunPhases(options.case_path,
+                   {.read = [&]() -> std::optional<int> {
+                      c = data::ReadCase(options.case_path);
+                      if (!range.path.empty()) job.range_data = range;
+                      if (!flight.path.empty()) job.flight_data = flight;
+                      job.noise_seed = range.noise_seed;  // --noise-seed, for both
+                      if (const std::string bad = CheckSimulateJobOptions(c, job); !bad.empty()) {
+                        err << "aerofit: error: " << bad << " (see aerofit simulate --help)\n";
+                        return kExitBadInput;
+                      }
+                      dir = OutputFolder(options.out_dir, c.name);
+                      return std::nullopt;
+                    },
+                    // No output may replace an input, nor another output (docs/case-format.md).
+                    .guard = [&] { CheckSimulateOutputs(inputs.files(), dir, job); },
+                    .run = [&] { run = RunSimulateJob(c, job); },
+                    .write = [&] { WriteSimulate(run, dir); },
+                    .print =
+                        [&] {
+                          const std::vector<fs::path> written = SimulateOutputPaths(dir, job);
+                          out << run.FullReport() << "  wrote " << written[0].string() << "\n"
+                              << "        " << written[1].string() << "\n";
+                          if (run.range_data)
+                            out << "        " << range.path << " (range data, "
+                                << run.range_data->stations.size() << " stations, shot "
+                                << run.range_data->shot << ")\n";
+                          if (run.flight_data)
+                            out << "        " << flight.path << " (flight data, "
+                                << run.flight_data->rows.size() << " rows, "
+                                << data::FormatG(run.flight_data->rows.front().t_s, 6) << " to "
+                                << data::FormatG(run.flight_data->rows.back().t_s, 6) << " s)\n";
+                          return int{kExitOk};
+                        }},
+                   err);
 }
 
 }  // namespace aerofit::app

@@ -9,6 +9,7 @@
 #include <ostream>
 #include <string>
 
+#include "app/command_phases.hpp"
 #include "app/flight_data_options.hpp"
 #include "app/range_data_command.hpp"
 
@@ -19,13 +20,6 @@ struct SimulateOptions {
   std::string out_dir;  // empty: ./out/<case name>/
   RangeDataOptions range_data;
   FlightDataOptions flight_data;
-};
-
-/// Exit status of the command.
-enum ExitStatus : int {
-  kExitOk = 0,
-  kExitFailure = 1,   // the integration failed, or the output could not be written
-  kExitBadInput = 2,  // bad input: one line "aerofit: error: FILE:LINE: KEY: message"
 };
 
 /// Registers the subcommand; `options` receives its arguments.

@@ -8,6 +8,7 @@
 #include "aerofit/data/output_guard.hpp"
 #include "aerofit/jobs/job_error.hpp"
 #include "aerofit/jobs/validate_job.hpp"
+#include "app/command_phases.hpp"
 #include "app/report_command.hpp"
 #include "app/simulate_command.hpp"
 
@@ -46,48 +47,38 @@ CLI::App* AddValidateCommand(CLI::App& app, ValidateOptions* options) {
 }
 
 int RunValidate(const ValidateOptions& options, std::ostream& out, std::ostream& err) {
-  if (!std::isfinite(options.tolerance_sigma) || !(options.tolerance_sigma > 0.0)) {
-    err << "aerofit: error: --tolerance: must be a positive number of sigmas, got "
-        << data::FormatG(options.tolerance_sigma, 6) << "\n";
-    return kExitBadInput;
-  }
   ValidateInputs in;
   fs::path dir;
-  try {
-    in = ReadValidateInputs(options.case_path, options.aero_path);
-    dir = options.out_dir.empty() ? fs::path("out") / (in.case_name + "-validate")
-                                  : fs::path(options.out_dir);
-    // No output may replace an input (docs/case-format.md).
-    data::OutputGuard guard(in.files);
-    for (const fs::path& p : ValidateOutputPaths(dir)) guard.AddFile(p, "-o");
-    if (options.report) AddReportOutputs(dir, "--report", &guard);
-    guard.Check();
-  } catch (const data::InputError& e) {
-    err << "aerofit: error: " << e.what() << "\n";
-    return kExitBadInput;
-  } catch (const std::exception& e) {
-    err << "aerofit: error: " << options.case_path << ": " << e.what() << "\n";
-    return kExitFailure;
-  }
   ValidateRun run;
-  try {
-    run = Validate(in, options.tolerance_sigma);
-  } catch (const JobError& e) {
-    err << "aerofit: error: " << e.what() << "\n";
-    return e.kind() == JobError::Kind::kBadInput ? kExitBadInput : kExitFailure;
-  }
-  try {
-    WriteValidate(run, dir);
-  } catch (const std::exception& e) {
-    err << "aerofit: error: cannot write the output: " << e.what() << "\n";
-    return kExitFailure;
-  }
-  out << run.FullReport();
-  out << "  wrote " << (dir / kValidateSummaryFile).string() << "\n        "
-      << (dir / kValidateResidualsFile).string() << "\n";
-  if (options.report && RunReport({dir.string(), false, ""}, out, err) != kExitOk)
-    return kExitFailure;
-  return run.consistent ? kExitOk : kExitFailure;
+  const auto read = [&]() -> std::optional<int> {
+    if (!std::isfinite(options.tolerance_sigma) || !(options.tolerance_sigma > 0.0)) {
+      err << "aerofit: error: --tolerance: must be a positive number of sigmas, got "
+          << data::FormatG(options.tolerance_sigma, 6) << "\n";
+      return kExitBadInput;
+    }
+    in = ReadValidateInputs(options.case_path, options.aero_path);
+    dir = OutputFolder(options.out_dir, in.case_name + "-validate");
+    return std::nullopt;
+  };
+  const auto print = [&] {
+    out << run.FullReport();
+    out << "  wrote " << (dir / kValidateSummaryFile).string() << "\n        "
+        << (dir / kValidateResidualsFile).string() << "\n";
+    if (options.report && RunReport({dir.string(), false, ""}, out, err) != kExitOk)
+      return int{kExitFailure};
+    return int{run.consistent ? kExitOk : kExitFailure};
+  };
+  return RunPhases(options.case_path,
+                   {.read = read,
+                    .guard =
+                        [&] {
+                          GuardedOutputs(in.files, ValidateOutputPaths(dir),
+                                         ReportDirs(options.report, dir));
+                        },
+                    .run = [&] { run = Validate(in, options.tolerance_sigma); },
+                    .write = [&] { WriteValidate(run, dir); },
+                    .print = print},
+                   err);
 }
 
 }  // namespace aerofit::app

@@ -154,3 +154,8 @@ endif()
 if(TARGET app_value_ranges_test)
   add_dependencies(app_value_ranges_test aerofit)
 endif()
+
+# The command skeleton is the program's own (app/), not a library's: its test builds it.
+if(TARGET app_command_phases_test)
+  target_sources(app_command_phases_test PRIVATE ${PROJECT_SOURCE_DIR}/app/command_phases.cpp)
+endif()
