@@ -362,6 +362,66 @@ auto WriteMethod(void (*write)(const Run&, const std::filesystem::path&)) {
   };
 }
 
+// ---- One way every fitted result shows its estimates (issue 25, item 4) ----
+
+// What names a fitted result's files and command in its docstrings.
+struct FittedResultNames {
+  const char* summary_file;  // "fit_summary.json"
+  const char* command;       // "aerofit fit"
+  const char* parameters;    // what `parameters` lists
+};
+
+// The members FitResult, ReconstructResult and KinematicResult share, defined once
+// and the same way: how the solve ended, the free terms as estimates (name, value,
+// sigma, determined, poorly_determined, why_undetermined), their covariance and
+// correlation where the result has them, what priors held, and the result's files as
+// text and on disk.
+template <typename Run>
+void DefFittedResult(py::class_<Run>& c, const FittedResultNames& names,
+                     void (*write_checked)(const Run&, const std::filesystem::path&)) {
+  using Result = decltype(Run::result);
+  c.def_property_readonly(
+       "converged", [](const Run& r) { return r.result.converged; },
+       "whether the solve converged to a minimum the verdict accepts")
+      .def_property_readonly(
+          "termination", [](const Run& r) { return r.result.termination; },
+          "how the solve ended, in the solver's words")
+      .def_property_readonly(
+          "iterations", [](const Run& r) { return r.result.iterations; },
+          "solver iterations, every stage")
+      .def_property_readonly(
+          "reduced_chi_square", [](const Run& r) { return r.result.reduced_chi_square; },
+          "chi-square per degree of freedom at the solution")
+      .def_property_readonly(
+          "parameters", [](const Run& r) { return EstimateList(r.result.aero); }, names.parameters);
+  if constexpr (requires(const Result& r) { r.aero_correlation; }) {
+    c.def_property_readonly(
+         "covariance",
+         [](const Run& r) { return Covariance(r.result.aero, r.result.aero_correlation); },
+         "covariance of the free terms, in the order of parameters (NaN where a sigma is not "
+         "computed)")
+        .def_property_readonly(
+            "correlation",
+            [](const Run& r) { return Correlation(r.result.aero, r.result.aero_correlation); },
+            "correlation of the free terms, in the order of parameters (NaN when not computed)");
+  }
+  if constexpr (requires(const Result& r) { r.held_by_prior; }) {
+    c.def_property_readonly(
+         "held_by_prior", [](const Run& r) { return r.result.held_by_prior; },
+         "the names the data alone do not determine but their priors hold")
+        .def_property_readonly(
+            "held", [](const Run& r) { return r.result.held; },
+            "the names held at their value by the case's priors: list");
+  }
+  const std::string summary = std::string(names.summary_file) + ", as text";
+  const std::string report = std::string("the report `") + names.command + "` prints";
+  const std::string write = std::string("write the files `") + names.command + " -o DIR` writes";
+  c.def("to_json", &Run::SummaryJson, summary.c_str())
+      .def("residuals_csv", &Run::ResidualsCsv, "residuals.csv, as text")
+      .def("report", &Run::FullReport, report.c_str())
+      .def("write", WriteMethod<Run>(write_checked), py::arg("dir"), write.c_str());
+}
+
 // ---- aerofit.simulate's range_data= and flight_data= (docs/python.md) ----
 
 // A dict of options, read key by key: each key is taken once, by its reader; what is
@@ -854,27 +914,13 @@ PYBIND11_MODULE(aerofit, m) {
       ".range_data and .flight_data hold them; write(dir) writes them. Ctrl-C stops it "
       "and raises KeyboardInterrupt.");
 
-  py::class_<jobs::FitRun>(m, "FitResult", "A multiple fit of range data (aerofit.fit)")
-      .def_property_readonly("converged", [](const jobs::FitRun& r) { return r.result.converged; })
-      .def_property_readonly("termination",
-                             [](const jobs::FitRun& r) { return r.result.termination; })
-      .def_property_readonly("iterations",
-                             [](const jobs::FitRun& r) { return r.result.iterations; })
-      .def_property_readonly("reduced_chi_square",
-                             [](const jobs::FitRun& r) { return r.result.reduced_chi_square; })
-      .def_property_readonly(
-          "parameters", [](const jobs::FitRun& r) { return EstimateList(r.result.aero); },
-          "the free aero terms: name, value, sigma, determined (in the order of the covariance)")
-      .def_property_readonly(
-          "covariance",
-          [](const jobs::FitRun& r) {
-            return Covariance(r.result.aero, r.result.aero_correlation);
-          },
-          "covariance of the free aero terms (NaN where a sigma is not computed)")
-      .def_property_readonly("correlation",
-                             [](const jobs::FitRun& r) {
-                               return Correlation(r.result.aero, r.result.aero_correlation);
-                             })
+  py::class_<jobs::FitRun> fit_result(m, "FitResult", "A multiple fit of range data (aerofit.fit)");
+  DefFittedResult(fit_result,
+                  {"fit_summary.json", "aerofit fit",
+                   "the free aero terms: name, value, sigma, determined (in the order of the "
+                   "covariance)"},
+                  &jobs::WriteFitChecked);
+  fit_result
       .def_property_readonly(
           "initial_states", [](const jobs::FitRun& r) { return InitialStates(r.result); },
           "per shot: shot, t0_s, state (13 numbers, as fitted_states.yaml) and its 12 "
@@ -891,12 +937,7 @@ PYBIND11_MODULE(aerofit, m) {
           "the fitted database (fitted.aero.yaml) as an AeroDatabase; None unless converged")
       .def_property_readonly("fitted_states", &FittedStates,
                              "fitted_states.yaml's keys as a dict, for replay(states=); None "
-                             "unless converged")
-      .def("to_json", &jobs::FitRun::SummaryJson, "fit_summary.json, as text")
-      .def("residuals_csv", &jobs::FitRun::ResidualsCsv, "residuals.csv, as text")
-      .def("report", &jobs::FitRun::FullReport, "the report `aerofit fit` prints")
-      .def("write", WriteMethod<jobs::FitRun>(&jobs::WriteFitChecked), py::arg("dir"),
-           "write the files `aerofit fit -o DIR` writes");
+                             "unless converged");
 
   py::class_<jobs::CampaignRun>(m, "CampaignResult",
                                 "One multiple fit per Mach group (aerofit.fit of a campaign)")
@@ -1089,37 +1130,18 @@ PYBIND11_MODULE(aerofit, m) {
       "stops it between "
       "samples and raises KeyboardInterrupt.");
 
-  py::class_<jobs::ReconstructRun>(
-      m, "ReconstructResult", "Flights reconstructed by multiple shooting (aerofit.reconstruct)")
-      .def_property_readonly("converged",
-                             [](const jobs::ReconstructRun& r) { return r.result.converged; })
-      .def_property_readonly("termination",
-                             [](const jobs::ReconstructRun& r) { return r.result.termination; })
-      .def_property_readonly("iterations",
-                             [](const jobs::ReconstructRun& r) { return r.result.iterations; })
-      .def_property_readonly(
-          "reduced_chi_square",
-          [](const jobs::ReconstructRun& r) { return r.result.reduced_chi_square; })
-      .def_property_readonly(
-          "parameters", [](const jobs::ReconstructRun& r) { return EstimateList(r.result.aero); },
-          "the free aero terms: name, value, sigma, determined (in the order of the covariance)")
-      .def_property_readonly("covariance",
-                             [](const jobs::ReconstructRun& r) {
-                               return Covariance(r.result.aero, r.result.aero_correlation);
-                             })
-      .def_property_readonly("correlation",
-                             [](const jobs::ReconstructRun& r) {
-                               return Correlation(r.result.aero, r.result.aero_correlation);
-                             })
+  py::class_<jobs::ReconstructRun> reconstruct_result(
+      m, "ReconstructResult", "Flights reconstructed by multiple shooting (aerofit.reconstruct)");
+  DefFittedResult(reconstruct_result,
+                  {"reconstruct_summary.json", "aerofit reconstruct",
+                   "the free aero terms: name, value, sigma, determined (in the order of the "
+                   "covariance)"},
+                  &jobs::WriteReconstructChecked);
+  reconstruct_result
       .def_property_readonly(
           "held_by_regularisation",
-          [](const jobs::ReconstructRun& r) { return r.result.held_by_regularisation; })
-      .def_property_readonly(
-          "held_by_prior", [](const jobs::ReconstructRun& r) { return r.result.held_by_prior; },
-          "the names the data alone do not determine but their priors hold")
-      .def_property_readonly(
-          "held", [](const jobs::ReconstructRun& r) { return r.result.held; },
-          "the names held at their value by the case's priors: list")
+          [](const jobs::ReconstructRun& r) { return r.result.held_by_regularisation; },
+          "the names the data alone do not determine but the smoothing holds")
       .def_property_readonly(
           "residuals",
           [](const jobs::ReconstructRun& r) { return FlightResidualsDict(r.result.residuals); },
@@ -1141,40 +1163,25 @@ PYBIND11_MODULE(aerofit, m) {
                 r.result.converged, r.result.database,
                 EstimatedMetadata(r.flight_case, "reconstruct", "reconstruct", r.time_utc));
           },
-          "the reconstructed database as an AeroDatabase; None unless converged")
-      .def("to_json", &jobs::ReconstructRun::SummaryJson, "reconstruct_summary.json, as text")
-      .def("residuals_csv", &jobs::ReconstructRun::ResidualsCsv, "residuals.csv, as text")
-      .def("report", &jobs::ReconstructRun::FullReport, "the report `aerofit reconstruct` prints")
-      .def("write", WriteMethod<jobs::ReconstructRun>(&jobs::WriteReconstructChecked),
-           py::arg("dir"), "write the files `aerofit reconstruct -o DIR` writes");
+          "the reconstructed database as an AeroDatabase; None unless converged");
 
-  py::class_<jobs::KinematicRun>(
+  py::class_<jobs::KinematicRun> kinematic_result(
       m, "KinematicResult",
       "A flight reconstructed in the kinematic mode, the IMU as the input (aerofit.reconstruct "
-      "of a case with mode: kinematic; docs/kinematic.md)")
-      .def_property_readonly("converged",
-                             [](const jobs::KinematicRun& r) { return r.result.converged; })
+      "of a case with mode: kinematic; docs/kinematic.md)");
+  DefFittedResult(kinematic_result,
+                  {"reconstruct_summary.json", "aerofit reconstruct",
+                   "the free force terms: name, value, sigma, determined"},
+                  &jobs::WriteKinematicChecked);
+  kinematic_result
       .def_property_readonly(
           "suspect", [](const jobs::KinematicRun& r) { return r.result.suspect; },
           "converged, with a warning of the verdict (warnings)")
-      .def_property_readonly("termination",
-                             [](const jobs::KinematicRun& r) { return r.result.termination; })
-      .def_property_readonly("iterations",
-                             [](const jobs::KinematicRun& r) { return r.result.iterations; })
-      .def_property_readonly(
-          "reduced_chi_square",
-          [](const jobs::KinematicRun& r) { return r.result.reduced_chi_square; })
-      .def_property_readonly(
-          "parameters", [](const jobs::KinematicRun& r) { return EstimateList(r.result.aero); },
-          "the free force terms: name, value, sigma, determined")
       .def_property_readonly(
           "estimates", [](const jobs::KinematicRun& r) { return EstimateList(r.result.estimates); },
           "every parameter (start, IMU errors, K, motor, force terms), the covariance's order")
       .def_property_readonly("warnings",
                              [](const jobs::KinematicRun& r) { return r.result.warnings; })
-      .def_property_readonly("held_by_prior",
-                             [](const jobs::KinematicRun& r) { return r.result.held_by_prior; })
-      .def_property_readonly("held", [](const jobs::KinematicRun& r) { return r.result.held; })
       .def_property_readonly(
           "trajectory", [](const jobs::KinematicRun& r) { return CsvColumns(r.TrajectoryCsv()); },
           "trajectory_<flight>.csv as columns (with C_A and C_N as measured and as fitted)")
@@ -1186,12 +1193,7 @@ PYBIND11_MODULE(aerofit, m) {
                 EstimatedMetadata(r.flight_case, "kinematic", "reconstruct", r.time_utc));
           },
           "the database with the fitted force terms (the moments the start's); None unless "
-          "converged")
-      .def("to_json", &jobs::KinematicRun::SummaryJson, "reconstruct_summary.json, as text")
-      .def("residuals_csv", &jobs::KinematicRun::ResidualsCsv, "residuals.csv, as text")
-      .def("report", &jobs::KinematicRun::FullReport, "the report `aerofit reconstruct` prints")
-      .def("write", WriteMethod<jobs::KinematicRun>(&jobs::WriteKinematicChecked), py::arg("dir"),
-           "write the files `aerofit reconstruct -o DIR` writes");
+          "converged");
 
   m.def(
       "reconstruct",
