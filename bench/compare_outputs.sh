@@ -8,7 +8,9 @@
 # (docs/decisions.md, "Last digits of a fit"): files that differ only there, every
 # number within 1e-9 relative (or 1e-8 absolute: a correlation near 0) of the other, are reported "same to 1e-9"; the fits run
 # on one thread.
-# The replay flies the old binary's fit of the default case (job 4) with both.
+# The replay and the first disperse fly the old binary's fit of the default case (job
+# 4) with both, the second disperse its reconstruction of the descent (job 9); a
+# disperse's result does not depend on its threads.
 # Writes under $AEROFIT_COMPARE_DIR (default /tmp/aerofit_compare); exit 0 when all agree.
 set -u
 old=$(realpath "$1")
@@ -30,6 +32,8 @@ jobs=(
   "replay cases/capsule_range/capsule_range.yaml --aero OLDRUN/4/out/fitted.aero.yaml"
   "validate cases/capsule_descent/capsule_descent.yaml --aero cases/capsule_descent/truth/capsule_descent.aero.yaml"
   "validate cases/basic_finner/basic_finner.yaml --aero cases/capsule_range/truth/capsule.aero.yaml"
+  "disperse cases/capsule_range/capsule_range.yaml --from OLDRUN/4/out --samples 60 --threads 2"
+  "disperse cases/capsule_descent/capsule_descent.yaml --from OLDRUN/9/out --samples 12 --threads 2"
   "simulate cases/capsule_descent/truth/descent.yaml --flight-data OUT/descent.csv --imu-rate-hz 100 --position-rate-hz 1 --altitude-rate-hz 2 --altitude-noise-m 3 --noise-seed 2024 --gyro-bias-deg-s=0.005,-0.004,0.003 --gyro-noise-deg-s 0.02 --accel-bias-m-s2=0.01,-0.008,0.006 --accel-noise-m-s2 0.01 --position-noise-m 5"
 )
 # The time of the run and wall-clock figures, which differ from run to run; and the

@@ -1,6 +1,7 @@
 # aerofit::estimation — Ceres problems built on the forward model, a folder per family
-# (linear/, range/, flight/) beside the toolkit they share (toolkit/); their public
-# headers are include/aerofit/estimation/<family>/.
+# (linear/, range/, flight/) and the Monte Carlo engine that carries their estimates
+# into dispersions (dispersion/), beside the toolkit they share (toolkit/); their
+# public headers are include/aerofit/estimation/<family>/.
 add_library(aerofit_estimation
   # linear theory: the epicyclic system, the tricyclic fit, the per-shot reduction
   linear/epicyclic.cpp
@@ -33,6 +34,10 @@ add_library(aerofit_estimation
   flight/segment_sensitivities_40.cpp
   flight/segment_sensitivities_72.cpp
   flight/strapdown.cpp
+  # the Monte Carlo engine: the draws, the samples' flights, their order statistics
+  dispersion/monte_carlo.cpp
+  dispersion/packed_samples.cpp
+  dispersion/sample_statistics.cpp
   # the shared toolkit: free terms, identifiability, covariance, priors, threads
   toolkit/free_coefficients.cpp
   toolkit/gaussian_draws.cpp
@@ -61,7 +66,9 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND NOT AEROFIT_SANITIZE)
     PROPERTIES COMPILE_OPTIONS
     "--param=large-function-growth=2000;--param=large-function-insns=200000;--param=inline-unit-growth=2000")
 endif()
-target_link_libraries(aerofit_estimation PUBLIC aerofit::dynamics Ceres::ceres)
+# The Monte Carlo engine's inputs are the case's dispersions and fitted states, structs
+# of aerofit::data (whose headers include a few of estimation's, header-only).
+target_link_libraries(aerofit_estimation PUBLIC aerofit::dynamics aerofit::data Ceres::ceres)
 # The kinematic fit's cost is one functor over the whole path in ceres::Jet<double, 8>:
 # GCC's default growth limits left the Jets' Eigen additions and products out of line
 # there (a call per Jet operation, 27 % of the Hedy coast's time in those calls alone),

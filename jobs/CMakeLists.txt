@@ -2,7 +2,6 @@
 # command (app/), the Python module (python/) and a user's own program all call:
 # nothing here prints, exits or parses a command line (docs/library.md).
 add_library(aerofit_jobs
-  disperse_envelope.cpp
   disperse_inputs.cpp
   disperse_job.cpp
   disperse_summary.cpp

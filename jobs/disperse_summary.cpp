@@ -4,7 +4,7 @@
 #include <sstream>
 
 #include "aerofit/data/numbers.hpp"
-#include "aerofit/jobs/disperse_envelope.hpp"
+#include "aerofit/estimation/dispersion/sample_statistics.hpp"
 #include "aerofit/jobs/disperse_job.hpp"
 #include "aerofit/jobs/json.hpp"
 
@@ -16,13 +16,13 @@ Json Triple(const std::array<double, 3>& v) { return Json::Numbers({v[0], v[1], 
 // Nominal, mean, sd and the percentiles of one quantity over the samples.
 Json SpreadJson(double nominal, std::vector<double> values) {
   Json j = Json::Object();
-  const SampleMoments m = MomentsOf(values);
+  const estimation::SampleMoments m = estimation::MomentsOf(values);
   j.Set("nominal", Json::Number(nominal));
   j.Set("mean", Json::Number(m.mean));
   j.Set("sd", Json::Number(m.sd));
-  const auto pc = Percentiles(values, kEnvelopePercentiles);
+  const auto pc = estimation::Percentiles(values, kEnvelopePercentiles);
   for (std::size_t k = 0; k < pc.size(); ++k)
-    j.Set("p" + PercentileLabel(kEnvelopePercentiles[k]), Json::Number(pc[k]));
+    j.Set("p" + estimation::PercentileLabel(kEnvelopePercentiles[k]), Json::Number(pc[k]));
   return j;
 }
 
@@ -68,7 +68,7 @@ std::string DisperseRun::SummaryJson() const {
     const DispersedTerm& t = inputs.terms[k];
     std::vector<double> col(static_cast<std::size_t>(Samples()));
     for (int s = 0; s < Samples(); ++s) col[s] = aero_draws(s, static_cast<Eigen::Index>(k));
-    const SampleMoments m = MomentsOf(col);
+    const estimation::SampleMoments m = estimation::MomentsOf(col);
     Json j = Json::Object();
     j.Set("name", Json::String(t.name));
     j.Set("value", Json::Number(t.value));
@@ -114,8 +114,8 @@ std::string DisperseRun::FullReport() const {
     for (const char* h : {"nominal", "mean", "sd", "p01", "p99"}) out << std::setw(14) << h;
     out << "\n";
     const auto line = [&](const std::string& name, double nominal, std::vector<double> v) {
-      const SampleMoments m = MomentsOf(v);
-      const auto pc = Percentiles(v, std::array<double, 2>{1.0, 99.0});
+      const estimation::SampleMoments m = estimation::MomentsOf(v);
+      const auto pc = estimation::Percentiles(v, std::array<double, 2>{1.0, 99.0});
       out << "  " << std::left << std::setw(16) << name << std::right;
       for (double x : {nominal, m.mean, m.sd, pc[0], pc[1]})
         out << std::setw(14) << data::FormatG(x, 6);

@@ -15,7 +15,7 @@
 
 #include "aerofit/data/input_error.hpp"
 #include "aerofit/dynamics/simulate.hpp"
-#include "aerofit/jobs/disperse_envelope.hpp"
+#include "aerofit/estimation/dispersion/sample_statistics.hpp"
 #include "aerofit/jobs/disperse_job.hpp"
 #include "aerofit/jobs/fit_inputs.hpp"
 #include "aerofit/jobs/fit_job.hpp"
@@ -125,13 +125,13 @@ TEST(GaussianDraws, SampleNumbersDependOnSeedAndIndexOnly) {
 TEST(DisperseEnvelope, PercentilesAreNumpysLinearOnesOverTheFiniteValues) {
   std::vector<double> v{4.0, NAN, 1.0, 3.0, 2.0, INFINITY, 5.0};
   // numpy.percentile([1, 2, 3, 4, 5], [1, 5, 50, 95, 99]) = 1.04, 1.2, 3, 4.8, 4.96
-  const auto p = jobs::Percentiles(v, jobs::kEnvelopePercentiles);
+  const auto p = estimation::Percentiles(v, jobs::kEnvelopePercentiles);
   const double expected[] = {1.04, 1.2, 3.0, 4.8, 4.96};
   for (int k = 0; k < 5; ++k) EXPECT_NEAR(p[k], expected[k], 1e-12) << k;
   std::vector<double> none{NAN};
-  EXPECT_TRUE(std::isnan(jobs::Percentiles(none, jobs::kEnvelopePercentiles)[2]));
-  EXPECT_EQ(jobs::PercentileLabel(1.0), "01");
-  EXPECT_EQ(jobs::PercentileLabel(99.0), "99");
+  EXPECT_TRUE(std::isnan(estimation::Percentiles(none, jobs::kEnvelopePercentiles)[2]));
+  EXPECT_EQ(estimation::PercentileLabel(1.0), "01");
+  EXPECT_EQ(estimation::PercentileLabel(99.0), "99");
 }
 
 // The default case fitted once per test (each test is its own process under ctest).
@@ -232,7 +232,7 @@ TEST_F(DisperseFit, SpreadMatchesTheLinearisedOneForTheFitsSmallCovariance) {
   for (int q = 0; q < 3; ++q) {
     std::vector<double> v;
     for (int s = 0; s < run.Samples(); ++s) v.push_back(run.shots[0].Value(s, last, qs[q]));
-    const jobs::SampleMoments m = jobs::MomentsOf(v);
+    const estimation::SampleMoments m = estimation::MomentsOf(v);
     // The sample variance's relative standard error is sqrt(2 / (N - 1)) = 3.2 %;
     // 5 of them, with room for the flight's curvature over 1 sigma.
     const double ratio = m.sd * m.sd / linear(q, q);
@@ -473,7 +473,7 @@ TEST(DisperseReconstruction, FliesTheFlightFromItsFirstStateAndSpreadsAboutIt) {
   std::vector<double> h;
   for (int s = 0; s < run.Samples(); ++s)
     h.push_back(shot.Value(s, shot.Times() - 1, jobs::kDispersedAltitude));
-  const jobs::SampleMoments m = jobs::MomentsOf(h);
+  const estimation::SampleMoments m = estimation::MomentsOf(h);
   const double sigma_h = rec.result.trajectories[0].back().altitude_sigma_m;
   EXPECT_GT(m.sd, 1e-3);
   // The study draws the aero terms only (the reconstruction's covariance of the

@@ -15,50 +15,24 @@
 #include <string>
 #include <vector>
 
-#include "aerofit/data/dispersions.hpp"
-#include "aerofit/data/fitted_states.hpp"
-#include "aerofit/dynamics/simulation_settings.hpp"
-#include "aerofit/dynamics/vehicle_model.hpp"
-#include "aerofit/estimation/toolkit/free_coefficients.hpp"
+#include "aerofit/estimation/dispersion/monte_carlo.hpp"
 
 namespace aerofit::jobs {
 
-/// One fitted aero term: which coefficient of the database it is, its fitted value
-/// and 1-sigma (as the run's summary gives them: scaled as the run said).
-struct DispersedTerm {
-  std::string name;  // "C_m0_T[1]"
-  estimation::CurveId curve;
-  int term = 0;  // the index FreeCoefficient::terms uses (Mach slopes from kMachSlopeTerm)
-  double value = 0.0;
-  double sigma = 0.0;
-};
+using estimation::DispersedFlight;
+using estimation::DispersedTerm;
 
 /// A flight of a flight case is followed at most at this many of its sample times
 /// (every k-th, and the last): a 100 Hz IMU's 6,001 would hold 0.3 MB per sample.
 inline constexpr int kMaxFlightTimes = 601;
 
-/// One trajectory the study flies: a range shot, or a flight.
-struct DispersedFlight {
-  std::string id;
-  /// Its model: the case's vehicle and environment, with a reconstruction's density
-  /// scale and wind profile (the database is each sample's own).
-  dynamics::VehicleModel<double> model;
-  data::FittedShotState start;  // t0 and the 13-state there
-  std::vector<double> times_s;  // where it is followed, increasing, the last its end
-};
-
-struct DisperseInputs {
+/// What the Monte Carlo engine draws from and flies (estimation::MonteCarloInputs),
+/// and where it came from.
+struct DisperseInputs : estimation::MonteCarloInputs {
   std::string kind;  // "fit" or "reconstruct": what `from_dir` holds
   std::string case_path, case_name;
-  data::Dispersions dispersions;
-  bool tie_yaw_to_pitch = false;
-  dynamics::SimulationSettings settings;  // as the run integrated (replay's for a fit)
-  std::vector<DispersedFlight> flights;   // in the order of the case
   std::string from_dir;
-  dynamics::AeroDatabase<double> database;  // the fitted one: every sample's mean
-  std::vector<DispersedTerm> terms;         // in the order of the summary's parameters
-  Eigen::MatrixXd covariance;               // of `terms`: sigma_i sigma_j rho_ij
-  std::vector<std::string> files;           // every file read (the output guard)
+  std::vector<std::string> files;  // every file read (the output guard)
 };
 
 /// Reads the case and the run in `from_dir` (a fit's folder when it holds

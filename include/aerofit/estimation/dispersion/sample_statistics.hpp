@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-namespace aerofit::jobs {
+namespace aerofit::estimation {
 
 /// The percentiles `percent` (0-100) of the finite values of `values` (which it
 /// reorders); NaN for each when none is finite.
@@ -39,4 +39,4 @@ std::array<double, N> Percentiles(std::vector<double>& values,
   return out;
 }
 
-}  // namespace aerofit::jobs
+}  // namespace aerofit::estimation

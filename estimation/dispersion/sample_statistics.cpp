@@ -1,11 +1,11 @@
-#include "aerofit/jobs/disperse_envelope.hpp"
+#include "aerofit/estimation/dispersion/sample_statistics.hpp"
 
 #include <cmath>
 #include <limits>
 
 #include "aerofit/data/numbers.hpp"
 
-namespace aerofit::jobs {
+namespace aerofit::estimation {
 
 std::size_t KeepFinite(std::vector<double>& values) {
   const auto end =
@@ -48,4 +48,4 @@ SampleMoments MomentsOf(const std::vector<double>& values) {
   return m;
 }
 
-}  // namespace aerofit::jobs
+}  // namespace aerofit::estimation
