@@ -1,37 +1,42 @@
 # aerofit::jobs — the jobs (simulate, fit and what they write) as a library that the
 # command (app/), the Python module (python/) and a user's own program all call:
-# nothing here prints, exits or parses a command line (docs/library.md).
+# nothing here prints, exits or parses a command line (docs/library.md). The jobs are
+# here; the writers of their summaries, tables and files in summaries/ (public
+# headers include/aerofit/jobs/summaries/).
 add_library(aerofit_jobs
+  # the jobs: read their inputs, run, hand back a result
+  campaign_job.cpp
   disperse_inputs.cpp
   disperse_job.cpp
-  disperse_summary.cpp
   fit_inputs.cpp
   fit_job.cpp
-  fit_summary.cpp
-  fit_trajectories.cpp
   flight_data_job.cpp
-  flight_estimates_json.cpp
-  campaign_job.cpp
-  group_table.cpp
-  published_names.cpp
   job_memory.cpp
+  kinematic_job.cpp
   lintheory_job.cpp
-  lintheory_table.cpp
+  range_data_job.cpp
   reconstruct_inputs.cpp
   reconstruct_job.cpp
-  kinematic_job.cpp
-  reconstruct_summary.cpp
   replay_job.cpp
   report_job.cpp
-  range_data_job.cpp
-  reference_json.cpp
-  sensor_summary.cpp
-  report_curves.cpp
   simulate_job.cpp
-  simulate_summary.cpp
   validate_flight.cpp
   validate_job.cpp
   validate_range.cpp
+  # the summary writers: what a result says in its files and on the screen (the
+  # summaries' JSON, the tables, the trajectory files, the report's curves)
+  summaries/disperse_summary.cpp
+  summaries/fit_summary.cpp
+  summaries/fit_trajectories.cpp
+  summaries/flight_estimates_json.cpp
+  summaries/group_table.cpp
+  summaries/lintheory_table.cpp
+  summaries/published_names.cpp
+  summaries/reconstruct_summary.cpp
+  summaries/reference_json.cpp
+  summaries/report_curves.cpp
+  summaries/sensor_summary.cpp
+  summaries/simulate_summary.cpp
 )
 add_library(aerofit::jobs ALIAS aerofit_jobs)
 # The public headers are include/aerofit/..., included as "aerofit/..." (installed at

@@ -14,7 +14,7 @@
 #include "aerofit/data/result_manifest.hpp"
 #include "aerofit/estimation/dispersion/sample_statistics.hpp"
 #include "aerofit/jobs/job_error.hpp"
-#include "aerofit/jobs/json.hpp"
+#include "aerofit/jobs/summaries/json.hpp"
 #include "data/created_directories.hpp"
 #include "estimation/toolkit/memory_estimate.hpp"
 

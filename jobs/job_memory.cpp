@@ -2,8 +2,8 @@
 
 #include <algorithm>
 
-#include "aerofit/jobs/fit_trajectories.hpp"
 #include "aerofit/jobs/job_error.hpp"
+#include "aerofit/jobs/summaries/fit_trajectories.hpp"
 #include "aerofit/jobs/validate_job.hpp"
 
 namespace aerofit::jobs {

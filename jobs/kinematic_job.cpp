@@ -10,15 +10,15 @@
 #include "aerofit/data/numbers.hpp"
 #include "aerofit/data/output_guard.hpp"
 #include "aerofit/data/result_manifest.hpp"
-#include "aerofit/jobs/fit_summary.hpp"
 #include "aerofit/jobs/job_error.hpp"
-#include "aerofit/jobs/json.hpp"
 #include "aerofit/jobs/reconstruct_inputs.hpp"
 #include "aerofit/jobs/reconstruct_job.hpp"
+#include "aerofit/jobs/summaries/fit_summary.hpp"
+#include "aerofit/jobs/summaries/json.hpp"
 #include "data/created_directories.hpp"
 #include "data/input_record.hpp"
 #include "data/yaml_map.hpp"
-#include "jobs/sensor_summary.hpp"
+#include "jobs/summaries/sensor_summary.hpp"
 
 namespace aerofit::jobs {
 

@@ -1,7 +1,7 @@
 #include "aerofit/jobs/lintheory_job.hpp"
 
-#include "aerofit/jobs/fit_summary.hpp"
-#include "aerofit/jobs/lintheory_table.hpp"
+#include "aerofit/jobs/summaries/fit_summary.hpp"
+#include "aerofit/jobs/summaries/lintheory_table.hpp"
 #include "estimation/toolkit/job_control.hpp"
 #include "jobs/job_memory.hpp"
 

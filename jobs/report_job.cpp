@@ -24,7 +24,7 @@
 #include "aerofit/data/result_manifest.hpp"
 #include "aerofit/estimation/toolkit/free_coefficients.hpp"
 #include "aerofit/jobs/disperse_job.hpp"
-#include "aerofit/jobs/report_curves.hpp"
+#include "aerofit/jobs/summaries/report_curves.hpp"
 #include "data/text_file.hpp"
 #include "data/yaml_map.hpp"
 

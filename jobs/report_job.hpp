@@ -11,7 +11,7 @@
 // library was built from (AEROFIT_SOURCE_DIR) unless the environment variable
 // AEROFIT_REPORT_SCRIPT names it, and runs it with /usr/bin/python3 unless
 // AEROFIT_PYTHON names another interpreter. It evaluates the fitted coefficient
-// curves itself (aerofit/jobs/report_curves.hpp) and hands them to the script as JSON.
+// curves itself (aerofit/jobs/summaries/report_curves.hpp) and hands them to the script as JSON.
 // `aerofit report`, `--report` of the other commands, and aerofit.report of the
 // Python module call it.
 #pragma once

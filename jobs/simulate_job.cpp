@@ -9,7 +9,7 @@
 #include "aerofit/data/numbers.hpp"
 #include "aerofit/data/output_guard.hpp"
 #include "aerofit/jobs/job_error.hpp"
-#include "aerofit/jobs/simulate_summary.hpp"
+#include "aerofit/jobs/summaries/simulate_summary.hpp"
 #include "data/created_directories.hpp"
 #include "data/input_record.hpp"
 #include "data/settings_names.hpp"

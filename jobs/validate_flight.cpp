@@ -10,14 +10,14 @@
 
 #include "aerofit/data/numbers.hpp"
 #include "aerofit/estimation/flight/flight_fit.hpp"
-#include "aerofit/jobs/fit_summary.hpp"
-#include "aerofit/jobs/flight_estimates_json.hpp"
 #include "aerofit/jobs/job_error.hpp"
-#include "aerofit/jobs/json.hpp"
-#include "aerofit/jobs/reconstruct_summary.hpp"
-#include "aerofit/jobs/reference_json.hpp"
+#include "aerofit/jobs/summaries/fit_summary.hpp"
+#include "aerofit/jobs/summaries/flight_estimates_json.hpp"
+#include "aerofit/jobs/summaries/json.hpp"
+#include "aerofit/jobs/summaries/reconstruct_summary.hpp"
+#include "aerofit/jobs/summaries/reference_json.hpp"
+#include "jobs/summaries/validate_summary.hpp"
 #include "jobs/validate_kinds.hpp"
-#include "jobs/validate_summary.hpp"
 
 namespace aerofit::jobs {
 namespace {

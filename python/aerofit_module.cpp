@@ -231,9 +231,9 @@ py::list InitialStates(const aerofit::estimation::FitResult& r) {
   return shots;
 }
 
-// JSON's null is how the jobs write a number that is not finite (aerofit/jobs/json.hpp): in a
-// per-shot or per-row record it is NaN, as in the arrays, so that a column of
-// them makes a float array (docs/python.md, "Missing values").
+// JSON's null is how the jobs write a number that is not finite (aerofit/jobs/summaries/json.hpp):
+// in a per-shot or per-row record it is NaN, as in the arrays, so that a column of them makes a
+// float array (docs/python.md, "Missing values").
 py::object NullsAsNan(const py::handle& h) {
   if (h.is_none()) return py::float_(std::numeric_limits<double>::quiet_NaN());
   if (py::isinstance<py::dict>(h)) {

@@ -1,5 +1,5 @@
-// A group's tables beyond its fit (aerofit/jobs/group_table.hpp). Table VII's CD0 and CDSQ
-// (FitDragAcrossShots):
+// A group's tables beyond its fit (aerofit/jobs/summaries/group_table.hpp). Table VII's CD0 and
+// CDSQ (FitDragAcrossShots):
 //  - shots on an exact line C_D = C_D0 + C_D_delta2 delta^2 + C_DM (M - M_mean) give
 //    its three numbers back (the truth), and their sigmas are the weighted normal
 //    equations' (checked against Eigen's QR of the weighted design, another path);
@@ -11,7 +11,7 @@
 #include <Eigen/Dense>
 #include <cmath>
 
-#include "aerofit/jobs/group_table.hpp"
+#include "aerofit/jobs/summaries/group_table.hpp"
 
 namespace aerofit::jobs {
 namespace {

@@ -24,7 +24,7 @@ namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kDegPerRad = 180.0 / 3.14159265358979323846;
 // Intervals per station interval where the peak alpha_T is sought (as the fit's
-// trajectory file samples, aerofit/jobs/fit_trajectories.hpp).
+// trajectory file samples, aerofit/jobs/summaries/fit_trajectories.hpp).
 constexpr int kPeakSubdivisions = 10;
 
 // The deviations of one shot from its 21 standard normals (kShotDraws).

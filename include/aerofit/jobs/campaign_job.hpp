@@ -13,7 +13,7 @@
 
 #include "aerofit/data/fit_case.hpp"
 #include "aerofit/jobs/fit_job.hpp"
-#include "aerofit/jobs/group_table.hpp"
+#include "aerofit/jobs/summaries/group_table.hpp"
 
 namespace aerofit::jobs {
 

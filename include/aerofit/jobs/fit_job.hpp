@@ -14,8 +14,8 @@
 #include "aerofit/data/output_guard.hpp"
 #include "aerofit/estimation/range/range_fit.hpp"
 #include "aerofit/jobs/fit_inputs.hpp"
-#include "aerofit/jobs/fit_summary.hpp"
-#include "aerofit/jobs/fit_trajectories.hpp"
+#include "aerofit/jobs/summaries/fit_summary.hpp"
+#include "aerofit/jobs/summaries/fit_trajectories.hpp"
 
 namespace aerofit::jobs {
 

@@ -15,7 +15,7 @@
 #include "aerofit/data/fitted_states.hpp"
 #include "aerofit/dynamics/aero_database.hpp"
 #include "aerofit/estimation/range/range_fit.hpp"
-#include "aerofit/jobs/fit_trajectories.hpp"
+#include "aerofit/jobs/summaries/fit_trajectories.hpp"
 
 namespace aerofit::jobs {
 

@@ -4,7 +4,7 @@
 #pragma once
 
 #include "aerofit/estimation/flight/flight_fit.hpp"
-#include "aerofit/jobs/json.hpp"
+#include "aerofit/jobs/summaries/json.hpp"
 
 namespace aerofit::jobs {
 

@@ -7,7 +7,7 @@
 
 #include "aerofit/data/flight_case.hpp"
 #include "aerofit/estimation/flight/flight_fit.hpp"
-#include "aerofit/jobs/json.hpp"
+#include "aerofit/jobs/summaries/json.hpp"
 
 namespace aerofit::jobs {
 

@@ -1,4 +1,4 @@
-#include "jobs/sensor_summary.hpp"
+#include "jobs/summaries/sensor_summary.hpp"
 
 #include <cmath>
 #include <cstdio>

@@ -13,7 +13,7 @@
 #include <vector>
 
 #include "aerofit/data/aero_database_io.hpp"
-#include "aerofit/jobs/json.hpp"
+#include "aerofit/jobs/summaries/json.hpp"
 
 namespace aerofit::jobs {
 

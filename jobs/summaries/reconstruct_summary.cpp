@@ -1,4 +1,4 @@
-#include "aerofit/jobs/reconstruct_summary.hpp"
+#include "aerofit/jobs/summaries/reconstruct_summary.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -9,12 +9,12 @@
 #include "aerofit/data/numbers.hpp"
 #include "aerofit/dynamics/rotation.hpp"
 #include "aerofit/estimation/toolkit/free_coefficients.hpp"
-#include "aerofit/jobs/flight_estimates_json.hpp"
-#include "aerofit/jobs/json.hpp"
-#include "aerofit/jobs/reference_json.hpp"
-#include "aerofit/jobs/report_curves.hpp"
+#include "aerofit/jobs/summaries/flight_estimates_json.hpp"
+#include "aerofit/jobs/summaries/json.hpp"
+#include "aerofit/jobs/summaries/reference_json.hpp"
+#include "aerofit/jobs/summaries/report_curves.hpp"
 #include "estimation/flight/coloured_residuals.hpp"
-#include "jobs/sensor_summary.hpp"
+#include "jobs/summaries/sensor_summary.hpp"
 
 namespace aerofit::jobs {
 namespace {

@@ -1,4 +1,4 @@
-#include "aerofit/jobs/flight_estimates_json.hpp"
+#include "aerofit/jobs/summaries/flight_estimates_json.hpp"
 
 #include <vector>
 

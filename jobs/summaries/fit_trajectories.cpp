@@ -1,4 +1,4 @@
-#include "aerofit/jobs/fit_trajectories.hpp"
+#include "aerofit/jobs/summaries/fit_trajectories.hpp"
 
 #include <cmath>
 #include <limits>

@@ -15,7 +15,7 @@
 #include "aerofit/data/fit_case.hpp"
 #include "aerofit/estimation/range/range_fit.hpp"
 #include "aerofit/jobs/fit_inputs.hpp"
-#include "aerofit/jobs/json.hpp"
+#include "aerofit/jobs/summaries/json.hpp"
 
 namespace aerofit::jobs {
 

@@ -6,7 +6,7 @@
 #include "aerofit/data/numbers.hpp"
 #include "aerofit/estimation/dispersion/sample_statistics.hpp"
 #include "aerofit/jobs/disperse_job.hpp"
-#include "aerofit/jobs/json.hpp"
+#include "aerofit/jobs/summaries/json.hpp"
 
 namespace aerofit::jobs {
 namespace {

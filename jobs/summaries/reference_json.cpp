@@ -1,4 +1,4 @@
-#include "aerofit/jobs/reference_json.hpp"
+#include "aerofit/jobs/summaries/reference_json.hpp"
 
 #include "data/settings_names.hpp"
 

@@ -1,4 +1,4 @@
-#include "aerofit/jobs/fit_summary.hpp"
+#include "aerofit/jobs/summaries/fit_summary.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -14,11 +14,11 @@
 #include "aerofit/data/numbers.hpp"
 #include "aerofit/dynamics/rotation.hpp"
 #include "aerofit/dynamics/state.hpp"
-#include "aerofit/jobs/json.hpp"
-#include "aerofit/jobs/reference_json.hpp"
-#include "aerofit/jobs/report_curves.hpp"
+#include "aerofit/jobs/summaries/json.hpp"
+#include "aerofit/jobs/summaries/reference_json.hpp"
+#include "aerofit/jobs/summaries/report_curves.hpp"
 #include "data/settings_names.hpp"
-#include "jobs/published_names.hpp"
+#include "jobs/summaries/published_names.hpp"
 
 namespace aerofit::jobs {
 namespace {

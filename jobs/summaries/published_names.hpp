@@ -7,7 +7,7 @@
 #include <string>
 
 #include "aerofit/dynamics/aero_database.hpp"
-#include "aerofit/jobs/json.hpp"
+#include "aerofit/jobs/summaries/json.hpp"
 
 namespace aerofit::jobs {
 

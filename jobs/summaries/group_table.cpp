@@ -1,4 +1,4 @@
-#include "aerofit/jobs/group_table.hpp"
+#include "aerofit/jobs/summaries/group_table.hpp"
 
 #include <Eigen/Dense>
 #include <array>
@@ -8,10 +8,10 @@
 #include <string_view>
 
 #include "aerofit/data/numbers.hpp"
-#include "aerofit/jobs/json.hpp"
-#include "aerofit/jobs/reference_json.hpp"
+#include "aerofit/jobs/summaries/json.hpp"
+#include "aerofit/jobs/summaries/reference_json.hpp"
 #include "data/settings_names.hpp"
-#include "jobs/published_names.hpp"
+#include "jobs/summaries/published_names.hpp"
 
 namespace aerofit::jobs {
 namespace {

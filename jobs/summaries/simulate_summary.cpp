@@ -1,4 +1,4 @@
-#include "aerofit/jobs/simulate_summary.hpp"
+#include "aerofit/jobs/summaries/simulate_summary.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "jobs/published_names.hpp"
+#include "jobs/summaries/published_names.hpp"
 
 #include <cmath>
 #include <map>

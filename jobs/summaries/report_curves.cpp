@@ -1,4 +1,4 @@
-#include "aerofit/jobs/report_curves.hpp"
+#include "aerofit/jobs/summaries/report_curves.hpp"
 
 #include <algorithm>
 #include <cmath>

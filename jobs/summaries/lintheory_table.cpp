@@ -1,4 +1,4 @@
-#include "aerofit/jobs/lintheory_table.hpp"
+#include "aerofit/jobs/summaries/lintheory_table.hpp"
 
 #include <cmath>
 #include <cstdio>
@@ -7,9 +7,9 @@
 #include <string_view>
 
 #include "aerofit/data/numbers.hpp"
-#include "aerofit/jobs/json.hpp"
-#include "aerofit/jobs/reference_json.hpp"
-#include "jobs/published_names.hpp"
+#include "aerofit/jobs/summaries/json.hpp"
+#include "aerofit/jobs/summaries/reference_json.hpp"
+#include "jobs/summaries/published_names.hpp"
 
 namespace aerofit::jobs {
 namespace {

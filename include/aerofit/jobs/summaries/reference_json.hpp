@@ -6,7 +6,7 @@
 #include <Eigen/Core>
 
 #include "aerofit/dynamics/aero_database.hpp"
-#include "aerofit/jobs/json.hpp"
+#include "aerofit/jobs/summaries/json.hpp"
 
 namespace aerofit::jobs {
 
