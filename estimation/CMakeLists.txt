@@ -4,10 +4,18 @@
 # public headers are include/aerofit/estimation/<family>/.
 add_library(aerofit_estimation
   # linear theory: the epicyclic system, the tricyclic fit, the per-shot reduction
+  # (linear_reduction.cpp) and its steps (linear_steps.hpp)
   linear/epicyclic.cpp
   linear/linear_reduction.cpp
   linear/linear_start.cpp
+  linear/moment_solve.cpp
+  linear/shot_attitude.cpp
+  linear/shot_spin.cpp
+  linear/small_fit.cpp
+  linear/swerve_fit.cpp
   linear/tricyclic_fit.cpp
+  linear/velocity_decay.cpp
+  linear/yaw_and_initial_state.cpp
   # the range multiple fit: the shots' residuals and flights, the arc continuation
   range/initial_state.cpp
   range/range_continuation.cpp
