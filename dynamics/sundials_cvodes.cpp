@@ -24,17 +24,12 @@
 #include <sunmatrix/sunmatrix_dense.h>
 #include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
 
-#include <algorithm>
 #include <cmath>
-#include <cstdlib>
-#include <type_traits>
 
-#include "dynamics/sundials_raii.hpp"
+#include "dynamics/sundials_stepper_core.hpp"
 
 namespace aerofit::dynamics {
 namespace {
-
-static_assert(std::is_same_v<sunrealtype, double>, "SUNDIALS must be built in double precision");
 
 struct CvodeMemDeleter {
   void operator()(void* mem) const { CVodeFree(&mem); }
@@ -43,8 +38,11 @@ using CvodeMem = std::unique_ptr<void, CvodeMemDeleter>;
 
 }  // namespace
 
+// CVODES's objects and set-up; the bookkeeping, the callback's guard and the
+// failure's first part are StepperCore's (sundials_stepper_core.hpp).
 template <int N>
-struct CvodesStepper<N>::Impl {
+struct CvodesStepper<N>::Impl : sundials::StepperCore<N> {
+  using Core = sundials::StepperCore<N>;
   Rhs rhs;
   CvodesSettings settings;
   // Members are destroyed in reverse order: solver memory first, context last.
@@ -55,48 +53,16 @@ struct CvodesStepper<N>::Impl {
   sundials::NonlinearSolver nls;
   CvodeMem mem;
 
-  double t = 0.0, t_start = 0.0;
-  Vec y = Vec::Zero();
-  long evaluations = 0, accepted = 0;
-  bool refused = false;     // the rhs refused during the step being taken
-  bool non_finite = false;  // the rhs returned a non-finite derivative during it
-  std::string error;
-
   static int RhsCallback(sunrealtype t, N_Vector y, N_Vector ydot, void* data) {
     auto* self = static_cast<Impl*>(data);
-    ++self->evaluations;
     const Vec x = Eigen::Map<const Vec>(N_VGetArrayPointer(y));
-    Vec xdot;
-    bool ok = false;
-    try {
-      ok = self->rhs(t, x, &xdot);
-    } catch (...) {  // never let an exception unwind through C
-      self->error = "the right-hand side threw an exception";
-      return -1;
-    }
-    if (!ok) {
-      self->refused = true;
-      return 1;
-    }
-    if (!xdot.allFinite()) {
-      self->non_finite = true;
-      return 1;
-    }
-    Eigen::Map<Vec>(N_VGetArrayPointer(ydot)) = xdot;
-    return 0;
-  }
-
-  // Keeps the message instead of printing it; warnings (code > 0) are dropped.
-  static void ErrorHandler(int code, const char*, const char* function, char* msg, void* data) {
-    if (code < 0) static_cast<Impl*>(data)->error = std::string(function) + ": " + msg;
+    return self->Guarded("the right-hand side threw an exception", ydot,
+                         [&](Vec* xdot) { return self->rhs(t, x, xdot); });
   }
 
   IntegrationStatus Fail(int flag) {
-    char* name = CVodeGetReturnFlagName(flag);
-    error = std::string("CVODES ") + name + (error.empty() ? "" : " (" + error + ")");
-    std::free(name);  // allocated by SUNDIALS with malloc
-    if (refused) return IntegrationStatus::kRhsFailed;
-    if (non_finite) return IntegrationStatus::kNonFinite;
+    if (const auto status = this->RecordFailure("CVODES", CVodeGetReturnFlagName(flag)))
+      return *status;
     switch (flag) {
       case CV_TOO_MUCH_WORK:
         return IntegrationStatus::kTooManySteps;
@@ -115,12 +81,12 @@ struct CvodesStepper<N>::Impl {
     if (!ctx) return Fail(CV_CONTEXT_ERR);
     y_nv.reset(N_VNew_Serial(N, ctx.get()));
     dky_nv.reset(N_VNew_Serial(N, ctx.get()));
-    Eigen::Map<Vec>(N_VGetArrayPointer(y_nv.get())) = y;
+    Eigen::Map<Vec>(N_VGetArrayPointer(y_nv.get())) = this->y;
     const bool bdf = settings.method == CvodesMethod::kBdf;
     mem.reset(CVodeCreate(bdf ? CV_BDF : CV_ADAMS, ctx.get()));
     if (!mem) return Fail(CV_MEM_FAIL);
     void* m = mem.get();
-    CVodeSetErrHandlerFn(m, &ErrorHandler, this);
+    CVodeSetErrHandlerFn(m, &Core::ErrorHandler, static_cast<Core*>(this));
     int flag = CVodeInit(m, &RhsCallback, t0, y_nv.get());
     if (flag == CV_SUCCESS) flag = CVodeSetUserData(m, this);
     if (flag == CV_SUCCESS)
@@ -157,10 +123,7 @@ CvodesStepper<N>& CvodesStepper<N>::operator=(CvodesStepper&&) noexcept = defaul
 template <int N>
 IntegrationStatus CvodesStepper<N>::Start(double t0, const Vec& x0) {
   Impl& s = *impl_;
-  s.t = s.t_start = t0;
-  s.y = x0;
-  s.error.clear();
-  s.refused = s.non_finite = false;
+  s.Restart(t0, x0);
   // Check the first evaluation here: CVODES would call a refusal at t0 unrecoverable
   // anyway, and this keeps the message the same as the Runge-Kutta steppers'.
   Vec xdot;
@@ -174,20 +137,16 @@ IntegrationStatus CvodesStepper<N>::Start(double t0, const Vec& x0) {
 template <int N>
 IntegrationStatus CvodesStepper<N>::Step(double t_limit) {
   Impl& s = *impl_;
-  if (!(s.t < t_limit)) return IntegrationStatus::kStepTooSmall;
-  if (s.accepted >= s.settings.max_steps) return IntegrationStatus::kTooManySteps;
-  s.refused = s.non_finite = false;
+  if (const IntegrationStatus status = s.BeginStep(t_limit, s.settings.max_steps);
+      status != IntegrationStatus::kOk)
+    return status;
   // Set before every step: the limit may change, and SUNDIALS releases the stop
   // time once reached in some 6.x versions.
   int flag = CVodeSetStopTime(s.mem.get(), t_limit);
   sunrealtype t_ret = s.t;
   if (flag == CV_SUCCESS) flag = CVode(s.mem.get(), t_limit, s.y_nv.get(), &t_ret, CV_ONE_STEP);
   if (flag < 0) return s.Fail(flag);
-  s.t_start = s.t;
-  s.t = std::min<double>(t_ret, t_limit);
-  s.y = Eigen::Map<const Vec>(N_VGetArrayPointer(s.y_nv.get()));
-  ++s.accepted;
-  return IntegrationStatus::kOk;
+  return s.EndStep(t_ret, t_limit, s.y_nv.get());
 }
 
 template <int N>
@@ -205,11 +164,8 @@ double CvodesStepper<N>::last_step_start() const {
 
 template <int N>
 typename CvodesStepper<N>::Vec CvodesStepper<N>::Interpolate(double t) const {
-  Impl& s = *impl_;
-  if (!s.mem || !(s.t > s.t_start)) return s.y;  // no step yet
-  const double tc = std::clamp(t, s.t_start, s.t);
-  if (CVodeGetDky(s.mem.get(), tc, 0, s.dky_nv.get()) != CV_SUCCESS) return s.y;
-  return Eigen::Map<const Vec>(N_VGetArrayPointer(s.dky_nv.get()));
+  const Impl& s = *impl_;
+  return s.Interpolate(t, s.mem.get(), s.dky_nv.get(), &CVodeGetDky);
 }
 
 template <int N>
@@ -231,11 +187,8 @@ long CvodesStepper<N>::accepted() const {
 }
 template <int N>
 long CvodesStepper<N>::rejected() const {
-  if (!impl_->mem) return 0;
-  long error_fails = 0, convergence_fails = 0;
-  CVodeGetNumErrTestFails(impl_->mem.get(), &error_fails);
-  CVodeGetNumNonlinSolvConvFails(impl_->mem.get(), &convergence_fails);
-  return error_fails + convergence_fails;
+  return sundials::Rejected(impl_->mem.get(), &CVodeGetNumErrTestFails,
+                            &CVodeGetNumNonlinSolvConvFails);
 }
 template <int N>
 const std::string& CvodesStepper<N>::last_error() const {

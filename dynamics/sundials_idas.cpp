@@ -13,17 +13,12 @@
 #include <sunlinsol/sunlinsol_dense.h>
 #include <sunmatrix/sunmatrix_dense.h>
 
-#include <algorithm>
 #include <cmath>
-#include <cstdlib>
-#include <type_traits>
 
-#include "dynamics/sundials_raii.hpp"
+#include "dynamics/sundials_stepper_core.hpp"
 
 namespace aerofit::dynamics {
 namespace {
-
-static_assert(std::is_same_v<sunrealtype, double>, "SUNDIALS must be built in double precision");
 
 struct IdaMemDeleter {
   void operator()(void* mem) const { IDAFree(&mem); }
@@ -32,8 +27,11 @@ using IdaMem = std::unique_ptr<void, IdaMemDeleter>;
 
 }  // namespace
 
+// IDAS's objects and set-up; the bookkeeping, the callback's guard and the
+// failure's first part are StepperCore's (sundials_stepper_core.hpp).
 template <int N>
-struct IdasStepper<N>::Impl {
+struct IdasStepper<N>::Impl : sundials::StepperCore<N> {
+  using Core = sundials::StepperCore<N>;
   Residual residual;
   Slope slope;
   IdasSettings settings;
@@ -44,49 +42,16 @@ struct IdasStepper<N>::Impl {
   sundials::LinearSolver ls;
   IdaMem mem;
 
-  double t = 0.0, t_start = 0.0;
-  Vec y = Vec::Zero();
-  long evaluations = 0, accepted = 0;
-  bool refused = false;     // the residual refused during the step being taken
-  bool non_finite = false;  // it returned a non-finite residual during it
-  std::string error;
-
   static int ResidualCallback(sunrealtype t, N_Vector yy, N_Vector yp, N_Vector rr, void* data) {
     auto* self = static_cast<Impl*>(data);
-    ++self->evaluations;
     const Vec x = Eigen::Map<const Vec>(N_VGetArrayPointer(yy));
     const Vec xdot = Eigen::Map<const Vec>(N_VGetArrayPointer(yp));
-    Vec r;
-    bool ok = false;
-    try {
-      ok = self->residual(t, x, xdot, &r);
-    } catch (...) {  // never let an exception unwind through C
-      self->error = "the residual threw an exception";
-      return -1;
-    }
-    if (!ok) {
-      self->refused = true;
-      return 1;
-    }
-    if (!r.allFinite()) {
-      self->non_finite = true;
-      return 1;
-    }
-    Eigen::Map<Vec>(N_VGetArrayPointer(rr)) = r;
-    return 0;
-  }
-
-  // Keeps the message instead of printing it; warnings (code > 0) are dropped.
-  static void ErrorHandler(int code, const char*, const char* function, char* msg, void* data) {
-    if (code < 0) static_cast<Impl*>(data)->error = std::string(function) + ": " + msg;
+    return self->Guarded("the residual threw an exception", rr,
+                         [&](Vec* r) { return self->residual(t, x, xdot, r); });
   }
 
   IntegrationStatus Fail(int flag) {
-    char* name = IDAGetReturnFlagName(flag);
-    error = std::string("IDAS ") + name + (error.empty() ? "" : " (" + error + ")");
-    std::free(name);  // allocated by SUNDIALS with malloc
-    if (refused) return IntegrationStatus::kRhsFailed;
-    if (non_finite) return IntegrationStatus::kNonFinite;
+    if (const auto status = this->RecordFailure("IDAS", IDAGetReturnFlagName(flag))) return *status;
     switch (flag) {
       case IDA_TOO_MUCH_WORK:
         return IntegrationStatus::kTooManySteps;
@@ -105,12 +70,12 @@ struct IdasStepper<N>::Impl {
     y_nv.reset(N_VNew_Serial(N, ctx.get()));
     yp_nv.reset(N_VNew_Serial(N, ctx.get()));
     dky_nv.reset(N_VNew_Serial(N, ctx.get()));
-    Eigen::Map<Vec>(N_VGetArrayPointer(y_nv.get())) = y;
+    Eigen::Map<Vec>(N_VGetArrayPointer(y_nv.get())) = this->y;
     Eigen::Map<Vec>(N_VGetArrayPointer(yp_nv.get())) = xdot0;
     mem.reset(IDACreate(ctx.get()));
     if (!mem) return Fail(IDA_MEM_FAIL);
     void* m = mem.get();
-    IDASetErrHandlerFn(m, &ErrorHandler, this);
+    IDASetErrHandlerFn(m, &Core::ErrorHandler, static_cast<Core*>(this));
     int flag = IDAInit(m, &ResidualCallback, t0, y_nv.get(), yp_nv.get());
     if (flag == IDA_SUCCESS) flag = IDASetUserData(m, this);
     if (flag == IDA_SUCCESS)
@@ -145,10 +110,7 @@ IdasStepper<N>& IdasStepper<N>::operator=(IdasStepper&&) noexcept = default;
 template <int N>
 IntegrationStatus IdasStepper<N>::Start(double t0, const Vec& x0) {
   Impl& s = *impl_;
-  s.t = s.t_start = t0;
-  s.y = x0;
-  s.error.clear();
-  s.refused = s.non_finite = false;
+  s.Restart(t0, x0);
   Vec xdot0;
   if (!Derivative(t0, x0, &xdot0)) return IntegrationStatus::kRhsFailed;
   if (!s.mem) return s.Create(t0, xdot0);
@@ -161,9 +123,9 @@ IntegrationStatus IdasStepper<N>::Start(double t0, const Vec& x0) {
 template <int N>
 IntegrationStatus IdasStepper<N>::Step(double t_limit) {
   Impl& s = *impl_;
-  if (!(s.t < t_limit)) return IntegrationStatus::kStepTooSmall;
-  if (s.accepted >= s.settings.max_steps) return IntegrationStatus::kTooManySteps;
-  s.refused = s.non_finite = false;
+  if (const IntegrationStatus status = s.BeginStep(t_limit, s.settings.max_steps);
+      status != IntegrationStatus::kOk)
+    return status;
   // Set before every step: the limit may change, and SUNDIALS releases the stop
   // time once reached in some 6.x versions.
   int flag = IDASetStopTime(s.mem.get(), t_limit);
@@ -171,11 +133,7 @@ IntegrationStatus IdasStepper<N>::Step(double t_limit) {
   if (flag == IDA_SUCCESS)
     flag = IDASolve(s.mem.get(), t_limit, &t_ret, s.y_nv.get(), s.yp_nv.get(), IDA_ONE_STEP);
   if (flag < 0) return s.Fail(flag);
-  s.t_start = s.t;
-  s.t = std::min<double>(t_ret, t_limit);
-  s.y = Eigen::Map<const Vec>(N_VGetArrayPointer(s.y_nv.get()));
-  ++s.accepted;
-  return IntegrationStatus::kOk;
+  return s.EndStep(t_ret, t_limit, s.y_nv.get());
 }
 
 template <int N>
@@ -193,11 +151,8 @@ double IdasStepper<N>::last_step_start() const {
 
 template <int N>
 typename IdasStepper<N>::Vec IdasStepper<N>::Interpolate(double t) const {
-  Impl& s = *impl_;
-  if (!s.mem || !(s.t > s.t_start)) return s.y;  // no step yet
-  const double tc = std::clamp(t, s.t_start, s.t);
-  if (IDAGetDky(s.mem.get(), tc, 0, s.dky_nv.get()) != IDA_SUCCESS) return s.y;
-  return Eigen::Map<const Vec>(N_VGetArrayPointer(s.dky_nv.get()));
+  const Impl& s = *impl_;
+  return s.Interpolate(t, s.mem.get(), s.dky_nv.get(), &IDAGetDky);
 }
 
 template <int N>
@@ -219,11 +174,8 @@ long IdasStepper<N>::accepted() const {
 }
 template <int N>
 long IdasStepper<N>::rejected() const {
-  if (!impl_->mem) return 0;
-  long error_fails = 0, convergence_fails = 0;
-  IDAGetNumErrTestFails(impl_->mem.get(), &error_fails);
-  IDAGetNumNonlinSolvConvFails(impl_->mem.get(), &convergence_fails);
-  return error_fails + convergence_fails;
+  return sundials::Rejected(impl_->mem.get(), &IDAGetNumErrTestFails,
+                            &IDAGetNumNonlinSolvConvFails);
 }
 template <int N>
 const std::string& IdasStepper<N>::last_error() const {
