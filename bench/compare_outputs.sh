@@ -35,6 +35,7 @@ jobs=(
   "disperse cases/capsule_range/capsule_range.yaml --from OLDRUN/4/out --samples 60 --threads 2"
   "disperse cases/capsule_descent/capsule_descent.yaml --from OLDRUN/9/out --samples 12 --threads 2"
   "simulate cases/capsule_descent/truth/descent.yaml --flight-data OUT/descent.csv --imu-rate-hz 100 --position-rate-hz 1 --altitude-rate-hz 2 --altitude-noise-m 3 --noise-seed 2024 --gyro-bias-deg-s=0.005,-0.004,0.003 --gyro-noise-deg-s 0.02 --accel-bias-m-s2=0.01,-0.008,0.006 --accel-noise-m-s2 0.01 --position-noise-m 5"
+  "lintheory cases/m33_50cal/m33_50cal.yaml"
 )
 # The time of the run and wall-clock figures, which differ from run to run; and the
 # sizes and digests in a result's manifest (*_manifest.json), which cover the files'

@@ -78,12 +78,10 @@ LinearReduction ReduceShot(const ShotMeasurements& shot, const LinearReductionOp
   out.density_kg_m3 = constants.density_kg_m3;
   out.t0_s = st.front().t_s;
 
-  // 1. Velocity decay: x(t), started from a quadratic. Its Ceres objects are held to
-  // the end (linear_steps.hpp says why).
-  SmallFits fits;
-  const VelocityDecay decay = FitVelocityDecay(st, with_x, constants, &fits, &out);
+  // 1. Velocity decay: x(t), started from a quadratic.
+  const VelocityDecay decay = FitVelocityDecay(st, with_x, constants, &out);
   if (!decay.ok) {
-    out.notes.push_back("the velocity-decay fit failed: " + fits.summary->message);
+    out.notes.push_back("the velocity-decay fit failed: " + decay.failure);
     return out;
   }
 
@@ -100,7 +98,7 @@ LinearReduction ReduceShot(const ShotMeasurements& shot, const LinearReductionOp
 
   // 3. Spin: from the roll where phi is measured, else from the twist or a stated p0,
   // else from the arms; then the spin the moment coefficients are solved with.
-  const SpinEstimate spin = EstimateSpin(shot, constants, decay, att.samples, &fits, &out);
+  const SpinEstimate spin = EstimateSpin(shot, constants, decay, att.samples, &out);
   const MomentSpin moment_spin = ChooseMomentSpin(spin, out);
 
   // 4. Swerve: C_L_alpha from the lateral positions.

@@ -4,14 +4,8 @@
 // coefficients, 6. the yaw over the arc, 7. the initial state at the first station.
 // Each step records its estimates and notes in the LinearReduction and hands the
 // later ones what they need. Internal to the estimation library.
-//
-// ReduceShot was one function, and a fit that starts from the reductions keeps its
-// last digits only where their heap blocks are made and freed as they were then
-// (docs/decisions.md, "Last digits of a fit"). So the velocity decay's problem and
-// the Summary the roll fit reuses live as long as the reduction (SmallFits), and only
-// small_fit.cpp sees the whole of Ceres (its autodiff, and with it <iostream>, whose
-// static initialiser each file that includes it adds); the steps see its problem and
-// solver only.
+// Only small_fit.cpp sees the whole of Ceres (its autodiff); the steps see its
+// problem and solver only.
 #pragma once
 
 #include <ceres/problem.h>
@@ -19,6 +13,7 @@
 
 #include <Eigen/Dense>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "aerofit/estimation/linear/linear_reduction.hpp"
@@ -36,14 +31,6 @@ struct ShotConstants {
 };
 
 // The small fits (the velocity decay, the roll): small_fit.cpp.
-
-/// The Ceres objects ReduceShot holds for the whole reduction: the velocity decay's
-/// problem, and the Summary of its solve, which the roll fit's solve reuses. Each is
-/// made where FitVelocityDecay first needs it (the file comment says why).
-struct SmallFits {
-  std::optional<ceres::Problem> drag_problem;
-  std::optional<ceres::Solver::Summary> summary;
-};
 
 /// Ceres' options for a small fit: dense QR, tight tolerances, silent.
 ceres::Solver::Options QuietOptions();
@@ -76,7 +63,8 @@ inline double ValueAtZero(const dynamics::Curve<double>& c, double mach) {
 /// 1. The velocity decay x(t) = x0 + ln(1 + k V0 tau) / k, k = rho S C_D / (2m):
 /// constant drag, no gravity along the range (velocity_decay.cpp).
 struct VelocityDecay {
-  bool ok = false;                                   // else fits->summary says why
+  bool ok = false;
+  std::string failure;                               // why not ok: the solver's message
   double t0_s = 0.0;                                 // the first station's time: tau = t - t0
   double x0_m = 0.0, speed_m_s = 0.0, c_drag = 0.0;  // x0, V0 (first station), C_D
   Eigen::MatrixXd covariance;                        // of (x0, V0, C_D)
@@ -93,8 +81,7 @@ struct VelocityDecay {
 /// Fits the velocity decay to the `with_x` stations that measure x, from
 /// out->t0_s; records x0, V0, C_D and the Mach number at the first station in `out`.
 VelocityDecay FitVelocityDecay(const std::vector<StationMeasurement>& stations, int with_x,
-                               const ShotConstants& constants, SmallFits* fits,
-                               LinearReduction* out);
+                               const ShotConstants& constants, LinearReduction* out);
 
 /// 2. The attitude along the arc, for the tricyclic fit in s (shot_attitude.cpp).
 struct AttitudeTrace {
@@ -133,7 +120,7 @@ struct SpinEstimate {
 /// the first station and at mid-arc) and its notes in `out`.
 SpinEstimate EstimateSpin(const ShotMeasurements& shot, const ShotConstants& constants,
                           const VelocityDecay& decay, const std::vector<AttitudeSample>& att,
-                          SmallFits* fits, LinearReduction* out);
+                          LinearReduction* out);
 
 /// The spin the moment coefficients are solved with (moment_solve.cpp): the arms'
 /// own (w_arms 1) or the external one (w_arms 0), as the arc's mean p/V.

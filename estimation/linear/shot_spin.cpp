@@ -25,8 +25,8 @@ struct SpinInputs {
 // The roll fit, where at least 4 stations measure phi: nu at the first station, at
 // mid-arc and its mean over the arc, C_lp and phi0; checked against a given spin.
 void FitRoll(const ShotMeasurements& shot, const std::vector<AttitudeSample>& att, int with_phi,
-             const ShotConstants& constants, const SpinInputs& in, SmallFits* fits,
-             SpinEstimate* spin, LinearReduction* out) {
+             const ShotConstants& constants, const SpinInputs& in, SpinEstimate* spin,
+             LinearReduction* out) {
   const auto& st = shot.stations;
   const GivenSpin& given = shot.spin;
   const double k_per_cd = constants.k_per_cd_per_m;
@@ -70,8 +70,7 @@ void FitRoll(const ShotMeasurements& shot, const std::vector<AttitudeSample>& at
                     st[k].sigma[kRangePhi], pr);
     ++i;
   }
-  // The velocity decay's Summary, reused (SmallFits, linear_steps.hpp).
-  ceres::Solver::Summary& summary = *fits->summary;
+  ceres::Solver::Summary summary;
   ceres::Solve(QuietOptions(), &roll_problem, &summary);
   double chi2 = 0;
   int dof = 0;
@@ -187,7 +186,7 @@ void CheckArmsAgainstExternalSpin(const SpinEstimate& spin, LinearReduction* out
 
 SpinEstimate EstimateSpin(const ShotMeasurements& shot, const ShotConstants& constants,
                           const VelocityDecay& decay, const std::vector<AttitudeSample>& att,
-                          SmallFits* fits, LinearReduction* out) {
+                          LinearReduction* out) {
   // 3. Spin: from the roll where phi is measured, else from the twist or a stated p0,
   // else from the arms (docs/linear-theory.md, "Spin"). nu = p/V changes along the
   // arc (p decays by C_lp, V by drag: d ln nu/ds = k_a + C_lp/roll_gain), and the
@@ -237,7 +236,7 @@ SpinEstimate EstimateSpin(const ShotMeasurements& shot, const ShotConstants& con
     out->spin_check = SpinCheck::kArmsSameWayOnStableBody;
   }
   if (with_phi >= 4) {
-    FitRoll(shot, att, with_phi, constants, in, fits, &spin, out);
+    FitRoll(shot, att, with_phi, constants, in, &spin, out);
   } else {
     out->c_lp.note = "not determined: roll not measured";
   }

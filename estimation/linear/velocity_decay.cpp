@@ -21,8 +21,7 @@ double VelocityDecay::TimeAt(double s) const {
 }
 
 VelocityDecay FitVelocityDecay(const std::vector<StationMeasurement>& st, int with_x,
-                               const ShotConstants& constants, SmallFits* fits,
-                               LinearReduction* out) {
+                               const ShotConstants& constants, LinearReduction* out) {
   const double k_per_cd = constants.k_per_cd_per_m;
   VelocityDecay decay;
   decay.t0_s = out->t0_s;
@@ -42,18 +41,21 @@ VelocityDecay FitVelocityDecay(const std::vector<StationMeasurement>& st, int wi
     p_drag[1] = quad[1];
     p_drag[2] = quad[1] > 0 ? std::max(0.0, -2 * quad[2] / (quad[1] * quad[1] * k_per_cd)) : 0.0;
   }
-  ceres::Problem& drag_problem = fits->drag_problem.emplace();
+  ceres::Problem drag_problem;
   for (const auto& m : st)
     if (m.present[kRangeX])
       AddDragResidual(&drag_problem, m.t_s - out->t0_s, m.value[kRangeX], m.sigma[kRangeX],
                       k_per_cd, p_drag);
-  ceres::Solver::Summary& summary = fits->summary.emplace();
+  ceres::Solver::Summary summary;
   ceres::Solve(QuietOptions(), &drag_problem, &summary);
   double chi2 = 0;
   int dof = 0;
   decay.covariance = SmallCovariance(&drag_problem, 3, &chi2, &dof);
   const Eigen::MatrixXd& drag_cov = decay.covariance;
-  if (!summary.IsSolutionUsable() || drag_cov.size() == 0 || !(p_drag[1] > 0)) return decay;
+  if (!summary.IsSolutionUsable() || drag_cov.size() == 0 || !(p_drag[1] > 0)) {
+    decay.failure = summary.message;
+    return decay;
+  }
   decay.ok = true;
   decay.x0_m = p_drag[0];
   decay.speed_m_s = p_drag[1];
