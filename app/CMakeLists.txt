@@ -1,13 +1,12 @@
 # The aerofit command line program: wires data/, dynamics/ and estimation/ together.
 add_executable(aerofit
   main.cpp
+  command_line.cpp
   command_phases.cpp
   disperse_command.cpp
   fit_command.cpp
   group_fit.cpp
   lintheory_command.cpp
-  flight_data_options.cpp
-  range_data_command.cpp
   reconstruct_command.cpp
   replay_command.cpp
   report_command.cpp

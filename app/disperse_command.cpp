@@ -7,7 +7,6 @@
 #include "aerofit/jobs/disperse_job.hpp"
 #include "aerofit/jobs/job_error.hpp"
 #include "app/command_phases.hpp"
-#include "app/option_checks.hpp"
 #include "app/report_command.hpp"
 #include "app/simulate_command.hpp"
 #ifdef AEROFIT_HAVE_MPI
@@ -18,46 +17,6 @@ namespace aerofit::app {
 
 using namespace aerofit::jobs;  // NOLINT(google-build-using-namespace)
 namespace fs = std::filesystem;
-
-CLI::App* AddDisperseCommand(CLI::App& app, DisperseCommandOptions* options) {
-  CLI::App* cmd = app.add_subcommand(
-      "disperse",
-      "Monte Carlo replays of a fit case: the fitted aero terms drawn from the fit's "
-      "covariance, plus the case's stated dispersions");
-  cmd->add_option("case", options->case_path,
-                  "Fit case (YAML, docs/fit-case.md), with an "
-                  "optional dispersions: block")
-      ->required()
-      ->type_name("CASE.yaml");
-  cmd->add_option("--from", options->from_dir,
-                  "Folder of a converged aerofit fit of the case (fit_summary.json, "
-                  "fitted.aero.yaml, fitted_states.yaml)")
-      ->required()
-      ->type_name("FIT_DIR");
-  cmd->add_option("--samples", options->samples, "Number of samples (default 1000)")
-      ->type_name("N");
-  cmd->add_option("--seed", options->seed, "Seed of the draws (default 1)")
-      ->type_name("S")
-      ->check(UnsignedSeed());
-  cmd->add_option("--threads", options->threads,
-                  "Threads (default 0: every core); the result does not depend on it")
-      ->type_name("K")
-      ->check(CLI::Range(0, 1024));
-  cmd->add_flag("--sample-files", options->sample_files,
-                "Also write OUT_DIR/samples/sample_<i>_<shot>.csv for every sample");
-  cmd->add_option("-o,--output", options->out_dir,
-                  "Output folder (default: ./out/<case name>-disperse/); created only on success")
-      ->type_name("OUT_DIR");
-  cmd->add_flag("--report", options->report,
-                "Then write OUT_DIR/report.html and its figures (as aerofit report OUT_DIR)");
-  cmd->footer(
-      "Writes per shot OUT_DIR/envelope_<shot>.csv (the 1, 5, 50, 95, 99 % envelopes\n"
-      "against time of x, y, z, altitude, airspeed, Mach and alpha_T) and\n"
-      "scatter_<shot>.csv (each sample at the last station, with what it drew), and\n"
-      "disperse_summary.json (docs/disperse.md).\n"
-      "Exit status: 0 ok, 1 the study could not run or be written, 2 bad input.");
-  return cmd;
-}
 
 namespace {
 

@@ -5,10 +5,13 @@
 // last-station scatter and disperse_summary.json.
 #pragma once
 
-#include <CLI/CLI.hpp>
 #include <cstdint>
 #include <ostream>
 #include <string>
+
+namespace CLI {
+class App;
+}  // namespace CLI
 
 namespace aerofit::app {
 

@@ -66,34 +66,6 @@ int PrintFit(const FitRun& run, const data::FitCase& c, const fs::path& dir,
 
 }  // namespace
 
-CLI::App* AddFitCommand(CLI::App& app, FitCommandOptions* options) {
-  CLI::App* cmd = app.add_subcommand(
-      "fit",
-      "Fit aero coefficients to ballistic-range data: read CASE.yaml, fit, write the fitted "
-      "database and a summary");
-  cmd->add_option("case", options->case_path, "Fit case (YAML, docs/fit-case.md)")
-      ->required()
-      ->type_name("CASE.yaml");
-  cmd->add_option("-o,--output", options->out_dir,
-                  "Output folder (default: ./out/<case name>-fit/); created only when written")
-      ->type_name("OUT_DIR");
-  cmd->add_flag("-q,--quiet", options->quiet, "No progress lines and no report on stdout");
-  cmd->add_flag("--report", options->report,
-                "Then write OUT_DIR/report.html and its figures (as aerofit report OUT_DIR)");
-  cmd->add_option("--threads", options->threads,
-                  "Threads evaluating the shots (0: every core; default: the case's "
-                  "settings.threads, itself every core); the results do not depend on it beyond "
-                  "rounding (the 12th digit)")
-      ->type_name("N")
-      ->check(CLI::Range(0, 1024));
-  cmd->footer(
-      "Writes OUT_DIR/fitted.aero.yaml, fitted_states.yaml and fit_trajectory_<shot>.csv,\n"
-      "fit_stations_<shot>.csv (only if the fit converged), fit_summary.json and\n"
-      "residuals.csv. Exit status: 0 converged, 1 not converged (no database written),\n"
-      "output or report not written, 2 bad input.");
-  return cmd;
-}
-
 int RunFit(const FitCommandOptions& options, std::ostream& out, std::ostream& err) {
   data::FitCase c;
   FitInputs in;

@@ -5,9 +5,12 @@
 // residuals.csv; a readable report on stdout.
 #pragma once
 
-#include <CLI/CLI.hpp>
 #include <ostream>
 #include <string>
+
+namespace CLI {
+class App;
+}  // namespace CLI
 
 namespace aerofit::app {
 

@@ -28,22 +28,6 @@ constexpr char kCsvFile[] = "lintheory.csv";
 constexpr char kJsonFile[] = "lintheory.json";
 }  // namespace
 
-CLI::App* AddLintheoryCommand(CLI::App& app, LintheoryOptions* options) {
-  CLI::App* cmd = app.add_subcommand(
-      "lintheory",
-      "Linear-theory reduction of each range shot of a fit case: drag, the tricyclic arms, "
-      "roll, swerve, C_m_alpha, C_m(q+alpha_dot), C_N_alpha, Magnus and S_g with 1-sigma");
-  cmd->add_option("case", options->case_path, "Fit case (YAML, docs/fit-case.md)")
-      ->required()
-      ->type_name("CASE.yaml");
-  cmd->add_option("-o,--out", options->out_dir, "Output folder (default out/<case name>-lintheory)")
-      ->type_name("OUT_DIR");
-  cmd->add_flag("--quiet", options->quiet, "No table on stdout");
-  cmd->add_flag("--report", options->report,
-                "Then write OUT_DIR/report.html and its figures (as aerofit report OUT_DIR)");
-  return cmd;
-}
-
 int RunLintheory(const LintheoryOptions& options, std::ostream& out, std::ostream& err) {
   data::FitCase c;
   FitInputs in;

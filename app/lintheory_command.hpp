@@ -5,9 +5,12 @@
 // 1-sigma, the arms, the notes, the reference settings), and a table on stdout.
 #pragma once
 
-#include <CLI/CLI.hpp>
 #include <ostream>
 #include <string>
+
+namespace CLI {
+class App;
+}  // namespace CLI
 
 namespace aerofit::app {
 

@@ -2,9 +2,11 @@
 // data made from the simulation (aerofit/jobs/range_data_job.hpp).
 #pragma once
 
-#include <CLI/CLI.hpp>
-
 #include "aerofit/jobs/range_data_job.hpp"
+
+namespace CLI {
+class App;
+}  // namespace CLI
 
 namespace aerofit::app {
 

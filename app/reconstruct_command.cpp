@@ -19,32 +19,6 @@ namespace aerofit::app {
 using namespace aerofit::jobs;  // NOLINT(google-build-using-namespace)
 namespace fs = std::filesystem;
 
-CLI::App* AddReconstructCommand(CLI::App& app, ReconstructCommandOptions* options) {
-  CLI::App* cmd = app.add_subcommand(
-      "reconstruct",
-      "Reconstruct flights from their sensor data (multiple shooting): read CASE.yaml, fit the "
-      "segment states, aero tables, biases, write the trajectory, database and a summary");
-  cmd->add_option("case", options->case_path, "Flight case (YAML, docs/flight-case.md)")
-      ->required()
-      ->type_name("CASE.yaml");
-  cmd->add_option("-o,--output", options->out_dir,
-                  "Output folder (default: ./out/<case name>-reconstruct/)")
-      ->type_name("OUT_DIR");
-  cmd->add_flag("-q,--quiet", options->quiet, "No progress lines and no report on stdout");
-  cmd->add_option("--threads", options->threads,
-                  "Threads evaluating the segments (default 0: every core); the results do not "
-                  "depend on it beyond rounding")
-      ->type_name("N")
-      ->check(CLI::Range(0, 1024));
-  cmd->add_flag("--report", options->report,
-                "Then write OUT_DIR/report.html and its figures (as aerofit report OUT_DIR)");
-  cmd->footer(
-      "Writes OUT_DIR/reconstructed.aero.yaml (only if converged), trajectory_<flight>.csv,\n"
-      "residuals.csv and reconstruct_summary.json. Exit status: 0 converged, 1 not\n"
-      "converged (no database written) or output or report not written, 2 bad input.");
-  return cmd;
-}
-
 namespace {
 
 /// `mode: kinematic` (docs/kinematic.md): the IMU as the input, one flight.

@@ -6,9 +6,12 @@
 // --report OUT_DIR/report.html (docs/report.md).
 #pragma once
 
-#include <CLI/CLI.hpp>
 #include <ostream>
 #include <string>
+
+namespace CLI {
+class App;
+}  // namespace CLI
 
 namespace aerofit::app {
 

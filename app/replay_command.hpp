@@ -5,9 +5,12 @@
 // against the data (replay_residuals.csv, the format of residuals.csv).
 #pragma once
 
-#include <CLI/CLI.hpp>
 #include <ostream>
 #include <string>
+
+namespace CLI {
+class App;
+}  // namespace CLI
 
 namespace aerofit::app {
 

@@ -10,12 +10,15 @@
 // The job itself is jobs::Report (jobs/report_job.hpp).
 #pragma once
 
-#include <CLI/CLI.hpp>
 #include <filesystem>
 #include <ostream>
 #include <string>
 
 #include "jobs/report_job.hpp"  // AddReportOutputs
+
+namespace CLI {
+class App;
+}  // namespace CLI
 
 namespace aerofit::app {
 

@@ -21,32 +21,6 @@ namespace fs = std::filesystem;
 
 }  // namespace
 
-CLI::App* AddSimulateCommand(CLI::App& app, SimulateOptions* options) {
-  CLI::App* cmd = app.add_subcommand(
-      "simulate", "Fly one case: read CASE.yaml, integrate, write the trajectory and a summary");
-  cmd->add_option("case", options->case_path, "Case file (YAML, docs/case-format.md)")
-      ->required()
-      ->type_name("CASE.yaml");
-  cmd->add_option("-o,--output", options->out_dir,
-                  "Output folder (default: ./out/<case name>/); created only on success")
-      ->type_name("OUT_DIR");
-  AddRangeDataOptions(cmd, &options->range_data);
-  AddFlightDataOptions(cmd, &options->flight_data);
-  // --noise-seed seeds the range data's noise and the flight data's: it needs one.
-  CLI::Option* seed = cmd->get_option("--noise-seed");
-  seed->remove_needs(cmd->get_option("--range-data"));
-  cmd->parse_complete_callback([cmd] {
-    if (cmd->count("--noise-seed") > 0 && cmd->count("--range-data") == 0 &&
-        cmd->count("--flight-data") == 0)
-      throw CLI::RequiresError("--noise-seed", "--range-data or --flight-data");
-  });
-  cmd->footer(
-      "Writes OUT_DIR/trajectory.csv and OUT_DIR/simulate_summary.json (and OUT.csv with\n"
-      "--range-data or --flight-data).\n"
-      "Exit status: 0 ok, 1 integration failed or output not written, 2 bad input.");
-  return cmd;
-}
-
 int RunSimulate(const SimulateOptions& options, std::ostream& out, std::ostream& err) {
   data::CaseFile c;
   data::InputRecord inputs;  // the case, its database and tables

@@ -5,13 +5,16 @@
 // altitude measurements (aerofit/jobs/flight_data_job.hpp).
 #pragma once
 
-#include <CLI/CLI.hpp>
 #include <ostream>
 #include <string>
 
 #include "app/command_phases.hpp"
 #include "app/flight_data_options.hpp"
 #include "app/range_data_command.hpp"
+
+namespace CLI {
+class App;
+}  // namespace CLI
 
 namespace aerofit::app {
 

@@ -9,9 +9,12 @@
 // residuals.csv), and with --report OUT_DIR/report.html (docs/report.md).
 #pragma once
 
-#include <CLI/CLI.hpp>
 #include <ostream>
 #include <string>
+
+namespace CLI {
+class App;
+}  // namespace CLI
 
 namespace aerofit::app {
 
