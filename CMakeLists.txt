@@ -23,6 +23,11 @@ option(AEROFIT_FUZZ "Build only the libFuzzer targets of the readers (fuzz/, cla
 # differently, and under -march=native's contracted multiply-adds the fitted numbers
 # moved in their 12th digit (docs/decisions.md, "Precompiled headers: tests only").
 option(AEROFIT_PCH "Precompile the test programs' common system headers" ON)
+# The data and jobs libraries compile as unity sources of 8 files each: their files
+# are small and spend most of their time in the same headers (docs/performance.md,
+# "Unity sources for data/ and jobs/"). OFF compiles each file alone, as a developer
+# editing one may prefer.
+option(AEROFIT_UNITY "Compile aerofit_data and aerofit_jobs as unity sources" ON)
 option(AEROFIT_MPI "aerofit disperse across MPI ranks, when CMake finds MPI (jobs/disperse_mpi.hpp)" ON)
 option(AEROFIT_BUILD_PYTHON "Build the Python module (pybind11) and its pytest suite" ON)
 

@@ -48,6 +48,9 @@ add_library(aerofit_data
   yaml_text.cpp
 )
 add_library(aerofit::data ALIAS aerofit_data)
+if(AEROFIT_UNITY)
+  set_target_properties(aerofit_data PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 8)
+endif()
 # The public headers are include/aerofit/..., included as "aerofit/..." (installed at
 # P/include); the internal ones are found from the project root, in the build only.
 target_include_directories(aerofit_data PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>

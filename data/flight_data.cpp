@@ -122,7 +122,8 @@ std::vector<std::string> KnownColumnNames() {
   return names;
 }
 
-std::string JoinOr(const std::vector<std::string>& names) {
+// "a or b or c".
+std::string JoinAllWithOr(const std::vector<std::string>& names) {
   std::string s;
   for (std::size_t i = 0; i < names.size(); ++i) s += (i == 0 ? "" : " or ") + names[i];
   return s;
@@ -142,7 +143,7 @@ std::string ChannelMessage(std::string_view name, bool column) {
     if (rest.starts_with(base) && rest.size() > base.size())
       for (const std::string& n : NamesForMessages(c, prefix)) same_base.push_back(n);
   }
-  if (!same_base.empty()) return "unit not accepted here, use " + JoinOr(same_base);
+  if (!same_base.empty()) return "unit not accepted here, use " + JoinAllWithOr(same_base);
   std::vector<std::string> allowed;
   if (column) {
     allowed = KnownColumnNames();

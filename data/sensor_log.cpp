@@ -30,7 +30,6 @@ struct UnitChoice {
 constexpr double kFoot = 0.3048;                 // m, exact
 constexpr double kStandardGravityMs2 = 9.80665;  // m/s^2 per g, exact
 constexpr double kPsi = 6894.757293168361;       // Pa per lbf/in^2
-constexpr double kDegPerRad = 180.0 / std::numbers::pi;
 
 const std::vector<UnitChoice> kRateUnits = {{"deg/s", "_deg_s", 1.0}, {"rad/s", "_rad_s", 1.0}};
 const std::vector<UnitChoice> kAccelerationUnits = {

@@ -12,7 +12,6 @@ namespace aerofit::data {
 namespace {
 
 constexpr int kDigits = 15;
-constexpr double kDegPerRad = 1.0 / kRadPerDeg;
 
 const char* EventName(dynamics::SampleKind k) {
   switch (k) {

@@ -39,6 +39,9 @@ add_library(aerofit_jobs
   summaries/simulate_summary.cpp
 )
 add_library(aerofit::jobs ALIAS aerofit_jobs)
+if(AEROFIT_UNITY)
+  set_target_properties(aerofit_jobs PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 8)
+endif()
 # The public headers are include/aerofit/..., included as "aerofit/..." (installed at
 # P/include); the internal ones are found from the project root, in the build only.
 target_include_directories(aerofit_jobs PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
@@ -48,7 +51,8 @@ target_link_libraries(aerofit_jobs PUBLIC aerofit::data aerofit::dynamics aerofi
 # The report job runs app/report/aerofit_report.py: the installed copy beside the
 # running program, else this source tree's, else the one at the install prefix
 # (jobs/report_job.cpp, ReportScript; AEROFIT_REPORT_SCRIPT overrides them all).
-set_source_files_properties(report_job.cpp PROPERTIES
+# Its definitions are its own: it is compiled alone, not in a unity source.
+set_source_files_properties(report_job.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON
   COMPILE_DEFINITIONS "AEROFIT_SOURCE_DIR=\"${PROJECT_SOURCE_DIR}\";AEROFIT_INSTALL_REPORT_DIR=\"${CMAKE_INSTALL_FULL_DATADIR}/aerofit/report\"")
 
 # Disperse across the ranks of an MPI launch (jobs/disperse_mpi.hpp): built only when

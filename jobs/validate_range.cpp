@@ -14,6 +14,7 @@
 #include "aerofit/jobs/summaries/json.hpp"
 #include "aerofit/jobs/summaries/reference_json.hpp"
 #include "estimation/toolkit/job_control.hpp"
+#include "jobs/summaries/table_text.hpp"
 #include "jobs/summaries/validate_summary.hpp"
 #include "jobs/validate_kinds.hpp"
 
@@ -135,15 +136,10 @@ Validation ValidateRangeShots(const data::FitCase& c, const FitInputs& in,
 // ---------------------------------------------------------------------------
 // Output.
 
-std::string Fixed(double v, int decimals) {
+std::string FixedDecimals(double v, int decimals) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
   return buf;
-}
-
-std::string Pad(const std::string& s, std::size_t width, bool right = true) {
-  if (s.size() >= width) return s;
-  return right ? std::string(width - s.size(), ' ') + s : s + std::string(width - s.size(), ' ');
 }
 
 // The shot-channels (and shots) that fail, worst first ("shot3 theta_deg"), each
@@ -282,7 +278,7 @@ void PrintTable(const data::FitCase& c, const std::string& aero_path, double tol
       const ChannelCheck& cc = s.channels[ch];
       out << Pad(cc.residuals.count == 0
                      ? "-"
-                     : Fixed(cc.residuals.rms_normalized, 2) + (cc.consistent ? " " : "*"),
+                     : FixedDecimals(cc.residuals.rms_normalized, 2) + (cc.consistent ? " " : "*"),
                  11);
     }
     out << "  " << (s.consistent ? "pass" : "FAIL") << "\n";
@@ -298,7 +294,7 @@ void PrintTable(const data::FitCase& c, const std::string& aero_path, double tol
       const WorstStation& w = v.worst[k];
       out << "    " << w.shot << " station " << w.station << " (" << w.data_file << " line "
           << w.line << ", t = " << data::FormatG(w.t_s, 6) << " s) "
-          << ChannelNameWithUnit(w.channel) << ": " << Fixed(w.normalized, 2) << " sigma\n";
+          << ChannelNameWithUnit(w.channel) << ": " << FixedDecimals(w.normalized, 2) << " sigma\n";
     }
   }
   if (v.consistent) {
@@ -319,7 +315,7 @@ void PrintTable(const data::FitCase& c, const std::string& aero_path, double tol
   const ShotCheck& w = *failed.front();
   out << "  worst shot: " << w.id;
   if (w.worst_channel >= 0)
-    out << " (" << ChannelNameWithUnit(w.worst_channel) << " RMS " << Fixed(w.worst_rms, 2)
+    out << " (" << ChannelNameWithUnit(w.worst_channel) << " RMS " << FixedDecimals(w.worst_rms, 2)
         << " sigma, worst at station " << w.channels[w.worst_channel].residuals.worst_station
         << ", " << w.data_file << " line " << w.channels[w.worst_channel].residuals.worst_line
         << ")";

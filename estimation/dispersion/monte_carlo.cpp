@@ -22,7 +22,6 @@ namespace aerofit::estimation {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-constexpr double kDegPerRad = 180.0 / 3.14159265358979323846;
 // Intervals per station interval where the peak alpha_T is sought (as the fit's
 // trajectory file samples, aerofit/jobs/summaries/fit_trajectories.hpp).
 constexpr int kPeakSubdivisions = 10;
@@ -130,7 +129,7 @@ std::string FlyShot(const dynamics::VehicleModel<double>& model, const data::Fit
               dynamics::AirVelocityBody<double, dynamics::kQuaternionStateSize>(model, smp.x),
               false)
               .alpha_total_rad *
-          kDegPerRad;
+          data::kDegPerRad;
       *alpha_t_max_deg = std::max(*alpha_t_max_deg, a);
       continue;
     }
@@ -143,7 +142,7 @@ std::string FlyShot(const dynamics::VehicleModel<double>& model, const data::Fit
     o[kDispersedAltitude] = f.altitude_m;
     o[kDispersedAirspeed] = f.airspeed_m_s;
     o[kDispersedMach] = f.mach;
-    o[kDispersedAlphaTotal] = f.alpha_total_rad * kDegPerRad;
+    o[kDispersedAlphaTotal] = f.alpha_total_rad * data::kDegPerRad;
     *alpha_t_max_deg = std::max(*alpha_t_max_deg, o[kDispersedAlphaTotal]);
   }
   for (std::size_t k = 0; k < t_count; ++k)

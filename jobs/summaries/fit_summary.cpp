@@ -19,6 +19,7 @@
 #include "aerofit/jobs/summaries/report_curves.hpp"
 #include "data/settings_names.hpp"
 #include "jobs/summaries/published_names.hpp"
+#include "jobs/summaries/table_text.hpp"
 
 namespace aerofit::jobs {
 namespace {
@@ -68,11 +69,6 @@ Json Reason(const std::string& why) { return why.empty() ? Json::Null() : Json::
 
 std::string Fixed(double v, int significant) {
   return std::isfinite(v) ? data::FormatG(v, significant) : "-";
-}
-
-std::string Pad(const std::string& s, std::size_t width, bool right = true) {
-  if (s.size() >= width) return s;
-  return right ? std::string(width - s.size(), ' ') + s : s + std::string(width - s.size(), ' ');
 }
 
 }  // namespace

@@ -16,7 +16,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-constexpr double kDegPerRad = 1.0 / data::kRadPerDeg;
 using enum dynamics::RangeChannel;
 
 void AppendRow(std::string* csv, const std::vector<std::string>& cells) {
@@ -127,16 +126,16 @@ ShotTrajectory FlyShotTrajectory(const data::FitShot& shot,
                                     data::CsvCell(vp[2]),
                                     data::CsvCell(f.airspeed_m_s),
                                     data::CsvCell(f.mach),
-                                    data::CsvCell(f.alpha_rad * kDegPerRad),
-                                    data::CsvCell(f.beta_rad * kDegPerRad),
-                                    data::CsvCell(f.alpha_total_rad * kDegPerRad),
-                                    data::CsvCell(f.phi_alpha_total_rad * kDegPerRad),
-                                    data::CsvCell(f.euler.phi_rad * kDegPerRad),
-                                    data::CsvCell(f.euler.theta_rad * kDegPerRad),
-                                    data::CsvCell(f.euler.psi_rad * kDegPerRad),
-                                    data::CsvCell(x[6] * kDegPerRad),
-                                    data::CsvCell(x[7] * kDegPerRad),
-                                    data::CsvCell(x[8] * kDegPerRad)});
+                                    data::CsvCell(f.alpha_rad * data::kDegPerRad),
+                                    data::CsvCell(f.beta_rad * data::kDegPerRad),
+                                    data::CsvCell(f.alpha_total_rad * data::kDegPerRad),
+                                    data::CsvCell(f.phi_alpha_total_rad * data::kDegPerRad),
+                                    data::CsvCell(f.euler.phi_rad * data::kDegPerRad),
+                                    data::CsvCell(f.euler.theta_rad * data::kDegPerRad),
+                                    data::CsvCell(f.euler.psi_rad * data::kDegPerRad),
+                                    data::CsvCell(x[6] * data::kDegPerRad),
+                                    data::CsvCell(x[7] * data::kDegPerRad),
+                                    data::CsvCell(x[8] * data::kDegPerRad)});
     if (k < 0) continue;
 
     // The measured attitude against the simulated air-relative velocity:
@@ -151,21 +150,22 @@ ShotTrajectory FlyShotTrajectory(const data::FitShot& shot,
           dynamics::BodyToPlanetFromEuler<double>(m.value[kRangePsi], m.value[kRangeTheta], phi);
       const Eigen::Vector3d v_body = t_bp.transpose() * (vp - f.wind_planet_m_s);
       const dynamics::WindAngles<double> w = dynamics::ComputeWindAngles<double>(v_body);
-      alpha = w.alpha_rad * kDegPerRad;
-      beta = w.beta_rad * kDegPerRad;
-      alpha_t = w.alpha_total_rad * kDegPerRad;
+      alpha = w.alpha_rad * data::kDegPerRad;
+      beta = w.beta_rad * data::kDegPerRad;
+      alpha_t = w.alpha_total_rad * data::kDegPerRad;
     }
     auto measured = [&](int c, double scale) { return m.present[c] ? m.value[c] * scale : nan; };
-    AppendRow(
-        &out.stations_csv,
-        {shot.id, std::to_string(m.station), std::to_string(m.line), data::CsvCell(m.t_s),
-         data::CsvCell(measured(kRangeX, 1.0)), data::CsvCell(measured(kRangePhi, kDegPerRad)),
-         data::CsvCell(measured(kRangeTheta, kDegPerRad)),
-         data::CsvCell(measured(kRangePsi, kDegPerRad)), phi_measured ? "1" : "0",
-         data::CsvCell(alpha), data::CsvCell(beta), data::CsvCell(alpha_t), data::CsvCell(x[0]),
-         data::CsvCell(f.alpha_rad * kDegPerRad), data::CsvCell(f.beta_rad * kDegPerRad),
-         data::CsvCell(f.alpha_total_rad * kDegPerRad), data::CsvCell(vp[0]), data::CsvCell(vp[1]),
-         data::CsvCell(vp[2])});
+    AppendRow(&out.stations_csv,
+              {shot.id, std::to_string(m.station), std::to_string(m.line), data::CsvCell(m.t_s),
+               data::CsvCell(measured(kRangeX, 1.0)),
+               data::CsvCell(measured(kRangePhi, data::kDegPerRad)),
+               data::CsvCell(measured(kRangeTheta, data::kDegPerRad)),
+               data::CsvCell(measured(kRangePsi, data::kDegPerRad)), phi_measured ? "1" : "0",
+               data::CsvCell(alpha), data::CsvCell(beta), data::CsvCell(alpha_t),
+               data::CsvCell(x[0]), data::CsvCell(f.alpha_rad * data::kDegPerRad),
+               data::CsvCell(f.beta_rad * data::kDegPerRad),
+               data::CsvCell(f.alpha_total_rad * data::kDegPerRad), data::CsvCell(vp[0]),
+               data::CsvCell(vp[1]), data::CsvCell(vp[2])});
   }
   return out;
 }

@@ -12,20 +12,13 @@
 #include "aerofit/jobs/summaries/reference_json.hpp"
 #include "data/settings_names.hpp"
 #include "jobs/summaries/published_names.hpp"
+#include "jobs/summaries/table_text.hpp"
 
 namespace aerofit::jobs {
 namespace {
 
-constexpr double kDeg = 180.0 / M_PI;
-// A probable error is 0.6745 sigma, as DREV-TM-9703 and McCoy print them.
-constexpr double kProbableErrorPerSigma = 0.6745;
 const char* const kChannelColumns[] = {"rms_x_m",     "rms_y_m",       "rms_z_m",
                                        "rms_phi_deg", "rms_theta_deg", "rms_psi_deg"};
-
-// Appended piece by piece: GCC 12 warns falsely (-Wrestrict) on a + chain.
-void Append(std::string* out, std::initializer_list<std::string_view> parts) {
-  for (std::string_view p : parts) out->append(p);
-}
 
 // The group's residual RMS per channel over all its shots (m, or deg for angles).
 std::array<double, estimation::kRangeChannels> ChannelRms(const estimation::FitResult& r) {
@@ -38,7 +31,7 @@ std::array<double, estimation::kRangeChannels> ChannelRms(const estimation::FitR
       sum += ch.count * ch.rms * ch.rms;
       n += ch.count;
     }
-    out[c] = n ? std::sqrt(sum / n) * (c >= estimation::kRangePhi ? kDeg : 1.0) : NAN;
+    out[c] = n ? std::sqrt(sum / n) * (c >= estimation::kRangePhi ? data::kDegPerRad : 1.0) : NAN;
   }
   return out;
 }
@@ -58,8 +51,8 @@ std::array<double, 4> ChannelProbableErrors(const estimation::FitResult& r) {
     return n ? kProbableErrorPerSigma * std::sqrt(sum / n) * unit : NAN;
   };
   using estimation::kRangePhi;
-  return {pooled({0}, 1.0), pooled({kRangePhi + 1, kRangePhi + 2}, kDeg), pooled({1, 2}, 1.0),
-          pooled({kRangePhi}, kDeg)};
+  return {pooled({0}, 1.0), pooled({kRangePhi + 1, kRangePhi + 2}, data::kDegPerRad),
+          pooled({1, 2}, 1.0), pooled({kRangePhi}, data::kDegPerRad)};
 }
 
 // A free term and its Mach slope (C_A_T[0] and C_A_T[M0]): Table IX gives both, and
@@ -301,11 +294,11 @@ std::string GroupTableCsv(const data::FitCase& c, const std::vector<GroupRow>& g
     std::string poor;
     for (const auto& p : g.fit->aero)
       if (p.determined && p.poorly_determined) Append(&poor, {poor.empty() ? "" : " ", p.name});
-    Append(&out,
-           {g.name, ",", Joined(g.shots), ",", data::CsvCell(g.mach), ",",
-            data::CsvCell(g.mean_squared_yaw_rad2 * kDeg * kDeg), ",",
-            data::CsvCell(g.mean_max_yaw_rad * kDeg), ",", g.fit->converged ? "true" : "false", ",",
-            data::CsvCell(g.fit->converged ? g.fit->reduced_chi_square : NAN), ",", poor});
+    Append(&out, {g.name, ",", Joined(g.shots), ",", data::CsvCell(g.mach), ",",
+                  data::CsvCell(g.mean_squared_yaw_rad2 * data::kDegPerRad * data::kDegPerRad), ",",
+                  data::CsvCell(g.mean_max_yaw_rad * data::kDegPerRad), ",",
+                  g.fit->converged ? "true" : "false", ",",
+                  data::CsvCell(g.fit->converged ? g.fit->reduced_chi_square : NAN), ",", poor});
     for (const auto& p : g.fit->aero) {
       const double sigma = p.determined ? p.sigma : NAN;
       const double pe = kProbableErrorPerSigma * sigma;
@@ -340,8 +333,9 @@ std::string GroupTableJson(const data::FitCase& c, const std::vector<GroupRow>& 
     j.Set("group", Json::String(g.name));
     j.Set("shots", Json::Strings(g.shots));
     j.Set("mach", Json::Number(g.mach));
-    j.Set("mean_squared_yaw_deg2", Json::Number(g.mean_squared_yaw_rad2 * kDeg * kDeg));
-    j.Set("mean_maximum_yaw_deg", Json::Number(g.mean_max_yaw_rad * kDeg));
+    j.Set("mean_squared_yaw_deg2",
+          Json::Number(g.mean_squared_yaw_rad2 * data::kDegPerRad * data::kDegPerRad));
+    j.Set("mean_maximum_yaw_deg", Json::Number(g.mean_max_yaw_rad * data::kDegPerRad));
     j.Set("converged", Json::Bool(g.fit->converged));
     j.Set("termination", Json::String(g.fit->termination));
     j.Set("reduced_chi_square",

@@ -10,6 +10,7 @@
 #include "aerofit/jobs/summaries/json.hpp"
 #include "aerofit/jobs/summaries/reference_json.hpp"
 #include "jobs/summaries/published_names.hpp"
+#include "jobs/summaries/table_text.hpp"
 
 namespace aerofit::jobs {
 namespace {
@@ -17,14 +18,7 @@ namespace {
 using estimation::Estimate;
 using estimation::LinearReduction;
 
-constexpr double kDeg = 180.0 / M_PI;
-
 // A CSV cell: the number, or empty when it was not determined.
-
-// Appended piece by piece: GCC 12 warns falsely (-Wrestrict) on a + chain.
-void Append(std::string* out, std::initializer_list<std::string_view> parts) {
-  for (std::string_view p : parts) out->append(p);
-}
 
 struct Column {
   const char* name;
@@ -53,10 +47,6 @@ const EstimateColumn kEstimates[] = {
     {"dynamic_margin", &LinearReduction::dynamic_margin, 1.0},
 };
 
-// A probable error is 0.6745 sigma (the half-width of the central 50 % of a normal
-// distribution), as DREV-TM-9703 and McCoy print them.
-constexpr double kProbableErrorPerSigma = 0.6745;
-
 // The value written: none where it was held (taken from the database, not measured).
 double Written(const Estimate& e, double scale) {
   return e.held ? std::numeric_limits<double>::quiet_NaN() : e.value * scale;
@@ -77,8 +67,8 @@ Json EstimateJson(const Estimate& e, double scale) {
 Json ArmJson(const estimation::Arm& arm, estimation::Complex k, int lambda, int omega,
              const estimation::TricyclicResult& t) {
   Json j = Json::Object();
-  j.Set("magnitude_deg", Json::Number(std::abs(k) * kDeg));
-  j.Set("phase_deg", Json::Number(std::arg(k) * kDeg));
+  j.Set("magnitude_deg", Json::Number(std::abs(k) * data::kDegPerRad));
+  j.Set("phase_deg", Json::Number(std::arg(k) * data::kDegPerRad));
   j.Set("damping_per_m", Json::Number(arm.damping_per_m));
   j.Set("sigma_damping_per_m",
         Json::Number(t.Sigma(static_cast<estimation::TricyclicParameter>(lambda))));
@@ -111,8 +101,9 @@ std::string LintheoryCsv(const std::vector<LinearReduction>& shots) {
       "k_fast_deg,k_slow_deg,repose_deg,angle_rms_deg,epicyclic\n";
   for (const auto& r : shots) {
     Append(&out, {r.shot, ",", data::CsvCell(r.mach), ",", data::CsvCell(r.mid_mach), ",",
-                  data::CsvCell(r.arc_m), ",", data::CsvCell(r.mean_squared_yaw_rad2 * kDeg * kDeg),
-                  ",", estimation::SpinSourceName(r.spin_source), ",",
+                  data::CsvCell(r.arc_m), ",",
+                  data::CsvCell(r.mean_squared_yaw_rad2 * data::kDegPerRad * data::kDegPerRad), ",",
+                  estimation::SpinSourceName(r.spin_source), ",",
                   estimation::SpinCheckName(r.spin_check)});
     for (const auto& c : kEstimates) {
       const Estimate& e = r.*c.member;
@@ -128,9 +119,10 @@ std::string LintheoryCsv(const std::vector<LinearReduction>& shots) {
     Append(&out,
            {",", arm_cell(t.fast.damping_per_m), ",", arm_cell(t.fast.turning_rate_rad_per_m), ",",
             arm_cell(t.slow.damping_per_m), ",", arm_cell(t.slow.turning_rate_rad_per_m), ",",
-            arm_cell(std::abs(t.k_fast) * kDeg), ",", arm_cell(std::abs(t.k_slow) * kDeg), ",",
-            data::CsvCell(r.repose_yaw_rad.value * kDeg), ",", arm_cell(t.rms_rad * kDeg), ",",
-            r.epicyclic ? "true" : "false", "\n"});
+            arm_cell(std::abs(t.k_fast) * data::kDegPerRad), ",",
+            arm_cell(std::abs(t.k_slow) * data::kDegPerRad), ",",
+            data::CsvCell(r.repose_yaw_rad.value * data::kDegPerRad), ",",
+            arm_cell(t.rms_rad * data::kDegPerRad), ",", r.epicyclic ? "true" : "false", "\n"});
   }
   return out;
 }
@@ -166,7 +158,8 @@ std::string LintheoryJson(const data::FitCase& c, const std::vector<LinearReduct
     j.Set("spin_check", Json::String(estimation::SpinCheckName(r.spin_check)));
     j.Set("density_kg_m3", Json::Number(r.density_kg_m3));
     j.Set("arc_m", Json::Number(r.arc_m));
-    j.Set("mean_squared_yaw_deg2", Json::Number(r.mean_squared_yaw_rad2 * kDeg * kDeg));
+    j.Set("mean_squared_yaw_deg2",
+          Json::Number(r.mean_squared_yaw_rad2 * data::kDegPerRad * data::kDegPerRad));
     for (const auto& col : kEstimates) j.Set(col.name, EstimateJson(r.*col.member, col.scale));
     // The rate terms in the other rate form too (McCoy prints D/V, DREV D/(2V)).
     Json other = Json::Object();
@@ -178,14 +171,14 @@ std::string LintheoryJson(const data::FitCase& c, const std::vector<LinearReduct
     }
     j.Set("in_other_rate_form", std::move(other));
     j.Set("spin_decay_per_m", EstimateJson(r.spin_decay_per_m, 1.0));
-    j.Set("repose_yaw_deg", EstimateJson(r.repose_yaw_rad, kDeg));
+    j.Set("repose_yaw_deg", EstimateJson(r.repose_yaw_rad, data::kDegPerRad));
     if (r.tricyclic.ok) {
       const auto& t = r.tricyclic;
       j.Set("fast_arm",
             ArmJson(t.fast, t.k_fast, estimation::kLambdaFast, estimation::kOmegaFast, t));
       j.Set("slow_arm",
             ArmJson(t.slow, t.k_slow, estimation::kLambdaSlow, estimation::kOmegaSlow, t));
-      j.Set("angle_rms_deg", Json::Number(t.rms_rad * kDeg));
+      j.Set("angle_rms_deg", Json::Number(t.rms_rad * data::kDegPerRad));
       j.Set("angle_dof", Json::Integer(t.dof));
     }
     j.Set("position_rms_m", Json::Number(r.position_rms_m));
@@ -214,13 +207,13 @@ std::string LintheoryText(const std::vector<LinearReduction>& shots) {
     return std::string(b);
   };
   for (const auto& r : shots) {
-    std::snprintf(line, sizeof line,
-                  "  %-12s %6.3f %7.2f %16s %16s %16s %18s %16s %10s %10s %6s %s\n", r.shot.c_str(),
-                  r.mach, r.mean_squared_yaw_rad2 * kDeg * kDeg, pm(r.c_drag).c_str(),
-                  pm(r.c_n_alpha).c_str(), pm(r.c_m_alpha).c_str(), pm(r.c_mq_alpha_dot).c_str(),
-                  pm(r.c_n_p_alpha).c_str(), pm(r.gyroscopic_stability).c_str(),
-                  pm(r.dynamic_stability).c_str(), estimation::SpinSourceName(r.spin_source),
-                  estimation::SpinCheckName(r.spin_check));
+    std::snprintf(
+        line, sizeof line, "  %-12s %6.3f %7.2f %16s %16s %16s %18s %16s %10s %10s %6s %s\n",
+        r.shot.c_str(), r.mach, r.mean_squared_yaw_rad2 * data::kDegPerRad * data::kDegPerRad,
+        pm(r.c_drag).c_str(), pm(r.c_n_alpha).c_str(), pm(r.c_m_alpha).c_str(),
+        pm(r.c_mq_alpha_dot).c_str(), pm(r.c_n_p_alpha).c_str(), pm(r.gyroscopic_stability).c_str(),
+        pm(r.dynamic_stability).c_str(), estimation::SpinSourceName(r.spin_source),
+        estimation::SpinCheckName(r.spin_check));
     out += line;
     for (const auto& n : r.notes) out += "    " + r.shot + ": " + n + "\n";
   }

@@ -21,7 +21,6 @@ namespace {
 
 using estimation::kFlightChannels;
 using estimation::kFlightChannelSiNames;
-constexpr double kDeg = 180.0 / M_PI;
 
 /// The case's flight of that id (null for one made in code without a case flight).
 const data::FlightCaseFlight* FlightOf(const data::FlightCase& c, const std::string& id) {
@@ -114,14 +113,15 @@ std::string ReconstructTrajectoryCsv(const std::vector<estimation::TrajectoryPoi
     s << data::CsvCell(p.t_s);
     for (int i = 0; i < 13; ++i) s << "," << data::CsvCell(p.x[i]);
     const auto e = dynamics::EulerFromBodyToPlanet<double>(dynamics::BodyToPlanet<double, 13>(p.x));
-    s << "," << data::CsvCell(e.psi_rad * kDeg) << "," << data::CsvCell(e.theta_rad * kDeg) << ","
-      << data::CsvCell(e.phi_rad * kDeg) << "," << data::CsvCell(p.altitude_m) << ","
+    s << "," << data::CsvCell(e.psi_rad * data::kDegPerRad) << ","
+      << data::CsvCell(e.theta_rad * data::kDegPerRad) << ","
+      << data::CsvCell(e.phi_rad * data::kDegPerRad) << "," << data::CsvCell(p.altitude_m) << ","
       << data::CsvCell(p.altitude_sigma_m) << "," << data::CsvCell(p.airspeed_m_s) << ","
       << data::CsvCell(p.speed_sigma_m_s) << "," << data::CsvCell(p.mach) << ","
       << data::CsvCell(p.mach_sigma) << "," << data::CsvCell(p.dynamic_pressure_pa) << ","
       << data::CsvCell(DynamicPressureSigma(p, atmosphere, k, k_sigma)) << ","
-      << data::CsvCell(p.alpha_total_rad * kDeg) << ","
-      << data::CsvCell(p.alpha_total_sigma_rad * kDeg) << "\n";
+      << data::CsvCell(p.alpha_total_rad * data::kDegPerRad) << ","
+      << data::CsvCell(p.alpha_total_sigma_rad * data::kDegPerRad) << "\n";
   }
   return s.str();
 }
@@ -379,10 +379,15 @@ std::string ReconstructReport(const data::FlightCase& c, const ReconstructInputs
   for (const auto& fe : r.flights) {
     if (in.options.gyro_bias)
       out << "  " << fe.id << " gyro bias (deg/s): "
-          << pm(fe.gyro_bias_rad_s[0] * kDeg, fe.gyro_bias_sigma[0] * kDeg, "%.4g") << ", "
-          << pm(fe.gyro_bias_rad_s[1] * kDeg, fe.gyro_bias_sigma[1] * kDeg, "%.4g") << ", "
-          << pm(fe.gyro_bias_rad_s[2] * kDeg, fe.gyro_bias_sigma[2] * kDeg, "%.4g")
-          << coloured(fe.gyro_bias_sigma_coloured, kDeg) << "\n";
+          << pm(fe.gyro_bias_rad_s[0] * data::kDegPerRad, fe.gyro_bias_sigma[0] * data::kDegPerRad,
+                "%.4g")
+          << ", "
+          << pm(fe.gyro_bias_rad_s[1] * data::kDegPerRad, fe.gyro_bias_sigma[1] * data::kDegPerRad,
+                "%.4g")
+          << ", "
+          << pm(fe.gyro_bias_rad_s[2] * data::kDegPerRad, fe.gyro_bias_sigma[2] * data::kDegPerRad,
+                "%.4g")
+          << coloured(fe.gyro_bias_sigma_coloured, data::kDegPerRad) << "\n";
     if (in.options.accel_bias)
       out << "  " << fe.id << " accelerometer bias (m/s^2): "
           << pm(fe.accel_bias_m_s2[0], fe.accel_bias_sigma[0], "%.4g") << ", "

@@ -19,7 +19,6 @@ using Form = dynamics::Curve<double>::Form;
 // quarter of its width beyond each end (drawn as extrapolation).
 constexpr int kCurvePoints = 241;
 constexpr double kExtrapolationFraction = 0.25;
-constexpr double kDegPerRad = 1.0 / data::kRadPerDeg;
 
 std::string Numbers(const std::vector<double>& v) {
   std::string s = "[";
@@ -123,10 +122,10 @@ std::string CurveJson(CurveId id, const dynamics::Curve<double>& curve, const Da
                            ? curve.mach_nodes[k / curve.nodes.size()]
                            : nan);
   } else if (curve.form == Form::kTable) {
-    for (double n : curve.nodes) nodes.push_back(is_mach ? n : n * kDegPerRad);
+    for (double n : curve.nodes) nodes.push_back(is_mach ? n : n * data::kDegPerRad);
     term_x = nodes;
   } else if (curve.form == Form::kTableMach) {
-    for (double n : curve.nodes) nodes.push_back(n * kDegPerRad);
+    for (double n : curve.nodes) nodes.push_back(n * data::kDegPerRad);
     term_x.assign(terms, nan);
   } else if (curve.form == Form::kPolynomialMach) {
     term_x.assign(terms, nan);  // drawn against the angle at the data's mean Mach
@@ -138,7 +137,7 @@ std::string CurveJson(CurveId id, const dynamics::Curve<double>& curve, const Da
   s += ", \"data_range\": " + (range.Empty() ? std::string("null") : Numbers({lo, hi}));
   s += ", \"at_mach\": " + data::JsonNumberText(mean_mach);
   s += ", \"at_angle_deg\": " +
-       (slice ? data::JsonNumberText(slice_angle_rad * kDegPerRad) : "null");
+       (slice ? data::JsonNumberText(slice_angle_rad * data::kDegPerRad) : "null");
   s += ", \"nodes\": " + Numbers(nodes);
   s += ", \"term_x\": " + Numbers(term_x);
   s += ",\n     \"x\": " + Numbers(x);

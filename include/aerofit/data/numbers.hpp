@@ -10,6 +10,9 @@ namespace aerofit::data {
 inline constexpr double kPi = 3.14159265358979323846;
 /// Degrees are accepted only when reading, and converted here at once.
 inline constexpr double kRadPerDeg = kPi / 180.0;
+// 180/pi and 1/(pi/180) are the same double, so every file that converted either way
+// gets the same numbers from this one.
+inline constexpr double kDegPerRad = 180.0 / kPi;
 
 /// Parses all of `text` (surrounding blanks allowed) as a finite double.
 /// \return false for empty text, trailing characters, NaN or infinity.
