@@ -55,6 +55,15 @@ add_library(aerofit_estimation
   toolkit/normal_matrix.cpp
 )
 add_library(aerofit::estimation ALIAS aerofit_estimation)
+# The files without Jets compile as unity sources (AEROFIT_UNITY, docs/performance.md):
+# they are many and small and share Ceres' and Eigen's headers. The Jet files, each
+# under inlining limits of its own (below), compile alone.
+if(AEROFIT_UNITY)
+  set_target_properties(aerofit_estimation PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 8)
+  set_source_files_properties(range/shot_flight_body_axes.cpp range/shot_flight_non_rolling.cpp
+    flight/segment_cost.cpp flight/segment_sensitivities_40.cpp flight/segment_sensitivities_72.cpp
+    flight/kinematic_fit.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
+endif()
 # The translation units that instantiate the right-hand side in Jets (the fits'
 # Jacobians): the right-hand side is one function (AEROFIT_ALWAYS_INLINE, dynamics/
 # scalar.hpp), so large that GCC's growth limits for large functions left each Jet

@@ -21,7 +21,8 @@
 namespace aerofit::estimation {
 namespace {
 
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+// What a quantity holds until its sample has flown (and after, where it failed).
+constexpr double kNotFlown = std::numeric_limits<double>::quiet_NaN();
 // Intervals per station interval where the peak alpha_T is sought (as the fit's
 // trajectory file samples, aerofit/jobs/summaries/fit_trajectories.hpp).
 constexpr int kPeakSubdivisions = 10;
@@ -231,15 +232,15 @@ MonteCarloStudy FlyMonteCarlo(const MonteCarloInputs& in, const MonteCarloOption
     }
     plans[j].t_end_s = out.times_s.back();
     plans[j].reserve_samples = plans[j].times_s.size() + 2;
-    out.nominal.assign(out.times_s.size() * kDispersedQuantities, kNaN);
+    out.nominal.assign(out.times_s.size() * kDispersedQuantities, kNotFlown);
     const std::string error =
         FlyShot(SampleModel(shot, nominal_db, d, ShotDeviation{}), shot.start, {}, plans[j],
                 station_of[j], settings, out.nominal.data(), &out.nominal_alpha_t_max_deg);
     if (!error.empty())
       throw MonteCarloError(MonteCarloError::Kind::kNominalFlight,
                             shot.id + ": the fitted flight: " + error);
-    out.values.assign(static_cast<std::size_t>(count) * out.nominal.size(), kNaN);
-    out.alpha_t_max_deg.assign(count, kNaN);
+    out.values.assign(static_cast<std::size_t>(count) * out.nominal.size(), kNotFlown);
+    out.alpha_t_max_deg.assign(count, kNotFlown);
   }
 
   std::vector<std::string> why(static_cast<std::size_t>(count) * shots);
@@ -250,8 +251,8 @@ MonteCarloStudy FlyMonteCarlo(const MonteCarloInputs& in, const MonteCarloOption
       const DispersedFlight& shot = in.flights[j];
       DispersedShot& out = run.shots[j];
       const std::size_t n = out.nominal.size();
-      std::vector<double> v(n, kNaN);
-      double peak = kNaN;
+      std::vector<double> v(n, kNotFlown);
+      double peak = kNotFlown;
       std::string error;
       const ShotDeviation& dev = run.deviations[s][j];
       try {
