@@ -1,7 +1,6 @@
 #include "aerofit/jobs/disperse_job.hpp"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <limits>
 #include <optional>
@@ -90,7 +89,6 @@ void CheckDisperseMemory(const DisperseInputs& in, const DisperseOptions& o) {
 }
 
 DisperseRun Disperse(const DisperseInputs& in, const DisperseOptions& o) {
-  const auto start = std::chrono::steady_clock::now();
   if (o.samples < 1) throw JobError(JobError::Kind::kBadInput, "--samples: must be at least 1");
   CheckDisperseMemory(in, o);  // before anything is drawn
   DisperseRun run;
@@ -104,7 +102,6 @@ DisperseRun Disperse(const DisperseInputs& in, const DisperseOptions& o) {
   }
   run.inputs = in;
   run.options = o;
-  run.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return run;
 }
 

@@ -12,7 +12,6 @@
 #include <ceres/solver.h>
 
 #include <Eigen/Dense>
-#include <optional>
 #include <string>
 #include <vector>
 

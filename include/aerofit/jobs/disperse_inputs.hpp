@@ -11,7 +11,6 @@
 //    at its data's sample times, at most kMaxFlightTimes of them.
 #pragma once
 
-#include <Eigen/Core>
 #include <string>
 #include <vector>
 
