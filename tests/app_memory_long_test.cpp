@@ -14,7 +14,7 @@
 #include "tests/app_run.hpp"
 
 namespace aerofit::testing {
-namespace {
+namespace app_memory_long_test {
 
 namespace fs = std::filesystem;
 
@@ -49,6 +49,10 @@ class AppMemory : public ::testing::Test {
                                      "--sigma-position-m 0.0005 --sigma-angle-deg 0.1");
     ASSERT_EQ(sim.status, 0) << sim.err;
   }
+  // The folder holds 50 MB of stations and fits: gone after, unless a test failed.
+  static void TearDownTestSuite() {
+    if (!::testing::UnitTest::GetInstance()->failed_test_count()) fs::remove_all(dir_);
+  }
   static constexpr int kStations = 10000;
   static fs::path dir_;
 };
@@ -80,5 +84,5 @@ TEST_F(AppMemory, EstimateBoundsTheMeasuredPeakAndALowerLimitRefuses) {
   EXPECT_FALSE(fs::exists(dir_ / "refused"));
 }
 
-}  // namespace
+}  // namespace app_memory_long_test
 }  // namespace aerofit::testing

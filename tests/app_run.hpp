@@ -4,6 +4,7 @@
 // run in a folder that gives back the exit status and what the command printed.
 #pragma once
 
+#include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -33,6 +34,25 @@ inline std::filesystem::path FreshTempDir(const std::string& name) {
   std::filesystem::create_directories(dir);
   return dir;
 }
+
+/// A FreshTempDir that is removed when it goes out of scope, unless the test has
+/// failed: then it stays, for a look at what the command wrote. Tests that fit write
+/// tens of MB, and TMPDIR is shared by every run of the suite.
+class ScopedTempDir {
+ public:
+  explicit ScopedTempDir(const std::string& name) : path_(FreshTempDir(name)) {}
+  ScopedTempDir(const ScopedTempDir&) = delete;
+  ScopedTempDir& operator=(const ScopedTempDir&) = delete;
+  ~ScopedTempDir() {
+    if (::testing::Test::HasFailure()) return;
+    std::error_code ignored;
+    std::filesystem::remove_all(path_, ignored);
+  }
+  const std::filesystem::path& path() const { return path_; }
+
+ private:
+  std::filesystem::path path_;
+};
 
 struct RunResult {
   int status;  // the exit status, -1 when aerofit did not exit

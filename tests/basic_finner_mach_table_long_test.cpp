@@ -23,7 +23,7 @@
 #include "tests/json_reader.hpp"
 
 namespace aerofit {
-namespace {
+namespace basic_finner_mach_table_long_test {
 
 namespace fs = std::filesystem;
 using testing::Json;
@@ -33,7 +33,8 @@ const fs::path kDir = fs::path(AEROFIT_SOURCE_DIR) / "cases/basic_finner_mach_ta
 
 TEST(BasicFinnerMachTable, EveryNodeOfTheSharedTableWithinItsSigmas) {
   ASSERT_TRUE(fs::exists(testing::kAerofit)) << testing::kAerofit;
-  const fs::path work = testing::FreshTempDir("aerofit_mach_table");
+  const testing::ScopedTempDir tmp("aerofit_mach_table");
+  const fs::path& work = tmp.path();
   const auto run = testing::RunAerofit(
       work, "fit '" + (kDir / "basic_finner_mach_table.yaml").string() + "' -o out --quiet");
   ASSERT_EQ(run.status, 0) << run.out << run.err;
@@ -66,5 +67,5 @@ TEST(BasicFinnerMachTable, EveryNodeOfTheSharedTableWithinItsSigmas) {
   EXPECT_LE(fraction, 0.85);
 }
 
-}  // namespace
+}  // namespace basic_finner_mach_table_long_test
 }  // namespace aerofit

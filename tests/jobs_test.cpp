@@ -21,12 +21,12 @@
 #include "tests/app_run.hpp"
 
 namespace aerofit {
-namespace {
+namespace jobs_test {
 
 namespace fs = std::filesystem;
-using testing::FreshTempDir;
 using testing::Read;
 using testing::RunAerofit;
+using testing::ScopedTempDir;
 
 const fs::path kCases = fs::path(AEROFIT_SOURCE_DIR) / "cases";
 
@@ -42,7 +42,8 @@ void WriteText(const fs::path& p, const std::string& text) { std::ofstream(p) <<
 // The capsule shot with theta = 90 deg in Euler angles: the singularity of that form,
 // where the integration fails.
 TEST(Jobs, FailedIntegrationIsAJobErrorOfKindFailed) {
-  const fs::path dir = FreshTempDir("jobs_failed");
+  const ScopedTempDir tmp("jobs_failed");
+  const fs::path& dir = tmp.path();
   fs::copy_file(kCases / "capsule" / "capsule.aero.yaml", dir / "capsule.aero.yaml");
   std::string text = Read(kCases / "capsule" / "capsule.yaml");
   text = Replace(text, "theta_deg: 8.682203901046167", "theta_deg: 90");
@@ -60,7 +61,8 @@ TEST(Jobs, FailedIntegrationIsAJobErrorOfKindFailed) {
 
 // What `aerofit simulate` writes is the job's result: the same trajectory, byte for byte.
 TEST(Jobs, SimulateGivesTheCommandsTrajectory) {
-  const fs::path dir = FreshTempDir("jobs_simulate");
+  const ScopedTempDir tmp("jobs_simulate");
+  const fs::path& dir = tmp.path();
   const std::string case_path = (kCases / "capsule" / "capsule.yaml").string();
   const jobs::SimulateRun run = jobs::Simulate(data::ReadCase(case_path));
   const testing::RunResult r = RunAerofit(dir, "simulate '" + case_path + "' -o out");
@@ -88,7 +90,8 @@ fs::path OneShotCaseWithDataNamedResiduals(const fs::path& dir) {
 }
 
 TEST(Jobs, WriteNeverReplacesAFileTheFitRead) {
-  const fs::path dir = FreshTempDir("jobs_guard");
+  const ScopedTempDir tmp("jobs_guard");
+  const fs::path& dir = tmp.path();
   const fs::path case_path = OneShotCaseWithDataNamedResiduals(dir);
   const std::string data_before = Read(dir / "residuals.csv");
   const jobs::FitRun run = jobs::FitCaseAt(case_path.string(), 1);
@@ -109,7 +112,8 @@ TEST(Jobs, WriteNeverReplacesAFileTheFitRead) {
 }
 
 TEST(Jobs, MemoryRefusalIsBadInputBeforeTheFitRuns) {
-  const fs::path dir = FreshTempDir("jobs_memory");
+  const ScopedTempDir tmp("jobs_memory");
+  const fs::path& dir = tmp.path();
   const fs::path case_path = OneShotCaseWithDataNamedResiduals(dir);
   const std::uint64_t limit = estimation::MemoryLimit();
   estimation::SetMemoryLimit(1);
@@ -135,7 +139,8 @@ TEST(Jobs, ACampaignIsNotOneFit) {  // FitCampaignAt fits it
 }
 
 TEST(Jobs, BadCaseIsAnInputErrorWithItsLineAndKey) {
-  const fs::path dir = FreshTempDir("jobs_bad");
+  const ScopedTempDir tmp("jobs_bad");
+  const fs::path& dir = tmp.path();
   const fs::path case_path = OneShotCaseWithDataNamedResiduals(dir);
   WriteText(case_path, Replace(Read(case_path), "mass_kg: 0.092", "mass_kg: -1"));
   try {
@@ -151,7 +156,8 @@ TEST(Jobs, BadCaseIsAnInputErrorWithItsLineAndKey) {
 // Replay: a states file that is not there is bad input naming it; a shot without a
 // fitted state is a failed run naming the shot; the writer never replaces an input.
 TEST(Jobs, ReplayErrorsAndGuard) {
-  const fs::path dir = FreshTempDir("jobs_replay");
+  const ScopedTempDir tmp("jobs_replay");
+  const fs::path& dir = tmp.path();
   const fs::path case_path = OneShotCaseWithDataNamedResiduals(dir);
   const std::string db = (dir / "start.aero.yaml").string();
   try {
@@ -263,5 +269,5 @@ TEST(Jobs, CampaignRefusalsComeBeforeAnyFit) {
   EXPECT_EQ(shots, c.shots.size());
 }
 
-}  // namespace
+}  // namespace jobs_test
 }  // namespace aerofit
