@@ -9,7 +9,7 @@
 #include <cmath>
 
 namespace aerofit::estimation {
-namespace {
+namespace angle_wrap_test {
 
 TEST(AngleWrap, WholeTurnsToWithinHalfATurn) {
   for (double d = -50.0; d <= 50.0; d += 0.37) {
@@ -31,5 +31,5 @@ TEST(AngleWrap, JetKeepsTheDerivative) {
   EXPECT_EQ(w.v[1], 0.0);
 }
 
-}  // namespace
+}  // namespace angle_wrap_test
 }  // namespace aerofit::estimation

@@ -22,7 +22,7 @@
 #include "tests/json_reader.hpp"
 
 namespace aerofit {
-namespace {
+namespace app_boost_rocket_test {
 
 namespace fs = std::filesystem;
 using testing::Json;
@@ -102,5 +102,5 @@ TEST(AppBoostRocket, ASimulationRefusesWhatOnlyTheKinematicFitReads) {
   }
 }
 
-}  // namespace
+}  // namespace app_boost_rocket_test
 }  // namespace aerofit

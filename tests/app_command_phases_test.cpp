@@ -14,7 +14,7 @@
 #include "app/command_phases.hpp"
 
 namespace aerofit::app {
-namespace {
+namespace app_command_phases_test {
 
 using jobs::JobError;
 
@@ -127,5 +127,5 @@ TEST(CommandPhases, GuardedOutputsRefusesAnOutputThatIsAnInput) {
   std::filesystem::remove_all(dir);
 }
 
-}  // namespace
+}  // namespace app_command_phases_test
 }  // namespace aerofit::app

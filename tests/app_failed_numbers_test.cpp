@@ -20,7 +20,7 @@
 #include "tests/json_reader.hpp"
 
 namespace aerofit {
-namespace {
+namespace app_failed_numbers_test {
 
 namespace fs = std::filesystem;
 using testing::Json;
@@ -300,5 +300,5 @@ TEST_F(AppStoppedReconstruction, ReportIsMade) {
   EXPECT_EQ(r.status, 0) << r.err;
 }
 
-}  // namespace
+}  // namespace app_failed_numbers_test
 }  // namespace aerofit

@@ -20,7 +20,7 @@
 #include "tests/json_reader.hpp"
 
 namespace aerofit {
-namespace {
+namespace app_fit_test {
 
 namespace fs = std::filesystem;
 
@@ -315,5 +315,5 @@ TEST_F(AppFit, ReplayWithoutStatesIsBadInput) {
   EXPECT_FALSE(fs::exists(Path("noreplay")));
 }
 
-}  // namespace
+}  // namespace app_fit_test
 }  // namespace aerofit

@@ -25,7 +25,7 @@
 #include "tests/app_run.hpp"
 
 namespace aerofit {
-namespace {
+namespace app_flight_data_test {
 
 namespace fs = std::filesystem;
 
@@ -519,5 +519,5 @@ TEST_F(AppFlightData, BadPressureAndGnssOptionsAreOneLineErrors) {
   }
 }
 
-}  // namespace
+}  // namespace app_flight_data_test
 }  // namespace aerofit

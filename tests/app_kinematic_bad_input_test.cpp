@@ -17,7 +17,7 @@
 #include "tests/app_run.hpp"
 
 namespace aerofit {
-namespace {
+namespace app_kinematic_bad_input_test {
 
 namespace fs = std::filesystem;
 
@@ -274,5 +274,5 @@ TEST(KinematicBadInput, ReadsARaspEngineFile) {
   fs::remove_all(dir);
 }
 
-}  // namespace
+}  // namespace app_kinematic_bad_input_test
 }  // namespace aerofit

@@ -26,7 +26,7 @@
 #include "tests/output_cases.hpp"
 
 namespace aerofit {
-namespace {
+namespace app_output_guard_test {
 
 namespace fs = std::filesystem;
 
@@ -254,5 +254,5 @@ TEST(AppOutputGuardUnit, NotesTheInputsAndSeesThroughAliases) {
   fs::remove_all(dir);
 }
 
-}  // namespace
+}  // namespace app_output_guard_test
 }  // namespace aerofit

@@ -22,7 +22,7 @@
 #include "tests/output_cases.hpp"
 
 namespace aerofit {
-namespace {
+namespace app_output_set_test {
 
 namespace fs = std::filesystem;
 
@@ -317,5 +317,5 @@ TEST(ResultManifest, AnIncompleteManifestIsRefusedAtItsKey) {
   fs::remove_all(dir);
 }
 
-}  // namespace
+}  // namespace app_output_set_test
 }  // namespace aerofit

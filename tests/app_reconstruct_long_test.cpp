@@ -20,7 +20,7 @@
 #include "tests/json_reader.hpp"
 
 namespace aerofit {
-namespace {
+namespace app_reconstruct_long_test {
 
 namespace fs = std::filesystem;
 const std::string kAerofit = AEROFIT_BINARY_DIR "/app/aerofit";
@@ -250,5 +250,5 @@ TEST(AppReconstructWind, EstimatesTheShearAndLeavesTheDatabase) {
   fs::remove_all(dir);
 }
 
-}  // namespace
+}  // namespace app_reconstruct_long_test
 }  // namespace aerofit

@@ -9,7 +9,7 @@
 #include "tests/app_run.hpp"
 
 namespace aerofit {
-namespace {
+namespace app_simulate_test {
 
 namespace fs = std::filesystem;
 
@@ -210,5 +210,5 @@ TEST_F(AppSimulate, Us1976At200KmIsBadInput) {
   EXPECT_FALSE(fs::exists(Path("result")));
 }
 
-}  // namespace
+}  // namespace app_simulate_test
 }  // namespace aerofit

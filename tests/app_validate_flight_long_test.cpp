@@ -14,7 +14,7 @@
 #include <sstream>
 
 namespace aerofit {
-namespace {
+namespace app_validate_flight_long_test {
 
 namespace fs = std::filesystem;
 const std::string kAerofit = AEROFIT_BINARY_DIR "/app/aerofit";
@@ -100,5 +100,5 @@ TEST_F(AppValidateFlight, OtherReferenceLengthIsBadInput) {
   EXPECT_FALSE(fs::exists(dir_ / "bad"));
 }
 
-}  // namespace
+}  // namespace app_validate_flight_long_test
 }  // namespace aerofit

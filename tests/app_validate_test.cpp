@@ -17,7 +17,7 @@
 #include "tests/json_reader.hpp"
 
 namespace aerofit {
-namespace {
+namespace app_validate_test {
 
 namespace fs = std::filesystem;
 
@@ -177,5 +177,5 @@ TEST_F(AppValidate, NonPositiveToleranceIsBadInput) {
                  "zero", "--tolerance");
 }
 
-}  // namespace
+}  // namespace app_validate_test
 }  // namespace aerofit

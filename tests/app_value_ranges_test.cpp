@@ -17,7 +17,7 @@
 #include "tests/report_page.hpp"
 
 namespace aerofit {
-namespace {
+namespace app_value_ranges_test {
 
 namespace fs = std::filesystem;
 
@@ -246,5 +246,5 @@ TEST_F(AppValueRanges, ANonFiniteNumberInASummaryIsRefusedByReportAtItsKey) {
   EXPECT_FALSE(fs::exists(Path("run/report.html")));
 }
 
-}  // namespace
+}  // namespace app_value_ranges_test
 }  // namespace aerofit

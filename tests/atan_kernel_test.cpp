@@ -12,7 +12,7 @@
 #include "aerofit/dynamics/scalar.hpp"
 
 namespace aerofit {
-namespace {
+namespace atan_kernel_test {
 
 double UlpsApart(double a, double b) {
   const double ulp = std::nextafter(std::abs(b), INFINITY) - std::abs(b);
@@ -75,5 +75,5 @@ TEST(AtanKernel, SpecialValues) {
   EXPECT_LE(UlpsApart(dynamics::Atan2(edge, 1.0), std::atan2(edge, 1.0)), 2.0);
 }
 
-}  // namespace
+}  // namespace atan_kernel_test
 }  // namespace aerofit

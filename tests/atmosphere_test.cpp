@@ -24,7 +24,7 @@
 #include "estimation/flight/static_pressure.hpp"
 
 namespace aerofit {
-namespace {
+namespace atmosphere_test {
 
 using dynamics::Atmosphere;
 
@@ -622,5 +622,5 @@ TEST(AtmospherePressure, FirstOrderLagAgainstTheLaggedOde) {
   EXPECT_EQ(compared, 10);
 }
 
-}  // namespace
+}  // namespace atmosphere_test
 }  // namespace aerofit

@@ -8,7 +8,7 @@
 #include "tests/test_models.hpp"
 
 namespace aerofit {
-namespace {
+namespace attitude_forms_test {
 
 template <int N>
 using Rhs = testing::RhsOf<double, N>;
@@ -48,5 +48,5 @@ TEST(AttitudeForms, QuaternionAndEulerAgree) {
   EXPECT_LT(max_theta, 1.2) << "the check is meant away from theta = 90 deg";
 }
 
-}  // namespace
+}  // namespace attitude_forms_test
 }  // namespace aerofit

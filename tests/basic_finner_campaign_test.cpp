@@ -21,7 +21,7 @@
 #include "tests/json_reader.hpp"
 
 namespace aerofit {
-namespace {
+namespace basic_finner_campaign_test {
 
 namespace fs = std::filesystem;
 using testing::Json;
@@ -240,5 +240,5 @@ TEST(BasicFinnerCampaign, TruthIsTableIX) {
   EXPECT_EQ(rows, 8);
 }
 
-}  // namespace
+}  // namespace basic_finner_campaign_test
 }  // namespace aerofit

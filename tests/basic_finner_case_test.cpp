@@ -14,7 +14,7 @@
 #include "tests/json_reader.hpp"
 
 namespace aerofit {
-namespace {
+namespace basic_finner_case_test {
 
 namespace fs = std::filesystem;
 using testing::Json;
@@ -79,5 +79,5 @@ TEST(BasicFinnerCase, FitRecoversTheDrevValuesWithinThreeSigma) {
   }
 }
 
-}  // namespace
+}  // namespace basic_finner_case_test
 }  // namespace aerofit

@@ -15,7 +15,7 @@
 #include "aerofit/dynamics/hermite.hpp"
 
 namespace aerofit {
-namespace {
+namespace curve_test {
 
 using dynamics::Curve;
 using dynamics::CurveArgument;
@@ -333,5 +333,5 @@ TEST(Curve, MachTableOfCoefficientsInterpolatesEachCoefficient) {
   EXPECT_FALSE(k.IsValid(&error)) << "decreasing Mach nodes accepted";
 }
 
-}  // namespace
+}  // namespace curve_test
 }  // namespace aerofit

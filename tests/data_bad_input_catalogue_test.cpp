@@ -31,7 +31,7 @@
 #include "tests/test_lines.hpp"
 
 namespace aerofit {
-namespace {
+namespace data_bad_input_catalogue_test {
 
 namespace fs = std::filesystem;
 using aerofit::testing::Lines;
@@ -592,5 +592,5 @@ TEST(BadInputCatalogueInputs, TheLimitFromTheEnvironmentAndABadLimit) {
   fs::remove_all(dir);
 }
 
-}  // namespace
+}  // namespace data_bad_input_catalogue_test
 }  // namespace aerofit

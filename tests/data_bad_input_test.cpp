@@ -15,7 +15,7 @@
 #include "tests/test_lines.hpp"
 
 namespace aerofit {
-namespace {
+namespace data_bad_input_test {
 
 namespace fs = std::filesystem;
 
@@ -374,5 +374,5 @@ TEST_F(BadInput, AeroDatabaseAlone) {
          "axisymmetric");
 }
 
-}  // namespace
+}  // namespace data_bad_input_test
 }  // namespace aerofit

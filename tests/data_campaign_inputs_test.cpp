@@ -14,7 +14,7 @@
 #include "aerofit/data/input_error.hpp"
 
 namespace aerofit {
-namespace {
+namespace data_campaign_inputs_test {
 
 namespace fs = std::filesystem;
 
@@ -285,5 +285,5 @@ TEST_F(CampaignInputs, MachTableOfCoefficientsReadWriteAndFree) {
   EXPECT_NE(e.key().find("mach_terms"), std::string::npos) << e.key();
 }
 
-}  // namespace
+}  // namespace data_campaign_inputs_test
 }  // namespace aerofit

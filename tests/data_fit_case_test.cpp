@@ -18,7 +18,7 @@
 #include "tests/test_lines.hpp"
 
 namespace aerofit {
-namespace {
+namespace data_fit_case_test {
 
 namespace fs = std::filesystem;
 using dynamics::Curve;
@@ -823,5 +823,5 @@ TEST_F(FitCaseTest, TwistAndP0Together) {
   Expect(ReadError(), "fit.yaml", 44, "spin.p0_rad_s", "give one of");
 }
 
-}  // namespace
+}  // namespace data_fit_case_test
 }  // namespace aerofit

@@ -23,7 +23,7 @@
 #include "tests/app_run.hpp"
 
 namespace aerofit::data {
-namespace {
+namespace data_fitted_states_test {
 
 namespace fs = std::filesystem;
 
@@ -163,5 +163,5 @@ TEST(DatabaseCheck, AnotherReferenceIsRefusedAtTheDatabasesOwnKey) {
   fs::remove_all(dir);
 }
 
-}  // namespace
+}  // namespace data_fitted_states_test
 }  // namespace aerofit::data

@@ -26,7 +26,7 @@
 #include "tests/test_lines.hpp"
 
 namespace aerofit {
-namespace {
+namespace data_flight_case_test {
 
 namespace fs = std::filesystem;
 using dynamics::Curve;
@@ -1190,5 +1190,5 @@ TEST_F(FlightCaseTest, AtmosphereTablePressure) {
   Expect(ReadError(), 10, "environment.atmosphere.base_pressure_pa", "must be positive");
 }
 
-}  // namespace
+}  // namespace data_flight_case_test
 }  // namespace aerofit

@@ -18,7 +18,7 @@
 #include "tests/test_lines.hpp"
 
 namespace aerofit {
-namespace {
+namespace data_flight_data_test {
 
 namespace fs = std::filesystem;
 using data::FlightData;
@@ -446,11 +446,11 @@ TEST_F(FlightDataTest, UnreadableFile) {
   }
 }
 
-}  // namespace
+}  // namespace data_flight_data_test
 }  // namespace aerofit
 
 namespace aerofit {
-namespace {
+namespace data_flight_data_test {
 
 // --- static pressure and GNSS fixes -----------------------------------------------
 
@@ -569,5 +569,5 @@ TEST(Geodetic, RoundTrip) {
   }
 }
 
-}  // namespace
+}  // namespace data_flight_data_test
 }  // namespace aerofit

@@ -17,7 +17,7 @@
 #include "tests/test_lines.hpp"
 
 namespace aerofit {
-namespace {
+namespace data_range_data_test {
 
 namespace fs = std::filesystem;
 using data::RangeShotData;
@@ -459,5 +459,5 @@ TEST_F(RangeData, DocumentedExampleReads) {
   EXPECT_EQ(shots[0].stations[1].value[data::kRangeTheta], -2.0 * kDeg);
 }
 
-}  // namespace
+}  // namespace data_range_data_test
 }  // namespace aerofit

@@ -19,7 +19,7 @@
 #include "dynamics/wind_angles.hpp"
 
 namespace aerofit {
-namespace {
+namespace data_readers_test {
 
 namespace fs = std::filesystem;
 using dynamics::AeroDatabase;
@@ -550,5 +550,5 @@ TEST(DataTrajectory, HeaderIsTheDocumentedOne) {
   EXPECT_EQ(data::TrajectoryColumns().back(), "event");
 }
 
-}  // namespace
+}  // namespace data_readers_test
 }  // namespace aerofit

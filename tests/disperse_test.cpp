@@ -26,7 +26,7 @@
 #include "estimation/toolkit/gaussian_draws.hpp"
 
 namespace aerofit {
-namespace {
+namespace disperse_test {
 
 namespace fs = std::filesystem;
 const fs::path kCase = fs::path(AEROFIT_SOURCE_DIR) / "cases/capsule_range/capsule_range.yaml";
@@ -483,5 +483,5 @@ TEST(DisperseReconstruction, FliesTheFlightFromItsFirstStateAndSpreadsAboutIt) {
   fs::remove_all(dir);
 }
 
-}  // namespace
+}  // namespace disperse_test
 }  // namespace aerofit

@@ -10,7 +10,7 @@
 #include "dynamics/propagate.hpp"
 
 namespace aerofit {
-namespace {
+namespace dop853_test {
 
 using Vec2 = Eigen::Matrix<double, 2, 1>;
 
@@ -84,5 +84,5 @@ TEST(Dop853, EighthOrderConvergenceWithFixedSteps) {
   EXPECT_LT(order, 9.0);
 }
 
-}  // namespace
+}  // namespace dop853_test
 }  // namespace aerofit

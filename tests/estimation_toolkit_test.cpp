@@ -18,7 +18,7 @@
 #include "estimation/toolkit/parameter_estimates.hpp"
 
 namespace aerofit::estimation {
-namespace {
+namespace estimation_toolkit_test {
 
 /// r = J x - b, three unknowns, rows of J given.
 struct LinearResiduals {
@@ -134,17 +134,17 @@ TEST(Identifiability, NonFiniteJacobianIsNotAnalysed) {
 }
 
 TEST(ParameterEstimates, SigmaOnlyWhereDeterminedAtAUsableCovariance) {
-  const ParameterEstimate ok = Estimate("C_mq", -20.0, 2.0, true, true);
+  const ParameterEstimate ok = MakeParameterEstimate("C_mq", -20.0, 2.0, true, true);
   EXPECT_EQ(ok.sigma, 2.0);
   EXPECT_FALSE(ok.poorly_determined);
   // Weak, but kept with its number (issue 11): flagged only.
-  const ParameterEstimate weak = Estimate("C_lp", -0.009, 0.009, true, true);
+  const ParameterEstimate weak = MakeParameterEstimate("C_lp", -0.009, 0.009, true, true);
   EXPECT_EQ(weak.value, -0.009);
   EXPECT_EQ(weak.sigma, 0.009);
   EXPECT_TRUE(weak.poorly_determined);
-  EXPECT_TRUE(std::isnan(Estimate("a", 1.0, 0.1, false, true).sigma));
-  EXPECT_TRUE(std::isnan(Estimate("a", 1.0, 0.1, true, false).sigma));
-  EXPECT_FALSE(Estimate("a", 1.0, 0.9, true, false).poorly_determined);
+  EXPECT_TRUE(std::isnan(MakeParameterEstimate("a", 1.0, 0.1, false, true).sigma));
+  EXPECT_TRUE(std::isnan(MakeParameterEstimate("a", 1.0, 0.1, true, false).sigma));
+  EXPECT_FALSE(MakeParameterEstimate("a", 1.0, 0.9, true, false).poorly_determined);
 }
 
 TEST(ParameterEstimates, CorrelationOnlyBetweenDeterminedParameters) {
@@ -209,5 +209,5 @@ TEST(ResidualStatistics, ShotStatisticsCountOnlyTheShotsPresentValues) {
   EXPECT_EQ(st.channels[kRangeX].worst_station, 3);
 }
 
-}  // namespace
+}  // namespace estimation_toolkit_test
 }  // namespace aerofit::estimation

@@ -14,7 +14,7 @@
 #include "aerofit/jobs/summaries/group_table.hpp"
 
 namespace aerofit::jobs {
-namespace {
+namespace group_drag_test {
 
 struct Shot {
   double yaw2, mach, cd, sigma;
@@ -158,5 +158,5 @@ TEST(GroupStability, IsMcCoysWithTheFitsSigma) {
   EXPECT_TRUE(std::isnan(StabilityOfGroup(r, v, 2.0).s_g.value));
 }
 
-}  // namespace
+}  // namespace group_drag_test
 }  // namespace aerofit::jobs

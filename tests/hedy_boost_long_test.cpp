@@ -20,7 +20,7 @@
 #include "aerofit/jobs/kinematic_job.hpp"
 
 namespace aerofit {
-namespace {
+namespace hedy_boost_long_test {
 
 namespace fs = std::filesystem;
 
@@ -102,5 +102,5 @@ TEST(HedyBoost, FromTheRailToApogeeAgainstTheCoastAndTheLog) {
   EXPECT_TRUE(pad_prior);
 }
 
-}  // namespace
+}  // namespace hedy_boost_long_test
 }  // namespace aerofit

@@ -25,7 +25,7 @@
 #include "aerofit/jobs/kinematic_job.hpp"
 
 namespace aerofit {
-namespace {
+namespace hedy_kinematic_long_test {
 
 namespace fs = std::filesystem;
 
@@ -175,5 +175,5 @@ TEST(HedyKinematic, ApogeeFromTheDataToTwentyFiveSeconds) {
   EXPECT_LT(std::abs(a.altitude_m / h_log - 1), 0.01);
 }
 
-}  // namespace
+}  // namespace hedy_kinematic_long_test
 }  // namespace aerofit

@@ -14,7 +14,7 @@
 #include "tests/test_models.hpp"
 
 namespace aerofit {
-namespace {
+namespace integrators_test {
 
 using dynamics::AttitudeForm;
 using dynamics::Formulation;
@@ -360,5 +360,5 @@ TEST(Integrators, SettingsValidation) {
   EXPECT_NE(r.termination.find("invalid simulation settings"), std::string::npos);
 }
 
-}  // namespace
+}  // namespace integrators_test
 }  // namespace aerofit

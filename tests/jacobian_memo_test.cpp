@@ -12,7 +12,7 @@
 #include "tests/range_shots.hpp"
 
 namespace aerofit {
-namespace {
+namespace jacobian_memo_test {
 
 /// Marks every residual slot the memo holds, so that a served copy is told apart.
 void MarkResiduals(estimation::JacobianMemo* memo) {
@@ -254,5 +254,5 @@ TEST_F(JacobianMemoTest, JacobianAtTheCostsPointTakesTheCostsResiduals) {
             Evaluate(*shorter_plain, {true, true, true}).residuals);
 }
 
-}  // namespace
+}  // namespace jacobian_memo_test
 }  // namespace aerofit

@@ -13,7 +13,7 @@
 #include "tests/test_models.hpp"
 
 namespace aerofit {
-namespace {
+namespace jacobian_test {
 
 using dynamics::EulerState;
 using dynamics::QuaternionState;
@@ -217,5 +217,5 @@ TEST(Jacobian, FiniteAtUndefinedWindAngles) {
   }
 }
 
-}  // namespace
+}  // namespace jacobian_test
 }  // namespace aerofit

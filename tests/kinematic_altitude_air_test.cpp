@@ -13,7 +13,7 @@
 #include "estimation/flight/kinematic_model.hpp"
 
 namespace aerofit {
-namespace {
+namespace kinematic_altitude_air_test {
 
 using J = ceres::Jet<double, 3>;
 
@@ -105,5 +105,5 @@ TEST(KinematicAltitudeAir, SlopesAreThoseOfCentralDifferences) {
   }
 }
 
-}  // namespace
+}  // namespace kinematic_altitude_air_test
 }  // namespace aerofit

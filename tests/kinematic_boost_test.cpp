@@ -22,7 +22,7 @@
 #include "estimation/flight/kinematic_model.hpp"
 
 namespace aerofit {
-namespace {
+namespace kinematic_boost_test {
 
 using estimation::CurveId;
 using estimation::FreeCoefficient;
@@ -335,5 +335,5 @@ TEST(KinematicBoost, ExcludedForceRowsAndTheThrustTablesSigma) {
   EXPECT_GT(s->sigma, 2 * s_all->sigma);
 }
 
-}  // namespace
+}  // namespace kinematic_boost_test
 }  // namespace aerofit

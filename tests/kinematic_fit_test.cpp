@@ -16,7 +16,7 @@
 #include "tests/imu_flight_data.hpp"
 
 namespace aerofit {
-namespace {
+namespace kinematic_fit_test {
 
 using estimation::CurveId;
 using estimation::FreeCoefficient;
@@ -151,5 +151,5 @@ TEST(KinematicFit, AxialForceAgreesWithTheSixDofReconstruction) {
   }
 }
 
-}  // namespace
+}  // namespace kinematic_fit_test
 }  // namespace aerofit

@@ -14,7 +14,7 @@
 #include "estimation/flight/kinematic_model.hpp"
 
 namespace aerofit::estimation {
-namespace {
+namespace kinematic_rail_test {
 
 constexpr double kG = 9.80665, kDeg = M_PI / 180;
 
@@ -121,11 +121,11 @@ TEST(KinematicRail, TheStopHoldsWhileThrustIsBelowWeight) {
   }
 }
 
-}  // namespace
+}  // namespace kinematic_rail_test
 }  // namespace aerofit::estimation
 
 namespace aerofit::estimation {
-namespace {
+namespace kinematic_rail_test {
 
 // Issue 23, item 2: the propellant's place over the burn. Two tanks draining at their
 // flows (Hedy's: LOX 0.56 kg/s, ethanol 0.45 kg/s; positions stated): the mass left
@@ -143,10 +143,14 @@ TEST(KinematicMotorPlace, TanksDrainAtTheirFlowsAndMoveTheCentreOfMass) {
     double left = 0, x = 0;
     m.PropellantAt(tau, &left, &x);
     EXPECT_NEAR(left, lox + eth, 1e-12) << tau;
-    if (lox + eth > 0) EXPECT_NEAR(x, (1.2 * lox + 2.0 * eth) / (lox + eth), 1e-12) << tau;
+    if (lox + eth > 0) {
+      EXPECT_NEAR(x, (1.2 * lox + 2.0 * eth) / (lox + eth), 1e-12) << tau;
+    }
     double thrust = 0, burned = 0;
     m.At(tau, &thrust, &burned);
-    if (tau > 0 && tau < 9.0) EXPECT_NEAR(burned, 1 - (lox + eth) / 8.1, 1e-12) << tau;
+    if (tau > 0 && tau < 9.0) {
+      EXPECT_NEAR(burned, 1 - (lox + eth) / 8.1, 1e-12) << tau;
+    }
   }
 }
 
@@ -178,5 +182,5 @@ TEST(KinematicMotorPlace, TheLeverArmPerReadingIsTakenOut) {
   EXPECT_GT((f.back() - f_cm).norm(), 0.5);
 }
 
-}  // namespace
+}  // namespace kinematic_rail_test
 }  // namespace aerofit::estimation

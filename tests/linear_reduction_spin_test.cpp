@@ -12,7 +12,7 @@
 #include "tests/spin_models.hpp"
 
 namespace aerofit {
-namespace {
+namespace linear_reduction_spin_test {
 
 using estimation::GivenSpin;
 using estimation::LinearReduction;
@@ -231,5 +231,5 @@ TEST(LinearReductionSpin, SigmasCoverTheScatterOverFiftySeeds) {
   }
 }
 
-}  // namespace
+}  // namespace linear_reduction_spin_test
 }  // namespace aerofit

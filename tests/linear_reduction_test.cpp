@@ -13,7 +13,7 @@
 #include "tests/spin_models.hpp"
 
 namespace aerofit {
-namespace {
+namespace linear_reduction_test {
 
 using estimation::LinearReduction;
 using estimation::ShotMeasurements;
@@ -209,5 +209,5 @@ TEST(LinearReduction, YawBelowTheNoiseIsNoEpicyclicMotion) {
   EXPECT_TRUE(r.c_drag.Determined());  // the drag still comes from the velocity decay
 }
 
-}  // namespace
+}  // namespace linear_reduction_test
 }  // namespace aerofit

@@ -10,7 +10,7 @@
 #include "tests/spin_models.hpp"
 
 namespace aerofit {
-namespace {
+namespace linear_start_test {
 
 using estimation::LinearReduction;
 
@@ -78,5 +78,5 @@ TEST(LinearStart, HeldValuesAreNotUsed) {
   EXPECT_NEAR(StartOf({Shot("a", 3.0, 0.1), held}), 3.0, 1e-12);
 }
 
-}  // namespace
+}  // namespace linear_start_test
 }  // namespace aerofit

@@ -20,7 +20,7 @@
 #include "tests/spin_models.hpp"
 
 namespace aerofit {
-namespace {
+namespace linear_theory_spin_test {
 
 using estimation::Arm;
 using estimation::Complex;
@@ -211,5 +211,5 @@ TEST(SpinArms, MomentCoefficientsFromTheArmsRoundTrip) {
   EXPECT_NEAR(out.c_n_p_alpha, c.c_n_p_alpha, 1e-9 * std::abs(c.c_n_p_alpha));
 }
 
-}  // namespace
+}  // namespace linear_theory_spin_test
 }  // namespace aerofit

@@ -27,7 +27,7 @@
 #include "tests/test_models.hpp"
 
 namespace aerofit {
-namespace {
+namespace linear_theory_test {
 
 using dynamics::Curve;
 using dynamics::CurveArgument;
@@ -122,5 +122,5 @@ TEST(LinearTheory, GrowingOscillationWithDestabilisingPitchDamping) {
   CheckAgainstTheory({1.2, 1.5, -0.6, 0.5, 0.5});
 }
 
-}  // namespace
+}  // namespace linear_theory_test
 }  // namespace aerofit

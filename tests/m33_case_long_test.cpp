@@ -20,7 +20,7 @@
 #include "tests/json_reader.hpp"
 
 namespace aerofit {
-namespace {
+namespace m33_case_long_test {
 
 namespace fs = std::filesystem;
 using testing::Json;
@@ -284,5 +284,5 @@ TEST(M33Case, TheTwistAsAPrior) {
   fs::remove_all(work);
 }
 
-}  // namespace
+}  // namespace m33_case_long_test
 }  // namespace aerofit

@@ -19,7 +19,7 @@
 #include "estimation/toolkit/normal_matrix.hpp"
 
 namespace aerofit::estimation {
-namespace {
+namespace memory_bounds_test {
 
 TEST(NormalMatrix, EqualsTheDenseScaledGramMatrix) {
   // A block-sparse 40 x 9 matrix: rows see columns 0-2 or 3-5, all see 6-7, none 8.
@@ -125,5 +125,5 @@ TEST(MemoryEstimate, GrowsLinearlyWithTheStationsAndSaysWhy) {
   EXPECT_TRUE(MemoryLimitIsDefault());
 }
 
-}  // namespace
+}  // namespace memory_bounds_test
 }  // namespace aerofit::estimation

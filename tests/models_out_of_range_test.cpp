@@ -19,7 +19,7 @@
 #include "tests/test_models.hpp"
 
 namespace aerofit {
-namespace {
+namespace models_out_of_range_test {
 
 namespace fs = std::filesystem;
 using dynamics::Atmosphere;
@@ -239,5 +239,5 @@ TEST(ModelsOutOfRange, FlightCaseStartingAbove86KmWithUs1976IsRefused) {
   fs::remove_all(dir);
 }
 
-}  // namespace
+}  // namespace models_out_of_range_test
 }  // namespace aerofit

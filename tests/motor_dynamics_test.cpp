@@ -20,7 +20,7 @@
 #include "tests/test_models.hpp"
 
 namespace aerofit {
-namespace {
+namespace motor_dynamics_test {
 
 std::shared_ptr<dynamics::Motor> TriangleMotor(double peak_n, double burn_s, double m_p) {
   auto m = std::make_shared<dynamics::Motor>();
@@ -252,5 +252,5 @@ TEST(MotorDynamics, AModelWithAMotorRefusesToBeEvaluatedWithoutTheTime) {
   EXPECT_TRUE((dynamics::EvaluateRhsAt<double, 13>(model, 0.3, x, &xdot)));
 }
 
-}  // namespace
+}  // namespace motor_dynamics_test
 }  // namespace aerofit

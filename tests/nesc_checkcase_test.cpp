@@ -37,7 +37,7 @@
 #include "dynamics/derived.hpp"
 
 namespace aerofit {
-namespace {
+namespace nesc_checkcase_test {
 
 namespace fs = std::filesystem;
 constexpr double kDeg = M_PI / 180.0;
@@ -292,5 +292,5 @@ TEST(NescCheckCase, SphereInWindShear08) {
   CompareWind("nesc08", "Atmos_08_DroppedSphere2DWindShear");
 }
 
-}  // namespace
+}  // namespace nesc_checkcase_test
 }  // namespace aerofit

@@ -17,7 +17,7 @@
 #include "tests/spin_models.hpp"
 
 namespace aerofit {
-namespace {
+namespace non_rolling_test {
 
 using dynamics::QuaternionState;
 
@@ -265,5 +265,5 @@ TEST(NonRolling, AutoTakesItForASpinningShellOfRevolutionOnly) {
   EXPECT_FALSE(FliesNonRolling(other, 1070.0, IntegrationFrame::kAuto, true));
 }
 
-}  // namespace
+}  // namespace non_rolling_test
 }  // namespace aerofit

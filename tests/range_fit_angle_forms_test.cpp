@@ -11,7 +11,7 @@
 #include "tests/range_shots.hpp"
 
 namespace aerofit {
-namespace {
+namespace range_fit_angle_forms_test {
 
 using estimation::CurveId;
 using estimation::FitResult;
@@ -100,5 +100,5 @@ TEST(RangeFitAngleForms, RollThroughHalfATurnFitsTheSameInEveryForm) {
   EXPECT_LT(a.reduced_chi_square, 1.5);
 }
 
-}  // namespace
+}  // namespace range_fit_angle_forms_test
 }  // namespace aerofit

@@ -18,7 +18,7 @@
 #include "tests/range_shots.hpp"
 
 namespace aerofit {
-namespace {
+namespace range_fit_basin_long_test {
 
 using estimation::CurveId;
 using estimation::FreeCoefficient;
@@ -109,5 +109,5 @@ TEST(RangeFitBasin, SparseStationsRandomStartsConvergeAndCover) {
   }
 }
 
-}  // namespace
+}  // namespace range_fit_basin_long_test
 }  // namespace aerofit

@@ -13,7 +13,7 @@
 #include "tests/range_shots.hpp"
 
 namespace aerofit {
-namespace {
+namespace range_fit_coverage_long_test {
 
 using estimation::CurveId;
 using estimation::FreeCoefficient;
@@ -100,5 +100,5 @@ TEST(RangeFitCoverage, OneSigmaIntervalsCoverTruthAtNominalRate) {
   }
 }
 
-}  // namespace
+}  // namespace range_fit_coverage_long_test
 }  // namespace aerofit

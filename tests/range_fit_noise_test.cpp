@@ -15,7 +15,7 @@
 #include "tests/range_shots.hpp"
 
 namespace aerofit {
-namespace {
+namespace range_fit_noise_test {
 
 using estimation::CurveId;
 using estimation::FitOptions;
@@ -331,7 +331,9 @@ TEST_F(NoisySingleShot, LeastSquaresEarlyStagesReachTheRobustFitsEndPoint) {
   for (std::size_t k = 0; k < robust.states[0].size(); ++k) {
     const auto& a = staged.states[0][k];
     const auto& b = robust.states[0][k];
-    if (b.determined) EXPECT_LT(std::abs(a.value - b.value), 1e-3 * b.sigma) << b.name;
+    if (b.determined) {
+      EXPECT_LT(std::abs(a.value - b.value), 1e-3 * b.sigma) << b.name;
+    }
   }
   EXPECT_EQ(staged.outliers.size(), robust.outliers.size());
   ExpectWithinThreeSigma(staged, TruthValues(truth_->aero, *free_), "least squares first");
@@ -474,5 +476,5 @@ TEST(RangeFitNoise, WeakTermKeepsItsValueAndSigma) {
   EXPECT_EQ(std::find(r.undetermined.begin(), r.undetermined.end(), c2.name), r.undetermined.end());
 }
 
-}  // namespace
+}  // namespace range_fit_noise_test
 }  // namespace aerofit

@@ -7,7 +7,7 @@
 #include "tests/range_shots.hpp"
 
 namespace aerofit {
-namespace {
+namespace range_fit_test {
 
 using estimation::CurveId;
 using estimation::FreeCoefficient;
@@ -51,5 +51,5 @@ TEST(RangeFit, NoiseFreeSingleShotRecoversCoefficients) {
     }
 }
 
-}  // namespace
+}  // namespace range_fit_test
 }  // namespace aerofit

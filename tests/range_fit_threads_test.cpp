@@ -12,7 +12,7 @@
 #include "tests/range_shots.hpp"
 
 namespace aerofit {
-namespace {
+namespace range_fit_threads_test {
 
 using estimation::CurveId;
 using estimation::FreeCoefficient;
@@ -53,5 +53,5 @@ TEST(RangeFitThreads, TwoThreadsGiveTheOneThreadResult) {
                   1e-12 * std::max(1.0, std::abs(one.initial_states[s][k])));
 }
 
-}  // namespace
+}  // namespace range_fit_threads_test
 }  // namespace aerofit

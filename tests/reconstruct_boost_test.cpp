@@ -18,7 +18,7 @@
 #include "tests/flight_data.hpp"
 
 namespace aerofit {
-namespace {
+namespace reconstruct_boost_test {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
@@ -161,5 +161,5 @@ TEST(ReconstructBoost, WithoutTheMotorTheBoostCannotBeFitted) {
   EXPECT_FALSE(r.converged && r.reduced_chi_square < 2.0);
 }
 
-}  // namespace
+}  // namespace reconstruct_boost_test
 }  // namespace aerofit

@@ -25,7 +25,7 @@
 #include "tests/imu_flight_data.hpp"
 
 namespace aerofit {
-namespace {
+namespace reconstruct_test {
 
 using estimation::CurveId;
 using estimation::FreeCoefficient;
@@ -1018,8 +1018,9 @@ TEST(ReconstructVerdict, HeldAxialForceTenPercentOffWarnsAndNamesTheChannel) {
                 r.restart.kept_second ? "second" : "first");
     EXPECT_EQ(r.chi_square,
               r.restart.kept_second ? r.restart.second_chi_square : r.restart.first_chi_square);
-    if (r.restart.second_converged)
+    if (r.restart.second_converged) {
       EXPECT_EQ(r.chi_square, std::min(r.restart.first_chi_square, r.restart.second_chi_square));
+    }
     EXPECT_TRUE(r.suspect);
   }
   bool named = false;
@@ -1416,5 +1417,5 @@ TEST(Reconstruct, RecoversStaticSourceKAndGnssLatencyWithinThreeSigma) {
   EXPECT_EQ(st.count, static_cast<int>((flight.samples.size() + 4) / 5));
 }
 
-}  // namespace
+}  // namespace reconstruct_test
 }  // namespace aerofit

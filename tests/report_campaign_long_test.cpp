@@ -15,7 +15,7 @@
 #include "tests/report_page.hpp"
 
 namespace aerofit {
-namespace {
+namespace report_campaign_long_test {
 
 namespace fs = std::filesystem;
 using testing::Json;
@@ -109,5 +109,5 @@ TEST_F(CampaignReport, GroupPageHoldsTableIXAndLinksEveryGroupsFitPage) {
   if (HaveChromium()) RenderAndCheck(dir_ / "groups");
 }
 
-}  // namespace
+}  // namespace report_campaign_long_test
 }  // namespace aerofit

@@ -19,7 +19,7 @@
 #include "tests/report_page.hpp"
 
 namespace aerofit {
-namespace {
+namespace report_reconstruct_test {
 
 namespace fs = std::filesystem;
 using testing::Json;
@@ -237,5 +237,5 @@ TEST_F(ReconstructReport, NotARunFolderNamesEveryKind) {
   EXPECT_TRUE(fs::is_empty(Path("empty")));
 }
 
-}  // namespace
+}  // namespace report_reconstruct_test
 }  // namespace aerofit

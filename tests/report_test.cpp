@@ -25,7 +25,7 @@
 #include "tests/report_page.hpp"
 
 namespace aerofit {
-namespace {
+namespace report_test {
 
 namespace fs = std::filesystem;
 using testing::Json;
@@ -432,5 +432,5 @@ TEST_F(Report, MissingPythonOrMatplotlibIsAClearFailure) {
     EXPECT_NE(e.path().filename().string().front(), '.') << e.path();
 }
 
-}  // namespace
+}  // namespace report_test
 }  // namespace aerofit

@@ -17,7 +17,7 @@
 #include "tests/report_page.hpp"
 
 namespace aerofit {
-namespace {
+namespace report_validate_test {
 
 namespace fs = std::filesystem;
 using testing::Json;
@@ -213,5 +213,5 @@ TEST_F(ValidateReport, RebuildsFromTheRunsFilesAlone) {
     EXPECT_NE(e.path().filename().string().front(), '.') << e.path();
 }
 
-}  // namespace
+}  // namespace report_validate_test
 }  // namespace aerofit

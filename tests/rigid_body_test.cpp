@@ -9,7 +9,7 @@
 #include "tests/test_models.hpp"
 
 namespace aerofit {
-namespace {
+namespace rigid_body_test {
 
 using dynamics::QuaternionState;
 
@@ -61,5 +61,5 @@ TEST(RigidBody, TorqueFreeConservesMomentumAndEnergy) {
   EXPECT_LT(worst_e, 1e-9);
 }
 
-}  // namespace
+}  // namespace rigid_body_test
 }  // namespace aerofit

@@ -14,7 +14,7 @@
 #include "aerofit/dynamics/gravity.hpp"
 
 namespace aerofit {
-namespace {
+namespace rotation_test {
 
 using dynamics::BodyToPlanetFromEuler;
 using dynamics::BodyToPlanetFromQuaternion;
@@ -236,5 +236,5 @@ TEST(Rotation, GravityForceInBodyAxes) {
   }
 }
 
-}  // namespace
+}  // namespace rotation_test
 }  // namespace aerofit

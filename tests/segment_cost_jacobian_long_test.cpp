@@ -17,7 +17,7 @@
 #include "tests/flight_data.hpp"
 
 namespace aerofit {
-namespace {
+namespace segment_cost_jacobian_long_test {
 
 void CheckAgainstCentralDifferences(bool mounted_imu) {
   const auto truth = testing::EntryCapsule();
@@ -199,5 +199,5 @@ TEST(SegmentCostJacobian, MountedImuEqualsCentralDifferences) {
   CheckAgainstCentralDifferences(true);
 }
 
-}  // namespace
+}  // namespace segment_cost_jacobian_long_test
 }  // namespace aerofit

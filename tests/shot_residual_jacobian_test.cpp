@@ -9,7 +9,7 @@
 #include "tests/range_shots.hpp"
 
 namespace aerofit {
-namespace {
+namespace shot_residual_jacobian_test {
 
 TEST(ShotResidualJacobian, AutodiffEqualsCentralDifferences) {
   const auto truth = testing::CapsuleModel();
@@ -160,5 +160,5 @@ TEST(ShotResidualJacobian, SplitToleranceKeepsTightResidualsAndCloseJacobian) {
     }
 }
 
-}  // namespace
+}  // namespace shot_residual_jacobian_test
 }  // namespace aerofit

@@ -10,7 +10,7 @@
 #include "tests/spin_models.hpp"
 
 namespace aerofit {
-namespace {
+namespace spin_stability_test {
 
 constexpr double kSpeed = 530.0;
 
@@ -76,5 +76,5 @@ TEST(SpinStability, BodyAxisDampingRatesMakeTheStableShellWobble) {
   EXPECT_GT(f.max_yaw_deg, 5.0);
 }
 
-}  // namespace
+}  // namespace spin_stability_test
 }  // namespace aerofit

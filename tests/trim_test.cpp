@@ -13,7 +13,7 @@
 #include "tests/test_models.hpp"
 
 namespace aerofit {
-namespace {
+namespace trim_test {
 
 using dynamics::Curve;
 using dynamics::CurveArgument;
@@ -67,5 +67,5 @@ TEST(Trim, SettlesWherePitchingMomentVanishes) {
   EXPECT_NEAR(std::remainder(w.phi_alpha_total_rad, 2 * M_PI), 0.0, 1e-2);
 }
 
-}  // namespace
+}  // namespace trim_test
 }  // namespace aerofit

@@ -9,7 +9,7 @@
 #include "tests/test_models.hpp"
 
 namespace aerofit {
-namespace {
+namespace vacuum_flight_test {
 
 TEST(VacuumFlight, TumblingBodyFliesTheAnalyticParabola) {
   auto model = testing::TorqueFreeBody();  // no aero (density 1e-30)
@@ -51,5 +51,5 @@ TEST(VacuumFlight, TumblingBodyFliesTheAnalyticParabola) {
   }
 }
 
-}  // namespace
+}  // namespace vacuum_flight_test
 }  // namespace aerofit

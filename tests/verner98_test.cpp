@@ -13,7 +13,7 @@
 #include <cstdio>
 
 namespace aerofit {
-namespace {
+namespace verner98_test {
 
 using Vec2 = Eigen::Matrix<double, 2, 1>;
 
@@ -164,5 +164,5 @@ TEST(Verner98, JetDerivativeOfTheFinalStateIsExact) {
   EXPECT_NEAR(st.Interpolate(mid)[0].v[0], std::cos(omega * mid), 1e-9);
 }
 
-}  // namespace
+}  // namespace verner98_test
 }  // namespace aerofit

@@ -14,7 +14,7 @@
 #include <type_traits>
 
 namespace aerofit {
-namespace {
+namespace wind_angles_test {
 
 using dynamics::ComputeWindAngleRates;
 using dynamics::ComputeWindAngles;
@@ -229,5 +229,5 @@ TEST(WindAngles, BetaDerivativeNearPureSideslip) {
   }
 }
 
-}  // namespace
+}  // namespace wind_angles_test
 }  // namespace aerofit

@@ -25,7 +25,7 @@
 #include "dynamics/wind_angles.hpp"
 
 namespace aerofit::dynamics {
-namespace {
+namespace wind_test {
 
 data::CaseFile Capsule() {
   return data::ReadCase(std::string(AEROFIT_SOURCE_DIR) + "/cases/capsule/capsule.yaml");
@@ -163,11 +163,11 @@ TEST(Wind, InvalidProfilesAreRefused) {
   EXPECT_NE(error.find("finite"), std::string::npos) << error;
 }
 
-}  // namespace
+}  // namespace wind_test
 }  // namespace aerofit::dynamics
 
 namespace aerofit::data {
-namespace {
+namespace wind_test {
 
 namespace fs = std::filesystem;
 
@@ -272,5 +272,5 @@ TEST_F(WindCase, TableWithANonFiniteOrEmptyCellNamesIt) {
   }
 }
 
-}  // namespace
+}  // namespace wind_test
 }  // namespace aerofit::data

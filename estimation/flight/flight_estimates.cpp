@@ -202,8 +202,8 @@ FlightCovariance FlightEstimates(FlightStart& s, const std::vector<FreeCoefficie
   std::vector<bool> determined;
   for (std::size_t f = 0; f < free.size(); ++f)
     for (std::size_t k = 0; k < free[f].terms.size(); ++k, ++col) {
-      const ParameterEstimate e = Estimate(free[f].Name(k), s.aero[f][k], sigma_of(col),
-                                           have_j && !undetermined(col), cov_ok);
+      const ParameterEstimate e = MakeParameterEstimate(
+          free[f].Name(k), s.aero[f][k], sigma_of(col), have_j && !undetermined(col), cov_ok);
       if (!e.determined)
         res.undetermined.push_back(e.name);
       else

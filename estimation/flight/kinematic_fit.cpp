@@ -984,8 +984,8 @@ KinematicResult ReconstructKinematic(const FlightMeasurements& flight,
 
   for (int i = 0; i < n; ++i) {
     const std::size_t ui = static_cast<std::size_t>(i);
-    res.estimates.push_back(Estimate(names[ui], values[ui], std::sqrt(p_unscaled(i, i) * s2),
-                                     determined[ui], res.usable));
+    res.estimates.push_back(MakeParameterEstimate(
+        names[ui], values[ui], std::sqrt(p_unscaled(i, i) * s2), determined[ui], res.usable));
     if (!determined[ui]) {
       res.estimates.back().why_undetermined =
           scale[i] > 0 ? "the information matrix is singular in it" : "no residual depends on it";
@@ -1151,7 +1151,8 @@ KinematicResult ReconstructKinematic(const FlightMeasurements& flight,
       if (e != nullptr) {
         res.aero.push_back(*e);
       } else {  // held by the case
-        ParameterEstimate h = Estimate(name, res.free[f].initial[k], kNaN, true, false);
+        ParameterEstimate h =
+            MakeParameterEstimate(name, res.free[f].initial[k], kNaN, true, false);
         h.why_undetermined = "held";
         res.aero.push_back(h);
       }

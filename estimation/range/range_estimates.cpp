@@ -41,14 +41,15 @@ void EstimatesWithoutCovariance(const std::vector<ShotMeasurements>& shots,
   const double none = kNotComputed;
   for (std::size_t f = 0; f < free.size(); ++f)
     for (std::size_t k = 0; k < free[f].terms.size(); ++k)
-      res->aero.push_back(Estimate(free[f].Name(k), b.aero[f][k], none, true, false));
+      res->aero.push_back(MakeParameterEstimate(free[f].Name(k), b.aero[f][k], none, true, false));
   const int total = TermCount(free);
   res->aero_correlation =
       CorrelationOf(Eigen::MatrixXd::Zero(total, total), std::vector<bool>(total, true));
   for (std::size_t s = 0; s < shots.size(); ++s) {
     std::vector<ParameterEstimate> ps;
     for (int k = 0; k < kRangeStateTangent; ++k)
-      ps.push_back(Estimate(StateName(shots[s], k), StateValue(b, s, k), none, true, false));
+      ps.push_back(
+          MakeParameterEstimate(StateName(shots[s], k), StateValue(b, s, k), none, true, false));
     res->states.push_back(ps);
   }
 }
@@ -151,7 +152,8 @@ void EstimatesWithCovariance(const std::vector<ShotMeasurements>& shots,
         why = "roll-only coefficient and no shot measures phi: held at its starting value";
       else if (undetermined[structure.aero_column[f] + static_cast<int>(k)])
         why = "in the null space of the data";
-      ParameterEstimate pe = Estimate(free[f].Name(k), b.aero[f][k], sigma, why.empty(), cov_ok);
+      ParameterEstimate pe =
+          MakeParameterEstimate(free[f].Name(k), b.aero[f][k], sigma, why.empty(), cov_ok);
       pe.why_undetermined = why;
       if (!pe.determined) res->undetermined.push_back(pe.name);
       determined.push_back(pe.determined);

@@ -22,8 +22,8 @@ inline constexpr double kPoorlyDeterminedSigmaRatio = 0.5;
 /// One estimate. `sigma` is its 1-sigma as computed (scaled or not); it is reported
 /// only when `determined` and `covariance_ok` (NaN otherwise: a covariance at a
 /// point that is not the optimum is no covariance).
-inline ParameterEstimate Estimate(std::string name, double value, double sigma, bool determined,
-                                  bool covariance_ok) {
+inline ParameterEstimate MakeParameterEstimate(std::string name, double value, double sigma,
+                                               bool determined, bool covariance_ok) {
   ParameterEstimate pe;
   pe.name = std::move(name);
   pe.value = value;
