@@ -14,6 +14,11 @@ add_executable(aerofit
   validate_command.cpp
 )
 set_target_properties(aerofit PROPERTIES OUTPUT_NAME aerofit)
+# Unity sources of six files (AEROFIT_UNITY, docs/performance.md): the command files
+# share the jobs' headers, and main.cpp and command_line.cpp, listed first, share CLI11.
+if(AEROFIT_UNITY)
+  set_target_properties(aerofit PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 6)
+endif()
 target_include_directories(aerofit PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(aerofit PRIVATE aerofit::jobs aerofit::data aerofit::dynamics aerofit::estimation
                       CLI11::CLI11)
