@@ -12,6 +12,12 @@ function(aerofit_test_settings name)
   # object library would get -fPIC and a program -fPIE (with the Python module's
   # CMAKE_POSITION_INDEPENDENT_CODE), and GCC refuses a header made with the other.
   set_target_properties(${name} PROPERTIES POSITION_INDEPENDENT_CODE OFF)
+  # The tests' own code at -O1 in Release: their time is in the libraries, which stay
+  # at -O3 as installed. Measured: the suite's ctest time the same (256 s against 260),
+  # the tests' compile 90 s of CPU less (docs/performance.md). The IEEE arithmetic is
+  # the same at any -O (-ffp-contract=off, no fast-math), so a model instantiated in a
+  # test computes what the library's does.
+  target_compile_options(${name} PRIVATE $<$<CONFIG:Release>:-O1>)
 endfunction()
 if(AEROFIT_PCH)
   add_library(aerofit_test_pch OBJECT test_pch.cpp)
