@@ -28,7 +28,7 @@ if(AEROFIT_PCH)
 endif()
 
 # The test programs: one per layer (below), each made of that layer's files, one idea
-# per file (tests/<idea>_test.cpp). A program compiles as unity sources of a few files
+# per file (tests/<idea>_test.cpp). A program compiles as unity sources of up to 12 files
 # each (AEROFIT_UNITY; docs/performance.md, "The tests as one program per layer"), so
 # every file keeps its helpers in a namespace named after it (`namespace
 # range_fit_test {`), not an anonymous one that the files of one source would share.
@@ -49,7 +49,7 @@ function(aerofit_test_program name)
     target_precompile_headers(${name} REUSE_FROM aerofit_test_pch)
   endif()
   if(AEROFIT_UNITY)
-    set_target_properties(${name} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 6)
+    set_target_properties(${name} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 12)
   endif()
   gtest_discover_tests(${name} PROPERTIES LABELS ${T_LABEL} DISCOVERY_TIMEOUT 60)
 endfunction()
