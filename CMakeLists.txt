@@ -27,7 +27,11 @@ option(AEROFIT_PCH "Precompile the test programs' common system headers" ON)
 # are small and spend most of their time in the same headers (docs/performance.md,
 # "Unity sources for data/ and jobs/"). OFF compiles each file alone, as a developer
 # editing one may prefer.
-option(AEROFIT_UNITY "Compile aerofit_data and aerofit_jobs as unity sources" ON)
+option(AEROFIT_UNITY "Compile the libraries, the command and the test programs as unity sources" ON)
+# The fits' Jet files under GCC inlining limits of their own (estimation/CMakeLists.txt):
+# the same results to the last bit, the fits 43 % faster, the build about 60 s longer
+# on two cores (docs/performance.md). OFF for an edit-and-rebuild loop on those files.
+option(AEROFIT_JET_INLINING "Compile the Jet files under their large inlining limits (fast fits)" ON)
 option(AEROFIT_MPI "aerofit disperse across MPI ranks, when CMake finds MPI (jobs/disperse_mpi.hpp)" ON)
 option(AEROFIT_BUILD_PYTHON "Build the Python module (pybind11) and its pytest suite" ON)
 

@@ -76,8 +76,9 @@ endif()
 # (its Jet<40> autodiff) is flight/segment_cost.cpp's alone. The kinematic fit's
 # milder limits (inline-unit-growth=400, large-function-growth=1000,
 # max-inline-insns-auto=100) take 29 s and leave the fit 12 % slower than these.
-# Not in the sanitizer build: it checks memory, not speed, and CI waits for its build.
-if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND NOT AEROFIT_SANITIZE)
+# Not in the sanitizer build: it checks memory, not speed, and CI waits for its build;
+# not with -DAEROFIT_JET_INLINING=OFF (segment_cost.cpp 50 s -> 16 s to compile).
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND NOT AEROFIT_SANITIZE AND AEROFIT_JET_INLINING)
   set_source_files_properties(range/shot_flight_body_axes.cpp range/shot_flight_non_rolling.cpp
     flight/segment_cost.cpp flight/segment_sensitivities_40.cpp flight/segment_sensitivities_72.cpp
     PROPERTIES COMPILE_OPTIONS
@@ -91,7 +92,7 @@ target_link_libraries(aerofit_estimation PUBLIC aerofit::dynamics aerofit::data 
 # there (a call per Jet operation, 27 % of the Hedy coast's time in those calls alone),
 # and with larger limits they are inlined: the coast 0.70 s -> 0.44 s (docs/performance.md,
 # "The Hedy coast in the kinematic mode"). The file compiles in 65 s instead of 50.
-if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND NOT AEROFIT_SANITIZE)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND NOT AEROFIT_SANITIZE AND AEROFIT_JET_INLINING)
   set_source_files_properties(flight/kinematic_fit.cpp PROPERTIES COMPILE_OPTIONS
     "--param=inline-unit-growth=400;--param=large-function-growth=1000;--param=max-inline-insns-auto=100")
 endif()
