@@ -18,6 +18,16 @@
 
 namespace aerofit::app {
 
+namespace {
+
+// --report, the same flag in every command that writes a run's folder.
+void AddReportFlag(CLI::App* cmd, bool* report) {
+  cmd->add_flag("--report", *report,
+                "Then write OUT_DIR/report.html and its figures (as aerofit report OUT_DIR)");
+}
+
+}  // namespace
+
 void AddRangeDataOptions(CLI::App* cmd, RangeDataOptions* o) {
   CLI::Option* path =
       cmd->add_option("--range-data", o->path,
@@ -167,8 +177,7 @@ CLI::App* AddFitCommand(CLI::App& app, FitCommandOptions* options) {
                   "Output folder (default: ./out/<case name>-fit/); created only when written")
       ->type_name("OUT_DIR");
   cmd->add_flag("-q,--quiet", options->quiet, "No progress lines and no report on stdout");
-  cmd->add_flag("--report", options->report,
-                "Then write OUT_DIR/report.html and its figures (as aerofit report OUT_DIR)");
+  AddReportFlag(cmd, &options->report);
   cmd->add_option("--threads", options->threads,
                   "Threads evaluating the shots (0: every core; default: the case's "
                   "settings.threads, itself every core); the results do not depend on it beyond "
@@ -199,8 +208,7 @@ CLI::App* AddReplayCommand(CLI::App& app, ReplayOptions* options) {
   cmd->add_option("-o,--output", options->out_dir,
                   "Output folder (default: ./out/<case name>-replay/); created only on success")
       ->type_name("OUT_DIR");
-  cmd->add_flag("--report", options->report,
-                "Then write OUT_DIR/report.html and its figures (as aerofit report OUT_DIR)");
+  AddReportFlag(cmd, &options->report);
   cmd->footer(
       "Writes OUT_DIR/replay_<shot>.csv (the trajectory at the station times) for every shot,\n"
       "OUT_DIR/replay_residuals.csv (the format of the fit's residuals.csv), and per shot\n"
@@ -226,8 +234,7 @@ CLI::App* AddReconstructCommand(CLI::App& app, ReconstructCommandOptions* option
                   "depend on it beyond rounding")
       ->type_name("N")
       ->check(CLI::Range(0, 1024));
-  cmd->add_flag("--report", options->report,
-                "Then write OUT_DIR/report.html and its figures (as aerofit report OUT_DIR)");
+  AddReportFlag(cmd, &options->report);
   cmd->footer(
       "Writes OUT_DIR/reconstructed.aero.yaml (only if converged), trajectory_<flight>.csv,\n"
       "residuals.csv and reconstruct_summary.json. Exit status: 0 converged, 1 not\n"
@@ -276,8 +283,7 @@ CLI::App* AddValidateCommand(CLI::App& app, ValidateOptions* options) {
   cmd->add_option("-o,--output", options->out_dir,
                   "Output folder (default: ./out/<case name>-validate/)")
       ->type_name("OUT_DIR");
-  cmd->add_flag("--report", options->report,
-                "Then write OUT_DIR/report.html and its figures (as aerofit report OUT_DIR)");
+  AddReportFlag(cmd, &options->report);
   cmd->footer(
       "Writes OUT_DIR/validate_summary.json and validate_residuals.csv (docs/validate.md).\n"
       "Exit status: 0 consistent within the tolerance, 1 not consistent (the worst shots,\n"
@@ -296,8 +302,7 @@ CLI::App* AddLintheoryCommand(CLI::App& app, LintheoryOptions* options) {
   cmd->add_option("-o,--out", options->out_dir, "Output folder (default out/<case name>-lintheory)")
       ->type_name("OUT_DIR");
   cmd->add_flag("--quiet", options->quiet, "No table on stdout");
-  cmd->add_flag("--report", options->report,
-                "Then write OUT_DIR/report.html and its figures (as aerofit report OUT_DIR)");
+  AddReportFlag(cmd, &options->report);
   return cmd;
 }
 
@@ -330,8 +335,7 @@ CLI::App* AddDisperseCommand(CLI::App& app, DisperseCommandOptions* options) {
   cmd->add_option("-o,--output", options->out_dir,
                   "Output folder (default: ./out/<case name>-disperse/); created only on success")
       ->type_name("OUT_DIR");
-  cmd->add_flag("--report", options->report,
-                "Then write OUT_DIR/report.html and its figures (as aerofit report OUT_DIR)");
+  AddReportFlag(cmd, &options->report);
   cmd->footer(
       "Writes per shot OUT_DIR/envelope_<shot>.csv (the 1, 5, 50, 95, 99 % envelopes\n"
       "against time of x, y, z, altitude, airspeed, Mach and alpha_T) and\n"
